@@ -1,0 +1,1 @@
+"""The HERACLEs operator console: a Textual front end and a command line over ``core``."""

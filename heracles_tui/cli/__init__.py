@@ -1,0 +1,50 @@
+"""The ``heracles`` command: a thin shell over ``core`` (and the TUI for interactive runs).
+
+Each subcommand group lives in its own module and is registered here. Every
+:class:`core.errors.UserError` becomes a one-paragraph message on stderr and exit status 2;
+no traceback reaches a user.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from core import __version__
+from core.errors import UserError
+
+app = typer.Typer(
+    name="heracles",
+    help="HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"heracles {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
+
+
+def main() -> None:
+    """Entry point of the ``heracles`` console script."""
+    try:
+        app()
+    except UserError as error:
+        print(f"heracles: {error.message}", file=sys.stderr)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        print("heracles: interrupted.", file=sys.stderr)
+        sys.exit(130)
