@@ -8,9 +8,8 @@ import core
 
 
 def _core_modules() -> list[str]:
-    return sorted(
-        info.name for info in pkgutil.walk_packages(core.__path__, prefix="core.")
-    ) + ["core"]
+    found = (info.name for info in pkgutil.walk_packages(core.__path__, prefix="core."))
+    return ["core", *sorted(found)]
 
 
 def test_core_modules_are_found() -> None:
