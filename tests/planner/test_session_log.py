@@ -1,0 +1,124 @@
+"""Session logs survive crashes, check their version, and name the line of any corruption."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from core.errors import UserError
+from core.session_log import SCHEMA_VERSION, SessionLogWriter, read_session_log
+
+
+def _write(path: Path, events: list[dict[str, object]]) -> None:
+    with SessionLogWriter.create(path, {"scenario": "kitchen", "alpha": 0.1}) as log:
+        for event in events:
+            log.append(event)
+
+
+def test_round_trip_keeps_header_and_events_in_order(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    events = [{"type": "subtask", "next": "pi1"}, {"type": "mission_end", "success": True}]
+    _write(path, events)
+    log = read_session_log(path)
+    assert log.header == {
+        "type": "header",
+        "schema_version": SCHEMA_VERSION,
+        "scenario": "kitchen",
+        "alpha": 0.1,
+    }
+    assert list(log.events) == events
+    assert not log.truncated_tail
+    first = json.loads(path.read_text().splitlines()[0])
+    assert first["type"] == "header" and first["schema_version"] == 1
+
+
+@given(
+    st.lists(
+        st.dictionaries(st.text(max_size=5), st.integers() | st.text(max_size=8), max_size=3),
+        max_size=5,
+    )
+)
+def test_any_json_events_round_trip(
+    tmp_path_factory: pytest.TempPathFactory, payloads: list[dict[str, object]]
+) -> None:
+    path = tmp_path_factory.mktemp("log") / "run.jsonl"
+    events = [{**payload, "type": f"e{i}"} for i, payload in enumerate(payloads)]
+    _write(path, events)
+    assert list(read_session_log(path).events) == events
+
+
+def test_a_cut_last_line_is_tolerated_and_reported(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}, {"type": "b", "text": "long enough to cut"}])
+    path.write_bytes(path.read_bytes()[:-12])
+    log = read_session_log(path)
+    assert log.truncated_tail
+    assert [e["type"] for e in log.events] == ["a"]
+
+
+def test_resume_cuts_the_broken_tail_and_appends_after_it(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}, {"type": "b", "text": "cut me"}])
+    path.write_bytes(path.read_bytes()[:-5])
+    writer, before = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "c"})
+    assert [e["type"] for e in before.events] == ["a"]
+    after = read_session_log(path)
+    assert [e["type"] for e in after.events] == ["a", "c"]
+    assert not after.truncated_tail
+
+
+def test_resume_after_a_record_without_its_newline(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}])
+    path.write_bytes(path.read_bytes().rstrip(b"\n"))
+    writer, _ = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "b"})
+    assert [e["type"] for e in read_session_log(path).events] == ["a", "b"]
+
+
+def test_corruption_before_the_last_line_names_the_line(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}, {"type": "b"}])
+    lines = path.read_text().splitlines()
+    lines[1] = lines[1][:-3]
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(UserError, match=r"line 2: not a JSON object"):
+        read_session_log(path)
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("", "empty"),
+        ('{"type": "subtask"}\n', "line 1: the first line must be the header"),
+        ('{"type": "header", "schema_version": 99}\n', "schema version 99 is not supported"),
+        ('{"type": "header", "schema_version": 1}\n[1, 2]\n', "line 2: a log record must be"),
+        ('{"no": "type"}\n', "line 1: a log record must be"),
+    ],
+)
+def test_bad_logs_are_clear_user_errors(tmp_path: Path, content: str, message: str) -> None:
+    path = tmp_path / "bad.jsonl"
+    path.write_text(content)
+    with pytest.raises(UserError, match=message):
+        read_session_log(path)
+
+
+def test_a_new_log_never_overwrites_an_old_one(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}])
+    before = path.read_bytes()
+    with pytest.raises(UserError, match="already exists"):
+        SessionLogWriter.create(path, {})
+    assert path.read_bytes() == before
+
+
+def test_missing_log_is_a_user_error(tmp_path: Path) -> None:
+    with pytest.raises(UserError, match="no such session log"):
+        read_session_log(tmp_path / "nope.jsonl")
