@@ -1,0 +1,310 @@
+"""Read LTL-NL formulas written in Spot's syntax into :mod:`core.ltl.ast` formulas.
+
+Operators, from the loosest to the tightest binding (as in Spot):
+
+====================  ===========================================  ==============
+level                 operators (canonical first, then aliases)    grouping
+====================  ===========================================  ==============
+implication           ``->`` ``-->`` ``=>`` ``→``; ``<->``         right
+                      ``<-->`` ``<=>`` ``↔``
+or                    ``|`` ``||`` ``∨``                           left
+exclusive or          ``xor`` ``^`` ``⊕``                          left
+and                   ``&`` ``&&`` ``∧``                           left
+temporal binary       ``U`` ``𝒰``; ``R`` ``V``; ``W``; ``M``       right
+prefix                ``!`` ``~`` ``¬``; ``X`` ``○``; ``F`` ``<>``
+                      ``◇``; ``G`` ``[]`` ``□``
+====================  ===========================================  ==============
+
+Constants are ``true``/``1`` and ``false``/``0``. An atom is an identifier (letters, digits
+and ``_``, not starting with a digit) or a double-quoted string in which a backslash takes the
+next character literally (``"say \\"hi\\""``). Quoted and bare spellings name the same atom.
+
+Operator letters and identifiers follow Spot, so that every formula Spot prints reads back as
+the same tree:
+
+* where an operand is expected, an identifier may not start with ``F``, ``G`` or ``X`` unless a
+  digit follows: ``GFa`` is ``G F a`` and ``Foo`` is ``F oo``, but ``F1`` is an atom;
+* an identifier may not be exactly ``true``, ``false``, ``xor``, ``U``, ``R``, ``W``, ``M`` or
+  ``V``; quote such atoms (``"U"``). Longer words are identifiers: ``Until``, ``trueish``;
+* where an operator is expected only operators are read, so ``a Ub`` is ``a U b``, while
+  ``aUb`` is the single atom ``aUb`` (Spot reads both the same way).
+
+Two deliberate differences from Spot, both rejections: ``xor`` is not an atom, and an empty
+quoted atom ``""`` is an error, since an LTL-NL atom names a sub-task.
+"""
+
+from __future__ import annotations
+
+import unicodedata
+from functools import cache
+from pathlib import Path
+from typing import cast
+
+from lark import Lark, Token, Transformer
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+from core.errors import UserError
+from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
+
+_GRAMMAR = Path(__file__).with_name("grammar.lark")
+
+_UNARY = {
+    "NOT": UnaryOp.NOT,
+    "NEXT": UnaryOp.NEXT,
+    "FINALLY": UnaryOp.FINALLY,
+    "GLOBALLY": UnaryOp.GLOBALLY,
+}
+
+_BINARY = {
+    "AND": BinaryOp.AND,
+    "OR": BinaryOp.OR,
+    "XOR": BinaryOp.XOR,
+    "IMPLIES": BinaryOp.IMPLIES,
+    "EQUIV": BinaryOp.EQUIV,
+    "UNTIL": BinaryOp.UNTIL,
+    "RELEASE": BinaryOp.RELEASE,
+    "WEAK_UNTIL": BinaryOp.WEAK_UNTIL,
+    "STRONG_RELEASE": BinaryOp.STRONG_RELEASE,
+}
+
+# What each terminal is called in error messages, in the order they are listed there.
+_TERMINAL_WORDS = {
+    "IDENTIFIER": "an atom",
+    "QUOTED": "an atom",
+    "LPAR": "`(`",
+    "NOT": "`!`",
+    "NEXT": "`X`",
+    "FINALLY": "`F`",
+    "GLOBALLY": "`G`",
+    "TRUE": "`true`",
+    "FALSE": "`false`",
+    "AND": "`&`",
+    "OR": "`|`",
+    "XOR": "`xor`",
+    "IMPLIES": "`->`",
+    "EQUIV": "`<->`",
+    "UNTIL": "`U`",
+    "RELEASE": "`R`",
+    "WEAK_UNTIL": "`W`",
+    "STRONG_RELEASE": "`M`",
+    "RPAR": "`)`",
+    "$END": "the end of the formula",
+}
+
+_ATOM_TERMINALS = frozenset({"IDENTIFIER", "QUOTED"})
+_OPERAND_TERMINALS = frozenset({"IDENTIFIER", "QUOTED", "LPAR", "TRUE", "FALSE", *_UNARY})
+
+_EXAMPLE = '`F deliver_coke` or `F "deliver the coke to the kitchen"`'
+
+
+class LtlSyntaxError(UserError):
+    """A formula that does not parse.
+
+    ``position`` is the 0-based character offset of the problem in ``text`` (the column, for
+    a one-line formula) and ``expected`` names, in words, what could have come there.
+    """
+
+    def __init__(
+        self, text: str, position: int, expected: tuple[str, ...], explanation: str
+    ) -> None:
+        column = position - text.rfind("\n", 0, position)
+        super().__init__(
+            f"Syntax error in the LTL formula at column {column}: {explanation}\n"
+            f"{_pointer(text, position)}"
+        )
+        self.text = text
+        self.position = position
+        self.expected = expected
+
+
+def parse(text: str) -> Formula:
+    """Parse ``text`` into a formula; raise :class:`LtlSyntaxError` if it is not one."""
+    if not text.strip():
+        raise LtlSyntaxError(
+            text,
+            0,
+            _words(_OPERAND_TERMINALS),
+            f"the formula is empty. Write a mission such as {_EXAMPLE}.",
+        )
+    try:
+        # The embedded transformer makes parse() return its result, not a Tree.
+        formula = cast(Formula, _parser().parse(text))
+    except UnexpectedToken as error:
+        raise _token_error(text, error) from None
+    except UnexpectedCharacters as error:
+        raise _character_error(text, error) from None
+    except _EmptyAtomError as error:
+        raise LtlSyntaxError(
+            text,
+            error.position,
+            ("an atom",),
+            "this quoted atom is empty. Write the sub-task between the quotes, as in"
+            ' `F "deliver the coke"`.',
+        ) from None
+    return formula
+
+
+class _EmptyAtomError(Exception):
+    """Raised inside the transformer; :func:`parse` turns it into an LtlSyntaxError."""
+
+    def __init__(self, position: int) -> None:
+        super().__init__(position)
+        self.position = position
+
+
+class _ToAst(Transformer[Token, Formula]):
+    """Builds AST nodes while the LALR parser reduces (no parse tree is kept)."""
+
+    def identifier(self, children: list[Token]) -> Formula:
+        return Atom(str(children[0]))
+
+    def quoted(self, children: list[Token]) -> Formula:
+        token = children[0]
+        name = _unescape(token[1:-1])
+        if not name.strip():
+            raise _EmptyAtomError(_start(token))
+        return Atom(name)
+
+    def true(self, _children: list[Token]) -> Formula:
+        return TRUE
+
+    def false(self, _children: list[Token]) -> Formula:
+        return FALSE
+
+    def unary(self, children: list[Token | Formula]) -> Formula:
+        op, operand = children
+        assert isinstance(op, Token) and not isinstance(operand, Token)
+        return Unary(_UNARY[op.type], operand)
+
+    def binary(self, children: list[Token | Formula]) -> Formula:
+        left, op, right = children
+        assert isinstance(op, Token)
+        assert not isinstance(left, Token) and not isinstance(right, Token)
+        return Binary(_BINARY[op.type], left, right)
+
+
+@cache
+def _parser() -> Lark:
+    """The LALR parser, built once on first use (about 50 ms) and shared afterwards."""
+    return Lark(
+        _GRAMMAR.read_text(encoding="utf-8"),
+        parser="lalr",
+        lexer="contextual",
+        transformer=_ToAst(),
+        propagate_positions=False,
+    )
+
+
+def _unescape(body: str) -> str:
+    """Undo the quoting: a backslash takes the next character literally (as in Spot)."""
+    chars: list[str] = []
+    escaped = False
+    for char in body:
+        if escaped or char != "\\":
+            chars.append(char)
+            escaped = False
+        else:
+            escaped = True
+    return "".join(chars)
+
+
+def _start(token: Token) -> int:
+    return token.start_pos if token.start_pos is not None else 0
+
+
+def _accepted(error: UnexpectedInput) -> frozenset[str]:
+    """The terminals the parser could have taken where it failed."""
+    interactive = getattr(error, "interactive_parser", None)
+    if interactive is not None:
+        return frozenset(interactive.accepts())
+    return frozenset(getattr(error, "expected", None) or getattr(error, "allowed", None) or ())
+
+
+def _words(terminals: frozenset[str]) -> tuple[str, ...]:
+    """Human names of ``terminals``, deduplicated, in the fixed order of ``_TERMINAL_WORDS``."""
+    words = (word for name, word in _TERMINAL_WORDS.items() if name in terminals)
+    return tuple(dict.fromkeys(words))
+
+
+def _either(words: tuple[str, ...]) -> str:
+    if len(words) == 1:
+        return words[0]
+    return f"{', '.join(words[:-1])} or {words[-1]}"
+
+
+def _token_error(text: str, error: UnexpectedToken) -> LtlSyntaxError:
+    accepted = _accepted(error)
+    expected = _words(accepted)
+    token: Token = error.token
+    if token.type == "$END":
+        position = len(text.rstrip())
+        hint = " Add the missing `)`." if "RPAR" in accepted else ""
+        return LtlSyntaxError(
+            text,
+            position,
+            expected,
+            f"the formula ends where {_either(expected)} was expected.{hint}",
+        )
+    position = _start(token)
+    hint = ""
+    if token.type in _OPERAND_TERMINALS and not accepted & _OPERAND_TERMINALS:
+        hint = (
+            " Join the parts with an operator such as `&` or `U`, and put an atom that"
+            ' contains spaces in double quotes ("deliver the coke").'
+        )
+    elif token.value.isalpha() and accepted & _ATOM_TERMINALS:
+        hint = f' `{token.value}` is a keyword; write "{token.value}" to use it as an atom.'
+    elif token.type == "RPAR" and "$END" in accepted:
+        hint = " This `)` has no matching `(`."
+    return LtlSyntaxError(
+        text,
+        position,
+        expected,
+        f"found {_describe(token)} where {_either(expected)} was expected.{hint}",
+    )
+
+
+def _character_error(text: str, error: UnexpectedCharacters) -> LtlSyntaxError:
+    position = error.pos_in_stream or 0
+    if error.char == '"':
+        return LtlSyntaxError(
+            text,
+            position,
+            ('`"`',),
+            'this quoted atom is never closed. Add the closing `"` (inside an atom,'
+            ' write `\\"` for a quote and `\\\\` for a backslash).',
+        )
+    expected = _words(_accepted(error))
+    return LtlSyntaxError(
+        text,
+        position,
+        expected,
+        f"`{error.char}` is not part of the formula syntax here; {_either(expected)} was"
+        " expected. Atoms are identifiers (letters, digits and `_`) or double-quoted text,"
+        f" as in {_EXAMPLE}.",
+    )
+
+
+def _describe(token: Token) -> str:
+    if token.type in _ATOM_TERMINALS:
+        return f"the atom {token.value}" if token.type == "QUOTED" else f"the atom `{token}`"
+    return f"`{token.value}`"
+
+
+def _pointer(text: str, position: int) -> str:
+    """The line of ``text`` that holds ``position``, with a caret under that character.
+
+    The padding repeats tabs and counts East Asian wide characters as two cells and combining
+    marks as none, so the caret lines up in a terminal.
+    """
+    start = text.rfind("\n", 0, position) + 1
+    end = text.find("\n", position)
+    line = text[start : len(text) if end < 0 else end]
+    pad = "".join("\t" if char == "\t" else " " * _cells(char) for char in text[start:position])
+    return f"    {line}\n    {pad}^"
+
+
+def _cells(char: str) -> int:
+    if unicodedata.combining(char):
+        return 0
+    return 2 if unicodedata.east_asian_width(char) in ("W", "F") else 1
