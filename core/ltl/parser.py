@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import cast
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
 from core.errors import UserError
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
@@ -108,8 +108,9 @@ class LtlSyntaxError(UserError):
         self, text: str, position: int, expected: tuple[str, ...], explanation: str
     ) -> None:
         column = position - text.rfind("\n", 0, position)
+        line = f"line {text.count(chr(10), 0, position) + 1}, " if "\n" in text else ""
         super().__init__(
-            f"Syntax error in the LTL formula at column {column}: {explanation}\n"
+            f"Syntax error in the LTL formula at {line}column {column}: {explanation}\n"
             f"{_pointer(text, position)}"
         )
         self.text = text
@@ -212,12 +213,16 @@ def _start(token: Token) -> int:
     return token.start_pos if token.start_pos is not None else 0
 
 
-def _accepted(error: UnexpectedInput) -> frozenset[str]:
-    """The terminals the parser could have taken where it failed."""
-    interactive = getattr(error, "interactive_parser", None)
-    if interactive is not None:
-        return frozenset(interactive.accepts())
-    return frozenset(getattr(error, "expected", None) or getattr(error, "allowed", None) or ())
+def _accepted(text: str, position: int) -> frozenset[str]:
+    """The terminals that could come at ``position``, right after ``text[:position]``.
+
+    Asked of a fresh parser fed only that prefix: at the point of failure lark has already
+    reduced on the bad token and would offer fewer choices (only `)` after `(a & b`).
+    """
+    interactive = _parser().parse_interactive(text[:position])
+    interactive.exhaust_lexer()
+    accepts: set[str] = interactive.accepts()  # type: ignore[no-untyped-call]  # lark lacks a hint
+    return frozenset(accepts)
 
 
 def _words(terminals: frozenset[str]) -> tuple[str, ...]:
@@ -233,11 +238,11 @@ def _either(words: tuple[str, ...]) -> str:
 
 
 def _token_error(text: str, error: UnexpectedToken) -> LtlSyntaxError:
-    accepted = _accepted(error)
-    expected = _words(accepted)
     token: Token = error.token
+    position = len(text.rstrip()) if token.type == "$END" else _start(token)
+    accepted = _accepted(text, position)
+    expected = _words(accepted)
     if token.type == "$END":
-        position = len(text.rstrip())
         hint = " Add the missing `)`." if "RPAR" in accepted else ""
         return LtlSyntaxError(
             text,
@@ -245,7 +250,6 @@ def _token_error(text: str, error: UnexpectedToken) -> LtlSyntaxError:
             expected,
             f"the formula ends where {_either(expected)} was expected.{hint}",
         )
-    position = _start(token)
     hint = ""
     if token.type in _OPERAND_TERMINALS and not accepted & _OPERAND_TERMINALS:
         hint = (
@@ -274,7 +278,7 @@ def _character_error(text: str, error: UnexpectedCharacters) -> LtlSyntaxError:
             'this quoted atom is never closed. Add the closing `"` (inside an atom,'
             ' write `\\"` for a quote and `\\\\` for a backslash).',
         )
-    expected = _words(_accepted(error))
+    expected = _words(_accepted(text, position))
     return LtlSyntaxError(
         text,
         position,
