@@ -9,7 +9,8 @@ PYTEST_ARGS ?=
 
 install: $(STAMP)
 
-$(STAMP): pyproject.toml Makefile
+# A new top-level package (e.g. scenarios/) needs a re-install: the editable finder maps packages.
+$(STAMP): pyproject.toml Makefile $(wildcard */__init__.py)
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "HERACLEs needs Python 3.11 or newer; found " + sys.version.split()[0] + ". Set PYTHON=python3.11 (or newer) and try again.")'
 	@if ! ldconfig -p 2>/dev/null | grep -q 'libusb-1.0.so.0'; then \
 		echo "open3d needs the system library libusb-1.0; installing Debian's libusb-1.0-0 ..."; \

@@ -1,0 +1,2 @@
+"""Scenario files: the typed model, YAML loading with located errors, the JSON Schema, and
+seeded mission distributions."""

@@ -1,0 +1,465 @@
+"""The typed scenario model: a partially known semantic environment plus its missions.
+
+A scenario file (YAML, see :mod:`core.scenario.loader`) is validated into these frozen
+pydantic models. Geometry is in metres in a 2D floor frame whose origin is the floor's lower
+left corner; every region is an axis-aligned box given by its centre and size. Unknown keys
+are errors everywhere (``extra="forbid"``).
+
+Cross-references (an object at an unknown location, a goal naming an unknown object, a
+formula whose atoms are not the mission's predicates) are checked by the scenario itself and
+reported as :class:`ScenarioReferenceError`, which carries a field path for each problem so that
+the loader can point at the right line of the file.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+from typing import Annotated, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PositiveFloat,
+    PositiveInt,
+    StringConstraints,
+    model_validator,
+)
+
+from core.errors import UserError
+
+Identifier = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
+"""An id as written in files and formulas: a letter or underscore, then letters, digits, ``_``."""
+
+Point = tuple[float, float]
+Size = tuple[PositiveFloat, PositiveFloat]
+FieldPath = tuple[str | int, ...]
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Region(_Frozen):
+    """An axis-aligned box on the floor, given by its centre and its (width, depth)."""
+
+    centre: Point = Field(description="Centre (x, y) in metres, floor frame.")
+    size: Size = Field(description="Width along x and depth along y, in metres; positive.")
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(x_min, y_min, x_max, y_max)``."""
+        (x, y), (w, d) = self.centre, self.size
+        return (x - w / 2, y - d / 2, x + w / 2, y + d / 2)
+
+    def contains(self, point: Point) -> bool:
+        """Whether ``point`` lies in the box (boundary included)."""
+        x_min, y_min, x_max, y_max = self.bounds
+        return x_min <= point[0] <= x_max and y_min <= point[1] <= y_max
+
+    def overlaps(self, other: Region) -> bool:
+        """Whether the interiors of the two boxes intersect (touching edges do not count)."""
+        a, b = self.bounds, other.bounds
+        return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+class Floor(_Frozen):
+    """The floor: the rectangle ``[0, width] x [0, depth]``; everything must lie on it."""
+
+    size: Size = Field(description="Width along x and depth along y, in metres.")
+
+    def contains(self, region: Region) -> bool:
+        """Whether ``region`` lies entirely on the floor."""
+        x_min, y_min, x_max, y_max = region.bounds
+        return x_min >= 0 and y_min >= 0 and x_max <= self.size[0] and y_max <= self.size[1]
+
+
+class Location(Region):
+    """A named place the robot can go to; objects sit at locations."""
+
+    id: Identifier
+    name: str = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
+
+
+class SemanticObject(_Frozen):
+    """An object whose label and location the robot knows in advance."""
+
+    id: Identifier
+    label: str = Field(min_length=1, description='Semantic class, e.g. "Coke can".')
+    name: str = Field(min_length=1, description='Unique noun phrase, e.g. "Coke can 1".')
+    location: Identifier = Field(description="Id of the location the object sits at.")
+    inside: Identifier | None = Field(
+        default=None, description="Id of the container holding it; at the container's location."
+    )
+
+
+class ContainerStatus(StrEnum):
+    """The true open/closed status of a container (hidden from the robot until sensed)."""
+
+    OPEN = "open"
+    CLOSED = "closed"
+
+
+class Container(Region):
+    """A fridge or drawer: its footprint, the location it is used from, and its true status."""
+
+    id: Identifier
+    name: str = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
+    location: Identifier = Field(description="Id of the location the robot uses it from.")
+    opening: Literal["door", "drawer"] = Field(description="How it opens: hinged door or slide.")
+    status: ContainerStatus = Field(description="True status; the robot's belief starts unknown.")
+    height: PositiveFloat = 1.0
+
+
+class Solid(Region):
+    """A wall or piece of furniture: a footprint the robot cannot drive through."""
+
+    id: Identifier
+    label: str = Field(min_length=1)
+    height: PositiveFloat = 1.0
+
+
+class Obstacle(Solid):
+    """A static obstacle; ``known: false`` ones are on the true map only, found by sensing."""
+
+    known: bool = Field(description="Whether the robot knows about it before it starts.")
+
+
+class Robot(_Frozen):
+    """The mobile manipulator: start pose and footprint radius (the map inflation)."""
+
+    position: Point = Field(description="Start (x, y); the location containing it is the start.")
+    heading: float = Field(default=0.0, description="Start yaw in radians.")
+    radius: PositiveFloat = Field(default=0.3, description="Footprint radius in metres.")
+
+
+class Skill(StrEnum):
+    """The robot's skills; with the objects and places they apply to they make the decisions."""
+
+    GO_TO = "go_to"
+    PICK_UP = "pick_up"
+    PUT_DOWN = "put_down"
+    OPEN = "open"
+    REMAIN_IDLE = "remain_idle"
+
+
+class Deliver(_Frozen):
+    """The object rests (not held) at the location."""
+
+    object: Identifier
+    to: Identifier
+
+
+class Open(_Frozen):
+    """The container is open."""
+
+    container: Identifier
+
+
+class At(_Frozen):
+    """The robot is at the location."""
+
+    location: Identifier
+
+
+class Holding(_Frozen):
+    """The robot holds the object."""
+
+    object: Identifier
+
+
+Condition = Deliver | Open | At | Holding
+
+
+class Goal(_Frozen):
+    """A machine-checkable goal: exactly one of its keys is given."""
+
+    deliver: Deliver | None = None
+    open: Open | None = None
+    at: At | None = None
+    holding: Holding | None = None
+
+    @model_validator(mode="after")
+    def _exactly_one(self) -> Goal:
+        given = [c for c in (self.deliver, self.open, self.at, self.holding) if c is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "a goal needs exactly one of the keys deliver, open, at, holding; "
+                f"found {len(given)}"
+            )
+        return self
+
+    @property
+    def condition(self) -> Condition:
+        """The one condition this goal states."""
+        for condition in (self.deliver, self.open, self.at, self.holding):
+            if condition is not None:
+                return condition
+        raise AssertionError("validated goals have exactly one condition")
+
+
+class Predicate(_Frozen):
+    """An atomic proposition of an LTL-NL mission: its text, and its goal when checkable."""
+
+    text: str = Field(min_length=1, description="The natural-language sub-task the LLM sees.")
+    goal: Goal | None = Field(
+        default=None, description="Machine-checkable goal; without one, the operator judges."
+    )
+
+
+class Mission(_Frozen):
+    """An LTL-NL mission: a co-safe formula over predicate names, and the predicates."""
+
+    id: Identifier
+    formula: str = Field(min_length=1, description='Co-safe LTL, e.g. "F pi1 & (!pi1 U pi2)".')
+    predicates: dict[Identifier, Predicate]
+    description: str = ""
+
+    @property
+    def operator_judged(self) -> tuple[str, ...]:
+        """Names of the predicates without a goal, which only an operator can judge."""
+        return tuple(name for name, p in self.predicates.items() if p.goal is None)
+
+
+class ScenarioReferenceError(ValueError):
+    """Cross-reference problems of a scenario, each with the field path it concerns."""
+
+    def __init__(self, problems: list[tuple[FieldPath, str]]) -> None:
+        super().__init__("; ".join(message for _, message in problems))
+        self.problems = problems
+
+
+class Scenario(_Frozen):
+    """A mission environment: floor, places, objects, containers, solids, robot and missions."""
+
+    name: Identifier
+    description: str = ""
+    floor: Floor
+    locations: tuple[Location, ...] = Field(min_length=1)
+    objects: tuple[SemanticObject, ...] = ()
+    containers: tuple[Container, ...] = ()
+    walls: tuple[Solid, ...] = ()
+    furniture: tuple[Solid, ...] = ()
+    obstacles: tuple[Obstacle, ...] = ()
+    robot: Robot
+    skills: tuple[Skill, ...] = Field(min_length=1)
+    horizon: PositiveInt = Field(default=7, description="Decisions per sub-task (paper: T = 7).")
+    missions: tuple[Mission, ...] = ()
+
+    @model_validator(mode="after")
+    def _cross_references(self) -> Scenario:
+        problems = _problems(self)
+        if problems:
+            raise ScenarioReferenceError(problems)
+        return self
+
+    def location(self, location_id: str) -> Location:
+        """The location with this id."""
+        return next(loc for loc in self.locations if loc.id == location_id)
+
+    def object(self, object_id: str) -> SemanticObject:
+        """The object with this id."""
+        return next(obj for obj in self.objects if obj.id == object_id)
+
+    def container(self, container_id: str) -> Container:
+        """The container with this id."""
+        return next(c for c in self.containers if c.id == container_id)
+
+    def mission(self, mission_id: str) -> Mission:
+        """The mission with this id; a :class:`UserError` listing the ids if there is none."""
+        for mission in self.missions:
+            if mission.id == mission_id:
+                return mission
+        known = ", ".join(m.id for m in self.missions) or "none"
+        raise UserError(
+            f"Scenario {self.name!r} has no mission {mission_id!r}; its missions are: {known}."
+        )
+
+    @property
+    def start_location(self) -> str | None:
+        """Id of the location containing the robot's start position, if any."""
+        return next((loc.id for loc in self.locations if loc.contains(self.robot.position)), None)
+
+    @property
+    def solids(self) -> tuple[Solid, ...]:
+        """Walls, furniture and obstacles (known or not); containers are listed separately."""
+        return (*self.walls, *self.furniture, *self.obstacles)
+
+    @property
+    def operator_judged(self) -> tuple[tuple[str, str], ...]:
+        """``(mission id, predicate name)`` of every predicate without a goal."""
+        return tuple((m.id, name) for m in self.missions for name in m.operator_judged)
+
+
+def _problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:
+    return [
+        *_duplicate_ids(scenario),
+        *_geometry_problems(scenario),
+        *_reference_problems(scenario),
+        *(p for i, m in enumerate(scenario.missions) for p in _mission_problems(scenario, i, m)),
+    ]
+
+
+def _duplicate_ids(scenario: Scenario) -> list[tuple[FieldPath, str]]:
+    seen: dict[str, str] = {}
+    problems: list[tuple[FieldPath, str]] = []
+    sections: dict[str, tuple[Location | SemanticObject | Container | Solid, ...]] = {
+        "locations": scenario.locations,
+        "objects": scenario.objects,
+        "containers": scenario.containers,
+        "walls": scenario.walls,
+        "furniture": scenario.furniture,
+        "obstacles": scenario.obstacles,
+    }
+    for section, items in sections.items():
+        for index, item in enumerate(items):
+            if item.id in seen:
+                problems.append(
+                    (
+                        (section, index, "id"),
+                        f"the id {item.id!r} is already used in {seen[item.id]}; "
+                        "ids must be unique across the scenario",
+                    )
+                )
+            else:
+                seen[item.id] = section
+    names: dict[str, str] = {}
+    named: dict[str, tuple[Location | SemanticObject, ...]] = {
+        "locations": scenario.locations,
+        "objects": scenario.objects,
+    }
+    for section, things in named.items():
+        for index, thing in enumerate(things):
+            if thing.name in names:
+                problems.append(
+                    (
+                        (section, index, "name"),
+                        f"the name {thing.name!r} is already used in {names[thing.name]}; "
+                        "names must be unique so that decision texts are",
+                    )
+                )
+            names[thing.name] = section
+    for index, mission in enumerate(scenario.missions):
+        if any(m.id == mission.id for m in scenario.missions[:index]):
+            problems.append(
+                (("missions", index, "id"), f"the mission id {mission.id!r} is used twice")
+            )
+    for index, skill in enumerate(scenario.skills):
+        if skill in scenario.skills[:index]:
+            problems.append((("skills", index), f"the skill {skill.value!r} is listed twice"))
+    return problems
+
+
+def _geometry_problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:
+    floor = scenario.floor
+    width, depth = floor.size
+    off_floor = f"lies (partly) outside the floor [0, {width:g}] x [0, {depth:g}]"
+    problems: list[tuple[FieldPath, str]] = []
+    sections: dict[str, tuple[Region, ...]] = {
+        "locations": scenario.locations,
+        "containers": scenario.containers,
+        "walls": scenario.walls,
+        "furniture": scenario.furniture,
+        "obstacles": scenario.obstacles,
+    }
+    for section, regions in sections.items():
+        for index, region in enumerate(regions):
+            if not floor.contains(region):
+                problems.append(
+                    (
+                        (section, index, "centre"),
+                        f"the box at {region.centre} of size {region.size} {off_floor}; "
+                        "move it or enlarge the floor",
+                    )
+                )
+    for index, location in enumerate(scenario.locations):
+        for earlier in scenario.locations[:index]:
+            if location.overlaps(earlier):
+                problems.append(
+                    (
+                        ("locations", index, "centre"),
+                        f"location {location.id!r} overlaps location {earlier.id!r}; "
+                        "locations must not overlap",
+                    )
+                )
+    x, y = scenario.robot.position
+    if not (0 <= x <= width and 0 <= y <= depth):
+        problems.append((("robot", "position"), f"the robot's start position {off_floor}"))
+    return problems
+
+
+def _reference_problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:
+    locations = {loc.id for loc in scenario.locations}
+    containers = {c.id: c for c in scenario.containers}
+    problems: list[tuple[FieldPath, str]] = []
+    for index, obj in enumerate(scenario.objects):
+        if obj.location not in locations:
+            problems.append(
+                (("objects", index, "location"), _unknown("location", obj.location, locations))
+            )
+        if obj.inside is None:
+            continue
+        container = containers.get(obj.inside)
+        if container is None:
+            problems.append(
+                (("objects", index, "inside"), _unknown("container", obj.inside, set(containers)))
+            )
+        elif container.location != obj.location:
+            problems.append(
+                (
+                    ("objects", index, "location"),
+                    f"object {obj.id!r} is inside {container.id!r}, which is used from "
+                    f"{container.location!r}, so its location must be {container.location!r}",
+                )
+            )
+    for index, container in enumerate(scenario.containers):
+        if container.location not in locations:
+            problems.append(
+                (
+                    ("containers", index, "location"),
+                    _unknown("location", container.location, locations),
+                )
+            )
+    return problems
+
+
+def _mission_problems(
+    scenario: Scenario, index: int, mission: Mission
+) -> list[tuple[FieldPath, str]]:
+    here: FieldPath = ("missions", index)
+    problems: list[tuple[FieldPath, str]] = []
+    for name, predicate in mission.predicates.items():
+        if predicate.goal is not None:
+            problems.extend(
+                _goal_problems(scenario, (*here, "predicates", name, "goal"), predicate.goal)
+            )
+    return problems
+
+
+def _goal_problems(scenario: Scenario, path: FieldPath, goal: Goal) -> list[tuple[FieldPath, str]]:
+    objects = {obj.id for obj in scenario.objects}
+    locations = {loc.id for loc in scenario.locations}
+    containers = {c.id for c in scenario.containers}
+    references: list[tuple[FieldPath, str, str, set[str]]]
+    match goal.condition:
+        case Deliver(object=obj, to=to):
+            references = [
+                ((*path, "deliver", "object"), "object", obj, objects),
+                ((*path, "deliver", "to"), "location", to, locations),
+            ]
+        case Open(container=container):
+            references = [((*path, "open", "container"), "container", container, containers)]
+        case At(location=location):
+            references = [((*path, "at", "location"), "location", location, locations)]
+        case Holding(object=obj):
+            references = [((*path, "holding", "object"), "object", obj, objects)]
+    return [
+        (where, _unknown(kind, ref, known))
+        for where, kind, ref, known in references
+        if ref not in known
+    ]
+
+
+def _unknown(kind: str, name: str, known: set[str]) -> str:
+    choices = ", ".join(sorted(known)) or "none are defined"
+    return f"there is no {kind} {name!r} in this scenario; expected one of: {choices}"

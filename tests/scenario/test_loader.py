@@ -1,0 +1,182 @@
+"""Scenario files load, and every kind of mistake is reported with file, line and field."""
+
+import warnings
+
+import pytest
+
+import scenarios
+from core.errors import UserError
+from core.scenario.loader import OperatorJudgedWarning, load, loads
+from core.scenario.model import Scenario
+
+KITCHEN = scenarios.text("kitchen")
+
+
+def _line_of(text: str, needle: str) -> int:
+    return next(i for i, line in enumerate(text.splitlines(), 1) if needle in line)
+
+
+def _error(text: str) -> str:
+    with pytest.raises(UserError) as caught:
+        loads(text, filename="kitchen.yaml")
+    return caught.value.message
+
+
+@pytest.mark.parametrize("name", scenarios.names())
+def test_every_shipped_scenario_loads_without_warnings(name: str) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        scenario = load(name)
+    assert isinstance(scenario, Scenario)
+    assert scenario.name == name
+
+
+def test_shipped_scenarios_include_the_papers_two() -> None:
+    assert {"kitchen", "city"} <= set(scenarios.names())
+
+
+def test_load_reads_a_path(tmp_path: object) -> None:
+    from pathlib import Path
+
+    path = Path(str(tmp_path)) / "mine.yaml"
+    path.write_text(KITCHEN, encoding="utf-8")
+    assert load(path).name == "kitchen"
+
+
+def test_load_of_a_missing_file_names_the_shipped_ones() -> None:
+    with pytest.raises(UserError, match=r"no scenario file 'nowhere\.yaml'.*city, kitchen"):
+        load("nowhere.yaml")
+
+
+def test_missing_field() -> None:
+    message = _error(KITCHEN.replace("floor:\n  size: [8.0, 6.0]\n", ""))
+    assert message.startswith("kitchen.yaml, line ")
+    assert "field floor: the required field 'floor' is missing" in message
+
+
+def test_unknown_key_lists_the_expected_keys() -> None:
+    text = KITCHEN.replace("horizon: 7", "horizon: 7\ncolour: red")
+    message = _error(text)
+    assert f"line {_line_of(text, 'colour')}, field colour: unknown key 'colour'" in message
+    assert "expected one of: name, description, floor" in message
+
+
+def test_unknown_key_inside_a_goal() -> None:
+    text = KITCHEN.replace("{object: apple, to: location_A}", "{objekt: apple, to: location_A}", 1)
+    message = _error(text)
+    assert "field missions[0].predicates.pi1.goal.deliver.objekt: unknown key" in message
+    assert "expected one of: object, to" in message
+    assert f"line {_line_of(text, 'objekt')}" in message
+
+
+def test_wrong_type() -> None:
+    message = _error(KITCHEN.replace("horizon: 7", "horizon: seven"))
+    assert "field horizon: input should be a valid integer" in message
+    assert "(got 'seven')" in message
+
+
+def test_unknown_object_in_a_goal() -> None:
+    text = KITCHEN.replace("{object: apple, to: location_A}", "{object: aple, to: location_A}", 1)
+    message = _error(text)
+    assert f"line {_line_of(text, 'aple,')}" in message
+    assert "field missions[0].predicates.pi1.goal.deliver.object" in message
+    assert "there is no object 'aple' in this scenario; expected one of: apple, coke_1" in message
+
+
+def test_unknown_location_of_an_object() -> None:
+    text = KITCHEN.replace(
+        "name: the tin can, location: shelf", "name: the tin can, location: attic"
+    )
+    message = _error(text)
+    assert f"line {_line_of(text, 'attic')}, field objects[4].location" in message
+    assert "there is no location 'attic'" in message
+
+
+def test_object_inside_a_container_elsewhere() -> None:
+    message = _error(
+        KITCHEN.replace("location: by_drawer, inside: drawer", "location: table, inside: drawer")
+    )
+    assert "inside 'drawer', which is used from 'by_drawer'" in message
+
+
+def test_location_outside_the_floor() -> None:
+    text = KITCHEN.replace("centre: [6.5, 0.9]", "centre: [9.5, 0.9]")
+    message = _error(text)
+    assert f"line {_line_of(text, '[9.5, 0.9]')}, field locations[6].centre" in message
+    assert "outside the floor [0, 8] x [0, 6]" in message
+
+
+def test_negative_size() -> None:
+    text = KITCHEN.replace(
+        "centre: [6.5, 2.5], size: [1.0, 1.0]", "centre: [6.5, 2.5], size: [-1.0, 1.0]"
+    )
+    message = _error(text)
+    assert "field locations[5].size[0]: input should be greater than 0 (got -1.0)" in message
+
+
+def test_overlapping_locations() -> None:
+    message = _error(KITCHEN.replace("centre: [6.5, 0.9]", "centre: [6.5, 2.0]"))
+    assert "location 'location_B' overlaps location 'location_A'" in message
+
+
+def test_robot_off_the_floor() -> None:
+    message = _error(KITCHEN.replace("position: [2.5, 0.8]", "position: [2.5, -0.8]"))
+    assert "field robot.position: the robot's start position lies (partly) outside" in message
+
+
+def test_duplicate_ids_and_names() -> None:
+    message = _error(
+        KITCHEN.replace(
+            "{id: coke_2, label: Coke can, name: Coke can 2",
+            "{id: coke_1, label: Coke can, name: Coke can 1",
+        )
+    )
+    assert "kitchen.yaml has 3 problems:" in message
+    assert "the id 'coke_1' is already used in objects" in message
+    assert "the name 'Coke can 1' is already used in objects" in message
+
+
+def test_goal_with_two_conditions() -> None:
+    text = KITCHEN.replace(
+        "goal: {deliver: {object: apple, to: location_A}}",
+        "goal: {at: {location: table}, deliver: {object: apple, to: location_A}}",
+        1,
+    )
+    assert "a goal needs exactly one of the keys deliver, open, at, holding; found 2" in _error(
+        text
+    )
+
+
+def test_yaml_syntax_error_gives_line_and_column() -> None:
+    message = _error(KITCHEN.replace("horizon: 7", "horizon: [7"))
+    assert "kitchen.yaml, line 13, column 7: this is not valid YAML" in message
+
+
+def test_duplicate_key() -> None:
+    text = KITCHEN.replace("horizon: 7", "horizon: 7\nhorizon: 8")
+    assert _error(text) == (
+        f"kitchen.yaml, line {_line_of(text, 'horizon: 8')}: the key 'horizon' appears twice "
+        "in the same mapping; keep one."
+    )
+
+
+def test_empty_file_and_non_mapping() -> None:
+    assert "is empty" in _error("")
+    assert "line 1, field (top level): input should be a valid dictionary" in _error("- a\n")
+
+
+def test_predicates_without_goal_are_flagged() -> None:
+    text = KITCHEN.replace(
+        "      pi1:\n        text: Deliver the apple to location A\n"
+        "        goal: {deliver: {object: apple, to: location_A}}\n\n  - id: water",
+        "      pi1:\n        text: Tidy up the table\n\n  - id: water",
+    )
+    with pytest.warns(OperatorJudgedWarning, match=r"operator must judge them: apple_to_A\.pi1"):
+        scenario = loads(text, filename="kitchen.yaml")
+    assert scenario.operator_judged == (("apple_to_A", "pi1"),)
+    assert scenario.mission("apple_to_A").operator_judged == ("pi1",)
+
+
+def test_unknown_mission_id_lists_the_known_ones() -> None:
+    with pytest.raises(UserError, match="no mission 'nope'; its missions are: apple_to_A"):
+        load("kitchen").mission("nope")

@@ -1,0 +1,145 @@
+"""The occupancy grid: cell arithmetic, rasterised footprints, and A* paths."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from core.scenario.loader import load
+from core.scenario.model import Region
+from core.world.grid import (
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    OccupancyGrid,
+    navigation_graph,
+    rasterize,
+    shortest_path,
+)
+
+
+def _grid(rows: list[str], resolution: float = 1.0) -> OccupancyGrid:
+    """A grid from text, top row last in y: '.' free, '#' occupied, '?' unknown."""
+    codes = {".": FREE, "#": OCCUPIED, "?": UNKNOWN}
+    cells = np.array([[codes[ch] for ch in row] for row in reversed(rows)], dtype=np.int8)
+    return OccupancyGrid(cells, resolution)
+
+
+@given(
+    x=st.floats(-5, 5, allow_nan=False),
+    y=st.floats(-5, 5, allow_nan=False),
+    resolution=st.sampled_from([0.05, 0.1, 0.25]),
+)
+def test_a_point_lies_in_the_cell_whose_centre_is_nearest(
+    x: float, y: float, resolution: float
+) -> None:
+    grid = OccupancyGrid.filled((2.0, 2.0), resolution, origin=(-1.0, 0.5))
+    cx, cy = grid.centre_of(grid.cell_of((x, y)))
+    assert abs(cx - x) <= resolution / 2 + 1e-9
+    assert abs(cy - y) <= resolution / 2 + 1e-9
+
+
+def test_cells_are_row_along_y_and_col_along_x() -> None:
+    grid = OccupancyGrid.filled((4.0, 2.0), 0.5, FREE)
+    assert grid.shape == (4, 8)
+    assert grid.cell_of((3.9, 0.1)) == (0, 7)
+    assert grid.centre_of((3, 0)) == (0.25, 1.75)
+
+
+def test_a_grid_is_read_only_and_checked() -> None:
+    grid = OccupancyGrid.filled((1.0, 1.0), 0.5)
+    with pytest.raises(ValueError, match="read-only"):
+        grid.cells[0, 0] = FREE
+    with pytest.raises(ValueError, match="int8"):
+        OccupancyGrid(np.zeros((2, 2)), 0.5)
+    with pytest.raises(ValueError, match="UNKNOWN, FREE or OCCUPIED"):
+        OccupancyGrid(np.full((2, 2), 7, dtype=np.int8), 0.5)
+    with pytest.raises(ValueError, match="positive"):
+        OccupancyGrid(np.zeros((2, 2), dtype=np.int8), 0.0)
+
+
+def test_path_goes_around_a_wall_and_is_shortest() -> None:
+    grid = _grid(
+        [
+            ".....",
+            ".###.",
+            ".....",
+        ]
+    )
+    path = shortest_path(grid, (0.5, 1.5), (4.5, 1.5), unknown_is_free=False)
+    assert path is not None
+    assert path[0] == (0.5, 1.5) and path[-1] == (4.5, 1.5)
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+    assert length == pytest.approx(6.0)  # no diagonal past the wall's end cells
+
+
+def test_diagonal_steps_never_cut_corners() -> None:
+    grid = _grid(
+        [
+            ".#",
+            "#.",
+        ]
+    )
+    assert shortest_path(grid, (0.5, 1.5), (1.5, 0.5), unknown_is_free=False) is None
+    graph = navigation_graph(grid, unknown_is_free=False)
+    assert graph.number_of_edges() == 0
+
+
+def test_unknown_cells_are_free_only_when_asked() -> None:
+    grid = _grid([".?."])
+    assert shortest_path(grid, (0.5, 0.5), (2.5, 0.5), unknown_is_free=False) is None
+    assert shortest_path(grid, (0.5, 0.5), (2.5, 0.5), unknown_is_free=True) == [
+        (0.5, 0.5),
+        (1.5, 0.5),
+        (2.5, 0.5),
+    ]
+
+
+def test_region_goal_stops_at_the_first_cell_inside() -> None:
+    grid = _grid(["......"])
+    region = Region(centre=(4.5, 0.5), size=(3.0, 1.0))
+    path = shortest_path(grid, (0.5, 0.5), region, unknown_is_free=False)
+    assert path is not None and path[-1] == (3.5, 0.5)
+
+
+def test_start_inside_an_inflated_footprint_snaps_to_the_nearest_free_cell() -> None:
+    grid = _grid(["#...."], resolution=0.25)
+    path = shortest_path(grid, (0.1, 0.1), (1.1, 0.1), unknown_is_free=False)
+    assert path is not None and path[0] == (0.375, 0.125)
+
+
+def test_rasterize_inflates_footprints_by_the_robot_radius() -> None:
+    kitchen = load("kitchen")
+    bare = rasterize(kitchen, include_unknown_obstacles=True, inflate=0.0)
+    fat = rasterize(kitchen, include_unknown_obstacles=True, inflate=kitchen.robot.radius)
+    assert (bare.cells == OCCUPIED).sum() < (fat.cells == OCCUPIED).sum()
+    assert bare.cells[bare.cell_of((4.0, 5.5))] == OCCUPIED  # the fridge
+    assert bare.cells[bare.cell_of((4.0, 4.6))] == FREE  # in front of it
+    assert fat.cells[fat.cell_of((4.0, 5.0))] == OCCUPIED  # within a radius of it
+    assert bare.cells[bare.cell_of((0.02, 3.0))] == OCCUPIED  # the thin west wall
+
+
+def test_every_kitchen_location_is_reachable() -> None:
+    kitchen = load("kitchen")
+    grid = rasterize(kitchen, include_unknown_obstacles=True, inflate=kitchen.robot.radius)
+    graph = navigation_graph(grid, unknown_is_free=False)
+    for location in kitchen.locations:
+        path = shortest_path(
+            grid, kitchen.robot.position, location, unknown_is_free=False, graph=graph
+        )
+        assert path is not None, location.id
+        assert location.contains(path[-1])
+
+
+def test_the_city_cars_box_in_location_c_on_the_true_map_only() -> None:
+    city = load("city")
+    location_c = city.location("location_C")
+    prior = rasterize(city, include_unknown_obstacles=False, inflate=city.robot.radius)
+    true = rasterize(city, include_unknown_obstacles=True, inflate=city.robot.radius)
+    start = city.robot.position
+    assert shortest_path(prior, start, location_c, unknown_is_free=False) is not None
+    assert shortest_path(true, start, location_c, unknown_is_free=False) is None
+    assert shortest_path(true, start, city.location("location_B"), unknown_is_free=False)
