@@ -107,12 +107,18 @@ def _report(filename: str, root: Node, error: ValidationError) -> str:
         else:
             found.append((_line(root, loc), _field(loc), _explain(detail)))
     lines = [
-        f"{filename}, line {line}, field {field}: {message}."
+        f"{filename}, line {line}, field {field}: {_sentence(message)}"
         for line, field, message in sorted(found)
     ]
     if len(lines) == 1:
         return lines[0]
     return f"{filename} has {len(lines)} problems:\n" + "\n".join(f"  {x}" for x in lines)
+
+
+def _sentence(message: str) -> str:
+    """End a one-line message with a full stop; multi-line ones (a formula with a pointer
+    under the faulty column) already end as they should."""
+    return message if "\n" in message or message.endswith(".") else f"{message}."
 
 
 def _explain(detail: Any) -> str:

@@ -27,6 +27,9 @@ from pydantic import (
 )
 
 from core.errors import UserError
+from core.ltl.ast import atoms
+from core.ltl.cosafe import check_cosafe
+from core.ltl.parser import parse
 
 Identifier = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 """An id as written in files and formulas: a letter or underscore, then letters, digits, ``_``."""
@@ -427,8 +430,28 @@ def _mission_problems(
     scenario: Scenario, index: int, mission: Mission
 ) -> list[tuple[FieldPath, str]]:
     here: FieldPath = ("missions", index)
-    problems: list[tuple[FieldPath, str]] = []
+    try:
+        formula = parse(mission.formula)
+        check_cosafe(formula)
+    except UserError as error:
+        return [((*here, "formula"), error.message)]
+    used = atoms(formula)
+    problems: list[tuple[FieldPath, str]] = [
+        (
+            (*here, "formula"),
+            f"the formula uses {name!r}, which is not one of the mission's predicates "
+            f"({', '.join(mission.predicates) or 'none'}); define it under predicates",
+        )
+        for name in sorted(used - set(mission.predicates))
+    ]
     for name, predicate in mission.predicates.items():
+        if name not in used:
+            problems.append(
+                (
+                    (*here, "predicates", name),
+                    f"the predicate {name!r} does not occur in the formula; use it or remove it",
+                )
+            )
         if predicate.goal is not None:
             problems.extend(
                 _goal_problems(scenario, (*here, "predicates", name, "goal"), predicate.goal)

@@ -180,3 +180,21 @@ def test_predicates_without_goal_are_flagged() -> None:
 def test_unknown_mission_id_lists_the_known_ones() -> None:
     with pytest.raises(UserError, match="no mission 'nope'; its missions are: apple_to_A"):
         load("kitchen").mission("nope")
+
+
+def test_formula_syntax_error_points_at_the_column() -> None:
+    text = KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: F pi1 & (!pi1 U")
+    message = _error(text)
+    assert f"line {_line_of(text, '(!pi1 U')}, field missions[2].formula: Syntax error" in message
+    assert message.endswith("^")
+
+
+def test_formula_must_be_cosafe() -> None:
+    message = _error(KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: G pi1 & F pi2"))
+    assert "field missions[2].formula: The mission is not co-safe" in message
+
+
+def test_formula_atoms_must_be_the_predicates() -> None:
+    message = _error(KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: F pi1 & F pi3"))
+    assert "field missions[2].formula: the formula uses 'pi3', which is not one of" in message
+    assert "field missions[2].predicates.pi2: the predicate 'pi2' does not occur" in message
