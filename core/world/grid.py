@@ -27,7 +27,7 @@ Cell = tuple[int, int]
 XY = tuple[float, float]
 
 _GOAL: Final = "goal"
-_DEFAULT_SNAP: Final = 0.5
+_SNAP: Final = 0.5
 
 
 @dataclass(frozen=True, eq=False)
@@ -176,7 +176,7 @@ def shortest_path(
     ``graph`` may be passed to reuse :func:`navigation_graph` across queries.
     """
     nav = graph if graph is not None else navigation_graph(grid, unknown_is_free=unknown_is_free)
-    start = _snap(grid, nav, grid.cell_of(start_xy))
+    start = snap(grid, nav, start_xy)
     goal_cells = _goal_cells(grid, goal, nav)
     if start is None or not goal_cells:
         return None
@@ -210,14 +210,16 @@ def _goal_cells(grid: OccupancyGrid, goal: XY | Region, nav: nx.Graph) -> list[C
     return [cell for cell in candidates if cell in nav]
 
 
-def _snap(grid: OccupancyGrid, nav: nx.Graph, cell: Cell) -> Cell | None:
-    if cell in nav:
+def snap(grid: OccupancyGrid, graph: nx.Graph, xy: XY) -> Cell | None:
+    """The cell of ``xy`` if it is in ``graph``, else the nearest one within half a metre."""
+    cell = grid.cell_of(xy)
+    if cell in graph:
         return cell
-    reach = math.ceil(_DEFAULT_SNAP / grid.resolution)
+    reach = math.ceil(_SNAP / grid.resolution)
     near = [
         (math.hypot(dr, dc), (cell[0] + dr, cell[1] + dc))
         for dr in range(-reach, reach + 1)
         for dc in range(-reach, reach + 1)
-        if (cell[0] + dr, cell[1] + dc) in nav and math.hypot(dr, dc) <= reach
+        if (cell[0] + dr, cell[1] + dc) in graph and math.hypot(dr, dc) <= reach
     ]
     return min(near)[1] if near else None

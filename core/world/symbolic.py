@@ -1,0 +1,201 @@
+"""The symbolic world: a frozen state, the effect of every decision, and perception text.
+
+Applying a decision is a pure function, :func:`apply`, returning the next state with the
+perception text p(t) it produced, or the reason the decision cannot be applied. Whether the
+map lets the robot reach a place is a separate question (:mod:`core.world.reachability`, or
+the physical world at run time), so that the skill effects stay the same everywhere.
+
+The robot knows where every object is, but not whether a container is open: its belief
+about a container is unknown until it arrives at the container's location (or opens it).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+from core.scenario.model import ContainerStatus, Predicate, Scenario, Skill
+from core.world.decisions import Decision
+from core.world.goals import holds
+
+
+@dataclass(frozen=True, slots=True)
+class Place:
+    """Where an object rests: a location, and the container there if it is inside one."""
+
+    location: str
+    container: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class SymbolicState:
+    """Robot location (None before it first goes anywhere named), held object, object
+    places (``None`` for the held one), truly open containers, containers sensed so far."""
+
+    robot: str | None
+    holding: str | None
+    places: tuple[tuple[str, Place | None], ...]
+    open: frozenset[str]
+    sensed: frozenset[str]
+
+    def __post_init__(self) -> None:
+        names = [obj for obj, _ in self.places]
+        if len(set(names)) != len(names):
+            raise ValueError("every object has exactly one place")
+        held = [obj for obj, place in self.places if place is None]
+        if held != ([] if self.holding is None else [self.holding]):
+            raise ValueError("the held object, and only it, has no place")
+
+    def place_of(self, obj: str) -> Place | None:
+        """Where ``obj`` rests; ``None`` while the robot holds it."""
+        for name, place in self.places:
+            if name == obj:
+                return place
+        raise KeyError(obj)
+
+    def belief(self, container: str) -> ContainerStatus | None:
+        """What the robot believes about ``container``: its status once sensed, else None."""
+        if container not in self.sensed:
+            return None
+        return ContainerStatus.OPEN if container in self.open else ContainerStatus.CLOSED
+
+    def _moved(self, obj: str, place: Place | None) -> tuple[tuple[str, Place | None], ...]:
+        return tuple((name, place if name == obj else old) for name, old in self.places)
+
+
+@dataclass(frozen=True, slots=True)
+class Applied:
+    """The decision was carried out: the next state and the perception text p(t)."""
+
+    state: SymbolicState
+    perception: str
+
+
+@dataclass(frozen=True, slots=True)
+class Failed:
+    """The decision's preconditions do not hold; ``reason`` is a sentence saying which."""
+
+    reason: str
+
+
+Outcome = Applied | Failed
+
+
+def initial_state(scenario: Scenario) -> SymbolicState:
+    """The state at the start: objects where the file puts them, nothing sensed yet."""
+    return SymbolicState(
+        robot=scenario.start_location,
+        holding=None,
+        places=tuple((obj.id, Place(obj.location, obj.inside)) for obj in scenario.objects),
+        open=frozenset(c.id for c in scenario.containers if c.status is ContainerStatus.OPEN),
+        sensed=frozenset(),
+    )
+
+
+def apply(scenario: Scenario, state: SymbolicState, decision: Decision) -> Outcome:
+    """Apply ``decision`` to ``state`` (the map is assumed to let the robot through)."""
+    match decision.skill:
+        case Skill.GO_TO:
+            return _go_to(scenario, state, _argument(decision))
+        case Skill.PICK_UP:
+            return _pick_up(scenario, state, _argument(decision))
+        case Skill.PUT_DOWN:
+            return _put_down(scenario, state)
+        case Skill.OPEN:
+            return _open(scenario, state, _argument(decision))
+        case Skill.REMAIN_IDLE:
+            return Applied(state, "")
+
+
+def events(
+    predicates: Mapping[str, Predicate], before: SymbolicState, after: SymbolicState
+) -> frozenset[str]:
+    """The predicates whose goal became true at this step: true after and not before.
+
+    These are the letters that drive the mission's DFA. Predicates without a goal (judged
+    by an operator) never appear.
+    """
+    return frozenset(
+        name
+        for name, predicate in predicates.items()
+        if predicate.goal is not None
+        and holds(predicate.goal.condition, after)
+        and not holds(predicate.goal.condition, before)
+    )
+
+
+def where_is(scenario: Scenario, state: SymbolicState, obj: str) -> str:
+    """A sentence saying where ``obj`` is now, e.g. "The pen is in the drawer."."""
+    name = scenario.object(obj).name
+    place = state.place_of(obj)
+    if place is None:
+        return f"The robot holds {name}."
+    if place.container is not None:
+        return _capital(f"{name} is in {scenario.container(place.container).name}.")
+    return _capital(f"{name} is at {scenario.location(place.location).name}.")
+
+
+def _go_to(scenario: Scenario, state: SymbolicState, location: str) -> Outcome:
+    here = [c.id for c in scenario.containers if c.location == location]
+    after = replace(state, robot=location, sensed=state.sensed | frozenset(here))
+    return Applied(after, " ".join(_status(scenario, after, c) for c in here))
+
+
+def _pick_up(scenario: Scenario, state: SymbolicState, obj: str) -> Outcome:
+    name = scenario.object(obj).name
+    if state.holding is not None:
+        held = scenario.object(state.holding).name
+        return Failed(_capital(f"{held} is already in the gripper; put it down first."))
+    place = state.place_of(obj)
+    assert place is not None, "only the held object has no place"
+    if place.location != state.robot:
+        where = scenario.location(place.location).name
+        return Failed(_capital(f"{name} is at {where}; go there first."))
+    if place.container is not None and place.container not in state.open:
+        container = scenario.container(place.container).name
+        return Failed(_capital(f"{name} is inside {container}, which is closed; open it first."))
+    return Applied(replace(state, holding=obj, places=state._moved(obj, None)), "")
+
+
+def _put_down(scenario: Scenario, state: SymbolicState) -> Outcome:
+    if state.holding is None:
+        return Failed("The robot holds nothing to put down.")
+    if state.robot is None:
+        return Failed("The robot is not at any location to put things down at.")
+    places = state._moved(state.holding, Place(state.robot))
+    return Applied(replace(state, holding=None, places=places), "")
+
+
+def _open(scenario: Scenario, state: SymbolicState, container: str) -> Outcome:
+    spec = scenario.container(container)
+    if state.robot != spec.location:
+        where = scenario.location(spec.location).name
+        return Failed(_capital(f"{spec.name} is used from {where}; go there first."))
+    after = replace(state, open=state.open | {container}, sensed=state.sensed | {container})
+    if container in state.open:
+        return Applied(after, _capital(f"{spec.name} is already open."))
+    return Applied(after, _status(scenario, after, container))
+
+
+def _status(scenario: Scenario, state: SymbolicState, container: str) -> str:
+    name = scenario.container(container).name
+    if container not in state.open:
+        return _capital(f"{name} is closed.")
+    inside = [
+        scenario.object(obj).name
+        for obj, place in state.places
+        if place is not None and place.container == container
+    ]
+    if not inside:
+        return _capital(f"{name} is open and empty.")
+    listed = inside[0] if len(inside) == 1 else f"{', '.join(inside[:-1])} and {inside[-1]}"
+    return _capital(f"{name} is open; inside it: {listed}.")
+
+
+def _argument(decision: Decision) -> str:
+    assert decision.argument is not None, f"{decision.skill} decisions name what they act on"
+    return decision.argument
+
+
+def _capital(text: str) -> str:
+    return text[:1].upper() + text[1:]

@@ -1,0 +1,125 @@
+"""Ground truth of sub-tasks: shortest plans, padding, unsafe sets, blocks and ties."""
+
+import pytest
+
+from core.errors import UserError
+from core.scenario.loader import load
+from core.scenario.model import Deliver, Goal, Predicate, Scenario
+from core.world.decisions import Decision, by_text
+from core.world.ground_truth import Status, subtask_truth
+from core.world.reachability import blocked_reason, unreachable_locations
+from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+
+KITCHEN = load("kitchen")
+CITY = load("city")
+
+
+def _deliver(obj: str, to: str) -> Predicate:
+    return Predicate(text=f"Deliver {obj} to {to}", goal=Goal(deliver=Deliver(object=obj, to=to)))
+
+
+def _after(scenario: Scenario, texts: list[str]) -> SymbolicState:
+    state = initial_state(scenario)
+    for text in texts:
+        outcome = apply(scenario, state, by_text(scenario, text))
+        assert isinstance(outcome, Applied)
+        state = outcome.state
+    return state
+
+
+def _texts(plan: tuple[Decision, ...]) -> list[str]:
+    return [d.text for d in plan]
+
+
+def test_the_water_bottle_needs_the_fridge_opened_first() -> None:
+    mission = KITCHEN.mission("water_bottle_to_B")
+    truth = subtask_truth(KITCHEN, mission.predicates, initial_state(KITCHEN), "pi1")
+    assert truth.status is Status.FEASIBLE and truth.length == 5 and truth.unique
+    assert _texts(truth.canonical) == [
+        "go to the fridge",
+        "open the fridge",
+        "pick up the water bottle",
+        "go to location B",
+        "put down",
+        "remain idle",
+        "remain idle",
+    ]
+
+
+def test_unsafe_goals_are_never_completed_on_the_way() -> None:
+    predicates = {
+        "apple_to_A": _deliver("apple", "location_A"),
+        "coke_to_table": _deliver("coke_1", "table"),
+    }
+    assert subtask_truth(KITCHEN, predicates, initial_state(KITCHEN), "coke_to_table").length == 4
+    apple_at_a = _after(KITCHEN, ["go to the table", "pick up the apple", "go to location A"])
+    free = subtask_truth(KITCHEN, predicates, apple_at_a, "coke_to_table")
+    assert free.length == 5
+    assert "put down" in [plan[0].text for plan in free.plans]
+    # Putting the apple down here would complete the unsafe predicate: put it down elsewhere.
+    safe = subtask_truth(
+        KITCHEN, predicates, apple_at_a, "coke_to_table", frozenset({"apple_to_A"})
+    )
+    assert safe.status is Status.FEASIBLE and safe.length == 5
+    assert set(safe.plans) < set(free.plans)
+    assert "put down" not in [plan[0].text for plan in safe.plans]
+
+
+def test_ties_return_every_shortest_plan_canonical_first() -> None:
+    predicates = {
+        "apple_to_A": _deliver("apple", "location_A"),
+        "coke_back": _deliver("coke_2", "table"),
+    }
+    holding_coke = _after(KITCHEN, ["go to the table", "pick up Coke can 2"])
+    truth = subtask_truth(KITCHEN, predicates, holding_coke, "apple_to_A", frozenset({"coke_back"}))
+    # The Coke can may go down anywhere but the table: six places, six shortest plans.
+    assert truth.status is Status.FEASIBLE and truth.length == 6
+    assert [plan[0].text for plan in truth.plans] == [
+        "go to the counter",
+        "go to the shelf",
+        "go to the fridge",
+        "go to the drawer",
+        "go to location A",
+        "go to location B",
+    ]
+    assert truth.canonical == truth.plans[0] and not truth.unique
+    assert all(len(plan) == KITCHEN.horizon for plan in truth.plans)
+
+
+def test_city_cone_1_is_blocked_and_cone_3_is_not() -> None:
+    blocked = unreachable_locations(CITY)
+    assert blocked == {"location_C"}
+    assert blocked_reason(CITY, by_text(CITY, "go to location C"), blocked) == (
+        "No path leads to location C: obstacles block every way there."
+    )
+    assert blocked_reason(CITY, by_text(CITY, "go to location A"), blocked) is None
+    mission = CITY.mission("example_1")
+    state = initial_state(CITY)
+    cone_1 = subtask_truth(
+        CITY, mission.predicates, state, "pi1", frozenset({"pi4"}), unreachable=blocked
+    )
+    assert cone_1.status is Status.INFEASIBLE and cone_1.plans == ()
+    cone_3 = subtask_truth(
+        CITY, mission.predicates, state, "pi3", frozenset({"pi4"}), unreachable=blocked
+    )
+    assert _texts(cone_3.canonical)[:4] == [
+        "go to location B",
+        "pick up traffic cone 3",
+        "go to location A",
+        "put down",
+    ]
+    unblocked = subtask_truth(CITY, mission.predicates, state, "pi1", frozenset({"pi4"}))
+    assert unblocked.status is Status.FEASIBLE
+
+
+def test_beyond_the_horizon_is_reported() -> None:
+    short = KITCHEN.model_copy(update={"horizon": 3})
+    mission = short.mission("water_bottle_to_B")
+    truth = subtask_truth(short, mission.predicates, initial_state(short), "pi1")
+    assert truth.status is Status.BEYOND_HORIZON and truth.length == 5
+    assert "more than the horizon" in truth.describe()
+
+
+def test_predicates_without_goal_have_no_ground_truth() -> None:
+    with pytest.raises(UserError, match="'tidy' has no machine-checkable goal"):
+        subtask_truth(KITCHEN, {"tidy": Predicate(text="Tidy up")}, initial_state(KITCHEN), "tidy")
