@@ -1,0 +1,70 @@
+"""``heracles scenario``: thin commands over the core, errors as exit 2 without traceback."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+import scenarios
+from heracles_tui.cli import app
+
+RUNNER = CliRunner()
+HERACLES = str(Path(sys.executable).with_name("heracles"))
+
+
+def test_validate_summarises_a_shipped_scenario() -> None:
+    result = RUNNER.invoke(app, ["scenario", "validate", "kitchen"])
+    assert result.exit_code == 0, result.output
+    assert "scenario 'kitchen' is valid: 7 locations, 6 objects, 2 containers" in result.output
+    assert "17 decisions" in result.output
+
+
+def test_validate_reports_problems_with_exit_2_and_no_traceback(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(scenarios.text("city").replace("{object: cone_3,", "{object: cone_9,"))
+    result = subprocess.run(
+        [HERACLES, "scenario", "validate", str(bad)], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert f"{bad}, line " in result.stderr
+    assert "there is no object 'cone_9'" in result.stderr
+
+
+def test_validate_warns_about_operator_judged_predicates(tmp_path: Path) -> None:
+    judged = tmp_path / "judged.yaml"
+    judged.write_text(
+        scenarios.text("city").replace(
+            "        text: Deliver traffic cone 4 to location A\n"
+            "        goal: {deliver: {object: cone_4, to: location_A}}\n",
+            "        text: Make the street safe\n",
+        )
+    )
+    result = subprocess.run(
+        [HERACLES, "scenario", "validate", str(judged)], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0
+    assert "warning:" in result.stderr and "cone_4_to_A.pi1" in result.stderr
+
+
+def test_decisions_lists_s_in_order() -> None:
+    result = RUNNER.invoke(app, ["scenario", "decisions", "city"])
+    assert result.exit_code == 0
+    lines = result.output.splitlines()
+    assert len(lines) == 13
+    assert lines[0].split(maxsplit=1) == ["0", "go to location A"]
+    rows = json.loads(RUNNER.invoke(app, ["scenario", "decisions", "kitchen", "--json"]).output)
+    assert rows[14] == {
+        "index": 14,
+        "skill": "open",
+        "argument": "fridge",
+        "text": "open the fridge",
+    }
+
+
+def test_schema_prints_the_checked_in_schema() -> None:
+    result = RUNNER.invoke(app, ["scenario", "schema"])
+    checked_in = Path(scenarios.__file__).with_name("scenario.schema.json").read_text()
+    assert result.output == checked_in
