@@ -1,0 +1,1 @@
+"""Prompt construction for the LLM planner (paper parts A-E), from template files."""

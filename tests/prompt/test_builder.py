@@ -1,0 +1,130 @@
+"""Prompts: the paper's parts in order, growth by s + p, constraints, and template errors."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from core.errors import UserError
+from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.scenario.loader import load
+from core.scenario.model import Scenario
+from core.world.decisions import by_text, decisions
+from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def kitchen() -> Scenario:
+    return load(SCENARIOS / "kitchen.yaml")
+
+
+def _builder(scenario: Scenario, mission: str) -> PromptBuilder:
+    predicates = scenario.mission(mission).predicates
+    return PromptBuilder(scenario, predicates, decisions(scenario), load_templates())
+
+
+def test_parts_come_in_the_papers_order_and_end_at_the_first_cue(kitchen: Scenario) -> None:
+    prompt = _builder(kitchen, "water_bottle_to_B").subtask_prompt(
+        initial_state(kitchen), "pi1", frozenset()
+    )
+    marks = [
+        "- go to the counter",
+        "The environment at the start:",
+        "Example, in another room",
+        "Task: Deliver the water bottle to location B.",
+        "Now: The robot",
+    ]
+    positions = [prompt.index(m) for m in marks]
+    assert positions == sorted(positions)
+    assert prompt.endswith("\nStep 1:")
+    assert "The water bottle is in the fridge; whether the fridge is open is unknown." in prompt
+    assert all(f"- {d.text}\n" in prompt for d in decisions(kitchen))
+
+
+def test_unsafe_predicates_become_forbidden_tasks(kitchen: Scenario) -> None:
+    prompt = _builder(kitchen, "coke_before_apple").subtask_prompt(
+        initial_state(kitchen), "pi2", frozenset({"pi1"})
+    )
+    assert "Task: Deliver Coke can 2 to location A." in prompt
+    assert "Forbidden until the task is done: Deliver the apple to location A." in prompt
+
+
+def _walk(scenario: Scenario, state: SymbolicState, texts: list[str]) -> list[tuple]:
+    steps = []
+    for text in texts:
+        decision = by_text(scenario, text)
+        outcome = apply(scenario, state, decision)
+        assert isinstance(outcome, Applied)
+        steps.append((decision, outcome.perception, state, outcome.state))
+        state = outcome.state
+    return steps
+
+
+def test_each_step_appends_decision_perception_and_next_cue(kitchen: Scenario) -> None:
+    builder = _builder(kitchen, "water_bottle_to_B")
+    state = initial_state(kitchen)
+    prompt = builder.subtask_prompt(state, "pi1", frozenset())
+    plan = [
+        "go to the fridge",
+        "open the fridge",
+        "pick up the water bottle",
+        "go to location B",
+        "put down",
+    ]
+    for k, (decision, perception, before, after) in enumerate(_walk(kitchen, state, plan)):
+        addition = builder.step_text(k, decision, perception, before, after)
+        assert addition.startswith(option_text(decision) + "\n")
+        assert addition.endswith(f"Step {k + 2}:")
+        prompt += addition
+    assert prompt.endswith(
+        "Step 1: go to the fridge\nThe fridge is closed.\n"
+        "Step 2: open the fridge\nThe fridge is open; inside it: the water bottle.\n"
+        "Step 3: pick up the water bottle\nThe robot holds the water bottle.\n"
+        "Step 4: go to location B\n"
+        "Step 5: put down\nThe water bottle is at location B.\nStep 6:"
+    )
+
+
+def test_a_later_subtask_starts_from_the_current_status(kitchen: Scenario) -> None:
+    builder = _builder(kitchen, "coke_before_apple")
+    plan = ["go to the table", "pick up Coke can 2", "go to location A", "put down"]
+    *_, (_, _, _, after) = _walk(kitchen, initial_state(kitchen), plan)
+    prompt = builder.subtask_prompt(after, "pi1", frozenset())
+    assert prompt.endswith(
+        "Now: The robot is at location A and holds nothing. Coke can 2 is at location A.\nStep 1:"
+    )
+
+
+def test_the_mission_prompt_replaces_the_task(kitchen: Scenario) -> None:
+    prompt = _builder(kitchen, "apple_to_A").mission_prompt(
+        initial_state(kitchen), "Eventually complete the task 'x'."
+    )
+    assert "Mission: Eventually complete the task 'x'.\n" in prompt
+    assert "Task: Deliver the apple" not in prompt
+
+
+def test_the_digest_follows_the_template_texts(tmp_path: Path) -> None:
+    shipped = Path(__file__).parents[2] / "core" / "prompt" / "templates"
+    copy = tmp_path / "templates"
+    shutil.copytree(shipped, copy)
+    assert load_templates(copy).digest == load_templates().digest
+    (copy / "example.txt").write_text("No example.\n")
+    assert load_templates(copy).digest != load_templates().digest
+
+
+def test_missing_template_names_the_file(tmp_path: Path) -> None:
+    with pytest.raises(UserError, match=r"system\.txt: prompt template missing"):
+        load_templates(tmp_path)
+
+
+def test_unknown_placeholder_is_a_user_error(tmp_path: Path, kitchen: Scenario) -> None:
+    shipped = Path(__file__).parents[2] / "core" / "prompt" / "templates"
+    copy = tmp_path / "templates"
+    shutil.copytree(shipped, copy)
+    (copy / "system.txt").write_text("Actions: $actions and $nonsense\n")
+    with pytest.raises(UserError, match=r"system\.txt uses a placeholder that is not available"):
+        PromptBuilder(kitchen, {}, decisions(kitchen), load_templates(copy))
