@@ -1,0 +1,173 @@
+"""The typed events a mission run produces, one per thing that happened.
+
+The runner yields these; the CLI prints them, the TUI renders them, and the session log
+stores each as one JSON line (``to_record``), so a log says everything the screen showed.
+Each event class names its log ``type``; field values are plain JSON types (sets are
+written as sorted lists).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any, ClassVar
+
+
+class UncReason(StrEnum):
+    """Why a sub-task is in Sigma_unc."""
+
+    HALT = "halt"
+    """The operator halted: the LLM was unsure. Removed once another sub-task completes."""
+    BLOCKED = "blocked"
+    """The world prevented it. Kept for the rest of the mission."""
+
+
+class HelpReason(StrEnum):
+    """Why the robot asks for help."""
+
+    AMBIGUOUS = "ambiguous"
+    """The prediction set holds more than one decision."""
+    EMPTY = "empty"
+    """No decision is confident enough to enter the prediction set."""
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """Base of all events: ``t`` is the mission's time step (decisions executed so far)."""
+
+    type: ClassVar[str]
+    t: int
+
+    def to_record(self) -> dict[str, Any]:
+        """The event as a JSON-ready log record, with its ``type``."""
+        record: dict[str, Any] = {"type": self.type}
+        for field in dataclasses.fields(self):
+            value = getattr(self, field.name)
+            if isinstance(value, frozenset):
+                value = sorted(value)
+            elif isinstance(value, tuple):
+                value = list(value)
+            record[field.name] = value
+        return record
+
+
+@dataclass(frozen=True, slots=True)
+class SubtaskAssigned(Event):
+    """The symbolic planner's (pi_next, Sigma_unsafe) for the current DFA state."""
+
+    type: ClassVar[str] = "subtask"
+    next: str
+    text: str
+    unsafe: frozenset[str]
+    candidates: tuple[str, ...]
+    dfa_state: str
+    distance: int
+
+
+@dataclass(frozen=True, slots=True)
+class PromptBuilt(Event):
+    """The exact prompt the LLM scores at step ``k`` of the sub-task."""
+
+    type: ClassVar[str] = "prompt"
+    k: int
+    prompt: str
+
+
+@dataclass(frozen=True, slots=True)
+class Scored(Event):
+    """g(s | l(t)) for every decision, in decision order, with how it was computed."""
+
+    type: ClassVar[str] = "scores"
+    k: int
+    options: tuple[str, ...]
+    probabilities: tuple[float, ...]
+    logprobs: tuple[float, ...]
+    model: str
+    mode: str
+    seconds: float
+
+
+@dataclass(frozen=True, slots=True)
+class PredictionSetFormed(Event):
+    """C(l(t)): indices into the decisions, best first, and the threshold 1 - q_bar."""
+
+    type: ClassVar[str] = "prediction_set"
+    k: int
+    members: tuple[int, ...]
+    threshold: float
+
+
+@dataclass(frozen=True, slots=True)
+class HelpRequested(Event):
+    """The robot asks the help provider: the set is empty or holds several decisions."""
+
+    type: ClassVar[str] = "help_requested"
+    k: int
+    reason: HelpReason
+    members: tuple[int, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class HelpAnswered(Event):
+    """The help provider's answer: a decision index, or None for a halt."""
+
+    type: ClassVar[str] = "help_answer"
+    k: int
+    decision: int | None
+    who: str
+    seconds: float
+
+
+@dataclass(frozen=True, slots=True)
+class ActionExecuted(Event):
+    """A decision was carried out; ``completed`` are the predicates it made true."""
+
+    type: ClassVar[str] = "action"
+    k: int
+    decision: int
+    text: str
+    perception: str
+    completed: frozenset[str]
+
+
+@dataclass(frozen=True, slots=True)
+class ActionBlocked(Event):
+    """The world could not carry the decision out."""
+
+    type: ClassVar[str] = "blocked"
+    k: int
+    decision: int
+    text: str
+    reason: str
+
+
+@dataclass(frozen=True, slots=True)
+class DfaTransition(Event):
+    """The DFA read the letter of one executed step."""
+
+    type: ClassVar[str] = "dfa"
+    source: str
+    target: str
+    letter: frozenset[str]
+
+
+@dataclass(frozen=True, slots=True)
+class UncChanged(Event):
+    """A sub-task entered or left Sigma_unc."""
+
+    type: ClassVar[str] = "unc"
+    atom: str
+    reason: UncReason
+    added: bool
+
+
+@dataclass(frozen=True, slots=True)
+class MissionEnded(Event):
+    """The run is over: accepted by the DFA, or failed and why."""
+
+    type: ClassVar[str] = "mission_end"
+    success: bool
+    steps: int
+    help_requests: int
+    reason: str

@@ -1,0 +1,160 @@
+"""Help providers: who answers when the prediction set is not a single decision.
+
+The runner hands a :class:`HelpRequest` to a provider and waits for a :class:`HelpAnswer`:
+a decision from the set, or a halt (no decision in the set is right). Providers:
+
+- :class:`OracleHelp`, the paper's evaluation user: knows the ground truth, picks it when
+  it is in the set, halts otherwise;
+- :class:`NoHelp`: never helps, the robot takes its top-scored decision;
+- :class:`ReplayHelp`: answers from a recorded session, in order;
+- the operator, a person at a terminal or in the TUI, lives in ``heracles_tui`` since it
+  needs a user interface; it implements the same :class:`HelpProvider`.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from core.errors import UserError
+from core.events import HelpReason
+from core.scenario.model import Predicate, Scenario
+from core.world.decisions import Decision, idle
+from core.world.ground_truth import Status, subtask_truth
+from core.world.symbolic import SymbolicState
+
+
+@dataclass(frozen=True, slots=True)
+class HelpRequest:
+    """What the robot asks: the sub-task, the step, every decision's score and the set."""
+
+    subtask: str
+    subtask_text: str
+    unsafe: frozenset[str]
+    k: int
+    options: tuple[str, ...]
+    probabilities: tuple[float, ...]
+    members: tuple[int, ...]
+    reason: HelpReason
+    state: SymbolicState
+    remaining_steps: int
+    completed: bool
+    """Whether the sub-task's predicate already became true in this sub-task's steps."""
+
+
+@dataclass(frozen=True, slots=True)
+class HelpAnswer:
+    """A decision index from the set, or ``None`` to halt; who answered and how fast."""
+
+    decision: int | None
+    who: str
+    seconds: float
+
+    @property
+    def halted(self) -> bool:
+        """Whether the answer is a halt."""
+        return self.decision is None
+
+
+class HelpProvider(ABC):
+    """Answers help requests. Called from the runner's thread; may block (a person)."""
+
+    name: str
+    """Recorded as ``who`` in every answer."""
+
+    @abstractmethod
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        """Pick one of ``request.members`` or halt."""
+
+
+class NoHelp(HelpProvider):
+    """Never helps: the top-scored decision is taken, also from an empty set."""
+
+    name = "none"
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        """The highest-scoring decision of all."""
+        probabilities = request.probabilities
+        best = max(range(len(probabilities)), key=lambda i: (probabilities[i], -i))
+        return HelpAnswer(best, self.name, 0.0)
+
+
+class OracleHelp(HelpProvider):
+    """The paper's evaluation user: picks a correct decision when the set holds one.
+
+    A decision is correct when it starts a shortest plan that completes the sub-task
+    within the steps left, avoiding Sigma_unsafe, from the current state (with several
+    shortest plans, any of their first decisions is correct: the paper's "multiple feasible
+    plans" appendix). Once the sub-task is complete, "remain idle" (the ground truth's
+    padding) is correct.
+    """
+
+    name = "oracle"
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        predicates: dict[str, Predicate],
+        options: Sequence[Decision],
+        unreachable: frozenset[str],
+    ) -> None:
+        self._scenario = scenario
+        self._predicates = predicates
+        self._options = tuple(options)
+        self._unreachable = unreachable
+
+    def correct(self, request: HelpRequest) -> frozenset[int]:
+        """Indices of the decisions the oracle considers right for this request."""
+        if request.completed:
+            return frozenset(i for i, d in enumerate(self._options) if d == idle(self._scenario))
+        truth = subtask_truth(
+            self._scenario,
+            self._predicates,
+            request.state,
+            request.subtask,
+            request.unsafe,
+            unreachable=self._unreachable,
+        )
+        if truth.status is Status.INFEASIBLE or truth.status is Status.SEARCH_LIMIT:
+            return frozenset()
+        if truth.length is None or truth.length > request.remaining_steps:
+            return frozenset()
+        firsts = {plan[0] for plan in truth.plans if plan}
+        return frozenset(i for i, d in enumerate(self._options) if d in firsts)
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        """The first correct decision in the set, or a halt."""
+        start = time.perf_counter()
+        correct = self.correct(request)
+        chosen = next((i for i in request.members if i in correct), None)
+        return HelpAnswer(chosen, self.name, time.perf_counter() - start)
+
+
+class ReplayHelp(HelpProvider):
+    """Answers from a session log's recorded help answers, in the order they were given."""
+
+    name = "replay"
+
+    def __init__(self, answers: Iterable[HelpAnswer]) -> None:
+        self._answers = list(answers)
+        self._next = 0
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        """The next recorded answer; it must fit the request."""
+        if self._next >= len(self._answers):
+            raise UserError(
+                "The session log has no more recorded help answers, but the run asked for "
+                f"help again (sub-task {request.subtask}, step {request.k}); the log does not "
+                "match this run. Check the scenario, model and calibration it was made with."
+            )
+        recorded = self._answers[self._next]
+        self._next += 1
+        if recorded.decision is not None and recorded.decision not in request.members:
+            raise UserError(
+                f"The recorded help answer (decision {recorded.decision}) is not in this run's "
+                f"prediction set {list(request.members)} (sub-task {request.subtask}, step "
+                f"{request.k}); the log does not match this run."
+            )
+        return recorded
