@@ -38,6 +38,9 @@ _SIDES_IN_BOTH_POLARITIES = frozenset({BinaryOp.EQUIV, BinaryOp.XOR})
 # An offending subformula as written, whether it stands negated, and what negated it.
 _Violation = tuple[Formula, bool, str]
 
+# Beyond this many nodes, error messages describe the NNF instead of printing it.
+_SHOWN_NODES = 60
+
 
 class NotCoSafeError(UserError):
     """A formula that is not (syntactically) co-safe.
@@ -48,18 +51,20 @@ class NotCoSafeError(UserError):
     """
 
     def __init__(self, subformula: Formula, negated: bool, cause: str) -> None:
-        nnf = _nnf(subformula, negated)
+        nnf = _nnf(subformula, negated, {})
+        shown = _tree_size(nnf, {}) <= _SHOWN_NODES
         written = f"the subformula `{to_string(subformula)}`"
+        meaning = f"`{to_string(nnf)}`" if shown else "a formula too long to show here"
         what = (
-            f"{written} stands {cause}; negated, it means `{to_string(nnf)}`, which {_why(nnf)}"
+            f"{written} stands {cause}; negated, it means {meaning}, which {_why(nnf, shown)}"
             if negated
-            else f"{written} {_why(nnf)}"
+            else f"{written} {_why(nnf, shown)}"
         )
         super().__init__(
             f"The mission is not co-safe: {what} A mission must be satisfiable by a finite"
             " prefix of the robot's run, so that it can be completed in finite time; after"
             " pushing negations inward, only atoms, negated atoms, `true`, `false`, `&`, `|`,"
-            f" `X`, `F`, `U` and `M` may remain. {_fix(nnf)}"
+            f" `X`, `F`, `U` and `M` may remain. {_fix(nnf, shown)}"
         )
         self.subformula = subformula
         self.negated = negated
@@ -73,108 +78,146 @@ def to_nnf(formula: Formula) -> Formula:
     Equivalences used: ``!(a U b) = !a R !b``, ``!(a W b) = !a M !b`` (and their duals),
     ``!X a = X !a``, ``!F a = G !a``, ``!G a = F !a``, De Morgan for ``&``/``|``,
     ``a -> b = !a | b``, ``a <-> b = (a & b) | (!a & !b)``, ``a xor b = (a & !b) | (!a & b)``.
+    Expanding ``<->`` and ``xor`` repeats both sides, so the result shares those subformulas
+    (it is built in linear time) but, written out, can be exponentially longer than the input.
     """
-    return _nnf(formula, negated=False)
+    return _nnf(formula, False, {})
 
 
 def check_cosafe(formula: Formula) -> None:
     """Raise :class:`NotCoSafeError` naming the first subformula that is not co-safe."""
-    violation = _violation(formula, negated=False)
+    violation = _violation(formula, False, "", set())
     if violation is not None:
         raise NotCoSafeError(*violation)
 
 
 def is_cosafe(formula: Formula) -> bool:
     """Whether ``formula`` is in the syntactic co-safe fragment (decided on its NNF)."""
-    return _violation(formula, negated=False) is None
+    return _violation(formula, False, "", set()) is None
 
 
-def _nnf(formula: Formula, negated: bool) -> Formula:
-    """The NNF of ``formula``, or of its negation when ``negated``."""
+# Memo keys: a subformula of the formula being processed (alive throughout) and a polarity.
+_Key = tuple[int, bool]
+
+
+def _nnf(formula: Formula, negated: bool, memo: dict[_Key, Formula]) -> Formula:
+    """The NNF of ``formula``, or of its negation when ``negated``; ``memo`` shares results."""
+    key = (id(formula), negated)
+    if key in memo:
+        return memo[key]
+    result: Formula
     match formula:
         case Const(value):
-            return Const(value != negated)
+            result = Const(value != negated)
         case Atom():
-            return Unary(UnaryOp.NOT, formula) if negated else formula
+            result = Unary(UnaryOp.NOT, formula) if negated else formula
         case Unary(UnaryOp.NOT, operand):
-            return _nnf(operand, not negated)
+            result = _nnf(operand, not negated, memo)
         case Unary(op, operand):
-            return Unary(_DUAL_UNARY[op] if negated else op, _nnf(operand, negated))
+            result = Unary(_DUAL_UNARY[op] if negated else op, _nnf(operand, negated, memo))
         case Binary(BinaryOp.IMPLIES, left, right):
-            return _nnf(Binary(BinaryOp.OR, Unary(UnaryOp.NOT, left), right), negated)
-        case Binary(BinaryOp.EQUIV | BinaryOp.XOR as op, left, right):
-            differ = (op is BinaryOp.XOR) != negated
-            return _expand_equivalence(left, right, differ)
-        case Binary(op, left, right):
-            return Binary(
-                _DUAL_BINARY[op] if negated else op, _nnf(left, negated), _nnf(right, negated)
+            result = Binary(
+                BinaryOp.AND if negated else BinaryOp.OR,
+                _nnf(left, not negated, memo),
+                _nnf(right, negated, memo),
             )
+        case Binary(BinaryOp.EQUIV | BinaryOp.XOR as op, left, right):
+            # (l & !r) | (!l & r) when the sides must differ, else (l & r) | (!l & !r).
+            differ = (op is BinaryOp.XOR) != negated
+            result = Binary(
+                BinaryOp.OR,
+                Binary(BinaryOp.AND, _nnf(left, False, memo), _nnf(right, differ, memo)),
+                Binary(BinaryOp.AND, _nnf(left, True, memo), _nnf(right, not differ, memo)),
+            )
+        case Binary(op, left, right):
+            result = Binary(
+                _DUAL_BINARY[op] if negated else op,
+                _nnf(left, negated, memo),
+                _nnf(right, negated, memo),
+            )
+    memo[key] = result
+    return result
 
 
-def _expand_equivalence(left: Formula, right: Formula, differ: bool) -> Formula:
-    """``(l & !r) | (!l & r)`` when the sides must differ, else ``(l & r) | (!l & !r)``."""
-    return Binary(
-        BinaryOp.OR,
-        Binary(BinaryOp.AND, _nnf(left, False), _nnf(right, differ)),
-        Binary(BinaryOp.AND, _nnf(left, True), _nnf(right, not differ)),
-    )
-
-
-def _violation(formula: Formula, negated: bool, cause: str = "") -> _Violation | None:
+def _violation(formula: Formula, negated: bool, cause: str, clean: set[_Key]) -> _Violation | None:
     """The first (pre-order) subformula whose NNF operator is not co-safe.
 
-    ``cause`` says, in words, what last negated the current subformula.
+    ``cause`` says, in words, what last negated the current subformula. ``clean`` holds the
+    (subformula, polarity) pairs already found fine, so that the sides of nested ``<->``,
+    which are visited in both polarities, cost linear rather than exponential time; a
+    violation ends the search, so only clean results need remembering.
     """
+    key = (id(formula), negated)
+    if key in clean:
+        return None
+    found: _Violation | None = None
     match formula:
         case Const() | Atom():
-            return None
+            pass
         case Unary(UnaryOp.NOT, operand):
-            return _violation(operand, not negated, "under `!`")
+            found = _violation(operand, not negated, "under `!`", clean)
         case Unary(op, operand):
             if (_DUAL_UNARY[op] if negated else op) not in _COSAFE_UNARY:
                 return formula, negated, cause
-            return _violation(operand, negated, cause)
+            found = _violation(operand, negated, cause, clean)
         case Binary(BinaryOp.IMPLIES, left, right):
-            return _violation(left, not negated, "on the left of `->`, which negates it") or (
-                _violation(right, negated, cause)
-            )
+            found = _violation(left, not negated, "on the left of `->`, which negates it", clean)
+            found = found or _violation(right, negated, cause, clean)
         case Binary(op, left, right) if op in _SIDES_IN_BOTH_POLARITIES:
             both = f"on a side of `{op.value}`, which needs it both as written and negated"
-            return (
-                _violation(left, False, both)
-                or _violation(left, True, both)
-                or _violation(right, False, both)
-                or _violation(right, True, both)
+            found = (
+                _violation(left, False, both, clean)
+                or _violation(left, True, both, clean)
+                or _violation(right, False, both, clean)
+                or _violation(right, True, both, clean)
             )
         case Binary(op, left, right):
             if (_DUAL_BINARY[op] if negated else op) not in _COSAFE_BINARY:
                 return formula, negated, cause
-            return _violation(left, negated, cause) or _violation(right, negated, cause)
+            found = _violation(left, negated, cause, clean)
+            found = found or _violation(right, negated, cause, clean)
+    if found is None:
+        clean.add(key)
+    return found
 
 
-def _why(nnf: Formula) -> str:
+def _tree_size(formula: Formula, memo: dict[int, int]) -> int:
+    """How many nodes ``formula`` has when written out (shared subformulas count each time)."""
+    if id(formula) not in memo:
+        match formula:
+            case Unary(_, operand):
+                memo[id(formula)] = 1 + _tree_size(operand, memo)
+            case Binary(_, left, right):
+                memo[id(formula)] = 1 + _tree_size(left, memo) + _tree_size(right, memo)
+            case _:
+                memo[id(formula)] = 1
+    return memo[id(formula)]
+
+
+def _why(nnf: Formula, shown: bool) -> str:
     match nnf:
         case Unary(UnaryOp.GLOBALLY, operand):
-            return f"requires `{to_string(operand)}` at every step forever."
-        case Binary(BinaryOp.RELEASE, left, right):
+            what = f"`{to_string(operand)}`" if shown else "its operand"
+            return f"requires {what} at every step forever."
+        case Binary(BinaryOp.RELEASE, left, right) if shown:
             return f"requires `{to_string(right)}` forever if `{to_string(left)}` never happens."
-        case Binary(BinaryOp.WEAK_UNTIL, left, _):
+        case Binary(BinaryOp.WEAK_UNTIL, left, _) if shown:
             return f"is also satisfied by `{to_string(left)}` holding forever."
     return "cannot be settled by a finite prefix."
 
 
-def _fix(nnf: Formula) -> str:
+def _fix(nnf: Formula, shown: bool) -> str:
     match nnf:
-        case Unary(UnaryOp.GLOBALLY, operand):
+        case Unary(UnaryOp.GLOBALLY, operand) if shown:
             until = Binary(BinaryOp.UNTIL, operand, Atom("goal"))
             return (
                 f"Use F or U instead of G: `{to_string(until)}` keeps it only until `goal` holds,"
                 f" and `{to_string(Unary(UnaryOp.FINALLY, operand))}` asks for it once."
             )
-        case Binary(BinaryOp.RELEASE, left, right):
+        case Binary(BinaryOp.RELEASE, left, right) if shown:
             strong = Binary(BinaryOp.STRONG_RELEASE, left, right)
             return f"Use M instead of R: `{to_string(strong)}` also requires the release."
-        case Binary(BinaryOp.WEAK_UNTIL, left, right):
+        case Binary(BinaryOp.WEAK_UNTIL, left, right) if shown:
             strong = Binary(BinaryOp.UNTIL, left, right)
             return (
                 f"Use U instead of W: `{to_string(strong)}` also requires"

@@ -40,7 +40,7 @@ from functools import cache
 from pathlib import Path
 from typing import cast
 
-from lark import Lark, Token, Transformer
+from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
 from core.errors import UserError
@@ -96,6 +96,10 @@ _OPERAND_TERMINALS = frozenset({"IDENTIFIER", "QUOTED", "LPAR", "TRUE", "FALSE",
 
 _EXAMPLE = '`F deliver_coke` or `F "deliver the coke to the kitchen"`'
 
+MAX_NESTING = 200
+"""How deeply operators may nest in a formula (``a & b & c`` nests 2 deep), so that the
+recursive functions over formulas stay far from Python's recursion limit."""
+
 
 class LtlSyntaxError(UserError):
     """A formula that does not parse.
@@ -129,59 +133,73 @@ def parse(text: str) -> Formula:
         )
     try:
         # The embedded transformer makes parse() return its result, not a Tree.
-        formula = cast(Formula, _parser().parse(text))
+        formula, _depth = cast(_Node, _parser().parse(text))
     except UnexpectedToken as error:
         raise _token_error(text, error) from None
     except UnexpectedCharacters as error:
         raise _character_error(text, error) from None
-    except _EmptyAtomError as error:
-        raise LtlSyntaxError(
-            text,
-            error.position,
-            ("an atom",),
-            "this quoted atom is empty. Write the sub-task between the quotes, as in"
-            ' `F "deliver the coke"`.',
-        ) from None
+    except _RejectedError as error:
+        raise LtlSyntaxError(text, error.position, error.expected, error.explanation) from None
     return formula
 
 
-class _EmptyAtomError(Exception):
-    """Raised inside the transformer; :func:`parse` turns it into an LtlSyntaxError."""
+class _RejectedError(Exception):
+    """A problem found inside the transformer, which does not see the whole text."""
 
-    def __init__(self, position: int) -> None:
-        super().__init__(position)
+    def __init__(self, position: int, expected: tuple[str, ...], explanation: str) -> None:
+        super().__init__(explanation)
         self.position = position
+        self.expected = expected
+        self.explanation = explanation
 
 
-class _ToAst(Transformer[Token, Formula]):
+# A parsed subformula and how deeply its operators nest (an atom is 0).
+_Node = tuple[Formula, int]
+
+
+@v_args(inline=True)
+class _ToAst(Transformer[Token, _Node]):
     """Builds AST nodes while the LALR parser reduces (no parse tree is kept)."""
 
-    def identifier(self, children: list[Token]) -> Formula:
-        return Atom(str(children[0]))
+    def identifier(self, token: Token) -> _Node:
+        return Atom(str(token)), 0
 
-    def quoted(self, children: list[Token]) -> Formula:
-        token = children[0]
+    def quoted(self, token: Token) -> _Node:
         name = _unescape(token[1:-1])
         if not name.strip():
-            raise _EmptyAtomError(_start(token))
-        return Atom(name)
+            raise _RejectedError(
+                _start(token),
+                ("an atom",),
+                "this quoted atom is empty. Write the sub-task between the quotes, as in"
+                ' `F "deliver the coke"`.',
+            )
+        return Atom(name), 0
 
-    def true(self, _children: list[Token]) -> Formula:
-        return TRUE
+    def true(self, _token: Token) -> _Node:
+        return TRUE, 0
 
-    def false(self, _children: list[Token]) -> Formula:
-        return FALSE
+    def false(self, _token: Token) -> _Node:
+        return FALSE, 0
 
-    def unary(self, children: list[Token | Formula]) -> Formula:
-        op, operand = children
-        assert isinstance(op, Token) and not isinstance(operand, Token)
-        return Unary(_UNARY[op.type], operand)
+    def unary(self, op: Token, operand: _Node) -> _Node:
+        return Unary(_UNARY[op.type], operand[0]), _deeper(op, operand[1])
 
-    def binary(self, children: list[Token | Formula]) -> Formula:
-        left, op, right = children
-        assert isinstance(op, Token)
-        assert not isinstance(left, Token) and not isinstance(right, Token)
-        return Binary(_BINARY[op.type], left, right)
+    def binary(self, left: _Node, op: Token, right: _Node) -> _Node:
+        formula = Binary(_BINARY[op.type], left[0], right[0])
+        return formula, _deeper(op, max(left[1], right[1]))
+
+
+def _deeper(op: Token, depth: int) -> int:
+    """One more level of nesting under ``op``; beyond ``MAX_NESTING`` the formula is refused."""
+    if depth >= MAX_NESTING:
+        raise _RejectedError(
+            _start(op),
+            (),
+            f"operators nest more than {MAX_NESTING} deep here. Missions this deep are not"
+            " supported (the planner works recursively on formulas); split long chains with"
+            " parentheses, as in `(a & b) & (c & d)`.",
+        )
+    return depth + 1
 
 
 @cache

@@ -9,7 +9,8 @@ from hypothesis import given, settings
 from core.errors import UserError
 from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.ltl.cosafe import NotCoSafeError, check_cosafe, is_cosafe, to_nnf
-from core.ltl.parser import parse
+from core.ltl.parser import MAX_NESTING, parse
+from core.ltl.printer import to_string
 from tests.ltl.semantics import Letter, holds, lassos
 from tests.ltl.spot_convert import from_spot, to_spot
 from tests.ltl.strategies import DEFAULT_ATOMS, cosafe_formulas, formulas
@@ -199,16 +200,17 @@ def test_we_agree_with_spot_on_formulas_without_constants() -> None:
 @settings(max_examples=300)
 @given(formulas(max_depth=5))
 def test_disagreements_with_spot_come_only_from_spots_simplifications(formula: Formula) -> None:
-    """Spot rewrites ``G true`` to ``true``, ``X false -> a`` to ``true``, ``a W a`` to ``a``.
+    """Spot rewrites while it builds and normalises: ``G true`` and ``G !X false`` become
+    ``true``, ``a W a`` becomes ``a``.
 
-    It then classifies the rewritten formula, so it may call co-safe what we reject as
-    written; it never rejects what we accept, and on its rewritten formula we agree.
+    It classifies the rewritten formula, so it may call co-safe what we reject as written;
+    it never rejects what we accept, and on its rewritten NNF we agree.
     """
-    rewritten = to_spot(formula)
-    spot_says = spot.negative_normal_form(rewritten).is_syntactic_guarantee()
+    spot_nnf = spot.negative_normal_form(to_spot(formula))
+    spot_says = spot_nnf.is_syntactic_guarantee()
     if is_cosafe(formula):
         assert spot_says
-    assert is_cosafe(from_spot(rewritten)) == spot_says
+    assert is_cosafe(from_spot(spot_nnf)) == spot_says
 
 
 @pytest.mark.parametrize(
@@ -236,3 +238,21 @@ def test_spot_calls_some_formulas_cosafe_only_after_simplifying_them(
 def test_weak_until_false_is_always_and_rejected_by_both() -> None:
     assert not is_cosafe(parse("a W false"))
     assert not spot.formula("a W false").is_syntactic_guarantee()
+
+
+def test_chains_of_equivalences_are_checked_in_linear_time() -> None:
+    """Each side of ``<->`` is needed in both polarities; without sharing this doubles per
+    level, and a 60-atom chain would never finish."""
+    chain = parse(" <-> ".join(f"a{i}" for i in range(60)))
+    assert is_cosafe(chain)
+    nnf = to_nnf(chain)
+    assert isinstance(nnf, Binary) and nnf.op is BinaryOp.OR
+    with pytest.raises(NotCoSafeError, match="a formula too long to show here"):
+        check_cosafe(Unary(UnaryOp.NOT, Unary(UnaryOp.FINALLY, chain)))
+
+
+def test_the_deepest_formula_the_parser_accepts_can_be_checked_and_printed() -> None:
+    deepest = parse("!" * (MAX_NESTING - 1) + "F a")
+    assert to_nnf(deepest) == parse("G !a")
+    assert not is_cosafe(deepest)
+    assert to_string(deepest).endswith("F a")

@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 
 from core.errors import UserError
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.ltl.parser import LtlSyntaxError, parse
+from core.ltl.parser import MAX_NESTING, LtlSyntaxError, parse
+from core.ltl.printer import to_string
 from tests.ltl.spot_convert import from_spot, to_spot
 from tests.ltl.strategies import formulas
 
@@ -290,3 +291,14 @@ def test_an_error_in_a_multi_line_formula_shows_its_own_line() -> None:
     assert raised.value.position == 18
     assert "line 3, column 6" in lines[0]
     assert lines[-2:] == ["       c d)", "         ^"]
+
+
+def test_nesting_up_to_the_limit_parses_and_beyond_it_is_refused() -> None:
+    chain = " & ".join(f"a{i}" for i in range(MAX_NESTING + 1))
+    formula = parse(chain)
+    assert parse(to_string(formula)) == formula
+    with pytest.raises(LtlSyntaxError, match=f"nest more than {MAX_NESTING} deep") as raised:
+        parse(f"{chain} & b")
+    assert raised.value.position == len(chain) + 1
+    with pytest.raises(LtlSyntaxError, match="nest more than"):
+        parse("!" * (MAX_NESTING + 1) + "a")
