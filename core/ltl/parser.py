@@ -29,8 +29,12 @@ the same tree:
 * where an operator is expected only operators are read, so ``a Ub`` is ``a U b``, while
   ``aUb`` is the single atom ``aUb`` (Spot reads both the same way).
 
-Two deliberate differences from Spot, both rejections: ``xor`` is not an atom, and an empty
-quoted atom ``""`` is an error, since an LTL-NL atom names a sub-task.
+Deliberate differences from Spot are all rejections of input Spot accepts: ``xor`` is not an
+atom; identifiers have no dots (``a.b``; quote it); a quoted atom may not be empty or blank,
+since an LTL-NL atom names a sub-task; and operators may nest at most ``MAX_NESTING`` deep.
+
+Errors are :class:`LtlSyntaxError` with the formula, a caret under the problem and, in words,
+what could have come there.
 """
 
 from __future__ import annotations

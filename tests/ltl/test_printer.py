@@ -13,6 +13,7 @@ from core.ltl.printer import atom_to_string, to_string
 from tests.ltl.spot_convert import to_spot
 from tests.ltl.strategies import formulas
 
+_QUOTED_ATOMS = ("a", "F1", "U", "V", "xor", "true", "deliver the coke", 'say "hi"', "a\\b")
 _NAMES = st.text(
     st.characters(blacklist_categories=("Cc", "Cs", "Zl", "Zp")), min_size=1, max_size=12
 ).filter(str.strip)
@@ -23,7 +24,7 @@ def test_printing_then_parsing_gives_the_same_formula(formula: Formula) -> None:
     assert parse(to_string(formula)) == formula
 
 
-@given(formulas(atoms=("a", "F1", "pi_1", "U", "true", "deliver the coke", 'say "hi"', "a\\b")))
+@given(formulas(atoms=_QUOTED_ATOMS))
 def test_round_trip_holds_for_atoms_that_need_quotes(formula: Formula) -> None:
     assert parse(to_string(formula)) == formula
 
@@ -33,9 +34,19 @@ def test_any_atom_name_round_trips(name: str) -> None:
     assert parse(atom_to_string(name)) == Atom(name)
 
 
+@given(_NAMES)
+def test_spot_reads_any_printed_atom_name_back(name: str) -> None:
+    assert spot.formula(atom_to_string(name)) == spot.formula.ap(name)
+
+
 @settings(max_examples=300)
 @given(formulas(max_depth=5))
 def test_spot_reads_the_printed_formula_as_the_same_formula(formula: Formula) -> None:
+    assert spot.formula(to_string(formula)) == to_spot(formula)
+
+
+@given(formulas(atoms=_QUOTED_ATOMS, max_depth=3))
+def test_spot_reads_quoted_atoms_as_the_same_atoms(formula: Formula) -> None:
     assert spot.formula(to_string(formula)) == to_spot(formula)
 
 
