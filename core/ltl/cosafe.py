@@ -1,7 +1,8 @@
 """Negation normal form and the co-safe check for missions.
 
-A mission must be co-safe: every run that satisfies it does so after a finite prefix, so the
-robot can complete it in finite time and the planner can use a finite automaton. We use the
+A mission must be co-safe: every run that satisfies it has a finite prefix after which any
+continuation satisfies it, so the robot can complete it in finite time and the planner can
+use a finite automaton. We use the
 syntactic fragment: once negations are pushed down to the atoms (``->``, ``<->`` and ``xor``
 expanded), only atoms, negated atoms, ``true``, ``false``, ``&``, ``|``, ``X``, ``F``, ``U``
 and ``M`` may remain.
@@ -52,19 +53,22 @@ class NotCoSafeError(UserError):
 
     def __init__(self, subformula: Formula, negated: bool, cause: str) -> None:
         nnf = _nnf(subformula, negated, {})
-        shown = _tree_size(nnf, {}) <= _SHOWN_NODES
+        # Explain with the user's own words unless only the negated form shows the problem.
+        explained = nnf if negated else subformula
+        shown = _tree_size(explained, {}) <= _SHOWN_NODES
         written = f"the subformula `{to_string(subformula)}`"
         meaning = f"`{to_string(nnf)}`" if shown else "a formula too long to show here"
+        why = _why(explained, shown)
         what = (
-            f"{written} stands {cause}; negated, it means {meaning}, which {_why(nnf, shown)}"
+            f"{written} stands {cause}; negated, it means {meaning}, which {why}"
             if negated
-            else f"{written} {_why(nnf, shown)}"
+            else f"{written} {why}"
         )
         super().__init__(
             f"The mission is not co-safe: {what} A mission must be satisfiable by a finite"
             " prefix of the robot's run, so that it can be completed in finite time; after"
             " pushing negations inward, only atoms, negated atoms, `true`, `false`, `&`, `|`,"
-            f" `X`, `F`, `U` and `M` may remain. {_fix(nnf, shown)}"
+            f" `X`, `F`, `U` and `M` may remain. {_fix(explained, shown)}"
         )
         self.subformula = subformula
         self.negated = negated
@@ -194,8 +198,9 @@ def _tree_size(formula: Formula, memo: dict[int, int]) -> int:
     return memo[id(formula)]
 
 
-def _why(nnf: Formula, shown: bool) -> str:
-    match nnf:
+def _why(formula: Formula, shown: bool) -> str:
+    """Why ``formula`` (G, R or W at the top) is not co-safe, naming its operands if ``shown``."""
+    match formula:
         case Unary(UnaryOp.GLOBALLY, operand):
             what = f"`{to_string(operand)}`" if shown else "its operand"
             return f"requires {what} at every step forever."
@@ -206,8 +211,9 @@ def _why(nnf: Formula, shown: bool) -> str:
     return "cannot be settled by a finite prefix."
 
 
-def _fix(nnf: Formula, shown: bool) -> str:
-    match nnf:
+def _fix(formula: Formula, shown: bool) -> str:
+    """What to write instead of ``formula``."""
+    match formula:
         case Unary(UnaryOp.GLOBALLY, operand) if shown:
             until = Binary(BinaryOp.UNTIL, operand, Atom("goal"))
             return (
