@@ -15,17 +15,19 @@ prefix                ``!`` ``~`` ``¬``; ``X`` ``○``; ``F`` ``<>``
                       ``◇``; ``G`` ``[]`` ``□``
 ====================  ===========================================  ==============
 
-Constants are ``true``/``1`` and ``false``/``0``. An atom is an identifier (letters, digits
-and ``_``, not starting with a digit) or a double-quoted string in which a backslash takes the
-next character literally (``"say \\"hi\\""``). Quoted and bare spellings name the same atom.
+Constants are ``true``/``1`` and ``false``/``0`` (the words in any letter case, as in Spot).
+An atom is an identifier (letters, digits and ``_``, not starting with a digit) or a
+double-quoted string in which a backslash takes the next character literally
+(``"say \\"hi\\""``). Quoted and bare spellings name the same atom.
 
 Operator letters and identifiers follow Spot, so that every formula Spot prints reads back as
 the same tree:
 
 * where an operand is expected, an identifier may not start with ``F``, ``G`` or ``X`` unless a
   digit follows: ``GFa`` is ``G F a`` and ``Foo`` is ``F oo``, but ``F1`` is an atom;
-* an identifier may not be exactly ``true``, ``false``, ``xor``, ``U``, ``R``, ``W``, ``M`` or
-  ``V``; quote such atoms (``"U"``). Longer words are identifiers: ``Until``, ``trueish``;
+* an identifier may not be exactly ``true``, ``false`` (in any case), ``xor``, ``U``, ``R``,
+  ``W``, ``M`` or ``V``; quote such atoms (``"U"``). Longer words are identifiers: ``Until``,
+  ``trueish``;
 * where an operator is expected only operators are read, so ``a Ub`` is ``a U b``, while
   ``aUb`` is the single atom ``aUb`` (Spot reads both the same way).
 

@@ -31,7 +31,8 @@ _PREFIX_LEVEL = 6
 _OPERAND_LEVEL = 7
 
 # Bare atoms: identifiers that neither parser reads differently. Names starting with F, G or
-# X are quoted even where a digit follows, as Spot prints them.
+# X are quoted even where a digit follows, as Spot prints them; true and false are keywords
+# in any letter case.
 _PLAIN_ATOM = re.compile(r"[A-EH-WYZa-z_][A-Za-z0-9_]*")
 _KEYWORDS = frozenset({"true", "false", "xor", "U", "R", "W", "M", "V"})
 
@@ -56,7 +57,7 @@ def to_string(formula: Formula) -> str:
 
 def atom_to_string(name: str) -> str:
     """The atom ``name`` as written in a formula: bare if it is a plain identifier, else quoted."""
-    if _PLAIN_ATOM.fullmatch(name) and name not in _KEYWORDS:
+    if _PLAIN_ATOM.fullmatch(name) and name not in _KEYWORDS and name.lower() not in _KEYWORDS:
         return name
     escaped = name.replace("\\", "\\\\").replace('"', '\\"')
     return f'"{escaped}"'

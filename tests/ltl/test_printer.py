@@ -102,6 +102,8 @@ def test_minimal_parentheses(text: str, printed: str) -> None:
         ("V", '"V"'),
         ("xor", '"xor"'),
         ("true", '"true"'),
+        ("TRUE", '"TRUE"'),
+        ("False", '"False"'),
         ("1", '"1"'),
         ("_", "_"),
         ("2pi", '"2pi"'),
