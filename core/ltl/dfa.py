@@ -160,9 +160,9 @@ def _explore(start: Term, aps: tuple[str, ...], max_states: int) -> _Explored:
         if term not in number:
             if len(number) == max_states:
                 raise AutomatonTooLargeError(
-                    f"Building the automaton passed {max_states} states (max_states) "
-                    f"after exploring {len(explored.trees)}; simplify the formula or raise "
-                    "the bound (max_states, --max-states on the command line)."
+                    f"The automaton of this formula needs more than {max_states} states "
+                    "(max_states); simplify the formula or raise the bound (max_states, "
+                    "--max-states on the command line)."
                 )
             number[term] = len(explored.terms)
             explored.terms.append(term)

@@ -6,6 +6,7 @@ hard (four to six predicates with ordering and exclusivity constraints).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from types import MappingProxyType
 
 EXAMPLE_1 = "F pi4 & (!pi4 U (pi1 | pi2 | pi3))"
@@ -34,14 +35,27 @@ def sequence(n: int) -> str:
     return formula
 
 
-SHAPES: tuple[tuple[str, str], ...] = (
-    ("easy", "F pi1"),
-    ("medium", "F pi1 & F pi2"),
-    ("medium", "F pi1 & (!pi1 U pi2)"),
-    ("hard", EXAMPLE_1),
-    ("hard", "F pi1 & F pi2 & F pi3 & F pi4 & (!pi4 U pi1)"),
-    ("hard", "F pi1 & F pi2 & F pi3 & (!pi3 U pi2) & F pi5 & (!pi2 U pi5) & (!pi5 U pi1) & F pi4"),
-    ("hard", sequence(4)),
-    ("hard", sequence(6)),
+@dataclass(frozen=True, slots=True)
+class Shape:
+    """One of the paper's mission shapes: its difficulty class, a short name, the formula."""
+
+    difficulty: str
+    name: str
+    formula: str
+
+
+SHAPES = (
+    Shape("easy", "eventually", "F pi1"),
+    Shape("medium", "both", "F pi1 & F pi2"),
+    Shape("medium", "ordered pair", "F pi1 & (!pi1 U pi2)"),
+    Shape("hard", "Example 1", EXAMPLE_1),
+    Shape("hard", "pi4 after pi1", "F pi1 & F pi2 & F pi3 & F pi4 & (!pi4 U pi1)"),
+    Shape(
+        "hard",
+        "five chained",
+        "F pi1 & F pi2 & F pi3 & (!pi3 U pi2) & F pi5 & (!pi2 U pi5) & (!pi5 U pi1) & F pi4",
+    ),
+    Shape("hard", "sequence of 4", sequence(4)),
+    Shape("hard", "sequence of 6", sequence(6)),
 )
-"""(difficulty, formula) pairs: the paper's formulas and shapes, up to six predicates."""
+"""The paper's formulas and shapes (Section VI-A and Appendix A), up to six predicates."""

@@ -3,8 +3,9 @@
 An edge's letters arrive as disjoint cubes from a decision tree. They are expanded into
 minterms over the atoms the cubes test, merged into prime implicants, and covered with the
 essential primes plus a greedy choice for the rest, which is minimal on every guard of the
-small automata met in practice. The result is an AST (``true`` for the universal guard) that
-the printer turns into formula syntax, atoms in the formula's order.
+small automata met in practice. Literals shared by all products are factored out
+(``!a & (b | c)``). The result is an AST (``true`` for the universal guard) that the printer
+turns into formula syntax, atoms in the formula's order.
 """
 
 from __future__ import annotations
@@ -78,7 +79,19 @@ def _cover(primes: set[Implicant], minterms: set[int]) -> list[Implicant]:
 
 
 def _formula(chosen: list[Implicant], tested: list[str]) -> Formula:
-    products = [_product(implicant, tested) for implicant in chosen]
+    """The sum of ``chosen``, with the literals they all share factored out."""
+    shared = ~0
+    for values, free in chosen:
+        shared &= ~free & ~(values ^ chosen[0][0])
+    shared &= (1 << len(tested)) - 1
+    if len(chosen) == 1 or not shared:
+        return _sum([_product(implicant, tested) for implicant in chosen])
+    common = (chosen[0][0] & shared, ~shared)
+    rest = [_product((values & ~shared, free | shared), tested) for values, free in chosen]
+    return Binary(BinaryOp.AND, _product(common, tested), _sum(rest))
+
+
+def _sum(products: list[Formula]) -> Formula:
     return reduce(lambda left, right: Binary(BinaryOp.OR, left, right), products)
 
 

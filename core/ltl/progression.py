@@ -212,10 +212,11 @@ def to_formula(term: Term) -> Formula:
             return Binary(BinaryOp.STRONG_RELEASE, to_formula(trigger), to_formula(hold))
 
 
-def _order(formula: Formula) -> tuple[int, str]:
-    """Literals first, then by structure; ``repr`` of an AST is deterministic."""
+def _order(formula: Formula) -> tuple[bool, int, str]:
+    """Literals first, then shorter operands; ``repr`` of an AST is deterministic."""
     plain = isinstance(formula, Atom) or (isinstance(formula, Unary) and formula.op is UnaryOp.NOT)
-    return (0 if plain else 1, repr(formula))
+    text = repr(formula)
+    return (not plain, len(text), text)
 
 
 def unfold(term: Term) -> Term:

@@ -159,7 +159,7 @@ def test_the_state_after_a_trace_is_the_dfa_of_the_progressed_formula(
         assert dfa.is_accepting(state)
 
 
-@pytest.mark.parametrize("text", [text for _, text in SHAPES])
+@pytest.mark.parametrize("text", [shape.formula for shape in SHAPES])
 def test_the_papers_shapes_build_small_automata(text: str) -> None:
     dfa = build_dfa(formula(text))
     assert 2 <= len(dfa.states) <= 2 ** len(dfa.aps) + 2
@@ -171,7 +171,7 @@ def test_formulas_outside_the_cosafe_fragment_are_refused() -> None:
 
 
 def test_the_state_bound_stops_the_construction_with_advice() -> None:
-    with pytest.raises(AutomatonTooLargeError, match=r"passed 5 states.*--max-states"):
+    with pytest.raises(AutomatonTooLargeError, match=r"more than 5 states.*--max-states"):
         build_dfa(formula("F a & F b & F c & F d"), max_states=5)
 
 

@@ -24,7 +24,7 @@ from tests.ltl.automata import classes, dfa_machine, equivalent, letters
 from tests.ltl.spot_bridge import SpotGoodPrefixes
 from tests.ltl.spot_convert import from_spot
 
-PAPER = sorted({formula for _, formula in SHAPES})
+PAPER = [shape.formula for shape in SHAPES]
 
 
 def _random_cosafe(count: int) -> list[str]:
