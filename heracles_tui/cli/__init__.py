@@ -13,6 +13,7 @@ import typer
 
 from core import __version__
 from core.errors import UserError
+from heracles_tui.cli.ltl import ltl_app
 
 app = typer.Typer(
     name="heracles",
@@ -36,6 +37,9 @@ def _root(
     ),
 ) -> None:
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
+
+
+app.add_typer(ltl_app)
 
 
 def main() -> None:

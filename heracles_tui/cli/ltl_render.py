@@ -1,0 +1,61 @@
+"""Rich renderings of a DFA and of the planner's answers, for ``heracles ltl`` and the demo."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from rich.table import Table
+
+from core.ltl.dfa import Dfa
+from core.ltl.planner import SubTask
+from core.ltl.printer import atom_to_string, to_string
+
+
+def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
+    """One row per transition, grouped by source state, with each state's residual formula."""
+    table = Table(title=title, title_justify="left")
+    table.add_column("state", justify="right", no_wrap=True)
+    table.add_column("still to satisfy (residual)")
+    table.add_column("on", style="cyan")
+    table.add_column("go to", justify="right", no_wrap=True)
+    for state in dfa.states:
+        marks = ("→ " if state == dfa.initial else "") + state
+        marks += " ✓" if dfa.is_accepting(state) else ""
+        edges = list(dfa.graph.out_edges(state, data="guard"))
+        for i, (_, target, guard) in enumerate(edges):
+            first = i == 0
+            table.add_row(
+                marks if first else "",
+                dfa.graph.nodes[state]["formula"] if first else "",
+                to_string(guard),
+                target,
+                end_section=i == len(edges) - 1,
+            )
+    table.caption = "→ initial state, ✓ accepting (every continuation satisfies the formula)"
+    return table
+
+
+def subtask_table(
+    dfa: Dfa, state: str, task: SubTask, meaning: Mapping[str, str] | None = None
+) -> Table:
+    """The planner's answer in ``state``: pi_next, candidates, Sigma_unsafe and the distance."""
+
+    def atom(name: str) -> str:
+        text = atom_to_string(name)
+        return f"{text} ({meaning[name]})" if meaning and name in meaning else text
+
+    def atoms(names: tuple[str, ...] | frozenset[str]) -> str:
+        ordered = [name for name in dfa.aps if name in names]
+        return "\n".join(atom(name) for name in ordered) or "none"
+
+    table = Table(show_header=False, box=None, padding=(0, 2))
+    table.add_column(style="bold")
+    table.add_column()
+    table.add_row("DFA state", f"{state}: {dfa.graph.nodes[state]['formula']}")
+    table.add_row("accepting", "yes" if dfa.is_accepting(state) else "no")
+    table.add_row("pi_next", atom(task.next) if task.next else "none")
+    table.add_row("candidates", atoms(task.candidates))
+    table.add_row("Sigma_unsafe", atoms(task.unsafe))
+    distance = "unreachable" if task.distance is None else str(task.distance)
+    table.add_row("sub-tasks left", distance)
+    return table
