@@ -13,6 +13,8 @@ import typer
 
 from core import __version__
 from core.errors import UserError
+from heracles_tui.cli.bench import bench_app
+from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
 
 app = typer.Typer(
@@ -40,6 +42,8 @@ def _root(
 
 
 app.add_typer(ltl_app)
+app.add_typer(bench_app)
+app.command("demo")(demo)
 
 
 def main() -> None:

@@ -1,0 +1,69 @@
+"""``heracles bench``: benchmarks that print figures; the logic lives in ``benchmarks/``."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
+
+bench_app = typer.Typer(
+    name="bench", help="Benchmarks (medians over repeats).", no_args_is_help=True
+)
+
+
+@bench_app.command("ltl")
+def ltl_bench(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
+    repeats: int = typer.Option(20, "--repeats", min=1, help="Runs per median."),
+    queries: int = typer.Option(2000, "--queries", min=1, help="Planner queries per run."),
+) -> None:
+    """DFA build and planner query times for the paper's formula shapes, next to Spot's."""
+    figures = measure(repeats=repeats, queries=queries)
+    if as_json:
+        document = {
+            "repeats": repeats,
+            "queries": queries,
+            "paper_query_seconds": PAPER_QUERY_SECONDS,
+            "spot": spot_module() is not None,
+            "formulas": [dataclasses.asdict(row) for row in figures],
+        }
+        typer.echo(json.dumps(document))
+        return
+    table = Table(title=f"LTL core, medians over {repeats} runs", title_justify="left")
+    table.add_column("shape", no_wrap=True)
+    for column in ("states", "build", "Spot", "÷Spot", "setup", "query", "÷paper"):
+        table.add_column(column, justify="right", no_wrap=True)
+    for row in figures:
+        table.add_row(
+            row.name,
+            f"{row.states}" + ("" if row.spot_states is None else f" ({row.spot_states})"),
+            _ms(row.build),
+            "n/a" if row.spot is None else _ms(row.spot),
+            "n/a" if row.spot is None else f"{row.build / row.spot:.1f}",
+            _ms(row.first_query),
+            f"{row.query * 1e6:.2f}",
+            f"{row.query / PAPER_QUERY_SECONDS:.3f}",
+        )
+    console = Console()
+    console.print(table)
+    console.print(
+        "states: ours (Spot's minimal WDBA, without the rejecting sink). build, Spot (ms): "
+        "parse and translate; ÷Spot = build / Spot. setup (ms): a new planner's first answer, "
+        "which precomputes the distances. query (µs): a cached answer; ÷paper = query / "
+        f"{PAPER_QUERY_SECONDS:.2e} s, the paper's time per sub-task."
+    )
+    if spot_module() is None:
+        console.print("Spot's Python bindings (spottl) are not installed: Spot columns skipped.")
+    for row in figures:
+        console.print(
+            f"[bold]{row.name}[/bold] ({row.difficulty}, {row.atoms} atoms): {row.formula}"
+        )
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:.2f}"
