@@ -1,106 +1,112 @@
-"""Edge guards: the smallest sum-of-products formula for a set of letters (Quine-McCluskey).
+"""Edge guards: a short sum-of-products formula for a set of letters.
 
-An edge's letters arrive as disjoint cubes from a decision tree. They are expanded into
-minterms over the atoms the cubes test, merged into prime implicants, and covered with the
-essential primes plus a greedy choice for the rest, which is minimal on every guard of the
-small automata met in practice. Literals shared by all products are factored out
-(``!a & (b | c)``). The result is an AST (``true`` for the universal guard) that the printer
-turns into formula syntax, atoms in the formula's order.
+An edge's letters arrive as disjoint cubes (paths of a decision tree). Each cube is expanded
+into a prime implicant by dropping every literal it can lose while staying inside the edge's
+letters, then implicants covered by the others are dropped; both tests are cube containment,
+decided by a Shannon-splitting tautology check, so nothing is enumerated letter by letter
+and wide guards such as ``p1 | ... | p12`` stay cheap. This is the expand and irredundant
+step of Espresso, which is minimal on the guards of the small automata met in practice.
+Literals shared by all products are factored out (``!a & (b | c)``). The result is an AST
+(``true`` for the universal guard) that the printer turns into formula syntax, atoms in the
+formula's order.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections import Counter
+from collections.abc import Iterable, Mapping, Sequence
 from functools import reduce
 
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.ltl.decisions import Cube
 
-Implicant = tuple[int, int]
-"""``(values, free)``: bit ``i`` of ``free`` set means atom ``i`` is unconstrained; otherwise
-bit ``i`` of ``values`` is its value."""
+Literals = Mapping[str, bool]
 
 
 def guard(cubes: Iterable[Cube], order: Sequence[str]) -> Formula:
-    """The simplified disjunction of ``cubes``, testing atoms in ``order``."""
-    cubes = list(cubes)
-    tested = sorted({atom for cube in cubes for atom, _ in cube}, key=order.index)
-    minterms = {m for cube in cubes for m in _minterms(cube, tested)}
-    if not minterms:
+    """A simplified disjunction equivalent to ``cubes``, testing atoms in ``order``."""
+    on = [dict(cube) for cube in cubes]
+    if not on:
         return FALSE
-    primes = _prime_implicants(minterms, len(tested))
-    chosen = _cover(primes, minterms)
-    return _formula(chosen, tested)
+    primes: list[dict[str, bool]] = []
+    for cube in on:
+        prime = _expand(cube, on, order)
+        if not any(_within(prime, other) for other in primes):
+            primes = [other for other in primes if not _within(other, prime)] + [prime]
+    cover = sorted(primes, key=len)
+    for prime in sorted(primes, key=len, reverse=True):
+        others = [other for other in cover if other is not prime]
+        if others and _contained(prime, others):
+            cover = others
+    return _formula(sorted(cover, key=lambda c: (len(c), _key(c, order))), order)
 
 
-def _minterms(cube: Cube, tested: list[str]) -> Iterable[int]:
-    fixed = dict(cube)
-    values = sum(1 << i for i, atom in enumerate(tested) if fixed.get(atom))
-    free = [i for i, atom in enumerate(tested) if atom not in fixed]
-    for choice in range(1 << len(free)):
-        yield values | sum(1 << bit for k, bit in enumerate(free) if choice >> k & 1)
+def _expand(
+    cube: dict[str, bool], on: list[dict[str, bool]], order: Sequence[str]
+) -> dict[str, bool]:
+    """``cube`` with every literal dropped, in ``order``, that keeps it inside ``on``."""
+    grown = dict(cube)
+    for atom in sorted(cube, key=order.index):
+        wider = {name: value for name, value in grown.items() if name != atom}
+        if _contained(wider, on):
+            grown = wider
+    return grown
 
 
-def _prime_implicants(minterms: set[int], width: int) -> set[Implicant]:
-    current: set[Implicant] = {(m, 0) for m in minterms}
-    primes: set[Implicant] = set()
-    while current:
-        merged: set[Implicant] = set()
-        used: set[Implicant] = set()
-        for values, free in current:
-            for bit in (1 << i for i in range(width) if not free >> i & 1):
-                partner = (values ^ bit, free)
-                if partner in current:
-                    merged.add((values & ~bit, free | bit))
-                    used.update(((values, free), partner))
-        primes |= current - used
-        current = merged
-    return primes
+def _within(inner: Literals, outer: Literals) -> bool:
+    """Whether the cube ``inner`` lies inside the cube ``outer``."""
+    return all(inner.get(atom) == value for atom, value in outer.items())
 
 
-def _covers(implicant: Implicant, minterm: int) -> bool:
-    values, free = implicant
-    return minterm & ~free == values
+def _contained(cube: Literals, cubes: list[dict[str, bool]]) -> bool:
+    """Whether every letter of ``cube`` is in the union of ``cubes``."""
+    restricted = []
+    for other in cubes:
+        if all(cube.get(atom, value) == value for atom, value in other.items()):
+            restricted.append({a: v for a, v in other.items() if a not in cube})
+    return _tautology(restricted)
 
 
-def _cover(primes: set[Implicant], minterms: set[int]) -> list[Implicant]:
-    ranked = sorted(primes, key=lambda p: (-p[1].bit_count(), p))
-    chosen = []
-    for m in sorted(minterms):
-        owners = [p for p in ranked if _covers(p, m)]
-        if len(owners) == 1 and owners[0] not in chosen:
-            chosen.append(owners[0])
-    left = {m for m in minterms if not any(_covers(p, m) for p in chosen)}
-    while left:
-        best = max(ranked, key=lambda p: sum(_covers(p, m) for m in left))
-        chosen.append(best)
-        left = {m for m in left if not _covers(best, m)}
-    return sorted(chosen, key=lambda p: (-p[1].bit_count(), p))
+def _tautology(cubes: list[dict[str, bool]]) -> bool:
+    """Whether the union of ``cubes`` is every letter (Shannon splitting)."""
+    if any(not cube for cube in cubes):
+        return True
+    if not cubes:
+        return False
+    atom = Counter(a for cube in cubes for a in cube).most_common(1)[0][0]
+    return all(
+        _tautology(
+            [
+                {a: v for a, v in c.items() if a != atom}
+                for c in cubes
+                if c.get(atom, value) == value
+            ]
+        )
+        for value in (False, True)
+    )
 
 
-def _formula(chosen: list[Implicant], tested: list[str]) -> Formula:
-    """The sum of ``chosen``, with the literals they all share factored out."""
-    shared = ~0
-    for values, free in chosen:
-        shared &= ~free & ~(values ^ chosen[0][0])
-    shared &= (1 << len(tested)) - 1
-    if len(chosen) == 1 or not shared:
-        return _sum([_product(implicant, tested) for implicant in chosen])
-    common = (chosen[0][0] & shared, ~shared)
-    rest = [_product((values & ~shared, free | shared), tested) for values, free in chosen]
-    return Binary(BinaryOp.AND, _product(common, tested), _sum(rest))
+def _key(cube: Literals, order: Sequence[str]) -> tuple[tuple[int, bool], ...]:
+    return tuple(sorted((order.index(atom), not value) for atom, value in cube.items()))
+
+
+def _formula(cover: list[dict[str, bool]], order: Sequence[str]) -> Formula:
+    """The sum of ``cover``, with the literals all its products share factored out."""
+    shared = {a: v for a, v in cover[0].items() if all(c.get(a) == v for c in cover[1:])}
+    if len(cover) == 1 or not shared:
+        return _sum([_product(cube, order) for cube in cover])
+    rest = [{a: v for a, v in cube.items() if a not in shared} for cube in cover]
+    return Binary(BinaryOp.AND, _product(shared, order), _sum([_product(c, order) for c in rest]))
 
 
 def _sum(products: list[Formula]) -> Formula:
     return reduce(lambda left, right: Binary(BinaryOp.OR, left, right), products)
 
 
-def _product(implicant: Implicant, tested: list[str]) -> Formula:
-    values, free = implicant
+def _product(cube: Literals, order: Sequence[str]) -> Formula:
     literals: list[Formula] = [
-        Atom(atom) if values >> i & 1 else Unary(UnaryOp.NOT, Atom(atom))
-        for i, atom in enumerate(tested)
-        if not free >> i & 1
+        Atom(atom) if cube[atom] else Unary(UnaryOp.NOT, Atom(atom))
+        for atom in sorted(cube, key=order.index)
     ]
     if not literals:
         return TRUE
