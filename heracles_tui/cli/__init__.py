@@ -14,6 +14,9 @@ import typer
 from core import __version__
 from core.errors import UserError
 from heracles_tui.cli.scenario import scenario_app
+from heracles_tui.cli.bench import bench_app
+from heracles_tui.cli.demo import demo
+from heracles_tui.cli.ltl import ltl_app
 
 app = typer.Typer(
     name="heracles",
@@ -40,6 +43,9 @@ def _root(
 
 
 app.add_typer(scenario_app)
+app.add_typer(ltl_app)
+app.add_typer(bench_app)
+app.command("demo")(demo)
 
 
 def main() -> None:
