@@ -15,6 +15,10 @@ Templates (``p1`` ... ``pn`` are the predicates):
 * hard, over four to six predicates: ``sequence``, the paper's nested formula, each done
   once, exclusively, in order; ``chain``, every predicate eventually, in a random total
   order; ``partial``, the paper's Case III shape, a chain with one predicate left free.
+
+:func:`draw` adds to each sample how many sub-task sequences complete it in the world
+(:mod:`core.world.sequences`), and can keep only the samples with a unique feasible plan,
+as the paper's theorem assumes. ``both`` and ``partial`` missions have several by design.
 """
 
 from __future__ import annotations
@@ -31,6 +35,8 @@ from core.errors import UserError
 from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.ltl.printer import to_string
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
+from core.world.reachability import unreachable_locations
+from core.world.sequences import SequenceCount, count_sequences
 
 
 class Category(StrEnum):
@@ -53,7 +59,7 @@ PHRASINGS = (
     "Deliver {object} to {place}",
     "Move {object} to {place}",
     "Bring {object} to {place}",
-    "Put {object} at {place}",
+    "Take {object} to {place}",
 )
 """Ways of saying a delivery; the predicate text is one of these, chosen per predicate."""
 
@@ -199,3 +205,47 @@ def _and(*parts: Formula) -> Formula:
 
 def _or(*parts: Formula) -> Formula:
     return reduce(lambda a, b: Binary(BinaryOp.OR, a, b), parts)
+
+
+@dataclass(frozen=True, slots=True)
+class Draw:
+    """A sample together with how many sub-task sequences complete it in the world."""
+
+    sample: MissionSample
+    sequences: SequenceCount
+
+
+def draw(
+    scenario: Scenario,
+    distribution: str,
+    seed: int,
+    n: int,
+    *,
+    unique_only: bool = False,
+    max_tries: int | None = None,
+) -> tuple[Draw, ...]:
+    """Samples ``0, 1, ...`` with their sequence counts; only unique ones if asked.
+
+    With ``unique_only``, samples are drawn until ``n`` have exactly one sub-task sequence
+    and one shortest plan per sub-task (kept with their own index, so each stays
+    reproducible); a :class:`UserError` says so if ``max_tries`` (default ``50 n + 100``)
+    samples do not give enough.
+    """
+    _weights(distribution)
+    tries = 50 * n + 100 if max_tries is None else max_tries
+    unreachable = unreachable_locations(scenario)
+    kept: list[Draw] = []
+    for index in range(tries):
+        if len(kept) == n:
+            break
+        drawn = sample(scenario, distribution, seed, index)
+        sequences = count_sequences(scenario, drawn.mission, unreachable=unreachable)
+        if sequences.unique or not unique_only:
+            kept.append(Draw(drawn, sequences))
+    if len(kept) < n:
+        raise UserError(
+            f"Only {len(kept)} of {tries} samples of {distribution!r} over {scenario.name!r} "
+            f"have a unique feasible plan, fewer than the {n} asked for; ask for fewer, or "
+            "use another distribution or scenario."
+        )
+    return tuple(kept)

@@ -7,6 +7,9 @@ breadth-first search over symbolic states. "go to" decisions the true map blocks
 used. Plans are padded with "remain idle" to the horizon T; the canonical plan is the first
 in decision order. These label calibration data and grade the LLM's plans; more than one
 shortest plan is the paper's "multiple feasible plans" case.
+
+For a whole mission, :func:`mission_truth` strings sub-task ground truths together along
+the symbolic planner's choices, as Algorithm 1 would with an LLM that is never wrong.
 """
 
 from __future__ import annotations
@@ -17,13 +20,17 @@ from enum import StrEnum
 from functools import cache
 
 from core.errors import UserError
-from core.scenario.model import Predicate, Scenario
+from core.ltl.dfa import build_dfa
+from core.ltl.parser import parse
+from core.ltl.planner import SymbolicPlanner
+from core.scenario.model import Mission, Predicate, Scenario
 from core.world.decisions import Decision, decisions, idle
-from core.world.reachability import blocked_reason
-from core.world.symbolic import Applied, SymbolicState, apply, events
+from core.world.reachability import blocked_reason, unreachable_locations
+from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
-DEFAULT_SEARCH_LIMIT = 200_000
-"""States a sub-task search may visit before it gives up deciding feasibility."""
+DEFAULT_SEARCH_LIMIT = 10_000
+"""States a sub-task search may visit past the horizon before it stops deciding feasibility
+(a few seconds; the kitchen's whole state space is far larger, the city's is smaller)."""
 
 
 class Status(StrEnum):
@@ -35,8 +42,8 @@ class Status(StrEnum):
     """Possible, but the shortest plan needs more than T decisions."""
     INFEASIBLE = "infeasible"
     """No sequence of decisions completes it (e.g. its object cannot be reached)."""
-    SEARCH_LIMIT = "search_limit"
-    """Not completed within T, and the search stopped before deciding whether it can be."""
+    UNDECIDED = "undecided"
+    """Not completed within T; the search stopped before deciding whether it can be at all."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,13 +72,14 @@ class SubTaskTruth:
         """A sentence on the status, for reports and logs."""
         match self.status:
             case Status.FEASIBLE:
-                return f"{self.target} takes {self.length} decisions ({len(self.plans)} plans)."
+                plans = "1 shortest plan" if self.unique else f"{len(self.plans)} shortest plans"
+                return f"{self.target} takes {self.length} decisions ({plans})."
             case Status.BEYOND_HORIZON:
                 return f"{self.target} needs {self.length} decisions, more than the horizon."
             case Status.INFEASIBLE:
                 return f"{self.target} cannot be completed from this state."
-            case Status.SEARCH_LIMIT:
-                return f"{self.target} is not completed within the horizon (search stopped)."
+            case Status.UNDECIDED:
+                return f"{self.target} cannot be completed within the horizon."
 
 
 def subtask_truth(
@@ -83,11 +91,14 @@ def subtask_truth(
     *,
     unreachable: frozenset[str] = frozenset(),
     search_limit: int = DEFAULT_SEARCH_LIMIT,
+    past_horizon: bool = True,
 ) -> SubTaskTruth:
     """Every shortest plan completing ``target`` from ``state`` without touching ``unsafe``.
 
     ``unreachable`` are the locations the true map blocks (see
-    :func:`core.world.reachability.unreachable_locations`).
+    :func:`core.world.reachability.unreachable_locations`). Past the horizon the search goes
+    on, up to ``search_limit`` states, only to tell "longer than T" from "impossible"; with
+    ``past_horizon=False`` it stops at T and reports anything longer as undecided.
     """
     goal = predicates[target].goal if target in predicates else None
     if goal is None:
@@ -99,7 +110,8 @@ def subtask_truth(
     depth: dict[SymbolicState, int] = {state: 0}
     parents: dict[SymbolicState, list[tuple[SymbolicState, Decision]]] = {state: []}
     frontier, finishing, level = [state], list[tuple[SymbolicState, Decision]](), 0
-    while frontier and not finishing and len(depth) <= search_limit:
+    depth_limit = None if past_horizon else scenario.horizon
+    while frontier and not finishing and len(depth) <= search_limit and level != depth_limit:
         level += 1
         following: list[SymbolicState] = []
         for before in frontier:
@@ -122,7 +134,7 @@ def subtask_truth(
                     parents[outcome.state].append((before, decision))
         frontier = following
     if not finishing:
-        status = Status.INFEASIBLE if not frontier else Status.SEARCH_LIMIT
+        status = Status.INFEASIBLE if not frontier else Status.UNDECIDED
         return SubTaskTruth(target, unsafe, status, None, ())
     plans = _shortest_plans(state, parents, finishing, decisions(scenario))
     if level > scenario.horizon:
@@ -147,3 +159,87 @@ def _shortest_plans(
     rank = {decision: index for index, decision in enumerate(order)}
     plans = {(*p, d) for state, d in finishing for p in to(state)}
     return tuple(sorted(plans, key=lambda plan: [rank[d] for d in plan]))
+
+
+@dataclass(frozen=True, slots=True)
+class MissionStep:
+    """One sub-task the symbolic planner handed out, and what its ground truth did."""
+
+    dfa_state: str
+    """The DFA state the sub-task was asked for in."""
+    truth: SubTaskTruth
+    letters: tuple[frozenset[str], ...]
+    """The events of each executed decision (none when the sub-task could not be done)."""
+    perceptions: tuple[str, ...]
+
+    @property
+    def executed(self) -> tuple[Decision, ...]:
+        """The decisions carried out for this sub-task (its canonical plan, or nothing)."""
+        return self.truth.canonical if self.letters else ()
+
+
+@dataclass(frozen=True, slots=True)
+class MissionTruth:
+    """The ground truth of a whole mission along the symbolic planner's sub-tasks."""
+
+    mission: str
+    steps: tuple[MissionStep, ...]
+    unc: frozenset[str]
+    """Sub-tasks set aside as impossible (blocked on the true map or beyond the horizon)."""
+    accepted: bool
+    dfa_state: str
+    state: SymbolicState
+
+    @property
+    def plan(self) -> tuple[Decision, ...]:
+        """The concatenated plan tau_phi: each executed sub-task's plan, padded to T."""
+        return tuple(d for step in self.steps for d in step.executed)
+
+
+def mission_truth(
+    scenario: Scenario,
+    mission: Mission,
+    *,
+    unreachable: frozenset[str] | None = None,
+    search_limit: int = DEFAULT_SEARCH_LIMIT,
+) -> MissionTruth:
+    """Follow Algorithm 1 with a perfect neural planner: ground truth for every sub-task.
+
+    The planner proposes (pi_next, Sigma_unsafe) from the current DFA state; a sub-task that
+    cannot be completed within the horizon on the true map joins Sigma_unc for good and the
+    planner is asked again; otherwise its canonical plan is carried out, and the events of
+    each decision step the DFA. It ends when the DFA accepts or the planner has nothing left.
+    """
+    blocked = unreachable_locations(scenario) if unreachable is None else unreachable
+    dfa = build_dfa(parse(mission.formula))
+    planner = SymbolicPlanner(dfa)
+    q, state, unc = dfa.initial, initial_state(scenario), frozenset[str]()
+    steps: list[MissionStep] = []
+    rounds = (len(dfa.aps) + 1) * (dfa.graph.number_of_nodes() + 1)
+    while not dfa.is_accepting(q) and len(steps) < rounds:
+        subtask = planner.plan(q, unc)
+        if subtask.next is None:
+            break
+        truth = subtask_truth(
+            scenario,
+            mission.predicates,
+            state,
+            subtask.next,
+            subtask.unsafe,
+            unreachable=blocked,
+            search_limit=search_limit,
+        )
+        if truth.status is not Status.FEASIBLE:
+            unc |= {subtask.next}
+            steps.append(MissionStep(q, truth, (), ()))
+            continue
+        start, letters, perceptions = q, [], []
+        for decision in truth.canonical:
+            outcome = apply(scenario, state, decision)
+            assert isinstance(outcome, Applied), "ground-truth plans only use applicable steps"
+            letter = events(mission.predicates, state, outcome.state)
+            q, state = dfa.step(q, letter), outcome.state
+            letters.append(letter)
+            perceptions.append(outcome.perception)
+        steps.append(MissionStep(start, truth, tuple(letters), tuple(perceptions)))
+    return MissionTruth(mission.id, tuple(steps), unc, dfa.is_accepting(q), q, state)

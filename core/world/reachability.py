@@ -17,13 +17,17 @@ from core.world.decisions import Decision
 from core.world.grid import navigation_graph, rasterize, snap
 
 
-def unreachable_locations(scenario: Scenario, *, resolution: float = 0.1) -> frozenset[str]:
-    """Ids of the locations no path reaches from the robot's start on the true map."""
+def unreachable_locations(scenario: Scenario, *, resolution: float | None = None) -> frozenset[str]:
+    """Ids of the locations no path reaches from the robot's start on the true map.
+
+    The grid's cells default to half the robot's radius: fine enough for any gap the robot
+    fits through, as footprints are grown by the radius plus half a cell.
+    """
     grid = rasterize(
         scenario,
         include_unknown_obstacles=True,
         inflate=scenario.robot.radius,
-        resolution=resolution,
+        resolution=scenario.robot.radius / 2 if resolution is None else resolution,
     )
     graph = navigation_graph(grid, unknown_is_free=False)
     start = snap(grid, graph, scenario.robot.position)

@@ -8,10 +8,12 @@ import warnings
 
 import typer
 
+from core.scenario.distributions import DISTRIBUTIONS, Draw, draw
 from core.scenario.loader import OperatorJudgedWarning, load
 from core.scenario.model import Scenario
 from core.scenario.schema import schema_text
 from core.world.decisions import decisions as decision_set
+from core.world.ground_truth import MissionTruth, Status, mission_truth
 
 scenario_app = typer.Typer(
     name="scenario",
@@ -63,3 +65,95 @@ def decisions(file: str = FILE, as_json: bool = JSON) -> None:
 def schema() -> None:
     """Print the JSON Schema of scenario files (checked in as scenarios/scenario.schema.json)."""
     typer.echo(schema_text(), nl=False)
+
+
+@scenario_app.command()
+def missions(
+    file: str = FILE,
+    *,
+    distribution: str = typer.Option(
+        "paper", "--distribution", help=f"One of: {', '.join(DISTRIBUTIONS)}."
+    ),
+    n: int = typer.Option(10, "--n", min=1, help="How many missions to print."),
+    seed: int = typer.Option(0, "--seed", help="Seed; with the index it fixes each sample."),
+    unique_only: bool = typer.Option(
+        False, "--unique-only", help="Keep only missions with a unique feasible plan."
+    ),
+    as_json: bool = JSON,
+) -> None:
+    """Sample missions from a distribution, each with its count of feasible sequences."""
+    drawn = draw(_load(file), distribution, seed, n, unique_only=unique_only)
+    if as_json:
+        typer.echo(json.dumps([_draw_json(d) for d in drawn], indent=2))
+        return
+    for item in drawn:
+        sample, count = item.sample, item.sequences
+        verdict = {0: "infeasible", 1: "unique" if count.unique else "1 sequence, tied plans"}
+        typer.echo(
+            f"{sample.index:4d}  {sample.category.value}/{sample.template}  "
+            f"{verdict.get(count.count, f'{count.count}+ sequences')}  {sample.mission.formula}"
+        )
+        for name, predicate in sample.mission.predicates.items():
+            typer.echo(f"        {name}: {predicate.text}")
+
+
+def _draw_json(item: Draw) -> dict[str, object]:
+    return {
+        "index": item.sample.index,
+        "distribution": item.sample.distribution,
+        "seed": item.sample.seed,
+        "category": item.sample.category.value,
+        "template": item.sample.template,
+        "sequences": item.sequences.count,
+        "unique": item.sequences.unique,
+        "first_sequence": item.sequences.first,
+        "mission": item.sample.mission.model_dump(mode="json"),
+    }
+
+
+@scenario_app.command("ground-truth")
+def ground_truth(
+    file: str = FILE,
+    mission: str = typer.Option(..., "--mission", help="The id of a mission in the file."),
+    as_json: bool = JSON,
+) -> None:
+    """The ground-truth plan of a mission along the symbolic planner's sub-tasks."""
+    scenario = _load(file)
+    spec = scenario.mission(mission)
+    truth = mission_truth(scenario, spec)
+    if as_json:
+        typer.echo(json.dumps(_truth_json(truth), indent=2))
+        return
+    outcome = "accepted" if truth.accepted else "NOT completed"
+    aside = ", ".join(sorted(truth.unc)) or "none"
+    typer.echo(f"Mission {spec.id!r} on {scenario.name!r}: {outcome}; set aside (unc): {aside}.")
+    for step in truth.steps:
+        sub = step.truth
+        unsafe = ", ".join(sorted(sub.unsafe)) or "none"
+        head = f"[{step.dfa_state}] {sub.target} {spec.predicates[sub.target].text!r}"
+        typer.echo(f"{head} (unsafe: {unsafe}): {sub.describe()}")
+        if sub.status is Status.FEASIBLE:
+            for number, decision in enumerate(sub.canonical, 1):
+                typer.echo(f"    {number}. {decision.text}")
+
+
+def _truth_json(truth: MissionTruth) -> dict[str, object]:
+    return {
+        "mission": truth.mission,
+        "accepted": truth.accepted,
+        "unc": sorted(truth.unc),
+        "plan": [d.text for d in truth.plan],
+        "subtasks": [
+            {
+                "dfa_state": step.dfa_state,
+                "target": step.truth.target,
+                "unsafe": sorted(step.truth.unsafe),
+                "status": step.truth.status.value,
+                "length": step.truth.length,
+                "plans": [[d.text for d in plan] for plan in step.truth.plans],
+                "letters": [sorted(letter) for letter in step.letters],
+                "perceptions": list(step.perceptions),
+            }
+            for step in truth.steps
+        ],
+    }

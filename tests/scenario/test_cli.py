@@ -42,10 +42,8 @@ def test_validate_warns_about_operator_judged_predicates(tmp_path: Path) -> None
             "        text: Make the street safe\n",
         )
     )
-    result = subprocess.run(
-        [HERACLES, "scenario", "validate", str(judged)], capture_output=True, text=True, check=False
-    )
-    assert result.returncode == 0
+    result = RUNNER.invoke(app, ["scenario", "validate", str(judged)])
+    assert result.exit_code == 0
     assert "warning:" in result.stderr and "cone_4_to_A.pi1" in result.stderr
 
 
@@ -68,3 +66,38 @@ def test_schema_prints_the_checked_in_schema() -> None:
     result = RUNNER.invoke(app, ["scenario", "schema"])
     checked_in = Path(scenarios.__file__).with_name("scenario.schema.json").read_text()
     assert result.output == checked_in
+
+
+def test_ground_truth_prints_the_papers_city_plan() -> None:
+    result = RUNNER.invoke(app, ["scenario", "ground-truth", "city", "--mission", "example_1"])
+    assert result.exit_code == 0, result.output
+    assert "accepted; set aside (unc): pi1, pi2." in result.output
+    assert "pi1 cannot be completed from this state." in result.output
+    assert "    2. pick up traffic cone 3\n" in result.output
+    data = json.loads(
+        RUNNER.invoke(
+            app, ["scenario", "ground-truth", "city", "--mission", "example_1", "--json"]
+        ).output
+    )
+    assert [s["status"] for s in data["subtasks"]] == [
+        "infeasible",
+        "infeasible",
+        "feasible",
+        "feasible",
+    ]
+    assert data["plan"][4:8] == ["remain idle"] * 3 + ["go to location D"]
+
+
+def test_ground_truth_of_an_unknown_mission_names_the_known_ones() -> None:
+    result = RUNNER.invoke(app, ["scenario", "ground-truth", "city", "--mission", "nope"])
+    assert result.exit_code != 0
+    assert "no mission 'nope'; its missions are: example_1" in str(result.exception)
+
+
+def test_missions_samples_with_uniqueness() -> None:
+    args = ["scenario", "missions", "kitchen", "--distribution", "medium", "--n", "4"]
+    rows = json.loads(RUNNER.invoke(app, [*args, "--seed", "3", "--unique-only", "--json"]).output)
+    assert len(rows) == 4 and all(row["unique"] for row in rows)
+    assert all(row["template"] == "before" for row in rows)
+    text = RUNNER.invoke(app, [*args, "--seed", "3"]).output
+    assert "medium/" in text and "pi1: " in text

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.ltl.ast import atoms
 from core.ltl.parser import parse
-from core.scenario.distributions import DISTRIBUTIONS, Category, sample
+from core.scenario.distributions import DISTRIBUTIONS, Category, draw, sample
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 
@@ -115,3 +115,19 @@ def test_unknown_distribution_lists_the_known_ones() -> None:
         UserError, match="no mission distribution 'tricky'; choose one of paper, easy"
     ):
         sample(KITCHEN, "tricky", 0, 0)
+
+
+def test_draw_reports_sequences_and_can_keep_only_unique_missions() -> None:
+    everything = draw(KITCHEN, "medium", 2, 6)
+    assert [d.sample.index for d in everything] == list(range(6))
+    for d in everything:
+        expected = 1 if d.sample.template == "before" else 2
+        assert d.sequences.count == expected, d.sample.mission.formula
+    unique = draw(KITCHEN, "medium", 2, 3, unique_only=True)
+    assert all(d.sequences.unique and d.sample.template == "before" for d in unique)
+    assert unique[0].sample == sample(KITCHEN, "medium", 2, unique[0].sample.index)
+
+
+def test_draw_says_when_too_few_samples_are_unique() -> None:
+    with pytest.raises(UserError, match=r"Only 0 of 3 samples of 'hard' over 'city'"):
+        draw(CITY, "hard", 0, 1, unique_only=True, max_tries=3)

@@ -136,10 +136,13 @@ def test_every_kitchen_location_is_reachable() -> None:
 
 def test_the_city_cars_box_in_location_c_on_the_true_map_only() -> None:
     city = load("city")
-    location_c = city.location("location_C")
-    prior = rasterize(city, include_unknown_obstacles=False, inflate=city.robot.radius)
-    true = rasterize(city, include_unknown_obstacles=True, inflate=city.robot.radius)
-    start = city.robot.position
+    location_c, start = city.location("location_C"), city.robot.position
+    prior = rasterize(city, include_unknown_obstacles=False, inflate=0.4, resolution=0.2)
+    true = rasterize(city, include_unknown_obstacles=True, inflate=0.4, resolution=0.2)
     assert shortest_path(prior, start, location_c, unknown_is_free=False) is not None
-    assert shortest_path(true, start, location_c, unknown_is_free=False) is None
-    assert shortest_path(true, start, city.location("location_B"), unknown_is_free=False)
+    graph = navigation_graph(true, unknown_is_free=False)
+    assert shortest_path(true, start, location_c, unknown_is_free=False, graph=graph) is None
+    to_b = shortest_path(
+        true, start, city.location("location_B"), unknown_is_free=False, graph=graph
+    )
+    assert to_b is not None and city.location("location_B").contains(to_b[-1])
