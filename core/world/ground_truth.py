@@ -23,7 +23,16 @@ from core.errors import UserError
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
-from core.scenario.model import Mission, Predicate, Scenario
+from core.scenario.model import (
+    At,
+    Condition,
+    Deliver,
+    Holding,
+    Mission,
+    Open,
+    Predicate,
+    Scenario,
+)
 from core.world.decisions import Decision, decisions, idle
 from core.world.reachability import blocked_reason, unreachable_locations
 from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
@@ -106,6 +115,8 @@ def subtask_truth(
             f"The predicate {target!r} has no machine-checkable goal, so it has no ground "
             "truth; give it a goal (deliver, open, at or holding) in the scenario file."
         )
+    if _cut_off(scenario, goal.condition, state, unreachable):
+        return SubTaskTruth(target, unsafe, Status.INFEASIBLE, None, ())
     options = [d for d in decisions(scenario) if blocked_reason(scenario, d, unreachable) is None]
     depth: dict[SymbolicState, int] = {state: 0}
     parents: dict[SymbolicState, list[tuple[SymbolicState, Decision]]] = {state: []}
@@ -142,6 +153,28 @@ def subtask_truth(
     padding = (idle(scenario),) * (scenario.horizon - level)
     padded = tuple(plan + padding for plan in plans)
     return SubTaskTruth(target, unsafe, Status.FEASIBLE, level, padded)
+
+
+def _cut_off(
+    scenario: Scenario, condition: Condition, state: SymbolicState, unreachable: frozenset[str]
+) -> bool:
+    """Whether the goal needs a place the robot can never get to (decided without search).
+
+    Nothing moves an object the robot cannot reach, so one resting at an unreachable place
+    stays there; and no goal at an unreachable place can be brought about.
+    """
+    match condition:
+        case Deliver(object=obj, to=to):
+            place = state.place_of(obj)
+            return to in unreachable or (place is not None and place.location in unreachable)
+        case Holding(object=obj):
+            place = state.place_of(obj)
+            return place is not None and place.location in unreachable
+        case At(location=location):
+            return location in unreachable
+        case Open(container=container):
+            used_from = scenario.container(container).location
+            return container not in state.open and used_from in unreachable
 
 
 def _shortest_plans(

@@ -123,3 +123,23 @@ def test_beyond_the_horizon_is_reported() -> None:
 def test_predicates_without_goal_have_no_ground_truth() -> None:
     with pytest.raises(UserError, match="'tidy' has no machine-checkable goal"):
         subtask_truth(KITCHEN, {"tidy": Predicate(text="Tidy up")}, initial_state(KITCHEN), "tidy")
+
+
+@pytest.mark.parametrize(
+    ("goal", "blocked"),
+    [
+        ({"deliver": {"object": "water_bottle", "to": "location_B"}}, "by_fridge"),
+        ({"deliver": {"object": "apple", "to": "location_A"}}, "location_A"),
+        ({"holding": {"object": "pen"}}, "by_drawer"),
+        ({"at": {"location": "shelf"}}, "shelf"),
+        ({"open": {"container": "fridge"}}, "by_fridge"),
+    ],
+)
+def test_goals_needing_an_unreachable_place_are_infeasible(
+    goal: dict[str, object], blocked: str
+) -> None:
+    predicates = {"p": Predicate(text="p", goal=Goal.model_validate(goal))}
+    state = initial_state(KITCHEN)
+    assert subtask_truth(KITCHEN, predicates, state, "p").status is Status.FEASIBLE
+    cut = subtask_truth(KITCHEN, predicates, state, "p", unreachable=frozenset({blocked}))
+    assert cut.status is Status.INFEASIBLE and cut.plans == ()

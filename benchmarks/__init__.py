@@ -1,0 +1,1 @@
+"""Benchmarks: commands that measure and print figures (medians), never timed assertions."""
