@@ -284,11 +284,6 @@ class Scenario(_Frozen):
         return next((loc.id for loc in self.locations if loc.contains(self.robot.position)), None)
 
     @property
-    def solids(self) -> tuple[Solid, ...]:
-        """Walls, furniture and obstacles (known or not); containers are listed separately."""
-        return (*self.walls, *self.furniture, *self.obstacles)
-
-    @property
     def operator_judged(self) -> tuple[tuple[str, str], ...]:
         """``(mission id, predicate name)`` of every predicate without a goal."""
         return tuple((m.id, name) for m in self.missions for name in m.operator_judged)

@@ -3,9 +3,10 @@
 import itertools
 import math
 
+import networkx as nx
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.scenario.loader import load
@@ -18,6 +19,7 @@ from core.world.grid import (
     navigation_graph,
     rasterize,
     shortest_path,
+    snap,
 )
 
 
@@ -146,3 +148,39 @@ def test_the_city_cars_box_in_location_c_on_the_true_map_only() -> None:
         true, start, city.location("location_B"), unknown_is_free=False, graph=graph
     )
     assert to_b is not None and city.location("location_B").contains(to_b[-1])
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    cells=st.lists(
+        st.lists(st.sampled_from([FREE, FREE, FREE, OCCUPIED, UNKNOWN]), min_size=6, max_size=6),
+        min_size=5,
+        max_size=5,
+    ),
+    start=st.tuples(st.integers(0, 4), st.integers(0, 5)),
+    goal=st.tuples(st.integers(0, 4), st.integers(0, 5)),
+    unknown_is_free=st.booleans(),
+)
+def test_paths_are_connected_traversable_and_shortest(
+    cells: list[list[int]], start: tuple[int, int], goal: tuple[int, int], unknown_is_free: bool
+) -> None:
+    grid = OccupancyGrid(np.array(cells, dtype=np.int8), 0.5, origin=(1.0, -2.0))
+    graph = navigation_graph(grid, unknown_is_free=unknown_is_free)
+    path = shortest_path(
+        grid, grid.centre_of(start), grid.centre_of(goal), unknown_is_free=unknown_is_free
+    )
+    ok = grid.traversable(unknown_is_free=unknown_is_free)
+    origin = snap(grid, graph, grid.centre_of(start))  # the start cell, or the nearest free one
+    reachable = origin is not None and goal in graph and nx.has_path(graph, origin, goal)
+    assert (path is not None) == reachable
+    if path is None:
+        return
+    steps = [grid.cell_of(xy) for xy in path]
+    assert steps[0] == origin and steps[-1] == goal
+    assert all(ok[cell] for cell in steps)
+    for (r0, c0), (r1, c1) in itertools.pairwise(steps):
+        assert max(abs(r1 - r0), abs(c1 - c0)) == 1
+        if r0 != r1 and c0 != c1:
+            assert ok[r0, c1] and ok[r1, c0]
+    length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
+    assert length == pytest.approx(nx.dijkstra_path_length(graph, origin, goal))
