@@ -128,6 +128,11 @@ def _explain(detail: Any) -> str:
     if kind == "extra_forbidden":
         expected = _expected_keys(loc[:-1])
         return f"unknown key {loc[-1]!r}; expected one of: {', '.join(expected)}"
+    if kind == "string_pattern_mismatch":
+        return (
+            "expected an id: a letter or underscore, then letters, digits or underscores "
+            f"(got {given!r})"
+        )
     message = str(detail["msg"]).removeprefix("Value error, ")
     shown = repr(given)
     shown = shown if len(shown) <= 60 else shown[:57] + "..."

@@ -198,3 +198,14 @@ def test_formula_atoms_must_be_the_predicates() -> None:
     message = _error(KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: F pi1 & F pi3"))
     assert "field missions[2].formula: the formula uses 'pi3', which is not one of" in message
     assert "field missions[2].predicates.pi2: the predicate 'pi2' does not occur" in message
+
+
+def test_ids_must_be_identifiers() -> None:
+    message = _error(KITCHEN.replace("{id: tin_can,", "{id: tin can,"))
+    assert "field objects[4].id: expected an id: a letter or underscore" in message
+    assert "(got 'tin can')" in message
+
+
+def test_unknown_skill_lists_the_skills() -> None:
+    message = _error(KITCHEN.replace("skills: [go_to,", "skills: [fly,"))
+    assert "field skills[0]: input should be 'go_to', 'pick_up', 'put_down'" in message
