@@ -27,8 +27,8 @@ class CameraSpec:
     """Intrinsics and mounting of the depth camera.
 
     ``fov_deg`` is the vertical field of view; ``mount_height`` is the optical centre above
-    the floor; ``pitch_deg`` tilts the view down (negative) or up; depth beyond ``far`` is
-    treated as "nothing there".
+    the floor, ``forward_offset`` ahead of the robot's centre (outside its body); ``pitch_deg``
+    tilts the view down (negative) or up; depth beyond ``far`` is treated as "nothing there".
     """
 
     width: int = 128
@@ -38,6 +38,7 @@ class CameraSpec:
     far: float = 6.0
     mount_height: float = 0.6
     pitch_deg: float = -12.0
+    forward_offset: float = 0.0
 
     def __post_init__(self) -> None:
         if self.width <= 0 or self.height <= 0:
@@ -82,7 +83,14 @@ def mounted_pose(x: float, y: float, yaw: float, spec: CameraSpec) -> CameraPose
     up = np.array(
         [-math.cos(yaw) * math.sin(pitch), -math.sin(yaw) * math.sin(pitch), math.cos(pitch)]
     )
-    return CameraPose(np.array([x, y, spec.mount_height]), forward, up)
+    eye = np.array(
+        [
+            x + spec.forward_offset * math.cos(yaw),
+            y + spec.forward_offset * math.sin(yaw),
+            spec.mount_height,
+        ]
+    )
+    return CameraPose(eye, forward, up)
 
 
 @dataclass(frozen=True, eq=False)
