@@ -438,7 +438,7 @@ def _slots(region: Region, count: int) -> list[XY]:
     (x, y), (width, depth) = region.centre, region.size
     along_x = width >= depth
     length = width if along_x else depth
-    step = min(_SLOT * 1.5, length / (count + 1))
+    step = min(0.6, length / (count + 1))
     offsets = [(i - (count - 1) / 2) * step for i in range(count)]
     return [(x + o, y) if along_x else (x, y + o) for o in offsets]
 

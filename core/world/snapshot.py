@@ -134,13 +134,13 @@ def _draw_obstacles(axes: Any, picture: WorldPicture) -> None:
     for obstacle in picture.scenario.obstacles:
         if obstacle.known:
             style: dict[str, Any] = {"edgecolor": "#333", "ls": "-", "lw": 1.8}
-            tag = "known"
+            tag, ink = "known", "white"
         elif obstacle.id in picture.discovered:
             style = {"edgecolor": _FOUND_RGB, "ls": "--", "lw": 2.0}
-            tag = "found"
+            tag, ink = "found", _FOUND_RGB
         else:
             style = {"edgecolor": _HIDDEN_RGB, "ls": ":", "lw": 1.8}
-            tag = "unknown"
+            tag, ink = "unknown", "#d6604d"
         _box(axes, obstacle, fill=False, zorder=4, **style)
         axes.text(
             *obstacle.centre,
@@ -148,7 +148,7 @@ def _draw_obstacles(axes: Any, picture: WorldPicture) -> None:
             ha="center",
             va="center",
             fontsize=7,
-            color=style["edgecolor"],
+            color=ink,
             zorder=6,
         )
 
@@ -163,15 +163,19 @@ def _draw_path(axes: Any, path: tuple[XY, ...]) -> None:
 
 def _draw_objects(axes: Any, picture: WorldPicture) -> None:
     names = {obj.id: obj for obj in picture.scenario.objects}
-    for oid, (x, y) in picture.objects.items():
-        if oid == picture.held:
-            continue
+    resting = sorted(
+        ((oid, xy) for oid, xy in picture.objects.items() if oid != picture.held),
+        key=lambda item: item[1],
+    )
+    for index, (oid, (x, y)) in enumerate(resting):
+        # Neighbours' labels alternate below and above, so that they do not overlap.
+        crowd = sum(math.dist((x, y), xy) < 1.5 for _, xy in resting[:index])
         rgba = shape_of(names[oid]).rgba
         axes.plot(x, y, marker="o", ms=8, mfc=rgba[:3], mec="black", mew=0.8, zorder=7)
         axes.annotate(
             names[oid].name,
             (x, y),
-            xytext=(4, -10),
+            xytext=(4, -11 if crowd % 2 == 0 else 5),
             textcoords="offset points",
             fontsize=7,
             zorder=7,

@@ -14,6 +14,7 @@ import typer
 from core import __version__
 from core.errors import UserError
 from heracles_tui.cli.scenario import scenario_app
+from heracles_tui.cli.world import world
 
 app = typer.Typer(
     name="heracles",
@@ -40,6 +41,7 @@ def _root(
 
 
 app.add_typer(scenario_app)
+app.command()(world)
 
 
 def main() -> None:

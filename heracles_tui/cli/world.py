@@ -1,0 +1,46 @@
+"""``heracles world``: build a scenario's physical world and picture the robot's map of it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from core.errors import UserError
+from core.scenario.loader import load
+from core.world.grid import FREE, OCCUPIED, UNKNOWN
+from core.world.physical import Blocked, PhysicalWorld
+from core.world.snapshot import draw_png
+
+SCENARIO = typer.Argument(
+    ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
+)
+SNAPSHOT = typer.Option(
+    ..., "--snapshot", help="Write a top-down PNG of the world and the robot's map here."
+)
+EXPLORE = typer.Option(False, "--explore", help="Drive to every location first, so the map grows.")
+
+
+def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = EXPLORE) -> None:
+    """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
+    if not snapshot.parent.is_dir():
+        raise UserError(
+            f"Cannot write the snapshot {str(snapshot)!r}: the folder {str(snapshot.parent)!r} "
+            "does not exist; create it or choose another path."
+        )
+    with PhysicalWorld(load(scenario)) as physical:
+        if explore:
+            for location, result in physical.explore():
+                verdict = f"blocked: {result.reason}" if isinstance(result, Blocked) else "reached"
+                typer.echo(f"go to {location}: {verdict}")
+        picture = physical.picture()
+    draw_png(picture, snapshot)
+    cells = picture.grid.cells
+    share = {name: 100.0 * float((cells == value).mean()) for name, value in _STATES.items()}
+    typer.echo(
+        f"wrote {snapshot}: {picture.scans} depth scans; map "
+        + ", ".join(f"{value:.0f}% {name}" for name, value in share.items())
+    )
+
+
+_STATES = {"free": FREE, "occupied": OCCUPIED, "unknown": UNKNOWN}
