@@ -28,6 +28,8 @@ def inflate(grid: OccupancyGrid, radius: float) -> OccupancyGrid:
     rows, cols = occupied.shape
     for d_row in range(-span, span + 1):
         for d_col in range(-span, span + 1):
+            if abs(d_row) >= rows or abs(d_col) >= cols:
+                continue
             if (d_row or d_col) and math.hypot(d_row, d_col) <= reach:
                 src = occupied[
                     max(0, -d_row) : rows - max(0, d_row), max(0, -d_col) : cols - max(0, d_col)
