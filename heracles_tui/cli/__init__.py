@@ -17,6 +17,7 @@ from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
+from heracles_tui.cli.world import world
 
 app = typer.Typer(
     name="heracles",
@@ -46,6 +47,7 @@ app.add_typer(scenario_app)
 app.add_typer(ltl_app)
 app.add_typer(bench_app)
 app.command("demo")(demo)
+app.command()(world)
 
 
 def main() -> None:
