@@ -1,0 +1,423 @@
+"""Back end 1: a local causal language model run by transformers on torch.
+
+The default is the embedded SmolLM2 GGUF file (:mod:`core.llm.embedded`); ``model_path`` may be
+any local Hugging Face model directory or GGUF file. Nothing is fetched from the hub: the
+process runs with ``HF_HUB_OFFLINE=1`` and every load is ``local_files_only``. It runs on CUDA
+when torch sees a GPU and on the CPU otherwise.
+
+Cached sessions keep the key/value cache of the prompt so far. Scoring a decision forwards
+the options' tokens once, in a single packed pass over a token trie: options that share a
+first few tokens ("pick up the ...") share those positions, every position attends to the
+whole cached prompt and to its own ancestors in the trie only (a 4-D attention mask) and has
+the position id it would have in ``prompt + option``. So the pass computes exactly what one
+full forward per option computes, with each prompt token encoded once per sub-task and each
+shared option prefix once per decision.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from core.errors import UserError
+from core.llm import embedded, weights_cache
+from core.llm.scorer import ScoringBackend, ScoringSession
+
+
+@dataclass(frozen=True)
+class TokenLogprob:
+    """One token of a text: its characters, where they start, and log P(token | tokens before).
+
+    ``logprob`` is ``None`` for the first token, which has no context.
+    """
+
+    text: str
+    offset: int
+    logprob: float | None
+
+
+def common_prefix_length(left: Sequence[int], right: Sequence[int]) -> int:
+    """Number of leading tokens two token sequences share."""
+    count = 0
+    for a, b in zip(left, right, strict=False):
+        if a != b:
+            break
+        count += 1
+    return count
+
+
+class TransformersBackend(ScoringBackend):
+    """A local model scored with transformers; see the module docstring."""
+
+    def __init__(
+        self,
+        model_path: Path | None = None,
+        *,
+        device: str | None = None,
+        threads: int | None = None,
+        cache_root: Path | None = None,
+    ) -> None:
+        """Remember what to load; nothing is read until :meth:`load`.
+
+        ``model_path`` is ``None`` for the embedded model. ``device`` defaults to ``"cuda"``
+        when available, else ``"cpu"``; ``threads`` sets torch's CPU threads; ``cache_root``
+        overrides where dequantised GGUF weights are kept.
+        """
+        self._path = model_path
+        self._device_name = device
+        self._threads = threads
+        self._cache_root = cache_root
+        self._model: Any = None
+        self._tokenizer: Any = None
+        self._device = torch.device("cpu")
+        self._load_seconds: float | None = None
+        self._origin = ""
+
+    @property
+    def model(self) -> str:
+        """The embedded model's name or the given path."""
+        return embedded.NAME if self._path is None else str(self._path)
+
+    @property
+    def load_seconds(self) -> float | None:
+        """Seconds the load took, or ``None`` before loading."""
+        return self._load_seconds
+
+    @property
+    def origin(self) -> str:
+        """Where the weights came from: ``"gguf"``, ``"cache"`` or ``"directory"``."""
+        return self._origin
+
+    @property
+    def device(self) -> str:
+        """The torch device the model runs on."""
+        return str(self._device)
+
+    def load(self) -> None:
+        """Read the weights and tokenizer (from the safetensors cache when it has them)."""
+        if self._model is not None:
+            return
+        start = time.perf_counter()
+        path = embedded.embedded_model_path() if self._path is None else self._path
+        os.environ["HF_HUB_OFFLINE"] = "1"
+        os.environ.setdefault("TRANSFORMERS_VERBOSITY", "error")
+        if self._threads is not None:
+            torch.set_num_threads(self._threads)
+        self._device = torch.device(
+            self._device_name or ("cuda" if torch.cuda.is_available() else "cpu")
+        )
+        if path.is_file() and path.suffix == ".gguf":
+            model, tokenizer = self._load_gguf(path)
+        elif path.is_dir():
+            model, tokenizer = _load_pretrained(path, {}, self._device)
+            self._origin = "directory"
+        else:
+            raise UserError(
+                f"The model path {path} is neither a .gguf file nor a directory. Pass --model "
+                "with a local Hugging Face model directory (config.json and weights) or a "
+                ".gguf file."
+            )
+        model.eval()
+        self._model, self._tokenizer = model, tokenizer
+        self._load_seconds = time.perf_counter() - start
+
+    def _load_gguf(self, path: Path) -> tuple[Any, Any]:
+        entry = weights_cache.entry_for(path, self._cache_root)
+        if weights_cache.is_complete(entry):
+            self._origin = "cache"
+            return _load_pretrained(entry, {}, self._device)
+        self._origin = "gguf"
+        model, tokenizer = _load_pretrained(path.parent, {"gguf_file": path.name}, self._device)
+        _save_entry(entry, model, tokenizer)
+        return model, tokenizer
+
+    def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
+        """A cached session (default) or the naive reference session on ``prompt``."""
+        if not prompt:
+            raise UserError("The prompt is empty; scoring needs some context before the options.")
+        if cached:
+            return _CachedSession(self, prompt)
+        return _NaiveSession(self, prompt)
+
+    def encode(self, text: str) -> list[int]:
+        """Token ids of ``text`` as the model sees it (with its special tokens, if any)."""
+        self._require_loaded()
+        ids: list[int] = self._tokenizer(text)["input_ids"]
+        return ids
+
+    def forward(self, ids: Sequence[int], **kwargs: Any) -> torch.Tensor:
+        """Log-softmax over the vocabulary at each position of one forward pass over ``ids``.
+
+        Extra keyword arguments go to the model (``cache``, ``attention_mask``,
+        ``position_ids``, ``logits_to_keep``); the result has shape ``(positions, vocab)``.
+        """
+        self._require_loaded()
+        inputs = torch.tensor([list(ids)], dtype=torch.long, device=self._device)
+        moved = {
+            key: value.to(self._device) if isinstance(value, torch.Tensor) else value
+            for key, value in kwargs.items()
+        }
+        with torch.inference_mode():
+            logits = self._model(input_ids=inputs, use_cache="cache" in kwargs, **moved).logits
+            return torch.log_softmax(logits[0].float(), dim=-1)
+
+    def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
+        """Every token of ``text`` with its character offset and log-probability (one pass)."""
+        ids = self.encode(text)
+        if not ids:
+            return ()
+        logprobs = self.forward(ids)
+        tokens: list[TokenLogprob] = []
+        decoded = ""
+        for index, token_id in enumerate(ids):
+            upto = self._tokenizer.decode(ids[: index + 1])
+            piece = upto[len(decoded) :]
+            value = None if index == 0 else float(logprobs[index - 1, token_id])
+            tokens.append(TokenLogprob(text=piece, offset=len(decoded), logprob=value))
+            decoded = upto
+        return tuple(tokens)
+
+    def next_token(self, text: str) -> str:
+        """The most likely next token after ``text`` (greedy), as text."""
+        ids = self.encode(text)
+        logprobs = self.forward(ids, logits_to_keep=1)
+        decoded: str = self._tokenizer.decode([int(logprobs[-1].argmax())])
+        return decoded
+
+    def _require_loaded(self) -> None:
+        if self._model is None:
+            raise RuntimeError("TransformersBackend.load() must be called before scoring.")
+
+
+def _load_pretrained(source: Path, extra: dict[str, str], device: torch.device) -> tuple[Any, Any]:
+    from transformers import AutoModelForCausalLM, AutoTokenizer
+
+    dtype = torch.float32 if device.type == "cpu" else "auto"
+    try:
+        tokenizer = AutoTokenizer.from_pretrained(str(source), local_files_only=True, **extra)
+        model: Any = AutoModelForCausalLM.from_pretrained(
+            str(source), local_files_only=True, dtype=dtype, attn_implementation="sdpa", **extra
+        )
+    except (OSError, ValueError, KeyError) as error:
+        raise UserError(
+            f"Could not load a model from {source / extra.get('gguf_file', '')}: {error}. Pass "
+            "--model with a local Hugging Face model directory (config.json and weights) or a "
+            ".gguf file; nothing is downloaded."
+        ) from error
+    return model.to(device), tokenizer
+
+
+def _save_entry(entry: Path, model: Any, tokenizer: Any) -> None:
+    """Write the dequantised model to the cache; a cache that cannot be written is skipped.
+
+    transformers refuses ``save_pretrained`` on a model loaded from GGUF, so the weights are
+    written with safetensors (shared tensors once) and the config without its GGUF
+    quantisation entry.
+    """
+    from safetensors.torch import save_model
+
+    config = copy.deepcopy(model.config)
+    if hasattr(config, "quantization_config"):
+        del config.quantization_config
+    try:
+        entry.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=entry.name + ".", dir=entry.parent))
+    except OSError:
+        return
+    try:
+        config.save_pretrained(str(staging))
+        save_model(model, str(staging / "model.safetensors"))
+        tokenizer.save_pretrained(str(staging))
+        (staging / weights_cache.COMPLETE_MARKER).write_text("ok\n")
+        if entry.exists():
+            shutil.rmtree(entry)
+        staging.rename(entry)
+    except (OSError, ValueError):
+        shutil.rmtree(staging, ignore_errors=True)
+
+
+class _NaiveSession(ScoringSession):
+    """The reference: one full forward pass per continuation, nothing reused."""
+
+    def __init__(self, backend: TransformersBackend, prompt: str) -> None:
+        self._backend = backend
+        self._text = prompt
+        self._forwarded = 0
+
+    @property
+    def model(self) -> str:
+        return self._backend.model
+
+    @property
+    def text(self) -> str:
+        return self._text
+
+    @property
+    def tokens_forwarded(self) -> int:
+        return self._forwarded
+
+    def extend(self, text: str) -> None:
+        self._text += text
+
+    def continuation_logprobs(
+        self, continuations: Sequence[str], *, suffix: str = ""
+    ) -> tuple[tuple[float, ...], ...]:
+        context = self._text + suffix
+        context_ids = self._backend.encode(context)
+        return tuple(self._one(context_ids, context + c) for c in continuations)
+
+    def _one(self, context_ids: list[int], full: str) -> tuple[float, ...]:
+        ids = self._backend.encode(full)
+        start = common_prefix_length(context_ids, ids)
+        if start == 0:
+            raise UserError("The prompt is too short to score options after it; add context.")
+        logprobs = self._backend.forward(ids)
+        self._forwarded += len(ids)
+        return tuple(float(logprobs[i - 1, ids[i]]) for i in range(start, len(ids)))
+
+
+class _CachedSession(ScoringSession):
+    """Keeps the key/value cache of the prompt; scores options in one packed trie pass."""
+
+    def __init__(self, backend: TransformersBackend, prompt: str) -> None:
+        from transformers import DynamicCache
+
+        self._backend = backend
+        self._new_cache = DynamicCache
+        self._cache: Any = DynamicCache()
+        self._ids: list[int] = []
+        self._last = torch.empty(0)
+        self._text = ""
+        self._forwarded = 0
+        self._advance(prompt)
+
+    @property
+    def model(self) -> str:
+        return self._backend.model
+
+    @property
+    def text(self) -> str:
+        return self._text
+
+    @property
+    def tokens_forwarded(self) -> int:
+        return self._forwarded
+
+    def extend(self, text: str) -> None:
+        self._advance(self._text + text)
+
+    def _advance(self, text: str) -> None:
+        """Make the cache hold ``tokenize(text)``, re-encoding only what changed."""
+        ids = self._backend.encode(text)
+        if not ids:
+            raise UserError("The prompt is empty; scoring needs some context before the options.")
+        keep = min(common_prefix_length(self._ids, ids), len(ids) - 1)
+        self._truncate(keep)
+        new = ids[keep:]
+        self._last = self._backend.forward(new, cache=self._cache, logits_to_keep=1)[-1]
+        self._forwarded += len(new)
+        self._ids, self._text = ids, text
+
+    def _truncate(self, length: int) -> None:
+        if length == 0:
+            self._cache = self._new_cache()
+        elif length < len(self._ids):
+            self._cache.crop(length - len(self._ids))
+
+    def continuation_logprobs(
+        self, continuations: Sequence[str], *, suffix: str = ""
+    ) -> tuple[tuple[float, ...], ...]:
+        saved_ids, saved_last, saved_text = self._ids, self._last, self._text
+        if suffix:
+            self._advance(saved_text + suffix)
+        try:
+            return self._score(self._text, continuations)
+        finally:
+            if suffix:
+                self._restore(saved_ids, saved_last, saved_text)
+
+    def _restore(self, ids: list[int], last: torch.Tensor, text: str) -> None:
+        if common_prefix_length(self._ids, ids) == len(ids):
+            self._truncate(len(ids))
+            self._ids, self._last, self._text = ids, last, text
+        else:
+            self._advance(text)
+
+    def _score(self, context: str, continuations: Sequence[str]) -> tuple[tuple[float, ...], ...]:
+        context_ids = self._ids
+        suffixes: list[list[int] | None] = []
+        for continuation in continuations:
+            ids = self._backend.encode(context + continuation)
+            aligned = common_prefix_length(context_ids, ids) == len(context_ids)
+            suffixes.append(ids[len(context_ids) :] if aligned else None)
+        trie = _Trie([s for s in suffixes if s is not None])
+        node_logprobs = self._forward_trie(trie) if trie.tokens else torch.empty(0)
+        naive = _NaiveSession(self._backend, context)
+        results: list[tuple[float, ...]] = []
+        for continuation, tokens in zip(continuations, suffixes, strict=True):
+            if tokens is None:
+                results.append(naive.continuation_logprobs([continuation])[0])
+                continue
+            values = [float(self._last[tokens[0]])]
+            values.extend(
+                float(node_logprobs[trie.index(tokens[:k]), tokens[k]])
+                for k in range(1, len(tokens))
+            )
+            results.append(tuple(values))
+        self._forwarded += naive.tokens_forwarded
+        return tuple(results)
+
+    def _forward_trie(self, trie: _Trie) -> torch.Tensor:
+        prompt_length = len(self._ids)
+        size = len(trie.tokens)
+        ancestry = torch.zeros(size, size, dtype=torch.bool)
+        for node, parent in enumerate(trie.parents):
+            if parent is not None:
+                ancestry[node] = ancestry[parent]
+            ancestry[node, node] = True
+        visible = torch.ones(size, prompt_length, dtype=torch.bool)
+        mask = torch.cat([visible, ancestry], dim=1)[None, None]
+        positions = torch.tensor([[prompt_length + d - 1 for d in trie.depths]], dtype=torch.long)
+        try:
+            return self._backend.forward(
+                trie.tokens, cache=self._cache, attention_mask=mask, position_ids=positions
+            )
+        finally:
+            self._cache.crop(-size)
+            self._forwarded += size
+
+
+class _Trie:
+    """The proper, non-empty prefixes of token sequences, each once, parents before children.
+
+    Node ``i`` is the sequence ending in ``tokens[i]``; its logits predict the next token of
+    every option that continues that prefix.
+    """
+
+    def __init__(self, sequences: Sequence[Sequence[int]]) -> None:
+        self.tokens: list[int] = []
+        self.parents: list[int | None] = []
+        self.depths: list[int] = []
+        self._index: dict[tuple[int, ...], int] = {}
+        for sequence in sequences:
+            for depth in range(1, len(sequence)):
+                key = tuple(sequence[:depth])
+                if key in self._index:
+                    continue
+                self._index[key] = len(self.tokens)
+                self.tokens.append(sequence[depth - 1])
+                self.parents.append(self._index.get(key[:-1]))
+                self.depths.append(depth)
+
+    def index(self, prefix: Sequence[int]) -> int:
+        """Node of a proper prefix of one of the sequences."""
+        return self._index[tuple(prefix)]
