@@ -116,8 +116,9 @@ class OracleHelp(HelpProvider):
             request.subtask,
             request.unsafe,
             unreachable=self._unreachable,
+            past_horizon=False,
         )
-        if truth.status is Status.INFEASIBLE or truth.status is Status.SEARCH_LIMIT:
+        if truth.status in (Status.INFEASIBLE, Status.UNDECIDED):
             return frozenset()
         if truth.length is None or truth.length > request.remaining_steps:
             return frozenset()
