@@ -5,10 +5,19 @@ From a DFA state the planner proposes an atom whose letter moves the DFA strictl
 the accepting sink, where distance counts single-atom letters (reading ``{}`` is no
 progress), and names the unsafe atoms, whose letter alone leads to a state from which
 acceptance is unreachable by any word. Atoms in ``unc`` (sub-tasks the LLM or the world could
-not do) are never proposed and their letters do not count in distances.
+not do now) are never proposed. Atoms in ``impossible`` (a subset: sub-tasks the world rules
+out for good) also do not count in distances; by default every ``unc`` atom is impossible.
 
-Everything depends only on the DFA and ``unc``, so the answers for every state are computed
-once per ``unc`` set (a backward breadth-first search over single-atom letters) and cached:
+The distinction matters for halts. Progress is measured avoiding every ``unc`` atom when the
+mission can still be accomplished that way (in ``F a | (F b & F c)`` with ``a`` halted, ``b``
+is progress); when it cannot, by paths that may use halted atoms later: in ``F a & F b``
+with ``a`` halted (the LLM was unsure how to do it now), ``b`` still brings the mission
+closer and ``a`` can be tried again afterwards. Only an ``a`` that the world blocks makes
+that mission infeasible. This is the reactive planner's rule of removing the one
+infeasible transition, not the atom everywhere.
+
+Everything depends only on the DFA and the two sets, so the answers for every state are
+computed once per pair (a backward breadth-first search over single-atom letters) and cached:
 a query is two dictionary look-ups.
 """
 
@@ -49,16 +58,25 @@ class SymbolicPlanner:
             for state in dfa.states
         }
         self._unsafe = self._dead_ends()
-        self._answers: dict[frozenset[str], dict[str, SubTask]] = {}
+        self._answers: dict[tuple[frozenset[str], frozenset[str]], dict[str, SubTask]] = {}
 
-    def plan(self, state: str, unc: frozenset[str] = frozenset()) -> SubTask:
+    def plan(
+        self,
+        state: str,
+        unc: frozenset[str] = frozenset(),
+        *,
+        impossible: frozenset[str] | None = None,
+    ) -> SubTask:
         """The next sub-task from ``state`` when the atoms in ``unc`` may not be proposed.
 
+        ``impossible`` (default: all of ``unc``) are the atoms no future path may use.
         Raises ``KeyError`` for a state that is not in the DFA.
         """
-        answers = self._answers.get(unc)
+        excluded = unc if impossible is None else impossible
+        key = (unc | excluded, excluded)
+        answers = self._answers.get(key)
         if answers is None:
-            answers = self._answers[unc] = self._answer_all(unc)
+            answers = self._answers[key] = self._answer_all(*key)
         return answers[state]
 
     def _dead_ends(self) -> dict[str, frozenset[str]]:
@@ -88,18 +106,24 @@ class SymbolicPlanner:
                     queue.append(earlier)
         return distance
 
-    def _answer_all(self, unc: frozenset[str]) -> dict[str, SubTask]:
-        distance = self._distances(unc)
+    def _answer_all(self, unc: frozenset[str], impossible: frozenset[str]) -> dict[str, SubTask]:
+        avoiding = self._distances(unc)
+        possible = self._distances(impossible)
         answers = {}
         for state, after in self._after.items():
+            # Progress without the unc atoms if the mission can still be done so, else
+            # progress that uses them later (halted sub-tasks may be retried).
+            distance = avoiding if state in avoiding else possible
             here = distance.get(state)
             candidates: tuple[str, ...] = ()
             if here:
-                candidates = tuple(
-                    atom
+                closer = {
+                    atom: distance[target]
                     for atom, target in after.items()
-                    if atom not in unc and distance.get(target) == here - 1
-                )
+                    if atom not in unc and distance.get(target, here) < here
+                }
+                best = min(closer.values(), default=None)
+                candidates = tuple(atom for atom, d in closer.items() if d == best)
             answers[state] = SubTask(
                 next=candidates[0] if candidates else None,
                 unsafe=self._unsafe[state],

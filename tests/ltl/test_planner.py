@@ -122,3 +122,21 @@ def test_the_answer_is_the_shortest_single_atom_path(f: Formula, data: st.DataOb
             for atom in dfa.aps
             if not any(nx.has_path(dfa.graph, after[atom], goal) for goal in dfa.accepting)
         }
+
+
+def test_a_halted_atom_is_skipped_now_but_may_be_used_later() -> None:
+    planner = SymbolicPlanner(build_dfa(formula("F a & F b")))
+    start = planner.dfa.initial
+    assert planner.plan(start, frozenset({"a"})).next is None
+    halted = planner.plan(start, frozenset({"a"}), impossible=frozenset())
+    assert (halted.next, halted.candidates, halted.distance) == ("b", ("b",), 2)
+    blocked = planner.plan(start, frozenset({"a"}), impossible=frozenset({"a"}))
+    assert blocked.next is None and blocked.distance is None
+
+
+def test_without_a_shortest_first_step_the_best_allowed_progress_is_proposed() -> None:
+    # From the start a alone finishes; with a halted, b or c is still progress.
+    planner = SymbolicPlanner(build_dfa(formula("F a | (F b & F c)")))
+    start = planner.dfa.initial
+    halted = planner.plan(start, frozenset({"a"}), impossible=frozenset())
+    assert halted.distance == 2 and halted.candidates == ("b", "c")

@@ -1,0 +1,208 @@
+"""Algorithm 1 end to end on the symbolic world, with a scripted LLM and the oracle."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from core.conformal import Calibration
+from core.events import (
+    ActionBlocked,
+    ActionExecuted,
+    Event,
+    HelpAnswered,
+    HelpRequested,
+    MissionEnded,
+    SubtaskAssigned,
+    UncChanged,
+    UncReason,
+)
+from core.help import HelpProvider, NoHelp, OracleHelp
+from core.ltl.dfa import build_dfa
+from core.ltl.natural import to_english
+from core.ltl.parser import parse
+from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.runner import Mission, Run, Setup
+from core.scenario.loader import load
+from core.scenario.model import Predicate, Scenario
+from core.world.decisions import decisions
+from core.world.executor import SymbolicExecutor
+from tests.planner.scripted import Script, ScriptedBackend
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+CALIBRATED = Calibration(alpha=0.1, nonconformity=(0.7,), q_bar=0.7)
+"""Threshold 0.3: a confident option (p ~ 0.97) stands alone, two torn ones both enter."""
+
+
+@pytest.fixture(scope="module")
+def city() -> Scenario:
+    return load(SCENARIOS / "city.yaml")
+
+
+@pytest.fixture(scope="module")
+def kitchen() -> Scenario:
+    return load(SCENARIOS / "kitchen.yaml")
+
+
+def _run(
+    scenario: Scenario,
+    formula: str,
+    predicates: dict[str, Predicate],
+    script: Script,
+    *,
+    helper: HelpProvider | None = None,
+    calibration: Calibration | None = CALIBRATED,
+    whole: bool = False,
+) -> list[Event]:
+    options = decisions(scenario)
+    executor = SymbolicExecutor(scenario)
+    parsed = parse(formula)
+    setup = Setup(
+        mission=Mission(
+            build_dfa(parsed),
+            predicates,
+            scenario.horizon,
+            to_english(parsed, {n: p.text for n, p in predicates.items()}),
+        ),
+        options=options,
+        option_texts=tuple(option_text(d) for d in options),
+        executor=executor,
+        prompter=PromptBuilder(scenario, predicates, options, load_templates()),
+        scorer=ScriptedBackend(script),
+        helper=helper or OracleHelp(scenario, predicates, options, executor.unreachable),
+        calibration=calibration,
+    )
+    run = Run(setup)
+    return list(run.whole_mission() if whole else run.heracles())
+
+
+def _of(events: list[Event], kind: type) -> list:
+    return [e for e in events if isinstance(e, kind)]
+
+
+CONE_3 = [["go to location B"], ["pick up traffic cone 3"], ["go to location A"], ["put down"]]
+HYDRANT_1 = [["go to location D"], ["pick up fire hydrant 1"], ["go to location B"], ["put down"]]
+
+
+def test_paper_example_blocked_cones_go_to_sigma_unc_and_cone_3_rescues(city: Scenario) -> None:
+    mission = city.mission("example_1")
+    script = {
+        "Deliver traffic cone 1 to location A": [["go to location C"]],
+        "Deliver traffic cone 2 to location A": [["go to location C"]],
+        "Deliver traffic cone 3 to location A": CONE_3,
+        "Deliver fire hydrant 1 to location B": HYDRANT_1,
+    }
+    events = _run(city, mission.formula, dict(mission.predicates), script)
+    assert [e.next for e in _of(events, SubtaskAssigned)] == ["pi1", "pi2", "pi3", "pi4"]
+    assert _of(events, SubtaskAssigned)[0].unsafe == frozenset({"pi4"})
+    assert [e.text for e in _of(events, ActionBlocked)] == ["go to location C"] * 2
+    assert [(e.atom, e.reason, e.added) for e in _of(events, UncChanged)] == [
+        ("pi1", UncReason.BLOCKED, True),
+        ("pi2", UncReason.BLOCKED, True),
+    ]
+    executed = [e.text for e in _of(events, ActionExecuted)]
+    assert (
+        executed
+        == [s[0] for s in CONE_3]
+        + ["remain idle"] * 3
+        + [s[0] for s in HYDRANT_1]
+        + ["remain idle"] * 3
+    )
+    assert _of(events, HelpRequested) == []
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.steps == 14
+
+
+def test_halted_subtask_leaves_sigma_unc_after_another_completes(kitchen: Scenario) -> None:
+    predicates = dict(kitchen.mission("coke_before_apple").predicates)
+    apple = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
+    coke = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+    torn = [["go to the shelf", "go to the counter"]]  # the ground truth is not among them
+    script = {
+        "Deliver the apple to location A": torn + apple,
+        "Deliver Coke can 2 to location A": coke,
+    }
+    events = _run(kitchen, "F pi1 & F pi2", predicates, script)
+    assert [e.next for e in _of(events, SubtaskAssigned)] == ["pi1", "pi2", "pi1"]
+    assert [e.decision for e in _of(events, HelpAnswered)] == [None]
+    assert [(e.atom, e.reason, e.added) for e in _of(events, UncChanged)] == [
+        ("pi1", UncReason.HALT, True),
+        ("pi1", UncReason.HALT, False),
+    ]
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.help_requests == 1
+
+
+def test_oracle_help_picks_the_ground_truth_from_a_torn_set(kitchen: Scenario) -> None:
+    mission = kitchen.mission("water_bottle_to_B")
+    script = {
+        "Deliver the water bottle to location B": [
+            ["go to the fridge", "go to location B"],
+            ["open the fridge"],
+            ["pick up the water bottle"],
+            ["go to location B"],
+            ["put down"],
+        ]
+    }
+    events = _run(kitchen, mission.formula, dict(mission.predicates), script)
+    answers = _of(events, HelpAnswered)
+    assert len(answers) == 1 and answers[0].who == "oracle"
+    assert _of(events, ActionExecuted)[0].text == "go to the fridge"
+    assert events[-1].success  # type: ignore[attr-defined]
+
+
+def test_no_subtask_left_is_a_failure_that_says_why(city: Scenario) -> None:
+    mission = city.mission("example_1")
+    script = {f"Deliver traffic cone {i} to location A": [["go to location C"]] for i in (1, 2)} | {
+        "Deliver traffic cone 3 to location A": [["go to the depot", "go to location D"]]
+    }
+    events = _run(city, mission.formula, dict(mission.predicates), script)
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and not end.success
+    assert "Sigma_unc holds pi1 (blocked), pi2 (blocked), pi3 (halt)" in end.reason
+
+
+def test_completing_an_unsafe_predicate_fails_at_once(kitchen: Scenario) -> None:
+    predicates = dict(kitchen.mission("coke_before_apple").predicates)
+    apple = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
+    events = _run(
+        kitchen,
+        "F pi1 & (!pi1 U pi2)",
+        predicates,
+        {"Deliver Coke can 2 to location A": apple},
+        helper=NoHelp(),
+        calibration=None,
+    )
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and not end.success
+    assert "made the mission impossible" in end.reason and end.steps == 4
+
+
+def test_a_subtask_without_progress_in_t_steps_fails(kitchen: Scenario) -> None:
+    mission = kitchen.mission("apple_to_A")
+    events = _run(
+        kitchen, mission.formula, dict(mission.predicates), {}, helper=NoHelp(), calibration=None
+    )
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and not end.success and end.steps == 7
+    assert "not accomplished in 7 steps" in end.reason
+
+
+def test_whole_mission_baseline_runs_on_the_english_mission(kitchen: Scenario) -> None:
+    predicates = dict(kitchen.mission("coke_before_apple").predicates)
+    english = to_english(parse("F pi1 & (!pi1 U pi2)"), {n: p.text for n, p in predicates.items()})
+    coke = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+    apple = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
+    events = _run(
+        kitchen,
+        "F pi1 & (!pi1 U pi2)",
+        predicates,
+        {english.rstrip("."): coke + apple},
+        helper=NoHelp(),
+        calibration=None,
+        whole=True,
+    )
+    assert _of(events, SubtaskAssigned) == []
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.steps == 8
