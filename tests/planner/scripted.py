@@ -23,6 +23,8 @@ class ScriptedBackend(ScoringBackend):
         self.script = script
         self.sessions: list[ScriptedSession] = []
         self.calls: dict[str, int] = {}
+        self.scored_prompts: list[str] = []
+        """The prompt of every scoring call, in order."""
 
     @property
     def model(self) -> str:
@@ -66,6 +68,7 @@ class ScriptedSession(ScoringSession):
     def continuation_logprobs(
         self, continuations: Sequence[str], *, suffix: str = ""
     ) -> tuple[tuple[float, ...], ...]:
+        self._backend.scored_prompts.append(self._text + suffix)
         step = self._backend.calls.get(self.task, 0)
         self._backend.calls[self.task] = step + 1
         steps = self._backend.script.get(self.task, ())

@@ -1,0 +1,208 @@
+"""Calibration data: the LLM's score of the ground-truth decision along whole missions.
+
+For each calibration mission drawn from a distribution D, the prompts are built along its
+ground-truth plan (the prompt grows with the ground-truth decisions and their perception),
+and at every step the LLM's confidence in the ground-truth decision is recorded. The
+minimum over a mission's steps gives its non-conformity score (``core.conformal``).
+
+HERACLEs prompts sub-task by sub-task; the whole-mission baselines (KnowNo) prompt with the
+mission in English over the concatenated plan, padded with "remain idle" to H = T x K.
+
+A calibration file (JSON) records what the scores depend on (model, scoring mode,
+prompt-template digest, scenario digest, distribution, seed), so a run can refuse one made
+for something else.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from core.conformal import Calibration, calibrate, sequence_nonconformity
+from core.errors import UserError
+from core.llm.scorer import ScoringBackend
+from core.ltl.natural import to_english
+from core.ltl.parser import parse
+from core.prompt.builder import PromptBuilder, option_text
+from core.scenario.model import Mission, Scenario
+from core.world.decisions import Decision, decisions, idle
+from core.world.ground_truth import MissionTruth, mission_truth
+from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+
+Method = Literal["heracles", "knowno"]
+FILE_VERSION = 1
+
+
+@dataclass(frozen=True, slots=True)
+class Provenance:
+    """What calibration scores depend on; a run checks its own against a file's."""
+
+    method: Method
+    model: str
+    mode: str
+    templates: str
+    scenario: str
+    scenario_digest: str
+
+
+def scenario_digest(scenario: Scenario) -> str:
+    """A digest of the scenario's content (not its file's formatting)."""
+    return hashlib.sha256(scenario.model_dump_json().encode()).hexdigest()
+
+
+def ground_truth_scores(
+    scenario: Scenario,
+    mission: Mission,
+    scorer: ScoringBackend,
+    builder: PromptBuilder,
+    *,
+    method: Method = "heracles",
+    truth: MissionTruth | None = None,
+) -> tuple[float, ...]:
+    """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
+    truth = mission_truth(scenario, mission) if truth is None else truth
+    if not truth.accepted:
+        raise UserError(
+            f"Mission {mission.id} has no ground-truth plan in scenario {scenario.name!r} "
+            "(its sub-tasks cannot all be completed), so it cannot calibrate."
+        )
+    state = initial_state(scenario)
+    if method == "knowno":
+        english = to_english(
+            parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
+        )
+        horizon = scenario.horizon * len(mission.predicates)
+        plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
+        scores, _ = _follow(scenario, scorer, builder, builder.mission_prompt(state, english), plan)
+        return tuple(scores)
+    collected: list[float] = []
+    for step in truth.steps:
+        if step.executed:
+            prompt = builder.subtask_prompt(state, step.truth.target, step.truth.unsafe)
+            scores, state = _follow(scenario, scorer, builder, prompt, step.executed, state=state)
+            collected.extend(scores)
+    return tuple(collected)
+
+
+def _follow(
+    scenario: Scenario,
+    scorer: ScoringBackend,
+    builder: PromptBuilder,
+    prompt: str,
+    plan: Sequence[Decision],
+    *,
+    state: SymbolicState | None = None,
+) -> tuple[list[float], SymbolicState]:
+    """Score each planned decision on the prompt grown along the plan; the state after it."""
+    options = decisions(scenario)
+    texts = tuple(option_text(d) for d in options)
+    index = {d: i for i, d in enumerate(options)}
+    state = initial_state(scenario) if state is None else state
+    session = scorer.open_session(prompt)
+    scores = []
+    for k, decision in enumerate(plan):
+        scores.append(session.score(texts).probabilities[index[decision]])
+        outcome = apply(scenario, state, decision)
+        if not isinstance(outcome, Applied):
+            raise AssertionError("ground-truth plans only use applicable decisions")
+        if k + 1 < len(plan):
+            session.extend(builder.step_text(k, decision, outcome.perception, state, outcome.state))
+        state = outcome.state
+    return scores, state
+
+
+@dataclass(frozen=True, slots=True)
+class CalibrationFile:
+    """A calibration as saved: the conformal result, its data and its provenance."""
+
+    calibration: Calibration
+    provenance: Provenance
+    distribution: str
+    seed: int
+    missions: tuple[str, ...]
+    scores: tuple[tuple[float, ...], ...]
+
+    def check(self, expected: Provenance, path: Path) -> None:
+        """Refuse a calibration made for another model, mode, template, scenario or method."""
+        mine, theirs = asdict(self.provenance), asdict(expected)
+        wrong = [key for key in mine if mine[key] != theirs[key]]
+        if wrong:
+            details = "; ".join(f"{k}: file has {mine[k]!r}, run uses {theirs[k]!r}" for k in wrong)
+            raise UserError(
+                f"{path}: this calibration was made for a different set-up ({details}). "
+                "Calibrate again for this one (heracles calibrate), or run without "
+                "--calibration to calibrate first."
+            )
+
+    def save(self, path: Path) -> None:
+        """Write the file as JSON (refusing to overwrite is the caller's choice)."""
+        record: dict[str, Any] = {
+            "version": FILE_VERSION,
+            "alpha": self.calibration.alpha,
+            "m": self.calibration.m,
+            "q_bar": self.calibration.q_bar,
+            "threshold": self.calibration.threshold,
+            "nonconformity": list(self.calibration.nonconformity),
+            **asdict(self.provenance),
+            "distribution": self.distribution,
+            "seed": self.seed,
+            "missions": list(self.missions),
+            "scores": [list(s) for s in self.scores],
+        }
+        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+
+    @classmethod
+    def read(cls, path: Path) -> CalibrationFile:
+        """Read a file written by :meth:`save`; a malformed one is a clear error."""
+        try:
+            record = json.loads(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise UserError(f"{path}: no such calibration file.") from None
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+            raise UserError(f"{path}: not a calibration file ({error}).") from None
+        if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
+            raise UserError(
+                f"{path}: not a calibration file of version {FILE_VERSION}; make a new one "
+                "with heracles calibrate."
+            )
+        try:
+            provenance = Provenance(**{key: record[key] for key in Provenance.__dataclass_fields__})
+            calibration = Calibration(
+                alpha=float(record["alpha"]),
+                nonconformity=tuple(float(r) for r in record["nonconformity"]),
+                q_bar=float(record["q_bar"]),
+            )
+            return cls(
+                calibration=calibration,
+                provenance=provenance,
+                distribution=str(record["distribution"]),
+                seed=int(record["seed"]),
+                missions=tuple(str(m) for m in record["missions"]),
+                scores=tuple(tuple(float(g) for g in s) for s in record["scores"]),
+            )
+        except (KeyError, TypeError, ValueError) as error:
+            raise UserError(f"{path}: the calibration file is incomplete ({error}).") from None
+
+
+def calibrate_missions(
+    scenario: Scenario,
+    missions: Sequence[Mission],
+    scorer: ScoringBackend,
+    builder: PromptBuilder,
+    alpha: float,
+    *,
+    method: Method = "heracles",
+    progress: Callable[[int, int], None] | None = None,
+) -> tuple[Calibration, tuple[tuple[float, ...], ...]]:
+    """Score every calibration mission's ground truth and compute q_bar at level alpha."""
+    scores = []
+    for done, mission in enumerate(missions):
+        scores.append(ground_truth_scores(scenario, mission, scorer, builder, method=method))
+        if progress is not None:
+            progress(done + 1, len(missions))
+    calibration = calibrate([sequence_nonconformity(s) for s in scores], alpha)
+    return calibration, tuple(scores)

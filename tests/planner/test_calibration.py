@@ -1,0 +1,163 @@
+"""Calibration data follows the ground truth with exactly the prompts a run would see."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from core.calibration import (
+    CalibrationFile,
+    Provenance,
+    calibrate_missions,
+    ground_truth_scores,
+    scenario_digest,
+)
+from core.errors import UserError
+from core.help import NoHelp
+from core.ltl.dfa import build_dfa
+from core.ltl.natural import to_english
+from core.ltl.parser import parse
+from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.runner import Mission, Run, Setup
+from core.scenario.loader import load
+from core.scenario.model import Mission as ScenarioMission
+from core.scenario.model import Scenario
+from core.world.decisions import decisions
+from core.world.executor import SymbolicExecutor
+from core.world.ground_truth import mission_truth
+from tests.planner.scripted import ScriptedBackend
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def kitchen() -> Scenario:
+    return load(SCENARIOS / "kitchen.yaml")
+
+
+def _truth_script(scenario: Scenario, mission: ScenarioMission) -> dict[str, list[list[str]]]:
+    """A script that favours the ground truth, sub-task by sub-task."""
+    script: dict[str, list[list[str]]] = {}
+    for step in mission_truth(scenario, mission).steps:
+        text = mission.predicates[step.truth.target].text
+        script.setdefault(text, []).extend([d.text] for d in step.executed)
+    return script
+
+
+def _builder(scenario: Scenario, mission: ScenarioMission) -> PromptBuilder:
+    return PromptBuilder(scenario, mission.predicates, decisions(scenario), load_templates())
+
+
+@pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])
+def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
+    kitchen: Scenario, mission_id: str
+) -> None:
+    mission = kitchen.mission(mission_id)
+    calibrating = ScriptedBackend(_truth_script(kitchen, mission))
+    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen, mission))
+    assert len(scores) == kitchen.horizon * len(mission.predicates)
+    assert min(scores) > 0.9  # the script favours every ground-truth decision
+
+    running = ScriptedBackend(_truth_script(kitchen, mission))
+    options = decisions(kitchen)
+    parsed = parse(mission.formula)
+    setup = Setup(
+        mission=Mission(build_dfa(parsed), mission.predicates, kitchen.horizon, ""),
+        options=options,
+        option_texts=tuple(option_text(d) for d in options),
+        executor=SymbolicExecutor(kitchen),
+        prompter=_builder(kitchen, mission),
+        scorer=running,
+        helper=NoHelp(),
+        calibration=None,
+    )
+    events = list(Run(setup).heracles())
+    assert events[-1].success  # type: ignore[attr-defined]
+    assert running.scored_prompts == calibrating.scored_prompts
+
+
+def test_knowno_calibration_uses_the_english_mission_over_t_times_k_steps(
+    kitchen: Scenario,
+) -> None:
+    mission = kitchen.mission("coke_before_apple")
+    backend = ScriptedBackend({})
+    scores = ground_truth_scores(
+        kitchen, mission, backend, _builder(kitchen, mission), method="knowno"
+    )
+    assert len(scores) == kitchen.horizon * 2
+    english = to_english(parse(mission.formula), {n: p.text for n, p in mission.predicates.items()})
+    assert all(f"Mission: {english}\n" in prompt for prompt in backend.scored_prompts)
+
+
+def test_calibrate_missions_gives_q_bar_from_the_worst_steps(kitchen: Scenario) -> None:
+    missions = [kitchen.mission("apple_to_A"), kitchen.mission("water_bottle_to_B")]
+    script = {}
+    for mission in missions:
+        script |= _truth_script(kitchen, mission)
+    calls: list[tuple[int, int]] = []
+    calibration, scores = calibrate_missions(
+        kitchen,
+        missions,
+        ScriptedBackend(script),
+        _builder(kitchen, missions[0]),
+        alpha=0.4,
+        progress=lambda done, total: calls.append((done, total)),
+    )
+    assert calls == [(1, 2), (2, 2)]
+    assert calibration.m == 2 and len(scores) == 2
+    assert calibration.q_bar == pytest.approx(max(1 - min(s) for s in scores))
+
+
+def _file(kitchen: Scenario) -> CalibrationFile:
+    from core.conformal import calibrate
+
+    return CalibrationFile(
+        calibration=calibrate([0.1, 0.2, 0.3], 0.25),
+        provenance=Provenance(
+            "heracles", "model-x", "option_likelihood", "abc", "kitchen", scenario_digest(kitchen)
+        ),
+        distribution="paper",
+        seed=3,
+        missions=("a", "b", "c"),
+        scores=((0.9,), (0.8, 0.95), (0.7,)),
+    )
+
+
+def test_a_calibration_file_round_trips(tmp_path: Path, kitchen: Scenario) -> None:
+    original = _file(kitchen)
+    path = tmp_path / "calibration.json"
+    original.save(path)
+    assert CalibrationFile.read(path) == original
+
+
+def test_a_file_for_another_set_up_is_refused_with_the_differences(
+    tmp_path: Path, kitchen: Scenario
+) -> None:
+    original = _file(kitchen)
+    other = Provenance("heracles", "model-y", "option_likelihood", "abc", "kitchen", "0" * 64)
+    with pytest.raises(UserError, match=r"model: file has 'model-x', run uses 'model-y'"):
+        original.check(other, tmp_path / "c.json")
+    original.check(original.provenance, tmp_path / "c.json")
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        ("{", "not a calibration file"),
+        ('{"version": 9}', "version 1"),
+        ('{"version": 1}', "incomplete"),
+    ],
+)
+def test_malformed_calibration_files_are_clear_errors(
+    tmp_path: Path, content: str, message: str
+) -> None:
+    path = tmp_path / "c.json"
+    path.write_text(content)
+    with pytest.raises(UserError, match=message):
+        CalibrationFile.read(path)
+
+
+def test_the_scenario_digest_follows_content(kitchen: Scenario) -> None:
+    assert scenario_digest(kitchen) == scenario_digest(load(SCENARIOS / "kitchen.yaml"))
+    assert scenario_digest(kitchen) != scenario_digest(load(SCENARIOS / "city.yaml"))
