@@ -118,6 +118,11 @@ class TransformersBackend(ScoringBackend):
         if path.is_file() and path.suffix == ".gguf":
             model, tokenizer = self._load_gguf(path)
         elif path.is_dir():
+            if not (path / "config.json").is_file():
+                raise UserError(
+                    f"The model directory {path} has no config.json. Pass --model with a local "
+                    "Hugging Face model directory (config.json and weights) or a .gguf file."
+                )
             model, tokenizer = _load_pretrained(path, {}, self._device)
             self._origin = "directory"
         else:
@@ -209,7 +214,8 @@ def _load_pretrained(source: Path, extra: dict[str, str], device: torch.device) 
         )
     except (OSError, ValueError, KeyError) as error:
         raise UserError(
-            f"Could not load a model from {source / extra.get('gguf_file', '')}: {error}. Pass "
+            f"Could not load a model from {source / extra.get('gguf_file', '')}: "
+            f"{' '.join(str(error).split())}. Pass "
             "--model with a local Hugging Face model directory (config.json and weights) or a "
             ".gguf file; nothing is downloaded."
         ) from error

@@ -1,0 +1,232 @@
+"""Back end 2: an OpenAI-compatible completions server (vLLM, llama.cpp server, Ollama, ...).
+
+Each continuation is scored by one request for ``prompt + continuation`` with ``echo: true``,
+``logprobs`` and ``max_tokens: 0``; servers that refuse zero new tokens are asked for one,
+which is then ignored. The continuation's tokens are found by the ``text_offset`` of each
+echoed token: a token belongs to the continuation when it ends after the prompt and starts
+before the end of the request text, which is the boundary rule of :mod:`core.llm.scorer`.
+This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
+the server's business, so cached and naive sessions are the same here.
+
+Requests have a timeout and are retried a bounded number of times with exponential back-off
+on connection failures, timeouts, 429 and 5xx answers; then a :class:`UserError` says what
+went wrong and what to do.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import urllib.error
+import urllib.request
+from collections.abc import Sequence
+from typing import Any
+
+from core.errors import UserError
+from core.llm.scorer import ScoringBackend, ScoringSession
+
+_RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
+_REFUSED_STATUS = frozenset({400, 422})
+
+
+class OpenAICompletionsBackend(ScoringBackend):
+    """Scores through ``POST {base_url}/completions`` of an OpenAI-compatible server."""
+
+    def __init__(
+        self,
+        base_url: str,
+        model: str,
+        *,
+        api_key: str | None = None,
+        timeout: float = 60.0,
+        retries: int = 2,
+        backoff: float = 0.5,
+    ) -> None:
+        """Remember the server; nothing is sent until :meth:`load`.
+
+        ``base_url`` ends with the API version, e.g. ``http://127.0.0.1:8000/v1``; ``model`` is
+        the server's model id. ``timeout`` is per request in seconds; ``retries`` is how many
+        times a failed request is repeated, waiting ``backoff`` seconds, then twice as long.
+        """
+        self._url = base_url.rstrip("/") + "/completions"
+        self._base_url = base_url
+        self._model_id = model
+        self._api_key = api_key
+        self._timeout = timeout
+        self._retries = retries
+        self._backoff = backoff
+        self._max_tokens: int | None = None
+        self._load_seconds: float | None = None
+        self.requests_sent = 0
+
+    @property
+    def model(self) -> str:
+        """``"<model id> @ <base url>"``."""
+        return f"{self._model_id} @ {self._base_url}"
+
+    @property
+    def load_seconds(self) -> float | None:
+        """Seconds the probe request took, or ``None`` before :meth:`load`."""
+        return self._load_seconds
+
+    def load(self) -> None:
+        """Probe the server once: it must answer, echo the prompt and give log-probabilities.
+
+        The probe also finds out whether the server accepts ``max_tokens: 0``.
+        """
+        if self._max_tokens is not None:
+            return
+        start = time.perf_counter()
+        self._max_tokens = 0
+        try:
+            self.echo_logprobs("Robots can", " open doors")
+        except _ZeroTokensRefusedError:
+            self._max_tokens = 1
+            self.echo_logprobs("Robots can", " open doors")
+        except BaseException:
+            self._max_tokens = None
+            raise
+        self._load_seconds = time.perf_counter() - start
+
+    def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
+        """A session that sends one request per continuation."""
+        if self._max_tokens is None:
+            raise RuntimeError("OpenAICompletionsBackend.load() must be called before scoring.")
+        if not prompt:
+            raise UserError("The prompt is empty; scoring needs some context before the options.")
+        return _RemoteSession(self, prompt)
+
+    def echo_logprobs(self, context: str, continuation: str) -> tuple[tuple[float, ...], int]:
+        """Log-probabilities of the tokens of ``continuation`` after ``context``.
+
+        Also returns the number of prompt tokens the server processed (its ``usage`` figure,
+        or the number of echoed tokens when it reports none).
+        """
+        text = context + continuation
+        answer = self._post(
+            {
+                "model": self._model_id,
+                "prompt": text,
+                "max_tokens": self._max_tokens or 0,
+                "echo": True,
+                "logprobs": 1,
+                "temperature": 0.0,
+            }
+        )
+        selected = _continuation_logprobs(answer, len(context), len(text), self._base_url)
+        usage = answer.get("usage") if isinstance(answer, dict) else None
+        processed = usage.get("prompt_tokens") if isinstance(usage, dict) else None
+        count = (
+            processed
+            if isinstance(processed, int)
+            else len(answer["choices"][0]["logprobs"]["tokens"])
+        )
+        return selected, count
+
+    def _post(self, body: dict[str, Any]) -> Any:
+        data = json.dumps(body).encode()
+        headers = {"Content-Type": "application/json"}
+        if self._api_key:
+            headers["Authorization"] = f"Bearer {self._api_key}"
+        failure = ""
+        for attempt in range(self._retries + 1):
+            if attempt:
+                time.sleep(self._backoff * 2 ** (attempt - 1))
+            request = urllib.request.Request(self._url, data=data, headers=headers, method="POST")
+            self.requests_sent += 1
+            try:
+                with urllib.request.urlopen(request, timeout=self._timeout) as response:
+                    return json.loads(response.read())
+            except urllib.error.HTTPError as error:
+                detail = error.read()[:300].decode(errors="replace")
+                if error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
+                    raise _ZeroTokensRefusedError(detail) from error
+                if error.code not in _RETRYABLE_STATUS:
+                    raise UserError(
+                        f"The completions server at {self._url} refused the request with HTTP "
+                        f"{error.code}: {detail}. Check the model id ({self._model_id}) and "
+                        "that the server supports echo with logprobs."
+                    ) from error
+                failure = f"answered HTTP {error.code}"
+            except TimeoutError:
+                failure = f"did not answer within {self._timeout:g} s"
+            except urllib.error.URLError as error:
+                if isinstance(error.reason, TimeoutError):
+                    failure = f"did not answer within {self._timeout:g} s"
+                else:
+                    failure = f"could not be reached ({error.reason})"
+            except json.JSONDecodeError as error:
+                raise UserError(
+                    f"The completions server at {self._url} did not answer with JSON ({error}); "
+                    "check that --server points at an OpenAI-compatible /v1 endpoint."
+                ) from error
+        raise UserError(
+            f"The completions server at {self._url} {failure}, {self._retries + 1} attempts. "
+            "Start the server (for example `heracles serve`), check --server, or raise "
+            "--timeout for a slow model."
+        )
+
+
+class _ZeroTokensRefusedError(Exception):
+    """The server refused ``max_tokens: 0``."""
+
+
+def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tuple[float, ...]:
+    """The logprobs of the echoed tokens that end after ``start`` and begin before ``end``."""
+    try:
+        logprobs = answer["choices"][0]["logprobs"]
+        tokens, values = logprobs["tokens"], logprobs["token_logprobs"]
+        offsets = logprobs["text_offset"]
+    except (KeyError, IndexError, TypeError) as error:
+        raise UserError(
+            f"The completions server at {where} returned no log-probabilities. It must support "
+            "`echo: true` with `logprobs` (vLLM, the llama.cpp server, Ollama 0.12.11 or newer)."
+        ) from error
+    selected: list[float] = []
+    for token, value, offset in zip(tokens, values, offsets, strict=False):
+        if offset + len(token) > start and offset < end:
+            if value is None:
+                raise UserError(
+                    f"The completions server at {where} gave no log-probability for the "
+                    f"token {token!r}; it must return logprobs for echoed prompt tokens."
+                )
+            selected.append(float(value))
+    if not selected:
+        raise UserError(
+            f"The completions server at {where} echoed no tokens for the option; it must "
+            "return the prompt's tokens with `echo: true`."
+        )
+    return tuple(selected)
+
+
+class _RemoteSession(ScoringSession):
+    def __init__(self, backend: OpenAICompletionsBackend, prompt: str) -> None:
+        self._backend = backend
+        self._text = prompt
+        self._forwarded = 0
+
+    @property
+    def model(self) -> str:
+        return self._backend.model
+
+    @property
+    def text(self) -> str:
+        return self._text
+
+    @property
+    def tokens_forwarded(self) -> int:
+        return self._forwarded
+
+    def extend(self, text: str) -> None:
+        self._text += text
+
+    def continuation_logprobs(
+        self, continuations: Sequence[str], *, suffix: str = ""
+    ) -> tuple[tuple[float, ...], ...]:
+        context = self._text + suffix
+        results = []
+        for continuation in continuations:
+            logprobs, processed = self._backend.echo_logprobs(context, continuation)
+            results.append(logprobs)
+            self._forwarded += processed
+        return tuple(results)

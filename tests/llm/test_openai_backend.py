@@ -1,0 +1,158 @@
+"""The OpenAI-compatible back end against real HTTP servers on 127.0.0.1 (ephemeral ports)."""
+
+import json
+import socket
+import threading
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from typing import Any
+
+import pytest
+
+from core.errors import UserError
+from core.llm.completions_server import CompletionsServer
+from core.llm.letter_mcqa import LetterMcqa
+from core.llm.openai_backend import OpenAICompletionsBackend
+from core.llm.option_likelihood import OptionLikelihood
+from core.llm.transformers_backend import TransformersBackend
+from tests.llm.kitchen import OPTIONS, PROMPTS
+
+
+@contextmanager
+def _serving(server: ThreadingHTTPServer) -> Iterator[str]:
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        host, port = server.server_address[:2]
+        yield f"http://{host!s}:{port}/v1"
+    finally:
+        server.shutdown()
+        server.server_close()
+        thread.join()
+
+
+class _ZeroRefusingServer(CompletionsServer):
+    """Like servers that insist on generating at least one token."""
+
+    def complete(self, body: dict[str, Any]) -> dict[str, Any]:
+        if body.get("max_tokens") == 0:
+            raise ValueError("max_tokens must be at least 1")
+        return super().complete(body)
+
+
+def _canned(status: int, payload: object, delay: float = 0.0) -> type[BaseHTTPRequestHandler]:
+    class Handler(BaseHTTPRequestHandler):
+        def do_POST(self) -> None:
+            self.rfile.read(int(self.headers.get("Content-Length", "0")))
+            time.sleep(delay)
+            data = json.dumps(payload).encode()
+            try:
+                self.send_response(status)
+                self.send_header("Content-Length", str(len(data)))
+                self.end_headers()
+                self.wfile.write(data)
+            except OSError:
+                return
+
+        def log_message(self, format: str, *args: Any) -> None:
+            return
+
+    return Handler
+
+
+@pytest.mark.slow
+def test_scores_through_the_server_equal_local_scores(
+    embedded_backend: TransformersBackend,
+) -> None:
+    options = OPTIONS[:6]
+    with _serving(CompletionsServer(embedded_backend, "smollm2")) as url:
+        remote = OpenAICompletionsBackend(url, "smollm2", timeout=120.0)
+        remote.load()
+        for mode in (OptionLikelihood(), LetterMcqa()):
+            far = remote.score(PROMPTS[0], options, mode)
+            near = embedded_backend.score(PROMPTS[0], options, mode)
+            assert far.model == f"smollm2 @ {url}"
+            assert far.token_counts == near.token_counts
+            for a, b in zip(far.probabilities, near.probabilities, strict=True):
+                assert abs(a - b) < 1e-4
+
+
+@pytest.mark.slow
+def test_a_server_that_refuses_zero_new_tokens_is_asked_for_one(
+    embedded_backend: TransformersBackend,
+) -> None:
+    options = [" open the fridge", " remain idle"]
+    with _serving(_ZeroRefusingServer(embedded_backend, "smollm2")) as url:
+        remote = OpenAICompletionsBackend(url, "smollm2", timeout=120.0)
+        remote.load()
+        far = remote.score(PROMPTS[1], options)
+    near = embedded_backend.score(PROMPTS[1], options)
+    assert far.token_counts == near.token_counts
+    assert far.logprobs == pytest.approx(near.logprobs, abs=1e-3)
+
+
+def test_a_server_that_is_down_is_a_user_error_after_bounded_retries() -> None:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    remote = OpenAICompletionsBackend(f"http://127.0.0.1:{port}/v1", "m", retries=2, backoff=0.01)
+    with pytest.raises(UserError, match=r"could not be reached.*3 attempts.*heracles serve"):
+        remote.load()
+    assert remote.requests_sent == 3
+
+
+def test_a_slow_server_times_out_into_a_user_error() -> None:
+    with _serving(ThreadingHTTPServer(("127.0.0.1", 0), _canned(200, {}, delay=1.0))) as url:
+        remote = OpenAICompletionsBackend(url, "m", timeout=0.2, retries=1, backoff=0.01)
+        with pytest.raises(UserError, match=r"did not answer within 0.2 s.*--timeout"):
+            remote.load()
+        assert remote.requests_sent == 2
+
+
+def test_a_server_without_logprobs_is_a_user_error() -> None:
+    payload = {"choices": [{"index": 0, "text": "Robots can open doors", "logprobs": None}]}
+    server = ThreadingHTTPServer(("127.0.0.1", 0), _canned(200, payload))
+    with _serving(server) as url, pytest.raises(UserError, match="no log-probabilities"):
+        OpenAICompletionsBackend(url, "m").load()
+
+
+def test_a_server_error_is_retried_then_reported() -> None:
+    with _serving(ThreadingHTTPServer(("127.0.0.1", 0), _canned(503, {"error": "busy"}))) as url:
+        remote = OpenAICompletionsBackend(url, "m", retries=1, backoff=0.01)
+        with pytest.raises(UserError, match="answered HTTP 503"):
+            remote.load()
+        assert remote.requests_sent == 2
+
+
+def test_a_rejected_request_names_the_model() -> None:
+    server = ThreadingHTTPServer(("127.0.0.1", 0), _canned(404, {"error": "nope"}))
+    with _serving(server) as url, pytest.raises(UserError, match=r"HTTP 404.*model id \(m\)"):
+        OpenAICompletionsBackend(url, "m").load()
+
+
+def test_option_tokens_are_chosen_by_text_offset_and_the_generated_token_is_ignored() -> None:
+    text = "Go to the fridge"
+    pieces = ["Go", " to", " the", " fr", "idge", "!"]
+    offsets = [0, 2, 5, 9, 12, 16]
+    payload = {
+        "choices": [
+            {
+                "index": 0,
+                "text": text + "!",
+                "logprobs": {
+                    "tokens": pieces,
+                    "token_logprobs": [None, -1.0, -2.0, -3.0, -4.0, -5.0],
+                    "text_offset": offsets,
+                },
+            }
+        ],
+        "usage": {"prompt_tokens": 5},
+    }
+    with _serving(ThreadingHTTPServer(("127.0.0.1", 0), _canned(200, payload))) as url:
+        remote = OpenAICompletionsBackend(url, "m")
+        remote.load()
+        assert remote.echo_logprobs("Go to the", " fridge") == ((-3.0, -4.0), 5)
+        assert remote.echo_logprobs("Go to the f", "ridge") == ((-3.0, -4.0), 5)
+        assert remote.echo_logprobs("Go to the fr", "idge") == ((-4.0,), 5)

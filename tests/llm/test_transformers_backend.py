@@ -1,0 +1,96 @@
+"""Cached, trie-packed scoring equals the naive one-forward-per-option reference (real model)."""
+
+import pytest
+
+from core.llm.letter_mcqa import LetterMcqa
+from core.llm.score import Score
+from core.llm.transformers_backend import TransformersBackend, _Trie, common_prefix_length
+from tests.llm.kitchen import OPTIONS, PROMPTS, STEPS
+
+pytestmark = pytest.mark.slow
+
+
+def _max_diff(a: Score, b: Score) -> float:
+    pairs = zip(a.probabilities, b.probabilities, strict=True)
+    return max(abs(x - y) for x, y in pairs)
+
+
+@pytest.mark.parametrize("prompt", PROMPTS)
+def test_cached_scores_equal_naive_scores_across_the_steps_of_a_subtask(
+    embedded_backend: TransformersBackend, prompt: str
+) -> None:
+    cached = embedded_backend.open_session(prompt)
+    naive = embedded_backend.open_session(prompt, cached=False)
+    for step in ("", *STEPS):
+        cached.extend(step)
+        naive.extend(step)
+        fast, slow = cached.score(OPTIONS), naive.score(OPTIONS)
+        assert len(fast.options) == 17
+        assert _max_diff(fast, slow) < 1e-4
+        assert fast.logprobs == pytest.approx(slow.logprobs, abs=1e-3)
+        assert fast.token_counts == slow.token_counts
+        assert fast.tokens_forwarded * 10 < slow.tokens_forwarded
+
+
+def test_letter_mode_cached_equals_naive_and_leaves_the_prompt_alone(
+    embedded_backend: TransformersBackend,
+) -> None:
+    cached = embedded_backend.open_session(PROMPTS[0])
+    naive = embedded_backend.open_session(PROMPTS[0], cached=False)
+    fast, slow = cached.score(OPTIONS, LetterMcqa()), naive.score(OPTIONS, LetterMcqa())
+    assert _max_diff(fast, slow) < 1e-4
+    assert fast.token_counts == (1,) * 17
+    assert cached.text == PROMPTS[0]
+    again = cached.score(OPTIONS)
+    assert _max_diff(again, embedded_backend.open_session(PROMPTS[0]).score(OPTIONS)) < 1e-6
+
+
+def test_an_option_that_merges_with_the_prompt_end_is_scored_like_the_naive_path(
+    embedded_backend: TransformersBackend,
+) -> None:
+    prompt = "The robot should now "
+    options = ["open the drawer", " open the drawer", "go to the fridge"]
+    cached = embedded_backend.open_session(prompt).continuation_logprobs(options)
+    naive = embedded_backend.open_session(prompt, cached=False).continuation_logprobs(options)
+    for fast, slow in zip(cached, naive, strict=True):
+        assert fast == pytest.approx(slow, abs=1e-4)
+    assert len(cached[0]) == len(cached[1])
+
+
+def test_extending_across_a_token_boundary_re_encodes_the_merged_token(
+    embedded_backend: TransformersBackend,
+) -> None:
+    grown = embedded_backend.open_session("The robot opens the draw")
+    grown.extend("er and then")
+    fresh = embedded_backend.open_session("The robot opens the drawer and then")
+    assert grown.text == fresh.text
+    options = [" picks up the pen", " closes it"]
+    for a, b in zip(
+        grown.continuation_logprobs(options), fresh.continuation_logprobs(options), strict=True
+    ):
+        assert a == pytest.approx(b, abs=1e-4)
+
+
+def test_token_logprobs_cover_the_text_with_offsets(embedded_backend: TransformersBackend) -> None:
+    text = "Next action: open the fridge"
+    tokens = embedded_backend.token_logprobs(text)
+    assert "".join(t.text for t in tokens) == text
+    assert [t.offset for t in tokens] == [
+        sum(len(u.text) for u in tokens[:i]) for i in range(len(tokens))
+    ]
+    assert tokens[0].logprob is None
+    assert all(t.logprob is not None and t.logprob <= 0.0 for t in tokens[1:])
+
+
+def test_the_trie_shares_prefixes_and_orders_parents_first() -> None:
+    trie = _Trie([[1, 2, 3], [1, 2, 4], [5]])
+    assert trie.tokens == [1, 2]
+    assert trie.parents == [None, 0]
+    assert trie.depths == [1, 2]
+    assert trie.index([1, 2]) == 1
+
+
+def test_common_prefix_length() -> None:
+    assert common_prefix_length([1, 2, 3], [1, 2, 4]) == 2
+    assert common_prefix_length([], [1]) == 0
+    assert common_prefix_length([1, 2], [1, 2, 3]) == 2
