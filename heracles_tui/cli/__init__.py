@@ -13,6 +13,8 @@ import typer
 
 from core import __version__
 from core.errors import UserError
+from heracles_tui.cli.bench import bench_app
+from heracles_tui.cli.serve import serve
 
 app = typer.Typer(
     name="heracles",
@@ -36,6 +38,10 @@ def _root(
     ),
 ) -> None:
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
+
+
+app.add_typer(bench_app, name="bench")
+app.command("serve")(serve)
 
 
 def main() -> None:

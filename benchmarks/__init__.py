@@ -1,0 +1,1 @@
+"""Benchmarks: commands that print figures (medians, side-by-side ratios), never pass/fail."""

@@ -1,0 +1,65 @@
+"""The scoring benchmark's decisions, its JSON shape, and the CLI's handling of bad models."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from benchmarks import scoring
+from core.llm.deterministic import DeterministicTestBackend
+from core.llm.option_likelihood import OptionLikelihood
+
+
+def test_the_kitchen_decisions_follow_the_paper() -> None:
+    options, subtasks = scoring.kitchen_decisions()
+    assert len(options) == 17
+    assert len(set(options)) == 17
+    assert all(option.startswith(" ") for option in options)
+    for subtask in subtasks:
+        for part in ("(A)", "(B)", "(C)", "(E)", "(D)"):
+            assert part in subtask.prompt
+        assert "$" not in subtask.prompt
+        assert subtask.prompt.endswith("Actions taken:\n1.")
+        for number, appended in enumerate(subtask.appended, start=2):
+            assert appended.split("\n")[0] in options
+            assert appended.endswith(f"\n{number}.")
+
+
+def test_the_json_object_has_exactly_the_agreed_fields() -> None:
+    backend = DeterministicTestBackend()
+    backend.load()
+    result = scoring.run(backend, OptionLikelihood(), max_decisions=7)
+    record = result.to_json()
+    assert set(record) == {
+        "model",
+        "options",
+        "decisions",
+        "naive",
+        "cached",
+        "speedup",
+        "max_abs_prob_diff",
+    }
+    assert record["options"] == 17
+    assert record["decisions"] == 7
+    for path in ("naive", "cached"):
+        assert set(record[path]) == {"median_decision_s", "tokens_forwarded"}
+        assert isinstance(record[path]["median_decision_s"], float)
+        assert isinstance(record[path]["tokens_forwarded"], int)
+    assert record["max_abs_prob_diff"] == 0.0
+    assert isinstance(record["speedup"], float)
+    text = scoring.report(result, "Model load: none.")
+    assert "standing in for the prompt builder" in text
+    assert "deterministic-test-scorer" in text
+
+
+def test_a_bad_model_path_is_a_one_line_error_with_exit_status_2(tmp_path: Path) -> None:
+    script = "from heracles_tui.cli import main; main()"
+    missing = tmp_path / "nothing.gguf"
+    result = subprocess.run(
+        [sys.executable, "-c", script, "bench", "scoring", "--model", str(missing)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 2
+    assert "Traceback" not in result.stderr
+    assert "--model" in result.stderr
