@@ -18,6 +18,7 @@ from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
 from heracles_tui.cli.world import world
+from heracles_tui.cli.serve import serve
 
 app = typer.Typer(
     name="heracles",
@@ -48,6 +49,7 @@ app.add_typer(ltl_app)
 app.add_typer(bench_app)
 app.command("demo")(demo)
 app.command()(world)
+app.command("serve")(serve)
 
 
 def main() -> None:
