@@ -13,12 +13,12 @@ import typer
 
 from core import __version__
 from core.errors import UserError
-from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
-from heracles_tui.cli.world import world
+from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.serve import serve
+from heracles_tui.cli.world import world
 
 app = typer.Typer(
     name="heracles",
