@@ -82,7 +82,9 @@ def ground_truth_scores(
     collected: list[float] = []
     for step in truth.steps:
         if step.executed:
-            prompt = builder.subtask_prompt(state, step.truth.target, step.truth.unsafe)
+            texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
+            task = mission.predicates[step.truth.target].text
+            prompt = builder.subtask_prompt(state, task, texts)
             scores, state = _follow(scenario, scorer, builder, prompt, step.executed, state=state)
             collected.extend(scores)
     return tuple(collected)

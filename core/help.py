@@ -143,7 +143,7 @@ class ReplayHelp(HelpProvider):
         self._next = 0
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
-        """The next recorded answer; it must fit the request."""
+        """The next recorded answer; it must fit the request (any decision fits an empty set)."""
         if self._next >= len(self._answers):
             raise UserError(
                 "The session log has no more recorded help answers, but the run asked for "
@@ -152,7 +152,11 @@ class ReplayHelp(HelpProvider):
             )
         recorded = self._answers[self._next]
         self._next += 1
-        if recorded.decision is not None and recorded.decision not in request.members:
+        if (
+            recorded.decision is not None
+            and request.members
+            and (recorded.decision not in request.members)
+        ):
             raise UserError(
                 f"The recorded help answer (decision {recorded.decision}) is not in this run's "
                 f"prediction set {list(request.members)} (sub-task {request.subtask}, step "

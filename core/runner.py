@@ -55,8 +55,8 @@ from core.world.symbolic import events as completed_predicates
 class Prompter(Protocol):
     """Builds prompts and their growth, l(t+k+1) = l(t+k) + s + p."""
 
-    def subtask_prompt(self, state: SymbolicState, target: str, unsafe: frozenset[str]) -> str:
-        """The prompt l(t) when a sub-task starts, ending where a decision goes."""
+    def subtask_prompt(self, state: SymbolicState, task: str, forbidden: Sequence[str]) -> str:
+        """The prompt l(t) when a sub-task starts (its text, Sigma_unsafe's texts)."""
         ...
 
     def mission_prompt(self, state: SymbolicState, mission: str) -> str:
@@ -142,7 +142,9 @@ class Run:
             )
             start = self.dfa_state
             prompt = self.setup.prompter.subtask_prompt(
-                self.setup.executor.state, target, subtask.unsafe
+                self.setup.executor.state,
+                mission.predicates[target].text,
+                [mission.predicates[a].text for a in sorted(subtask.unsafe)],
             )
             stop = yield from self._steps(prompt, mission.horizon, subtask)
             if stop is _Stop.DEAD:

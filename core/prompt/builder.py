@@ -23,7 +23,7 @@ from pathlib import Path
 from string import Template
 
 from core.errors import UserError
-from core.scenario.model import Predicate, Scenario, Skill
+from core.scenario.model import Scenario, Skill
 from core.world.decisions import Decision
 from core.world.symbolic import SymbolicState, initial_state, where_is
 
@@ -66,14 +66,9 @@ class PromptBuilder:
     """Builds the prompts of one scenario and mission for the runner."""
 
     def __init__(
-        self,
-        scenario: Scenario,
-        predicates: Mapping[str, Predicate],
-        options: Sequence[Decision],
-        templates: PromptTemplates,
+        self, scenario: Scenario, options: Sequence[Decision], templates: PromptTemplates
     ) -> None:
         self._scenario = scenario
-        self._predicates = predicates
         self._templates = templates
         actions = "\n".join(f"- {d.text}" for d in options)
         start = initial_state(scenario)
@@ -91,15 +86,15 @@ class PromptBuilder:
         """The templates' digest."""
         return self._templates.digest
 
-    def subtask_prompt(self, state: SymbolicState, target: str, unsafe: frozenset[str]) -> str:
-        """l(t) at the start of sub-task ``target`` with constraints ``unsafe``."""
-        forbidden = [self._task(name) for name in sorted(unsafe)]
+    def subtask_prompt(self, state: SymbolicState, task: str, forbidden: Sequence[str]) -> str:
+        """l(t) at the start of a sub-task: its text, and the texts of Sigma_unsafe."""
+        tasks = [_sentence(text) for text in forbidden]
         constraints = (
-            "Forbidden until the task is done: " + "; ".join(forbidden) + "."
-            if forbidden
+            "Forbidden until the task is done: " + "; ".join(tasks) + "."
+            if tasks
             else "Nothing else is forbidden."
         )
-        task = self._fill("subtask", task=self._task(target), constraints=constraints)
+        task = self._fill("subtask", task=_sentence(task), constraints=constraints)
         return f"{self._preamble}\n{task}{self._status(state)}"
 
     def mission_prompt(self, state: SymbolicState, mission: str) -> str:
@@ -125,9 +120,6 @@ class PromptBuilder:
             feedback.append(where_is(self._scenario, after, moved))
         lines = "".join(line + "\n" for line in feedback)
         return f"{option_text(decision)}\n{lines}Step {k + 2}:"
-
-    def _task(self, name: str) -> str:
-        return self._predicates[name].text.strip().rstrip(".")
 
     def _status(self, state: SymbolicState) -> str:
         if state.robot is None:
@@ -173,6 +165,10 @@ def _initial_place(scenario: Scenario, state: SymbolicState, obj: str) -> str:
         name = scenario.container(place.container).name
         return f"{sentence[:-1]}; whether {name} is open is unknown."
     return sentence
+
+
+def _sentence(text: str) -> str:
+    return text.strip().rstrip(".")
 
 
 def _capital(text: str) -> str:

@@ -16,6 +16,7 @@ from core.errors import UserError
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
+from heracles_tui.cli.run import calibrate, run
 from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.serve import serve
 from heracles_tui.cli.world import world
@@ -50,6 +51,8 @@ app.add_typer(bench_app)
 app.command("demo")(demo)
 app.command()(world)
 app.command("serve")(serve)
+app.command("calibrate")(calibrate)
+app.command("run")(run)
 
 
 def main() -> None:

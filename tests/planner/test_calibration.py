@@ -46,7 +46,7 @@ def _truth_script(scenario: Scenario, mission: ScenarioMission) -> dict[str, lis
 
 
 def _builder(scenario: Scenario, mission: ScenarioMission) -> PromptBuilder:
-    return PromptBuilder(scenario, mission.predicates, decisions(scenario), load_templates())
+    return PromptBuilder(scenario, decisions(scenario), load_templates())
 
 
 @pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])

@@ -68,7 +68,7 @@ def _run(
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor,
-        prompter=PromptBuilder(scenario, predicates, options, load_templates()),
+        prompter=PromptBuilder(scenario, options, load_templates()),
         scorer=ScriptedBackend(script),
         helper=helper or OracleHelp(scenario, predicates, options, executor.unreachable),
         calibration=calibration,

@@ -22,15 +22,15 @@ def kitchen() -> Scenario:
     return load(SCENARIOS / "kitchen.yaml")
 
 
-def _builder(scenario: Scenario, mission: str) -> PromptBuilder:
-    predicates = scenario.mission(mission).predicates
-    return PromptBuilder(scenario, predicates, decisions(scenario), load_templates())
+def _builder(scenario: Scenario) -> PromptBuilder:
+    return PromptBuilder(scenario, decisions(scenario), load_templates())
+
+
+WATER = "Deliver the water bottle to location B"
 
 
 def test_parts_come_in_the_papers_order_and_end_at_the_first_cue(kitchen: Scenario) -> None:
-    prompt = _builder(kitchen, "water_bottle_to_B").subtask_prompt(
-        initial_state(kitchen), "pi1", frozenset()
-    )
+    prompt = _builder(kitchen).subtask_prompt(initial_state(kitchen), WATER, [])
     marks = [
         "- go to the counter",
         "The environment at the start:",
@@ -46,8 +46,10 @@ def test_parts_come_in_the_papers_order_and_end_at_the_first_cue(kitchen: Scenar
 
 
 def test_unsafe_predicates_become_forbidden_tasks(kitchen: Scenario) -> None:
-    prompt = _builder(kitchen, "coke_before_apple").subtask_prompt(
-        initial_state(kitchen), "pi2", frozenset({"pi1"})
+    prompt = _builder(kitchen).subtask_prompt(
+        initial_state(kitchen),
+        "Deliver Coke can 2 to location A",
+        ["Deliver the apple to location A."],
     )
     assert "Task: Deliver Coke can 2 to location A." in prompt
     assert "Forbidden until the task is done: Deliver the apple to location A." in prompt
@@ -65,9 +67,9 @@ def _walk(scenario: Scenario, state: SymbolicState, texts: list[str]) -> list[tu
 
 
 def test_each_step_appends_decision_perception_and_next_cue(kitchen: Scenario) -> None:
-    builder = _builder(kitchen, "water_bottle_to_B")
+    builder = _builder(kitchen)
     state = initial_state(kitchen)
-    prompt = builder.subtask_prompt(state, "pi1", frozenset())
+    prompt = builder.subtask_prompt(state, WATER, [])
     plan = [
         "go to the fridge",
         "open the fridge",
@@ -90,17 +92,17 @@ def test_each_step_appends_decision_perception_and_next_cue(kitchen: Scenario) -
 
 
 def test_a_later_subtask_starts_from_the_current_status(kitchen: Scenario) -> None:
-    builder = _builder(kitchen, "coke_before_apple")
+    builder = _builder(kitchen)
     plan = ["go to the table", "pick up Coke can 2", "go to location A", "put down"]
     *_, (_, _, _, after) = _walk(kitchen, initial_state(kitchen), plan)
-    prompt = builder.subtask_prompt(after, "pi1", frozenset())
+    prompt = builder.subtask_prompt(after, "Deliver the apple to location A", [])
     assert prompt.endswith(
         "Now: The robot is at location A and holds nothing. Coke can 2 is at location A.\nStep 1:"
     )
 
 
 def test_the_mission_prompt_replaces_the_task(kitchen: Scenario) -> None:
-    prompt = _builder(kitchen, "apple_to_A").mission_prompt(
+    prompt = _builder(kitchen).mission_prompt(
         initial_state(kitchen), "Eventually complete the task 'x'."
     )
     assert "Mission: Eventually complete the task 'x'.\n" in prompt
@@ -127,4 +129,4 @@ def test_unknown_placeholder_is_a_user_error(tmp_path: Path, kitchen: Scenario) 
     shutil.copytree(shipped, copy)
     (copy / "system.txt").write_text("Actions: $actions and $nonsense\n")
     with pytest.raises(UserError, match=r"system\.txt uses a placeholder that is not available"):
-        PromptBuilder(kitchen, {}, decisions(kitchen), load_templates(copy))
+        PromptBuilder(kitchen, decisions(kitchen), load_templates(copy))

@@ -1,0 +1,210 @@
+"""A mission session: everything a run needs, assembled from a scenario and a few choices.
+
+Front ends (the headless CLI, the TUI) describe a run with :class:`RunConfig`; this module
+loads the scenario and mission, builds the DFA, the prompts, the world, the scorer and the
+calibration (computing and saving one when none is given), and runs the chosen planner,
+writing every event to the session log before handing it on. Loading the model and
+calibrating are slow: call these from a worker thread.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from core import __version__
+from core.calibration import CalibrationFile, Method, Provenance, calibrate_missions
+from core.calibration import scenario_digest as digest_of
+from core.errors import UserError
+from core.events import Event
+from core.help import HelpProvider
+from core.llm.scorer import DEFAULT_MODE, ScoringBackend
+from core.ltl.ast import atoms
+from core.ltl.dfa import build_dfa
+from core.ltl.natural import to_english
+from core.ltl.parser import parse
+from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.runner import Mission, Run, Setup
+from core.scenario.distributions import draw
+from core.scenario.model import Mission as ScenarioMission
+from core.scenario.model import Scenario
+from core.session_log import SessionLogWriter
+from core.world.decisions import decisions
+from core.world.executor import Executor, SymbolicExecutor
+
+Planner = Literal["heracles", "knowno", "saycan"]
+
+
+@dataclass(frozen=True, slots=True)
+class RunConfig:
+    """The choices that define a run (what the command line or the TUI asks for)."""
+
+    scenario: Scenario
+    mission: ScenarioMission
+    planner: Planner = "heracles"
+    alpha: float = 0.1
+    calibration: Path | None = None
+    """A calibration file to use; None calibrates first (and saves to ``calibration_out``)."""
+    calibration_out: Path | None = None
+    calibration_m: int = 20
+    distribution: str = "paper"
+    seed: int = 0
+    use_conformal: bool = True
+    """False: no prediction sets at all (the "without help" variants)."""
+    extra_header: dict[str, str] = field(default_factory=dict)
+
+
+def select_mission(
+    scenario: Scenario, mission_id: str | None, formula: str | None
+) -> ScenarioMission:
+    """The scenario's mission ``mission_id``, or a formula over the scenario's predicates.
+
+    A formula may use the predicates of every mission in the scenario by name, provided
+    they agree; without either, the scenario's first mission is used.
+    """
+    if formula is None:
+        if mission_id is not None:
+            return scenario.mission(mission_id)
+        if not scenario.missions:
+            raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
+        return scenario.missions[0]
+    known = {}
+    for mission in scenario.missions:
+        known.update(mission.predicates)
+    used = sorted(atoms(parse(formula)))
+    missing = [a for a in used if a not in known]
+    if missing:
+        raise UserError(
+            f"The formula uses {', '.join(missing)}, which no mission of scenario "
+            f"{scenario.name!r} defines; use the predicates {', '.join(sorted(known))}, or add "
+            "a mission with them to the scenario file."
+        )
+    return ScenarioMission(
+        id=mission_id or "cli", formula=formula, predicates={a: known[a] for a in used}
+    )
+
+
+def method_of(planner: Planner) -> Method:
+    """Which calibration a planner needs: sub-task prompts or whole-mission prompts."""
+    return "heracles" if planner == "heracles" else "knowno"
+
+
+def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Provenance:
+    """What this run's calibration must have been made for."""
+    return Provenance(
+        method=method_of(config.planner),
+        model=scorer.model,
+        mode=DEFAULT_MODE.name,
+        templates=templates,
+        scenario=config.scenario.name,
+        scenario_digest=digest_of(config.scenario),
+    )
+
+
+def calibration_for(
+    config: RunConfig,
+    scorer: ScoringBackend,
+    builder: PromptBuilder,
+    progress: Callable[[int, int], None] | None = None,
+) -> CalibrationFile:
+    """The run's calibration: read and checked, or computed on missions drawn from D."""
+    expected = provenance(config, scorer, builder.digest)
+    if config.calibration is not None:
+        loaded = CalibrationFile.read(config.calibration)
+        loaded.check(expected, config.calibration)
+        if abs(loaded.calibration.alpha - config.alpha) > 1e-12:
+            raise UserError(
+                f"{config.calibration}: calibrated for alpha = {loaded.calibration.alpha}, "
+                f"but the run asks for alpha = {config.alpha}; pass --alpha "
+                f"{loaded.calibration.alpha} or calibrate again."
+            )
+        return loaded
+    drawn = draw(
+        config.scenario, config.distribution, config.seed, config.calibration_m, unique_only=True
+    )
+    missions = [d.sample.mission for d in drawn]
+    calibration, scores = calibrate_missions(
+        config.scenario,
+        missions,
+        scorer,
+        builder,
+        config.alpha,
+        method=expected.method,
+        progress=progress,
+    )
+    result = CalibrationFile(
+        calibration=calibration,
+        provenance=expected,
+        distribution=config.distribution,
+        seed=config.seed,
+        missions=tuple(m.id for m in missions),
+        scores=scores,
+    )
+    if config.calibration_out is not None:
+        result.save(config.calibration_out)
+    return result
+
+
+def build_setup(
+    config: RunConfig,
+    scorer: ScoringBackend,
+    helper: HelpProvider,
+    calibration: CalibrationFile | None,
+    executor: Executor | None = None,
+) -> Setup:
+    """The runner's inputs for this configuration."""
+    scenario, mission = config.scenario, config.mission
+    formula = parse(mission.formula)
+    options = decisions(scenario)
+    english = to_english(formula, {n: p.text for n, p in mission.predicates.items()})
+    return Setup(
+        mission=Mission(build_dfa(formula), mission.predicates, scenario.horizon, english),
+        options=options,
+        option_texts=tuple(option_text(d) for d in options),
+        executor=executor if executor is not None else SymbolicExecutor(scenario),
+        prompter=prompt_builder(config),
+        scorer=scorer,
+        helper=helper,
+        calibration=(
+            calibration.calibration
+            if calibration is not None and config.use_conformal and config.planner != "saycan"
+            else None
+        ),
+    )
+
+
+def prompt_builder(config: RunConfig) -> PromptBuilder:
+    """The prompt builder of the configured scenario, on the shipped templates."""
+    scenario = config.scenario
+    return PromptBuilder(scenario, decisions(scenario), load_templates())
+
+
+def logged_run(
+    config: RunConfig, setup: Setup, log: Path, calibration: CalibrationFile | None
+) -> Iterator[Event]:
+    """Run the configured planner, appending each event to ``log`` before yielding it."""
+    header = {
+        "program_version": __version__,
+        "scenario": config.scenario.name,
+        "scenario_digest": digest_of(config.scenario),
+        "mission": config.mission.model_dump(mode="json"),
+        "planner": config.planner,
+        "alpha": config.alpha,
+        "q_bar": None if setup.calibration is None else setup.calibration.q_bar,
+        "calibration": None if calibration is None else str(config.calibration),
+        "model": setup.scorer.model,
+        "mode": DEFAULT_MODE.name,
+        "help": setup.helper.name,
+        "seed": config.seed,
+        "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        **config.extra_header,
+    }
+    run = Run(setup)
+    events = run.heracles() if config.planner == "heracles" else run.whole_mission()
+    with SessionLogWriter.create(log, header) as writer:
+        for event in events:
+            writer.append(event.to_record())
+            yield event

@@ -1,0 +1,285 @@
+"""``heracles calibrate`` and ``heracles run``: calibrate on sample missions, run a mission.
+
+Headless runs print each step and a summary; the operator answers help requests at a plain
+terminal prompt. Exit status of ``run``: 0 mission accomplished, 1 failed, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from core.help import HelpAnswer, HelpProvider, HelpRequest
+
+if TYPE_CHECKING:
+    from core.events import Event
+    from core.scenario.model import Scenario
+
+DEFAULT_SCENARIO = "kitchen"
+
+
+class PlannerName(StrEnum):
+    """The planners a run can use."""
+
+    heracles = "heracles"
+    knowno = "knowno"
+    saycan = "saycan"
+
+
+class HelpPolicy(StrEnum):
+    """Who answers help requests."""
+
+    operator = "operator"
+    oracle = "oracle"
+    none = "none"
+
+
+ScenarioArgument = Annotated[
+    str,
+    typer.Argument(help="Scenario file, or the name of a shipped one (kitchen, city)."),
+]
+ModelOption = Annotated[
+    str | None,
+    typer.Option(
+        "--model",
+        help="Local model directory or .gguf file, or an OpenAI-compatible server URL "
+        "ending in /v1 (default: the embedded SmolLM2-135M-Instruct).",
+    ),
+]
+ServerModelOption = Annotated[
+    str, typer.Option("--server-model", help="Model id to ask an OpenAI-compatible server for.")
+]
+AlphaOption = Annotated[
+    float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
+]
+
+
+def load_scenario(name_or_path: str) -> Scenario:
+    """A scenario file, or a shipped scenario by name."""
+    from importlib import resources
+
+    from core.scenario.loader import load
+
+    path = Path(name_or_path)
+    if not path.exists() and not path.suffix:
+        shipped = resources.files("scenarios") / f"{name_or_path}.yaml"
+        if shipped.is_file():
+            return load(Path(str(shipped)))
+    return load(path)
+
+
+def calibrate(
+    scenario: ScenarioArgument,
+    out: Annotated[Path, typer.Option("--out", help="Calibration file to write (JSON).")],
+    distribution: Annotated[str, typer.Option("--distribution", help="Mission distribution D.")] = (
+        "paper"
+    ),
+    m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
+    alpha: AlphaOption = 0.1,
+    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.heracles,
+    model: ModelOption = None,
+    server_model: ServerModelOption = "default",
+    seed: Annotated[int, typer.Option("--seed")] = 0,
+) -> None:
+    """Score M sample missions along their ground truth and save q_bar and the scores."""
+    from rich.progress import Progress
+
+    from core.errors import UserError
+    from core.llm.choice import backend_for
+    from core.session import RunConfig, calibration_for, prompt_builder, select_mission
+
+    if out.exists():
+        raise UserError(f"{out} exists already; choose another --out or remove it first.")
+    loaded = load_scenario(scenario)
+    config = RunConfig(
+        scenario=loaded,
+        mission=select_mission(loaded, None, None),
+        planner=planner.value,
+        alpha=alpha,
+        calibration_out=out,
+        calibration_m=m,
+        distribution=distribution,
+        seed=seed,
+    )
+    scorer = backend_for(model, server_model=server_model)
+    with Progress(transient=True) as progress:
+        task = progress.add_task("Loading the model", total=None)
+        scorer.load()
+        progress.update(task, description="Calibrating", total=m, completed=0)
+        result = calibration_for(
+            config,
+            scorer,
+            prompt_builder(config),
+            progress=lambda done, total: progress.update(task, completed=done),
+        )
+    c = result.calibration
+    typer.echo(
+        f"Calibrated on {c.m} missions from {distribution!r}: q_bar = {c.q_bar:.4f}, "
+        f"threshold 1 - q_bar = {c.threshold:.4f} (alpha = {alpha}). Wrote {out}."
+    )
+
+
+def run(
+    scenario: Annotated[
+        str, typer.Argument(help="Scenario file, or a shipped one's name (kitchen, city).")
+    ] = DEFAULT_SCENARIO,
+    mission: Annotated[
+        str | None, typer.Option("--mission", help="Mission id in the scenario (default: first).")
+    ] = None,
+    formula: Annotated[
+        str | None,
+        typer.Option("--formula", help="An LTL-NL formula over the scenario's predicates."),
+    ] = None,
+    alpha: AlphaOption = 0.1,
+    calibration: Annotated[
+        Path | None,
+        typer.Option("--calibration", help="Calibration file (default: calibrate first)."),
+    ] = None,
+    help_policy: Annotated[HelpPolicy, typer.Option("--help-policy")] = HelpPolicy.operator,
+    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.heracles,
+    model: ModelOption = None,
+    server_model: ServerModelOption = "default",
+    log: Annotated[
+        Path | None, typer.Option("--log", help="Session log to write (JSON Lines).")
+    ] = None,
+    headless: Annotated[
+        bool, typer.Option("--headless", help="No TUI: print steps and a summary.")
+    ] = False,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the calibration draw.")] = 0,
+    m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
+) -> None:
+    """Run a mission: plan with the LLM, ask for help when the prediction set says so."""
+    from core.errors import UserError
+    from core.help import NoHelp, OracleHelp
+    from core.llm.choice import backend_for
+    from core.session import (
+        RunConfig,
+        build_setup,
+        calibration_for,
+        logged_run,
+        prompt_builder,
+        select_mission,
+    )
+    from core.world.decisions import decisions
+    from core.world.executor import SymbolicExecutor
+
+    if not headless:
+        raise UserError(
+            "The operator TUI is not built yet; pass --headless to run in this terminal."
+        )
+    loaded = load_scenario(scenario)
+    chosen = select_mission(loaded, mission, formula)
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    log_path = log or Path(f"heracles-{loaded.name}-{chosen.id}-{stamp}.jsonl")
+    config = RunConfig(
+        scenario=loaded,
+        mission=chosen,
+        planner=planner.value,
+        alpha=alpha,
+        calibration=calibration,
+        calibration_out=None if calibration else log_path.with_suffix(".calibration.json"),
+        calibration_m=m,
+        seed=seed,
+        use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
+    )
+    executor = SymbolicExecutor(loaded)
+    helper: HelpProvider
+    if help_policy is HelpPolicy.oracle:
+        predicates = dict(chosen.predicates)
+        helper = OracleHelp(loaded, predicates, decisions(loaded), executor.unreachable)
+    elif help_policy is HelpPolicy.none or planner is PlannerName.saycan:
+        helper = NoHelp()
+    else:
+        helper = TerminalOperator()
+    scorer = backend_for(model, server_model=server_model)
+    err = typer.echo
+    err(f"Loading {scorer.model} ...", err=True)
+    scorer.load()
+    result = None
+    if config.use_conformal:
+        err(f"Calibrating on {m} missions (or reading the calibration file) ...", err=True)
+        result = calibration_for(config, scorer, prompt_builder(config))
+        err(
+            f"q_bar = {result.calibration.q_bar:.4f}, threshold "
+            f"{result.calibration.threshold:.4f}.",
+            err=True,
+        )
+    setup = build_setup(config, scorer, helper, result, executor)
+    start = time.perf_counter()
+    for event in logged_run(config, setup, log_path, result):
+        line = describe(event)
+        if line:
+            typer.echo(line)
+    ended = event
+    elapsed = time.perf_counter() - start
+    success = bool(getattr(ended, "success", False))
+    typer.echo(
+        f"{'Mission accomplished' if success else 'Mission failed'}: "
+        f"{getattr(ended, 'reason', '')} Steps {getattr(ended, 'steps', 0)}, help requests "
+        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log_path}"
+    )
+    raise typer.Exit(0 if success else 1)
+
+
+def describe(event: Event) -> str:
+    """One line for the events a person following a headless run wants to see."""
+    from core.events import (
+        ActionBlocked,
+        ActionExecuted,
+        HelpRequested,
+        SubtaskAssigned,
+        UncChanged,
+    )
+
+    match event:
+        case SubtaskAssigned():
+            unsafe = ", ".join(sorted(event.unsafe)) or "none"
+            return f"[t={event.t}] sub-task {event.next}: {event.text} (unsafe: {unsafe})"
+        case ActionExecuted():
+            seen = f" - {event.perception}" if event.perception else ""
+            done = f" [completes {', '.join(sorted(event.completed))}]" if event.completed else ""
+            return f"  step {event.k + 1}: {event.text}{seen}{done}"
+        case ActionBlocked():
+            return f"  step {event.k + 1}: {event.text} BLOCKED - {event.reason}"
+        case HelpRequested():
+            return f"  help requested ({event.reason.value}, {len(event.members)} in the set)"
+        case UncChanged():
+            verb = "enters" if event.added else "leaves"
+            return f"  {event.atom} {verb} Sigma_unc ({event.reason.value})"
+        case _:
+            return ""
+
+
+class TerminalOperator(HelpProvider):
+    """The operator at a plain terminal: picks a decision from the set by number, or halts.
+
+    With an empty set, every decision is offered, best first.
+    """
+
+    name = "operator"
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        """Show the set with scores and read a choice from standard input."""
+        start = time.perf_counter()
+        why = "no decision is confident enough" if not request.members else "the LLM is unsure"
+        print(f"\nHelp needed for {request.subtask_text!r}, step {request.k + 1}: {why}.")
+        shown = request.members or tuple(
+            sorted(range(len(request.options)), key=lambda i: -request.probabilities[i])
+        )
+        for number, index in enumerate(shown, start=1):
+            marker = "" if index in request.members else "  (outside the set)"
+            probability = request.probabilities[index]
+            print(f"  {number}. {request.options[index]}  {probability:.3f}{marker}")
+        while True:
+            print("Choose a number, or h to halt: ", end="", flush=True)
+            line = sys.stdin.readline()
+            if not line or line.strip().lower() == "h":
+                return HelpAnswer(None, self.name, time.perf_counter() - start)
+            if line.strip().isdigit() and 1 <= int(line) <= len(shown):
+                return HelpAnswer(shown[int(line) - 1], self.name, time.perf_counter() - start)
+            print(f"Please type a number from 1 to {len(shown)}, or h.")
