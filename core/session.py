@@ -9,6 +9,7 @@ calibrating are slow: call these from a worker thread.
 
 from __future__ import annotations
 
+import hashlib
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -182,6 +183,19 @@ def prompt_builder(config: RunConfig) -> PromptBuilder:
     return PromptBuilder(scenario, decisions(scenario), load_templates())
 
 
+def _calibration_source(
+    config: RunConfig, calibration: CalibrationFile | None
+) -> dict[str, str | None]:
+    """Which calibration file the run used, and a digest of its bytes."""
+    path = config.calibration or config.calibration_out
+    if calibration is None or path is None or not path.is_file():
+        return {"calibration": None, "calibration_digest": None}
+    return {
+        "calibration": str(path),
+        "calibration_digest": hashlib.sha256(path.read_bytes()).hexdigest(),
+    }
+
+
 def logged_run(
     config: RunConfig, setup: Setup, log: Path, calibration: CalibrationFile | None
 ) -> Iterator[Event]:
@@ -194,7 +208,7 @@ def logged_run(
         "planner": config.planner,
         "alpha": config.alpha,
         "q_bar": None if setup.calibration is None else setup.calibration.q_bar,
-        "calibration": None if calibration is None else str(config.calibration),
+        **_calibration_source(config, calibration),
         "model": setup.scorer.model,
         "mode": DEFAULT_MODE.name,
         "help": setup.helper.name,
