@@ -270,5 +270,6 @@ def _quotient(explored: _Explored, blocks: list[int], good: set[int], aps: tuple
         for cube, target in paths(tree):
             cubes.setdefault(target, []).append(cube)
         for target, letters in cubes.items():
-            graph.add_edge(name, target, guard=guard(letters, aps))
+            others = [cube for other, more in cubes.items() if other != target for cube in more]
+            graph.add_edge(name, target, guard=guard(letters, others, aps))
     return Dfa(aps, "0", accepting, graph, transitions)

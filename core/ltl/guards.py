@@ -1,10 +1,11 @@
 """Edge guards: a short sum-of-products formula for a set of letters.
 
-An edge's letters arrive as disjoint cubes (paths of a decision tree). Each cube is expanded
-into a prime implicant by dropping every literal it can lose while staying inside the edge's
-letters, then implicants covered by the others are dropped; both tests are cube containment,
-decided by a Shannon-splitting tautology check, so nothing is enumerated letter by letter
-and wide guards such as ``p1 | ... | p12`` stay cheap. This is the expand and irredundant
+An edge's letters arrive as disjoint cubes (paths of a decision tree), together with the
+cubes of the other edges out of the same state, which cover every other letter. Each cube is
+expanded into a prime implicant by dropping every literal it can lose while meeting no cube
+of the other edges; then implicants covered by the others are dropped, a cube containment
+test decided by Shannon-splitting tautology checking. Nothing is enumerated letter by letter,
+so wide guards such as ``p1 | ... | p12`` stay cheap. This is the expand and irredundant
 step of Espresso, which is minimal on the guards of the small automata met in practice.
 Literals shared by all products are factored out (``!a & (b | c)``). The result is an AST
 (``true`` for the universal guard) that the printer turns into formula syntax, atoms in the
@@ -23,14 +24,18 @@ from core.ltl.decisions import Cube
 Literals = Mapping[str, bool]
 
 
-def guard(cubes: Iterable[Cube], order: Sequence[str]) -> Formula:
-    """A simplified disjunction equivalent to ``cubes``, testing atoms in ``order``."""
-    on = [dict(cube) for cube in cubes]
-    if not on:
+def guard(on: Iterable[Cube], off: Iterable[Cube], order: Sequence[str]) -> Formula:
+    """A simplified disjunction of the cubes ``on``, testing atoms in ``order``.
+
+    ``off`` are the cubes of every other letter: ``on`` and ``off`` together cover them all.
+    """
+    cubes = [dict(cube) for cube in on]
+    if not cubes:
         return FALSE
+    elsewhere = [dict(cube) for cube in off]
     primes: list[dict[str, bool]] = []
-    for cube in on:
-        prime = _expand(cube, on, order)
+    for cube in cubes:
+        prime = _expand(cube, elsewhere, order)
         if not any(_within(prime, other) for other in primes):
             primes = [other for other in primes if not _within(other, prime)] + [prime]
     cover = sorted(primes, key=len)
@@ -42,15 +47,20 @@ def guard(cubes: Iterable[Cube], order: Sequence[str]) -> Formula:
 
 
 def _expand(
-    cube: dict[str, bool], on: list[dict[str, bool]], order: Sequence[str]
+    cube: dict[str, bool], elsewhere: list[dict[str, bool]], order: Sequence[str]
 ) -> dict[str, bool]:
-    """``cube`` with every literal dropped, in ``order``, that keeps it inside ``on``."""
+    """``cube`` with every literal dropped, in ``order``, that keeps it apart from ``elsewhere``."""
     grown = dict(cube)
     for atom in sorted(cube, key=order.index):
         wider = {name: value for name, value in grown.items() if name != atom}
-        if _contained(wider, on):
+        if not any(_meet(wider, other) for other in elsewhere):
             grown = wider
     return grown
+
+
+def _meet(first: Literals, second: Literals) -> bool:
+    """Whether two cubes share a letter (no atom is fixed to opposite values)."""
+    return all(second.get(atom, value) == value for atom, value in first.items())
 
 
 def _within(inner: Literals, outer: Literals) -> bool:
@@ -60,10 +70,9 @@ def _within(inner: Literals, outer: Literals) -> bool:
 
 def _contained(cube: Literals, cubes: list[dict[str, bool]]) -> bool:
     """Whether every letter of ``cube`` is in the union of ``cubes``."""
-    restricted = []
-    for other in cubes:
-        if all(cube.get(atom, value) == value for atom, value in other.items()):
-            restricted.append({a: v for a, v in other.items() if a not in cube})
+    restricted = [
+        {a: v for a, v in other.items() if a not in cube} for other in cubes if _meet(cube, other)
+    ]
     return _tautology(restricted)
 
 

@@ -192,31 +192,41 @@ def from_formula(formula: Formula) -> Term:
 
 
 def to_formula(term: Term) -> Formula:
-    """The AST of ``term``, with the operands of ``&`` and ``|`` in a fixed order."""
+    """The AST of ``term``, with the operands of ``&`` and ``|`` in a fixed order: literals
+    first, then shorter operands (so ``F a & (b U c)`` reads as one would write it)."""
+    return _convert(term)[0]
+
+
+def _convert(term: Term) -> tuple[Formula, str]:
+    """The AST of ``term`` and a deterministic text key for ordering it among operands."""
     match term:
         case bool():
-            return TRUE if term else FALSE
+            return (TRUE, "1") if term else (FALSE, "0")
         case Lit(name, positive):
-            return Atom(name) if positive else Unary(UnaryOp.NOT, Atom(name))
+            return (
+                (Atom(name), f"+{name}")
+                if positive
+                else (Unary(UnaryOp.NOT, Atom(name)), f"-{name}")
+            )
         case Conj(parts) | Disj(parts):
             op = BinaryOp.AND if isinstance(term, Conj) else BinaryOp.OR
-            operands = sorted((to_formula(p) for p in parts), key=_order)
-            return reduce(lambda left, right: Binary(op, left, right), operands)
-        case Next(body):
-            return Unary(UnaryOp.NEXT, to_formula(body))
-        case Eventually(body):
-            return Unary(UnaryOp.FINALLY, to_formula(body))
-        case Until(hold, goal):
-            return Binary(BinaryOp.UNTIL, to_formula(hold), to_formula(goal))
-        case StrongRelease(trigger, hold):
-            return Binary(BinaryOp.STRONG_RELEASE, to_formula(trigger), to_formula(hold))
+            operands = sorted((_convert(p) for p in parts), key=_order)
+            formula = reduce(lambda left, right: Binary(op, left, right), (f for f, _ in operands))
+            return formula, f"{op.value}({','.join(key for _, key in operands)})"
+        case Next(body) | Eventually(body):
+            unary = UnaryOp.NEXT if isinstance(term, Next) else UnaryOp.FINALLY
+            inner, key = _convert(body)
+            return Unary(unary, inner), f"{unary.value}({key})"
+        case Until(left, right) | StrongRelease(left, right):
+            binary = BinaryOp.UNTIL if isinstance(term, Until) else BinaryOp.STRONG_RELEASE
+            (first, first_key), (second, second_key) = _convert(left), _convert(right)
+            return Binary(binary, first, second), f"{binary.value}({first_key},{second_key})"
 
 
-def _order(formula: Formula) -> tuple[bool, int, str]:
-    """Literals first, then shorter operands; ``repr`` of an AST is deterministic."""
+def _order(converted: tuple[Formula, str]) -> tuple[bool, int, str]:
+    formula, key = converted
     plain = isinstance(formula, Atom) or (isinstance(formula, Unary) and formula.op is UnaryOp.NOT)
-    text = repr(formula)
-    return (not plain, len(text), text)
+    return (not plain, len(key), key)
 
 
 def unfold(term: Term) -> Term:

@@ -21,13 +21,14 @@ def _minterm(letter: frozenset[str]) -> tuple[tuple[str, bool], ...]:
 
 
 def test_the_universal_guard_is_true_and_an_empty_one_false() -> None:
-    assert to_string(guard([()], ATOMS)) == "true"
-    assert to_string(guard([], ATOMS)) == "false"
+    assert to_string(guard([()], [], ATOMS)) == "true"
+    assert to_string(guard([], [()], ATOMS)) == "false"
 
 
 def test_shared_literals_are_factored_out() -> None:
     cubes = [(("d", False), ("a", True)), (("d", False), ("a", False), ("b", True))]
-    assert to_string(guard(cubes, ("d", "a", "b"))) == "!d & (a | b)"
+    others = [(("d", True),), (("d", False), ("a", False), ("b", False))]
+    assert to_string(guard(cubes, others, ("d", "a", "b"))) == "!d & (a | b)"
 
 
 def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
@@ -36,7 +37,7 @@ def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
         (*((earlier, False) for earlier in names[:i]), (name, True)) for i, name in enumerate(names)
     ]
     start = time.perf_counter()
-    text = to_string(guard(chain, names))
+    text = to_string(guard(chain, [tuple((name, False) for name in names)], names))
     assert text == " | ".join(names)
     assert time.perf_counter() - start < 5
 
@@ -44,7 +45,8 @@ def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
 @settings(max_examples=300, deadline=None)
 @given(st.sets(st.sampled_from(ALL), min_size=1))
 def test_guards_are_equivalent_prime_and_irredundant(on: set[frozenset[str]]) -> None:
-    result = guard([_minterm(letter) for letter in sorted(on, key=sorted)], ATOMS)
+    off = [_minterm(letter) for letter in ALL if letter not in on]
+    result = guard([_minterm(letter) for letter in sorted(on, key=sorted)], off, ATOMS)
     assert {letter for letter in ALL if guard_holds(result, letter)} == on
     products = _products(result)
     for i, product in enumerate(products):
