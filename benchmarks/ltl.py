@@ -10,6 +10,9 @@ it measures, as medians over ``repeats`` runs in one process:
 - *first query*: a new planner and its first answer, which precomputes the distances;
 - *query*: one answer once the distances for that ``Sigma_unc`` are cached, the cost the
   paper reports as 2.75e-5 s per sub-task.
+
+Times are CPU time of this process (``time.process_time``), so that other work on a shared
+machine does not inflate them; Spot runs in the same process and is timed the same way.
 """
 
 from __future__ import annotations
@@ -101,7 +104,7 @@ def _measure(shape: Shape, repeats: int, queries: int, spot: Any) -> LtlFigures:
 def _median(work: Callable[[], object], repeats: int) -> float:
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         work()
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return statistics.median(times)
