@@ -23,8 +23,9 @@ Construction, in four steps:
    accepting sink, the dead block (if any) one rejecting sink.
 
 States are named ``"0"``, ``"1"``, ... in breadth-first order from the initial state. The graph
-keeps the shortest residual of each state as the node attribute ``formula`` (text) and
-``accepting``; each edge carries a ``guard``, a propositional formula over the atoms.
+keeps, as the node attribute ``formula``, the text of the first residual reached in each state
+(``true`` for the accepting sink, ``false`` for the dead one when a residual is that constant),
+and ``accepting``; each edge carries a ``guard``, a propositional formula over the atoms.
 """
 
 from __future__ import annotations
@@ -158,7 +159,7 @@ def _explore(start: Term, aps: tuple[str, ...], max_states: int) -> _Explored:
 
     def intern(term: Term) -> int:
         if term not in number:
-            if len(number) == max_states:
+            if len(number) >= max_states:
                 raise AutomatonTooLargeError(
                     f"The automaton of this formula needs more than {max_states} states "
                     "(max_states); simplify the formula or raise the bound (max_states, "

@@ -27,9 +27,11 @@ ltl_app = typer.Typer(
 _FORMULA = typer.Argument(..., help="A co-safe LTL formula, e.g. 'F \"deliver the coke\" & F b'.")
 _JSON = typer.Option(False, "--json", help="Print JSON instead of a table.")
 _MAX_STATES = typer.Option(
-    DEFAULT_MAX_STATES, "--max-states", help="Give up past this many states."
+    DEFAULT_MAX_STATES, "--max-states", min=1, help="Give up past this many states."
 )
-_MAX_APS = typer.Option(DEFAULT_MAX_APS, "--max-aps", help="Refuse formulas with more atoms.")
+_MAX_APS = typer.Option(
+    DEFAULT_MAX_APS, "--max-aps", min=0, help="Refuse formulas with more atoms."
+)
 
 
 def _build(text: str, max_states: int, max_aps: int) -> tuple[str, Dfa]:

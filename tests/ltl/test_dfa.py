@@ -179,3 +179,9 @@ def test_the_atom_bound_names_the_count_and_the_option() -> None:
     text = " & ".join(f"F p{i}" for i in range(4))
     with pytest.raises(AutomatonTooLargeError, match=r"4 distinct atoms.*limit of 3.*--max-aps"):
         build_dfa(formula(text), max_aps=3)
+
+
+@pytest.mark.parametrize("bound", [0, 1])
+def test_a_bound_below_two_states_refuses_even_eventually(bound: int) -> None:
+    with pytest.raises(AutomatonTooLargeError, match=f"more than {bound} states"):
+        build_dfa(formula("F a"), max_states=bound)
