@@ -111,15 +111,9 @@ def test_structure(f: Formula) -> None:
         assert {t for _, t in dfa.graph.out_edges(state)} == {state}
     assert len(dfa.accepting) <= 1
     assert all(dfa.graph.nodes[s]["accepting"] == dfa.is_accepting(s) for s in dfa.states)
-    reachable = {dfa.initial} | set(_descendants(dfa))
-    assert reachable == set(dfa.states)
-    assert classes(dfa.states, dfa_machine(dfa)[0], dfa_machine(dfa)[1], alphabet) == len(
-        dfa.states
-    )
-
-
-def _descendants(dfa: Dfa) -> set[str]:
-    return set(nx.descendants(dfa.graph, dfa.initial))
+    assert {dfa.initial} | nx.descendants(dfa.graph, dfa.initial) == set(dfa.states)
+    step, accepting, _ = dfa_machine(dfa)
+    assert classes(dfa.states, step, accepting, alphabet) == len(dfa.states)
 
 
 @settings(max_examples=300, deadline=None)

@@ -10,13 +10,14 @@ from them) must have exactly as many states as our minimal DFA.
 from __future__ import annotations
 
 from functools import cache
+from itertools import islice
 
 import pytest
 import spot
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core.ltl.cosafe import NotCoSafeError
+from core.ltl.cosafe import is_cosafe
 from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.examples import SHAPES
 from core.ltl.parser import parse
@@ -29,18 +30,9 @@ PAPER = [shape.formula for shape in SHAPES]
 
 def _random_cosafe(count: int) -> list[str]:
     """Random syntactic guarantee formulas over three atoms that our co-safe check accepts."""
-    found: list[str] = []
-    for f in spot.randltl(["a", "b", "c"], seed=7, tree_size=(4, 18)):
-        if not f.is_syntactic_guarantee():
-            continue
-        try:
-            build_dfa(from_spot(f))
-        except NotCoSafeError:
-            continue
-        found.append(str(f))
-        if len(found) == count:
-            return found
-    raise AssertionError("unreachable: randltl is unbounded")
+    formulas = spot.randltl(["a", "b", "c"], seed=7, tree_size=(4, 18))
+    kept = (str(f) for f in formulas if f.is_syntactic_guarantee() and is_cosafe(from_spot(f)))
+    return list(islice(kept, count))
 
 
 RANDOM = _random_cosafe(150)
