@@ -39,8 +39,8 @@ import networkx as nx
 from core.errors import UserError
 from core.ltl.ast import Atom, Binary, Const, Formula, Unary
 from core.ltl.cosafe import check_cosafe, to_nnf
-from core.ltl.decisions import Cube, Decision, branch, evaluate, paths, relabel
-from core.ltl.guards import guard
+from core.ltl.decisions import Decision, branch, evaluate, paths, relabel
+from core.ltl.guards import guards
 from core.ltl.printer import to_string
 from core.ltl.progression import (
     Term,
@@ -267,10 +267,6 @@ def _quotient(explored: _Explored, blocks: list[int], good: set[int], aps: tuple
         residual = to_string(to_formula(explored.terms[representative[block]]))
         graph.add_node(name, formula=residual, accepting=name in accepting)
     for name, tree in transitions.items():
-        cubes: dict[str, list[Cube]] = {}
-        for cube, target in paths(tree):
-            cubes.setdefault(target, []).append(cube)
-        for target, letters in cubes.items():
-            others = [cube for other, more in cubes.items() if other != target for cube in more]
-            graph.add_edge(name, target, guard=guard(letters, others, aps))
+        for target, formula in guards(tree, aps).items():
+            graph.add_edge(name, target, guard=formula)
     return Dfa(aps, "0", accepting, graph, transitions)

@@ -1,11 +1,13 @@
 """Edge guards: a short sum-of-products formula for a set of letters.
 
-An edge's letters arrive as disjoint cubes (paths of a decision tree), together with the
-cubes of the other edges out of the same state, which cover every other letter. Each cube is
-expanded into a prime implicant by dropping every literal it can lose while meeting no cube
-of the other edges; then implicants covered by the others are dropped, a cube containment
-test decided by Shannon-splitting tautology checking. Nothing is enumerated letter by letter,
-so wide guards such as ``p1 | ... | p12`` stay cheap. This is the expand and irredundant
+An edge's letters are the paths of the source state's decision tree that end in the edge's
+target: disjoint cubes. Each cube not yet inside a prime implicant found so far is expanded
+into one by dropping every literal it can lose while every path of the tree under the wider
+cube still ends in the target (a walk of that part of the tree, stopping at the first other
+leaf); then implicants covered by the others are dropped, a cube containment test decided by
+Shannon-splitting tautology checking. Nothing is enumerated letter by letter, and a guard
+costs about its tree paths times the atoms, so wide guards such as ``p1 | ... | p12`` and
+states with hundreds of successors stay cheap. This is the expand and irredundant
 step of Espresso, which is minimal on the guards of the small automata met in practice.
 Literals shared by all products are factored out (``!a & (b | c)``). The result is an AST
 (``true`` for the universal guard) that the printer turns into formula syntax, atoms in the
@@ -15,29 +17,33 @@ formula's order.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from functools import reduce
 
-from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.ltl.decisions import Cube
+from core.ltl.ast import TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
+from core.ltl.decisions import Branch, Decision, Leaf, paths
 
 Literals = Mapping[str, bool]
 
 
-def guard(on: Iterable[Cube], off: Iterable[Cube], order: Sequence[str]) -> Formula:
-    """A simplified disjunction of the cubes ``on``, testing atoms in ``order``.
+def guards(tree: Decision[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
+    """The guard of every leaf of ``tree``: the letters that reach it, as a simplified
+    formula testing atoms in ``order``; leaves in the order their first path is found."""
+    cubes: dict[Leaf, list[dict[str, bool]]] = {}
+    for cube, leaf in paths(tree):
+        cubes.setdefault(leaf, []).append(dict(cube))
+    return {leaf: _guard(tree, leaf, on, order) for leaf, on in cubes.items()}
 
-    ``off`` are the cubes of every other letter: ``on`` and ``off`` together cover them all.
-    """
-    cubes = [dict(cube) for cube in on]
-    if not cubes:
-        return FALSE
-    elsewhere = [dict(cube) for cube in off]
+
+def _guard(
+    tree: Decision[Leaf], target: Leaf, cubes: list[dict[str, bool]], order: Sequence[str]
+) -> Formula:
     primes: list[dict[str, bool]] = []
     for cube in cubes:
-        prime = _expand(cube, elsewhere, order)
-        if not any(_within(prime, other) for other in primes):
-            primes = [other for other in primes if not _within(other, prime)] + [prime]
+        if any(_within(cube, prime) for prime in primes):
+            continue
+        prime = _expand(cube, tree, target, order)
+        primes = [other for other in primes if not _within(other, prime)] + [prime]
     cover = sorted(primes, key=len)
     for prime in sorted(primes, key=len, reverse=True):
         others = [other for other in cover if other is not prime]
@@ -47,15 +53,25 @@ def guard(on: Iterable[Cube], off: Iterable[Cube], order: Sequence[str]) -> Form
 
 
 def _expand(
-    cube: dict[str, bool], elsewhere: list[dict[str, bool]], order: Sequence[str]
+    cube: dict[str, bool], tree: Decision[Leaf], target: Leaf, order: Sequence[str]
 ) -> dict[str, bool]:
-    """``cube`` with every literal dropped, in ``order``, that keeps it apart from ``elsewhere``."""
+    """``cube`` with every literal dropped, in ``order``, that keeps it inside ``target``."""
     grown = dict(cube)
     for atom in sorted(cube, key=order.index):
         wider = {name: value for name, value in grown.items() if name != atom}
-        if not any(_meet(wider, other) for other in elsewhere):
+        if _only(tree, wider, target):
             grown = wider
     return grown
+
+
+def _only(tree: Decision[Leaf], cube: Literals, target: Leaf) -> bool:
+    """Whether every path of ``tree`` inside ``cube`` ends in ``target``."""
+    if not isinstance(tree, Branch):
+        return tree == target
+    value = cube.get(tree.atom)
+    if value is None:
+        return _only(tree.low, cube, target) and _only(tree.high, cube, target)
+    return _only(tree.high if value else tree.low, cube, target)
 
 
 def _meet(first: Literals, second: Literals) -> bool:

@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.ltl.ast import TRUE, Binary, BinaryOp, Formula
-from core.ltl.guards import guard
+from core.ltl.decisions import Decision, branch
+from core.ltl.guards import guards
 from core.ltl.printer import to_string
 from tests.ltl.automata import guard_holds, letters
 
@@ -16,28 +17,43 @@ ATOMS = ("a", "b", "c", "d")
 ALL = letters(ATOMS)
 
 
-def _minterm(letter: frozenset[str]) -> tuple[tuple[str, bool], ...]:
-    return tuple((atom, atom in letter) for atom in ATOMS)
+def _tree(on: set[frozenset[str]], atoms: tuple[str, ...]) -> Decision[bool]:
+    """The reduced decision tree of the letters ``on`` (leaf ``True``) over ``atoms``."""
+
+    def grow(i: int, letter: frozenset[str]) -> Decision[bool]:
+        if i == len(atoms):
+            return letter in on
+        return branch(atoms[i], grow(i + 1, letter), grow(i + 1, letter | {atoms[i]}))
+
+    return grow(0, frozenset())
 
 
-def test_the_universal_guard_is_true_and_an_empty_one_false() -> None:
-    assert to_string(guard([()], [], ATOMS)) == "true"
-    assert to_string(guard([], [()], ATOMS)) == "false"
+def test_a_tree_without_tests_has_the_one_guard_true() -> None:
+    assert guards("sink", ATOMS) == {"sink": TRUE}
+
+
+def test_guards_come_in_the_order_their_leaves_are_reached() -> None:
+    tree = branch("a", branch("b", "x", "y"), "x")
+    assert {leaf: to_string(g) for leaf, g in guards(tree, ATOMS).items()} == {
+        "x": "a | !b",
+        "y": "!a & b",
+    }
+    assert list(guards(tree, ATOMS)) == ["x", "y"]
 
 
 def test_shared_literals_are_factored_out() -> None:
-    cubes = [(("d", False), ("a", True)), (("d", False), ("a", False), ("b", True))]
-    others = [(("d", True),), (("d", False), ("a", False), ("b", False))]
-    assert to_string(guard(cubes, others, ("d", "a", "b"))) == "!d & (a | b)"
+    order = ("d", "a", "b")
+    on = {x for x in letters(order) if "d" not in x and ("a" in x or "b" in x)}
+    assert to_string(guards(_tree(on, order), order)[True]) == "!d & (a | b)"
 
 
 def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
     names = [f"p{i}" for i in range(16)]
-    chain = [
-        (*((earlier, False) for earlier in names[:i]), (name, True)) for i, name in enumerate(names)
-    ]
+    chain: Decision[bool] = False
+    for name in reversed(names):
+        chain = branch(name, chain, True)
     start = time.perf_counter()
-    text = to_string(guard(chain, [tuple((name, False) for name in names)], names))
+    text = to_string(guards(chain, names)[True])
     assert text == " | ".join(names)
     assert time.perf_counter() - start < 5
 
@@ -45,8 +61,7 @@ def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
 @settings(max_examples=300, deadline=None)
 @given(st.sets(st.sampled_from(ALL), min_size=1))
 def test_guards_are_equivalent_prime_and_irredundant(on: set[frozenset[str]]) -> None:
-    off = [_minterm(letter) for letter in ALL if letter not in on]
-    result = guard([_minterm(letter) for letter in sorted(on, key=sorted)], off, ATOMS)
+    result = guards(_tree(on, ATOMS), ATOMS)[True]
     assert {letter for letter in ALL if guard_holds(result, letter)} == on
     products = _products(result)
     for i, product in enumerate(products):
