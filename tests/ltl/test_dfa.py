@@ -111,15 +111,9 @@ def test_structure(f: Formula) -> None:
         assert {t for _, t in dfa.graph.out_edges(state)} == {state}
     assert len(dfa.accepting) <= 1
     assert all(dfa.graph.nodes[s]["accepting"] == dfa.is_accepting(s) for s in dfa.states)
-    reachable = {dfa.initial} | set(_descendants(dfa))
-    assert reachable == set(dfa.states)
-    assert classes(dfa.states, dfa_machine(dfa)[0], dfa_machine(dfa)[1], alphabet) == len(
-        dfa.states
-    )
-
-
-def _descendants(dfa: Dfa) -> set[str]:
-    return set(nx.descendants(dfa.graph, dfa.initial))
+    assert {dfa.initial} | nx.descendants(dfa.graph, dfa.initial) == set(dfa.states)
+    step, accepting, _ = dfa_machine(dfa)
+    assert classes(dfa.states, step, accepting, alphabet) == len(dfa.states)
 
 
 @settings(max_examples=300, deadline=None)
@@ -179,3 +173,9 @@ def test_the_atom_bound_names_the_count_and_the_option() -> None:
     text = " & ".join(f"F p{i}" for i in range(4))
     with pytest.raises(AutomatonTooLargeError, match=r"4 distinct atoms.*limit of 3.*--max-aps"):
         build_dfa(formula(text), max_aps=3)
+
+
+@pytest.mark.parametrize("bound", [0, 1])
+def test_a_bound_below_two_states_refuses_even_eventually(bound: int) -> None:
+    with pytest.raises(AutomatonTooLargeError, match=f"more than {bound} states"):
+        build_dfa(formula("F a"), max_states=bound)
