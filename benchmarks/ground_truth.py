@@ -4,14 +4,11 @@ Measured: the true-map reachability (rasterise, graph, connected component), the
 mission ground truth of every shipped mission (Algorithm 1 with a perfect LLM, the
 reachability included), and the uniqueness check that ``--unique-only`` runs per sample.
 
-Run from the repository root: ``.venv/bin/python -m benchmarks.ground_truth``. (Not a
-``heracles bench`` command: the ``dash`` package, which open3d installs, ships a top-level
-``benchmarks`` package of its own that shadows this one for the console script.)
+Run as ``heracles bench ground-truth [--repeats N] [--samples N]``.
 """
 
 from __future__ import annotations
 
-import argparse
 import statistics
 import time
 from collections.abc import Callable
@@ -104,16 +101,3 @@ def table(rows: list[Row]) -> str:
         for r in rows
     )
     return "\n".join(lines)
-
-
-def main() -> None:
-    """Print the table; ``--repeats`` and ``--samples`` set the effort."""
-    parser = argparse.ArgumentParser(prog="python -m benchmarks.ground_truth")
-    parser.add_argument("--repeats", type=int, default=5, help="runs per task (median shown)")
-    parser.add_argument("--samples", type=int, default=20, help="missions for uniqueness")
-    args = parser.parse_args()
-    print(table(measure(args.repeats, args.samples)))
-
-
-if __name__ == "__main__":
-    main()

@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from benchmarks import ground_truth as ground_truth_bench
 from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
 
 bench_app = typer.Typer(
@@ -63,6 +64,15 @@ def ltl_bench(
         console.print(
             f"[bold]{row.name}[/bold] ({row.difficulty}, {row.atoms} atoms): {row.formula}"
         )
+
+
+@bench_app.command("ground-truth")
+def ground_truth_bench_command(
+    repeats: int = typer.Option(5, "--repeats", min=1, help="Runs per median."),
+    samples: int = typer.Option(20, "--samples", min=1, help="Mission samples for uniqueness."),
+) -> None:
+    """Reachability, whole-mission ground truth and uniqueness checks on kitchen and city."""
+    typer.echo(ground_truth_bench.table(ground_truth_bench.measure(repeats, samples)))
 
 
 def _ms(seconds: float) -> str:

@@ -101,3 +101,12 @@ def test_missions_samples_with_uniqueness() -> None:
     assert all(row["template"] == "before" for row in rows)
     text = RUNNER.invoke(app, [*args, "--seed", "3"]).output
     assert "medium/" in text and "pi1: " in text
+
+
+def test_bench_ground_truth_prints_a_table_of_medians() -> None:
+    result = RUNNER.invoke(app, ["bench", "ground-truth", "--repeats", "1", "--samples", "1"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == "| scenario | task | median ms | min ms | max ms | detail |"
+    assert any(line.startswith("| city | mission ground truth: example_1 |") for line in lines)
+    assert "| kitchen | reachability on the true map |" in result.output
