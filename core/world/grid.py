@@ -74,6 +74,10 @@ class OccupancyGrid:
             self.origin[1] + (cell[0] + 0.5) * self.resolution,
         )
 
+    def in_bounds(self, cell: Cell) -> bool:
+        """Whether ``cell`` is on the grid."""
+        return 0 <= cell[0] < self.shape[0] and 0 <= cell[1] < self.shape[1]
+
     def traversable(self, *, unknown_is_free: bool) -> npt.NDArray[np.bool_]:
         """Mask of the cells a path may use."""
         if unknown_is_free:

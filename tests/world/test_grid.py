@@ -49,6 +49,7 @@ def test_cells_are_row_along_y_and_col_along_x() -> None:
     assert grid.shape == (4, 8)
     assert grid.cell_of((3.9, 0.1)) == (0, 7)
     assert grid.centre_of((3, 0)) == (0.25, 1.75)
+    assert grid.in_bounds((3, 7)) and not grid.in_bounds((4, 0)) and not grid.in_bounds((0, -1))
 
 
 def test_a_grid_is_read_only_and_checked() -> None:
