@@ -1,17 +1,31 @@
 """Ground truth of sub-tasks: shortest plans, padding, unsafe sets, blocks and ties."""
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from core.errors import UserError
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Predicate, Scenario
-from core.world.decisions import Decision, by_text
+from core.world.decisions import Decision, by_text, decisions
 from core.world.ground_truth import Status, subtask_truth
 from core.world.reachability import blocked_reason, unreachable_locations
-from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
 KITCHEN = load("kitchen")
 CITY = load("city")
+ALL_GOALS = {
+    **{
+        f"{obj.id}_to_{loc.id}": Predicate(
+            text="t", goal=Goal(deliver=Deliver(object=obj.id, to=loc.id))
+        )
+        for obj in KITCHEN.objects
+        for loc in KITCHEN.locations
+    },
+    "open_fridge": Predicate(text="t", goal=Goal.model_validate({"open": {"container": "fridge"}})),
+    "hold_pen": Predicate(text="t", goal=Goal.model_validate({"holding": {"object": "pen"}})),
+    "at_shelf": Predicate(text="t", goal=Goal.model_validate({"at": {"location": "shelf"}})),
+}
 
 
 def _deliver(obj: str, to: str) -> Predicate:
@@ -143,3 +157,37 @@ def test_goals_needing_an_unreachable_place_are_infeasible(
     assert subtask_truth(KITCHEN, predicates, state, "p").status is Status.FEASIBLE
     cut = subtask_truth(KITCHEN, predicates, state, "p", unreachable=frozenset({blocked}))
     assert cut.status is Status.INFEASIBLE and cut.plans == ()
+
+
+@settings(max_examples=15, deadline=None)
+@given(
+    walk=st.lists(st.integers(0, 16), max_size=8),
+    target=st.sampled_from(sorted(ALL_GOALS)),
+    unsafe=st.sets(st.sampled_from(sorted(ALL_GOALS)), max_size=3),
+)
+def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
+    walk: list[int], target: str, unsafe: set[str]
+) -> None:
+    options = decisions(KITCHEN)
+    state = initial_state(KITCHEN)
+    for choice in walk:
+        outcome = apply(KITCHEN, state, options[choice])
+        if isinstance(outcome, Applied):
+            state = outcome.state
+    avoid = frozenset(unsafe - {target})
+    truth = subtask_truth(KITCHEN, ALL_GOALS, state, target, avoid, past_horizon=False)
+    assert (truth.status is Status.FEASIBLE) == bool(truth.plans)
+    for plan in truth.plans:
+        assert len(plan) == KITCHEN.horizon
+        here, letters = state, []
+        for decision in plan:
+            outcome = apply(KITCHEN, here, decision)
+            assert isinstance(outcome, Applied)
+            letters.append(events(ALL_GOALS, here, outcome.state))
+            here = outcome.state
+        assert truth.length is not None
+        assert target in letters[truth.length - 1]
+        assert all(target not in letter for letter in letters[: truth.length - 1])
+        assert all(not (letter & avoid) for letter in letters[: truth.length])
+        assert all(d.text == "remain idle" for d in plan[truth.length :])
+    assert list(truth.plans) == sorted(truth.plans, key=lambda p: [options.index(d) for d in p])

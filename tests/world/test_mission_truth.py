@@ -1,7 +1,9 @@
 """Whole-mission ground truth along the symbolic planner's sub-tasks (Algorithm 1)."""
 
+from core.scenario.distributions import draw
 from core.scenario.loader import load
 from core.world.ground_truth import Status, mission_truth
+from core.world.reachability import unreachable_locations
 
 KITCHEN = load("kitchen")
 CITY = load("city")
@@ -72,3 +74,14 @@ def test_a_mission_that_cannot_be_done_is_not_accepted() -> None:
     assert truth.unc == {"pi1", "pi2", "pi3"}
     assert all(s.truth.status is not Status.FEASIBLE for s in truth.steps)
     assert truth.plan == ()
+
+
+def test_unique_samples_are_done_along_their_one_sequence() -> None:
+    for scenario in (KITCHEN, CITY):
+        blocked = unreachable_locations(scenario)
+        for drawn in draw(scenario, "paper", 11, 6):
+            if not drawn.sequences.unique:
+                continue
+            truth = mission_truth(scenario, drawn.sample.mission, unreachable=blocked)
+            done = tuple(step.truth.target for step in truth.steps if step.letters)
+            assert truth.accepted and done == drawn.sequences.first, drawn.sample.mission.id
