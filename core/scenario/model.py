@@ -14,7 +14,7 @@ the loader can point at the right line of the file.
 from __future__ import annotations
 
 from enum import StrEnum
-from typing import Annotated, Literal
+from typing import Annotated, Literal, TypeVar
 
 from pydantic import (
     BaseModel,
@@ -257,16 +257,16 @@ class Scenario(_Frozen):
         return self
 
     def location(self, location_id: str) -> Location:
-        """The location with this id."""
-        return next(loc for loc in self.locations if loc.id == location_id)
+        """The location with this id (``KeyError`` if there is none)."""
+        return _by_id(self.locations, location_id)
 
     def object(self, object_id: str) -> SemanticObject:
-        """The object with this id."""
-        return next(obj for obj in self.objects if obj.id == object_id)
+        """The object with this id (``KeyError`` if there is none)."""
+        return _by_id(self.objects, object_id)
 
     def container(self, container_id: str) -> Container:
-        """The container with this id."""
-        return next(c for c in self.containers if c.id == container_id)
+        """The container with this id (``KeyError`` if there is none)."""
+        return _by_id(self.containers, container_id)
 
     def mission(self, mission_id: str) -> Mission:
         """The mission with this id; a :class:`UserError` listing the ids if there is none."""
@@ -287,6 +287,16 @@ class Scenario(_Frozen):
     def operator_judged(self) -> tuple[tuple[str, str], ...]:
         """``(mission id, predicate name)`` of every predicate without a goal."""
         return tuple((m.id, name) for m in self.missions for name in m.operator_judged)
+
+
+_Named = TypeVar("_Named", Location, SemanticObject, Container)
+
+
+def _by_id(items: tuple[_Named, ...], wanted: str) -> _Named:
+    for item in items:
+        if item.id == wanted:
+            return item
+    raise KeyError(wanted)
 
 
 def _problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:

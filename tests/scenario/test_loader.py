@@ -209,3 +209,12 @@ def test_ids_must_be_identifiers() -> None:
 def test_unknown_skill_lists_the_skills() -> None:
     message = _error(KITCHEN.replace("skills: [go_to,", "skills: [fly,"))
     assert "field skills[0]: input should be 'go_to', 'pick_up', 'put_down'" in message
+
+
+def test_lookups_by_id() -> None:
+    kitchen = load("kitchen")
+    assert kitchen.location("by_fridge").name == "the fridge"
+    assert kitchen.object("pen").inside == "drawer"
+    assert kitchen.container("drawer").opening == "drawer"
+    with pytest.raises(KeyError, match="attic"):
+        kitchen.location("attic")
