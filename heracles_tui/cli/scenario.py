@@ -14,6 +14,7 @@ from core.scenario.model import Scenario
 from core.scenario.schema import schema_text
 from core.world.decisions import decisions as decision_set
 from core.world.ground_truth import MissionTruth, Status, mission_truth
+from core.world.reachability import unreachable_locations
 
 scenario_app = typer.Typer(
     name="scenario",
@@ -36,13 +37,20 @@ def _load(source: str) -> Scenario:
 
 @scenario_app.command()
 def validate(file: str = FILE) -> None:
-    """Check a scenario file and summarise it; problems are listed with file, line and field."""
+    """Check a scenario file and summarise it; problems are listed with file, line and field.
+
+    The summary names the locations that no path reaches once the obstacles unknown to the
+    robot are included (the city's location C), which is how a scenario author spots a
+    place walled in by mistake.
+    """
     scenario = _load(file)
+    blocked = ", ".join(sorted(unreachable_locations(scenario))) or "none"
     typer.echo(
         f"{file}: scenario {scenario.name!r} is valid: {len(scenario.locations)} locations, "
         f"{len(scenario.objects)} objects, {len(scenario.containers)} containers, "
         f"{len(scenario.obstacles)} obstacles, {len(decision_set(scenario))} decisions, "
-        f"{len(scenario.missions)} missions, horizon {scenario.horizon}."
+        f"{len(scenario.missions)} missions, horizon {scenario.horizon}; "
+        f"unreachable on the true map: {blocked}."
     )
 
 

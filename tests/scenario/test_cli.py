@@ -19,6 +19,9 @@ def test_validate_summarises_a_shipped_scenario() -> None:
     assert result.exit_code == 0, result.output
     assert "scenario 'kitchen' is valid: 7 locations, 6 objects, 2 containers" in result.output
     assert "17 decisions" in result.output
+    assert "unreachable on the true map: none." in result.output
+    city = RUNNER.invoke(app, ["scenario", "validate", "city"])
+    assert "unreachable on the true map: location_C." in city.output
 
 
 def test_validate_reports_problems_with_exit_2_and_no_traceback(tmp_path: Path) -> None:
