@@ -3,6 +3,8 @@
 import warnings
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import scenarios
 from core.errors import UserError
@@ -218,3 +220,27 @@ def test_lookups_by_id() -> None:
     assert kitchen.container("drawer").opening == "drawer"
     with pytest.raises(KeyError, match="attic"):
         kitchen.location("attic")
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    cuts=st.lists(st.integers(0, len(KITCHEN) - 1), max_size=3),
+    inserts=st.lists(
+        st.tuples(st.integers(0, len(KITCHEN)), st.sampled_from(list(":-[]{}, \n\t'\"#&*!|>x0"))),
+        max_size=3,
+    ),
+)
+def test_any_damaged_file_loads_or_raises_a_user_error(
+    cuts: list[int], inserts: list[tuple[int, str]]
+) -> None:
+    text = list(KITCHEN)
+    for at in sorted(set(cuts), reverse=True):
+        del text[at]
+    for at, char in inserts:
+        text.insert(min(at, len(text)), char)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", OperatorJudgedWarning)
+        try:
+            loads("".join(text), filename="kitchen.yaml")
+        except UserError as error:
+            assert error.message.startswith("kitchen.yaml")
