@@ -23,8 +23,9 @@ Construction, in four steps:
    accepting sink, the dead block (if any) one rejecting sink.
 
 States are named ``"0"``, ``"1"``, ... in breadth-first order from the initial state. The graph
-keeps the shortest residual of each state as the node attribute ``formula`` (text) and
-``accepting``; each edge carries a ``guard``, a propositional formula over the atoms.
+keeps, as the node attribute ``formula``, the text of the first residual reached in each state
+(``true`` for the accepting sink, ``false`` for the dead one when a residual is that constant),
+and ``accepting``; each edge carries a ``guard``, a propositional formula over the atoms.
 """
 
 from __future__ import annotations
@@ -38,8 +39,8 @@ import networkx as nx
 from core.errors import UserError
 from core.ltl.ast import Atom, Binary, Const, Formula, Unary
 from core.ltl.cosafe import check_cosafe, to_nnf
-from core.ltl.decisions import Cube, Decision, branch, evaluate, paths, relabel
-from core.ltl.guards import guard
+from core.ltl.decisions import Decision, branch, evaluate, paths, relabel
+from core.ltl.guards import guards
 from core.ltl.printer import to_string
 from core.ltl.progression import (
     Term,
@@ -158,7 +159,7 @@ def _explore(start: Term, aps: tuple[str, ...], max_states: int) -> _Explored:
 
     def intern(term: Term) -> int:
         if term not in number:
-            if len(number) == max_states:
+            if len(number) >= max_states:
                 raise AutomatonTooLargeError(
                     f"The automaton of this formula needs more than {max_states} states "
                     "(max_states); simplify the formula or raise the bound (max_states, "
@@ -266,9 +267,6 @@ def _quotient(explored: _Explored, blocks: list[int], good: set[int], aps: tuple
         residual = to_string(to_formula(explored.terms[representative[block]]))
         graph.add_node(name, formula=residual, accepting=name in accepting)
     for name, tree in transitions.items():
-        cubes: dict[str, list[Cube]] = {}
-        for cube, target in paths(tree):
-            cubes.setdefault(target, []).append(cube)
-        for target, letters in cubes.items():
-            graph.add_edge(name, target, guard=guard(letters, aps))
+        for target, formula in guards(tree, aps).items():
+            graph.add_edge(name, target, guard=formula)
     return Dfa(aps, "0", accepting, graph, transitions)

@@ -1,10 +1,13 @@
 """Edge guards: a short sum-of-products formula for a set of letters.
 
-An edge's letters arrive as disjoint cubes (paths of a decision tree). Each cube is expanded
-into a prime implicant by dropping every literal it can lose while staying inside the edge's
-letters, then implicants covered by the others are dropped; both tests are cube containment,
-decided by a Shannon-splitting tautology check, so nothing is enumerated letter by letter
-and wide guards such as ``p1 | ... | p12`` stay cheap. This is the expand and irredundant
+An edge's letters are the paths of the source state's decision tree that end in the edge's
+target: disjoint cubes. Each cube not yet inside a prime implicant found so far is expanded
+into one by dropping every literal it can lose while every path of the tree under the wider
+cube still ends in the target (a walk of that part of the tree, stopping at the first other
+leaf); then implicants covered by the others are dropped, a cube containment test decided by
+Shannon-splitting tautology checking. Nothing is enumerated letter by letter, and a guard
+costs about its tree paths times the atoms, so wide guards such as ``p1 | ... | p12`` and
+states with hundreds of successors stay cheap. This is the expand and irredundant
 step of Espresso, which is minimal on the guards of the small automata met in practice.
 Literals shared by all products are factored out (``!a & (b | c)``). The result is an AST
 (``true`` for the universal guard) that the printer turns into formula syntax, atoms in the
@@ -14,25 +17,33 @@ formula's order.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from functools import reduce
 
-from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.ltl.decisions import Cube
+from core.ltl.ast import TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
+from core.ltl.decisions import Branch, Decision, Leaf, paths
 
 Literals = Mapping[str, bool]
 
 
-def guard(cubes: Iterable[Cube], order: Sequence[str]) -> Formula:
-    """A simplified disjunction equivalent to ``cubes``, testing atoms in ``order``."""
-    on = [dict(cube) for cube in cubes]
-    if not on:
-        return FALSE
+def guards(tree: Decision[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
+    """The guard of every leaf of ``tree``: the letters that reach it, as a simplified
+    formula testing atoms in ``order``; leaves in the order their first path is found."""
+    cubes: dict[Leaf, list[dict[str, bool]]] = {}
+    for cube, leaf in paths(tree):
+        cubes.setdefault(leaf, []).append(dict(cube))
+    return {leaf: _guard(tree, leaf, on, order) for leaf, on in cubes.items()}
+
+
+def _guard(
+    tree: Decision[Leaf], target: Leaf, cubes: list[dict[str, bool]], order: Sequence[str]
+) -> Formula:
     primes: list[dict[str, bool]] = []
-    for cube in on:
-        prime = _expand(cube, on, order)
-        if not any(_within(prime, other) for other in primes):
-            primes = [other for other in primes if not _within(other, prime)] + [prime]
+    for cube in cubes:
+        if any(_within(cube, prime) for prime in primes):
+            continue
+        prime = _expand(cube, tree, target, order)
+        primes = [other for other in primes if not _within(other, prime)] + [prime]
     cover = sorted(primes, key=len)
     for prime in sorted(primes, key=len, reverse=True):
         others = [other for other in cover if other is not prime]
@@ -42,15 +53,30 @@ def guard(cubes: Iterable[Cube], order: Sequence[str]) -> Formula:
 
 
 def _expand(
-    cube: dict[str, bool], on: list[dict[str, bool]], order: Sequence[str]
+    cube: dict[str, bool], tree: Decision[Leaf], target: Leaf, order: Sequence[str]
 ) -> dict[str, bool]:
-    """``cube`` with every literal dropped, in ``order``, that keeps it inside ``on``."""
+    """``cube`` with every literal dropped, in ``order``, that keeps it inside ``target``."""
     grown = dict(cube)
     for atom in sorted(cube, key=order.index):
         wider = {name: value for name, value in grown.items() if name != atom}
-        if _contained(wider, on):
+        if _only(tree, wider, target):
             grown = wider
     return grown
+
+
+def _only(tree: Decision[Leaf], cube: Literals, target: Leaf) -> bool:
+    """Whether every path of ``tree`` inside ``cube`` ends in ``target``."""
+    if not isinstance(tree, Branch):
+        return tree == target
+    value = cube.get(tree.atom)
+    if value is None:
+        return _only(tree.low, cube, target) and _only(tree.high, cube, target)
+    return _only(tree.high if value else tree.low, cube, target)
+
+
+def _meet(first: Literals, second: Literals) -> bool:
+    """Whether two cubes share a letter (no atom is fixed to opposite values)."""
+    return all(second.get(atom, value) == value for atom, value in first.items())
 
 
 def _within(inner: Literals, outer: Literals) -> bool:
@@ -60,10 +86,9 @@ def _within(inner: Literals, outer: Literals) -> bool:
 
 def _contained(cube: Literals, cubes: list[dict[str, bool]]) -> bool:
     """Whether every letter of ``cube`` is in the union of ``cubes``."""
-    restricted = []
-    for other in cubes:
-        if all(cube.get(atom, value) == value for atom, value in other.items()):
-            restricted.append({a: v for a, v in other.items() if a not in cube})
+    restricted = [
+        {a: v for a, v in other.items() if a not in cube} for other in cubes if _meet(cube, other)
+    ]
     return _tautology(restricted)
 
 
