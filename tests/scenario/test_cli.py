@@ -19,6 +19,9 @@ def test_validate_summarises_a_shipped_scenario() -> None:
     assert result.exit_code == 0, result.output
     assert "scenario 'kitchen' is valid: 7 locations, 6 objects, 2 containers" in result.output
     assert "17 decisions" in result.output
+    assert "unreachable on the true map: none." in result.output
+    city = RUNNER.invoke(app, ["scenario", "validate", "city"])
+    assert "unreachable on the true map: location_C." in city.output
 
 
 def test_validate_reports_problems_with_exit_2_and_no_traceback(tmp_path: Path) -> None:
@@ -101,3 +104,12 @@ def test_missions_samples_with_uniqueness() -> None:
     assert all(row["template"] == "before" for row in rows)
     text = RUNNER.invoke(app, [*args, "--seed", "3"]).output
     assert "medium/" in text and "pi1: " in text
+
+
+def test_bench_ground_truth_prints_a_table_of_medians() -> None:
+    result = RUNNER.invoke(app, ["bench", "ground-truth", "--repeats", "1", "--samples", "1"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    assert lines[0] == "| scenario | task | median ms | min ms | max ms | detail |"
+    assert any(line.startswith("| city | mission ground truth: example_1 |") for line in lines)
+    assert "| kitchen | reachability on the true map |" in result.output
