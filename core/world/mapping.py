@@ -26,9 +26,6 @@ from core.world.grid import FREE, OCCUPIED, UNKNOWN, XY, OccupancyGrid
 
 BoolArray = npt.NDArray[np.bool_]
 
-_MARGIN = 1 << 20
-"""Key offset for merging ray ends by cell: ends may lie off the grid, never this far."""
-
 
 @dataclass(frozen=True)
 class HeightBand:
@@ -122,22 +119,26 @@ def _voxels(
 ) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64], npt.NDArray[np.int64]]:
     """Indices ``(rows, cols, layers)`` of the map voxels the points fall in, by open3d.
 
-    open3d's voxel grid is anchored at the map's lower corner, so its voxel indices are the
-    map's; a scan touches a few hundred voxels at most, so listing them is cheap.
+    open3d's voxel down-sampling returns one centroid per occupied voxel of a grid whose
+    corner is half a voxel below the cloud's lowest point. One anchor point half a voxel
+    below the map's corner puts that grid exactly on the map's voxels (shifted by one),
+    so each centroid lies in its own map voxel; the anchor's voxel is dropped as off-map.
     """
     none = np.zeros(0, dtype=np.int64)
+    corner = np.array([vmap.origin[0], vmap.origin[1], vmap.band.floor])
+    shape = np.array(vmap.occupied.shape)[[1, 0, 2]]
+    # The band's top belongs to the top layer, which may end a rounding error below it.
+    top = corner[2] + (shape[2] - 1e-6) * vmap.resolution
+    points = np.column_stack([points[:, :2], np.minimum(points[:, 2], top)])
+    index = np.floor((points - corner) / vmap.resolution).astype(np.int64)
+    points = points[np.all((index >= 0) & (index < shape), axis=1)]
     if len(points) == 0:
         return none, none, none
-    rows, cols, layers = vmap.occupied.shape
-    low = np.array([vmap.origin[0], vmap.origin[1], vmap.band.floor])
-    high = low + vmap.resolution * np.array([cols, rows, layers])
-    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(points))
-    voxels = o3d.geometry.VoxelGrid.create_from_point_cloud_within_bounds(
-        cloud, vmap.resolution, low, high
-    )
-    index = np.array([v.grid_index for v in voxels.get_voxels()], dtype=np.int64).reshape(-1, 3)
-    inside = np.all((index >= 0) & (index < (cols, rows, layers)), axis=1)
-    index = index[inside]
+    anchored = np.vstack([corner - vmap.resolution / 2, points])
+    cloud = o3d.geometry.PointCloud(o3d.utility.Vector3dVector(anchored))
+    centroids = np.asarray(cloud.voxel_down_sample(vmap.resolution).points)
+    index = np.floor((centroids - corner) / vmap.resolution).astype(np.int64)
+    index = index[np.all((index >= 0) & (index < shape), axis=1)]
     return index[:, 1], index[:, 0], index[:, 2]
 
 
@@ -164,20 +165,29 @@ def _band_ends(scan: DepthScan, band: HeightBand) -> npt.NDArray[np.float64]:
 def _trace_free(
     free: BoolArray, vmap: VoxelMap, origin: npt.NDArray[np.float64], ends: npt.NDArray[np.float64]
 ) -> None:
-    """Mark free, in place, the cells each ray from ``origin`` crosses before its end cell.
+    """Mark free, in place, the cells the rays from ``origin`` cross on their way to ``ends``.
 
-    Rays are merged by end cell first, then sampled at half-cell steps, all at once.
+    Seen from above, rays in the same narrow bearing (half a cell wide at the longest
+    ray's end) cover the same cells, the longest one all of them; so one ray per bearing,
+    as long as the longest there, is traced, sampled at half-cell steps, all at once.
     """
     start = (origin[:2] - np.asarray(vmap.origin)) / vmap.resolution
-    cells = np.floor((ends - np.asarray(vmap.origin)) / vmap.resolution).astype(np.int64)
-    n_cols = vmap.shape[1] + 2 * _MARGIN
-    keys = np.unique((cells[:, 1] + _MARGIN) * n_cols + (cells[:, 0] + _MARGIN))
-    end_cells = np.stack([keys % n_cols - _MARGIN, keys // n_cols - _MARGIN], axis=1)
-    targets = end_cells + 0.5 - start
-    length = float(np.hypot(targets[:, 0], targets[:, 1]).max(initial=0.0))
-    steps = max(1, math.ceil(2.0 * length))
-    fractions = np.arange(steps) / steps
-    samples = start + fractions[None, :, None] * targets[:, None, :]
+    targets = (ends - np.asarray(vmap.origin)) / vmap.resolution - start
+    lengths = np.hypot(targets[:, 0], targets[:, 1])
+    longest = float(lengths.max(initial=0.0))
+    if longest == 0.0:
+        return
+    width = 0.5 / longest
+    bins = math.ceil(2 * math.pi / width) + 1
+    bearing = np.floor((np.arctan2(targets[:, 1], targets[:, 0]) + math.pi) / width)
+    reach = np.zeros(bins)
+    np.maximum.at(reach, bearing.astype(np.int64), lengths)
+    used = np.nonzero(reach)[0]
+    angle = (used + 0.5) * width - math.pi
+    rays = reach[used, None] * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    steps = max(1, math.ceil(2.0 * longest))
+    fractions = np.arange(steps + 1) / steps
+    samples = start + fractions[None, :, None] * rays[:, None, :]
     rows = np.floor(samples[..., 1]).astype(np.int64).ravel()
     cols = np.floor(samples[..., 0]).astype(np.int64).ravel()
     inside = _in_bounds(vmap, rows, cols)

@@ -26,7 +26,7 @@ from types import TracebackType
 from typing import Any
 
 from core.scenario.model import Location, Region, Scenario, Skill
-from core.world.camera import CameraSpec, capture, mounted_pose
+from core.world.camera import CameraSpec, DepthScan, capture, mounted_pose
 from core.world.decisions import Decision
 from core.world.grid import XY, OccupancyGrid, rasterize, shortest_path
 from core.world.mapping import HeightBand, VoxelMap, clear_disc, integrate
@@ -319,7 +319,7 @@ class PhysicalWorld:
         for index in waypoints(path, self.config.waypoint_spacing):
             yaw = heading(live.pose.xy, path[index], live.pose.yaw)
             self._set_pose(_Pose(live.pose.x, live.pose.y, yaw))
-            self._scan(yaw)
+            self.scan(yaw)
             if first_blocked(inflate(live.vmap.grid(), radius), path[here + 1 :]) is not None:
                 return False
             self._set_pose(_Pose(*path[index], yaw))
@@ -345,12 +345,21 @@ class PhysicalWorld:
         live = self._require()
         turns = self.config.look_around
         for step in range(turns):
-            self._scan(live.pose.yaw + 2 * math.pi * step / turns)
+            self.scan(live.pose.yaw + 2 * math.pi * step / turns)
 
-    def _scan(self, yaw: float) -> None:
+    def depth_scan(self, yaw: float | None = None) -> DepthScan:
+        """One depth image from the robot's camera turned to ``yaw`` (default: its heading),
+        back-projected; the map is left as it is."""
         live = self._require()
         spec = replace(self.config.camera, forward_offset=self.scenario.robot.radius + 0.02)
-        scan = capture(spec, mounted_pose(live.pose.x, live.pose.y, yaw, spec), live.client)
+        turned = live.pose.yaw if yaw is None else yaw
+        with self._quiet():
+            return capture(spec, mounted_pose(live.pose.x, live.pose.y, turned, spec), live.client)
+
+    def scan(self, yaw: float | None = None) -> None:
+        """Take one depth scan towards ``yaw`` (default: the heading) and add it to the map."""
+        live = self._require()
+        scan = self.depth_scan(yaw)
         live.vmap = integrate(live.vmap, scan, ignore=live.ignore)
         live.scans += 1
         for body in set(scan.body[scan.hit].tolist()) & live.unknown_obstacles.keys():

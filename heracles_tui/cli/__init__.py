@@ -13,6 +13,7 @@ import typer
 
 from core import __version__
 from core.errors import UserError
+from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.world import world
 
@@ -41,6 +42,7 @@ def _root(
 
 
 app.add_typer(scenario_app)
+app.add_typer(bench_app)
 app.command()(world)
 
 

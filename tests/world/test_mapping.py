@@ -78,6 +78,12 @@ def test_occupied_is_sticky_against_later_free_rays() -> None:
     assert _cell(vmap.grid(), 3.05, 1.55) == FREE
 
 
+def test_a_hit_at_the_very_top_of_the_band_still_blocks() -> None:
+    band = HeightBand(floor=0.1, top=1.3)
+    grid = integrate(VoxelMap.empty(FRAME, band), _scan([[2.05, 1.55, 1.3]], [WALL])).grid()
+    assert _cell(grid, 2.05, 1.55) == OCCUPIED
+
+
 def test_points_off_the_grid_are_dropped() -> None:
     vmap = integrate(VoxelMap.empty(FRAME), _scan([[9.0, 9.0, 0.5], [-3, 1.5, 0.5]], [WALL] * 2))
     assert not (vmap.grid().cells == OCCUPIED).any()
@@ -102,12 +108,21 @@ points = arrays(
 )
 
 
+def _off_faces(points: np.ndarray, band: HeightBand) -> np.ndarray:
+    shifted = points - [0.0, 0.0, band.floor]
+    fraction = np.abs(shifted / 0.1 - np.round(shifted / 0.1))
+    return points[np.all(fraction > 1e-5, axis=1)]
+
+
 @settings(max_examples=40, deadline=None)
 @given(first=points, second=points)
 def test_knowledge_only_grows_and_occupied_voxels_are_where_the_points_are(
     first: np.ndarray, second: np.ndarray
 ) -> None:
     band = HeightBand(floor=0.1, top=1.3)
+    # A point within a micrometre of a voxel face may land on either side of it (open3d
+    # averages points per voxel); such points say nothing about the mapping, so drop them.
+    first, second = _off_faces(first, band), _off_faces(second, band)
     before = integrate(VoxelMap.empty(FRAME, band), _scan(first.tolist(), [WALL] * len(first)))
     after = integrate(before, _scan(second.tolist(), [WALL] * len(second)))
     old, new = before.grid().cells, after.grid().cells
