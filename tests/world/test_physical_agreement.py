@@ -16,6 +16,7 @@ import pytest
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
 from core.world.decisions import Decision, by_text, decisions
+from core.world.ground_truth import mission_truth
 from core.world.physical import Blocked, PhysicalWorld, Succeeded
 from core.world.reachability import unreachable_locations
 from core.world.symbolic import Applied, Failed, SymbolicState, apply, initial_state
@@ -69,3 +70,12 @@ def test_city_random_sequence_agrees_including_a_blocked_go_to() -> None:
         assert isinstance(result, Blocked)
         assert world.symbolic_view() == initial_state(city)
     assert _agree_over(city, 2, steps=8, avoid=frozenset({"location_C"})) > 0
+
+
+def test_the_hardest_kitchen_ground_truth_plan_runs_physically_to_the_truths_end_state() -> None:
+    kitchen = load("kitchen")
+    truth = mission_truth(kitchen, kitchen.mission("four_in_order"))
+    with PhysicalWorld(kitchen) as world:
+        for decision in truth.plan:
+            assert isinstance(world.execute(decision), Succeeded), decision.text
+        assert world.symbolic_view() == truth.state
