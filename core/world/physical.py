@@ -276,7 +276,9 @@ class PhysicalWorld:
                 self._carry()
             case Skill.PUT_DOWN:
                 assert live.held is not None
-                location = self.scenario.location(self._location_at(live.pose.xy) or "")
+                place = outcome.state.place_of(live.held)
+                assert place is not None, "put down gives the held object a place"
+                location = self.scenario.location(place.location)
                 self._rest(live.held, self._drop_point(location, live.held))
                 live.held = None
             case Skill.OPEN:
@@ -290,10 +292,9 @@ class PhysicalWorld:
     def _go_to(self, location: Location) -> SkillResult:
         live = self._require()
         start = replace(live.pose)
-        if location.contains(live.pose.xy):
-            self._look_around()
-            return Succeeded()
         self._look_around()
+        if location.contains(live.pose.xy):
+            return Succeeded()
         radius = self.scenario.robot.radius
         for _ in range(self.config.max_replans + 1):
             plan_map = inflate(live.vmap.grid(), radius)
