@@ -14,6 +14,11 @@ cuts the path, and reports blocked, going back to where it started, when the map
 way to the goal. The other preconditions (holding something, a closed container) are the
 symbolic world's (:func:`core.world.symbolic.apply`), evaluated on the state read back from
 the simulation, so that the two worlds cannot drift apart.
+
+Every call into pybullet or open3d runs inside :func:`core.world.quiet.native_output_captured`
+and what they printed is kept in ``native_log``. A TUI that calls a world from a worker
+thread must run inside :func:`core.world.quiet.terminal_reserved`, or the scoped redirection
+would also catch the frames it draws meanwhile. One world is used from one thread at a time.
 """
 
 from __future__ import annotations
