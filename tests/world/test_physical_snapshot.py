@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
@@ -70,3 +71,19 @@ def test_bad_input_exits_2_with_a_message_and_no_traceback(
     err = capsys.readouterr().err
     assert message in err
     assert "Traceback" not in err
+
+
+def test_the_command_prints_only_its_own_lines(tmp_path: Path) -> None:
+    out = tmp_path / "city.png"
+    heracles = str(Path(sys.executable).with_name("heracles"))
+    result = subprocess.run(
+        [heracles, "world", "city", "--snapshot", str(out)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+    (line,) = result.stdout.splitlines()
+    assert line.startswith(f"wrote {out}: ")
