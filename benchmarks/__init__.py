@@ -1,1 +1,1 @@
-"""Benchmarks: commands that measure and print figures (medians), never timed assertions."""
+"""Benchmarks: commands that print figures (medians, ratios), never timed assertions."""

@@ -14,6 +14,8 @@ import typer
 from core import __version__
 from core.errors import UserError
 from heracles_tui.cli.bench import bench_app
+from heracles_tui.cli.demo import demo
+from heracles_tui.cli.ltl import ltl_app
 from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.world import world
 
@@ -41,8 +43,10 @@ def _root(
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
 
 
+app.add_typer(ltl_app)
 app.add_typer(scenario_app)
 app.add_typer(bench_app)
+app.command("demo")(demo)
 app.command()(world)
 
 
