@@ -119,11 +119,14 @@ def _draw_places(axes: Any, picture: WorldPicture) -> None:
     for container in scenario.containers:
         status = "open" if container.id in picture.open_containers else "closed"
         _box(axes, container, fill=False, edgecolor="#555", lw=1.5, hatch="..", zorder=3)
+        # At the bottom edge: the objects inside sit at the centre.
+        _, y_min, _, _ = container.bounds
         axes.text(
-            *container.centre,
+            container.centre[0],
+            y_min + 0.04 * container.size[1],
             f"{container.name}\n({status})",
             ha="center",
-            va="center",
+            va="bottom",
             fontsize=8,
             zorder=6,
             bbox={"boxstyle": "round,pad=0.2", "fc": "white", "alpha": 0.8, "lw": 0},
