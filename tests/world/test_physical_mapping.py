@@ -10,7 +10,7 @@ from core.scenario.model import Region
 from core.world.decisions import by_text
 from core.world.grid import OCCUPIED, shortest_path
 from core.world.navigation import inflate
-from core.world.physical import Blocked, PhysicalWorld, Succeeded
+from core.world.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 
 pytestmark = pytest.mark.slow
 
@@ -70,3 +70,13 @@ def test_the_cars_are_discovered_and_cone_1_is_blocked_but_the_paper_plan_runs()
         assert view.place_of("cone_3").location == "location_A"  # type: ignore[union-attr]
         assert view.place_of("hydrant_1").location == "location_B"  # type: ignore[union-attr]
         assert view.place_of("cone_1").location == "location_C"  # type: ignore[union-attr]
+
+
+def test_go_to_gives_up_after_its_re_plans_and_drives_back() -> None:
+    with PhysicalWorld(CITY, WorldConfig(max_replans=0)) as world:
+        start = world.symbolic_view()
+        result = world.execute(by_text(CITY, "go to location C"))
+        assert isinstance(result, Blocked)
+        assert result.reason.startswith("No way to location C was found after 0 re-plans")
+        assert world.picture().robot[:2] == CITY.robot.position
+        assert world.symbolic_view() == start
