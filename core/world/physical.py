@@ -61,6 +61,14 @@ class WorldConfig:
     look_around: int = 6
     max_replans: int = 40
 
+    def __post_init__(self) -> None:
+        if self.resolution is not None and not self.resolution > 0:
+            raise ValueError("the map resolution must be positive")
+        if not self.waypoint_spacing > 0:
+            raise ValueError("the waypoint spacing must be positive")
+        if self.look_around < 1 or self.max_replans < 0:
+            raise ValueError("look_around needs at least one scan and max_replans >= 0")
+
     def resolution_for(self, scenario: Scenario) -> float:
         """The map resolution to use for ``scenario``."""
         if self.resolution is not None:

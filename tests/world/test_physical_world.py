@@ -11,7 +11,7 @@ import pytest
 
 from core.scenario.loader import load
 from core.world.decisions import by_text
-from core.world.physical import Blocked, PhysicalWorld, Succeeded
+from core.world.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 from core.world.symbolic import initial_state
 
 pytestmark = pytest.mark.slow
@@ -102,3 +102,17 @@ def test_native_output_never_reaches_stdout_or_stderr() -> None:
     assert result.returncode == 0, result.stderr
     assert result.stdout == ""
     assert result.stderr == ""
+
+
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        ({"resolution": 0.0}, "resolution must be positive"),
+        ({"waypoint_spacing": -1.0}, "spacing must be positive"),
+        ({"look_around": 0}, "at least one scan"),
+        ({"max_replans": -1}, "max_replans >= 0"),
+    ],
+)
+def test_bad_world_settings_are_rejected(settings: dict[str, float], message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        WorldConfig(**settings)  # type: ignore[arg-type]
