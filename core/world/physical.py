@@ -14,6 +14,11 @@ cuts the path, and reports blocked, going back to where it started, when the map
 way to the goal. The other preconditions (holding something, a closed container) are the
 symbolic world's (:func:`core.world.symbolic.apply`), evaluated on the state read back from
 the simulation, so that the two worlds cannot drift apart.
+
+Every call into pybullet or open3d runs inside :func:`core.world.quiet.native_output_captured`
+and what they printed is kept in ``native_log``. A TUI that calls a world from a worker
+thread must run inside :func:`core.world.quiet.terminal_reserved`, or the scoped redirection
+would also catch the frames it draws meanwhile. One world is used from one thread at a time.
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from types import TracebackType
 from typing import Any
 
 from core.scenario.model import Location, Region, Scenario, Skill
-from core.world.camera import CameraSpec, capture, mounted_pose
+from core.world.camera import CameraSpec, DepthScan, capture, mounted_pose
 from core.world.decisions import Decision
 from core.world.grid import XY, OccupancyGrid, rasterize, shortest_path
 from core.world.mapping import HeightBand, VoxelMap, clear_disc, integrate
@@ -55,6 +60,14 @@ class WorldConfig:
     waypoint_spacing: float = 0.6
     look_around: int = 6
     max_replans: int = 40
+
+    def __post_init__(self) -> None:
+        if self.resolution is not None and not self.resolution > 0:
+            raise ValueError("the map resolution must be positive")
+        if not self.waypoint_spacing > 0:
+            raise ValueError("the waypoint spacing must be positive")
+        if self.look_around < 1 or self.max_replans < 0:
+            raise ValueError("look_around needs at least one scan and max_replans >= 0")
 
     def resolution_for(self, scenario: Scenario) -> float:
         """The map resolution to use for ``scenario``."""
@@ -276,7 +289,9 @@ class PhysicalWorld:
                 self._carry()
             case Skill.PUT_DOWN:
                 assert live.held is not None
-                location = self.scenario.location(self._location_at(live.pose.xy) or "")
+                place = outcome.state.place_of(live.held)
+                assert place is not None, "put down gives the held object a place"
+                location = self.scenario.location(place.location)
                 self._rest(live.held, self._drop_point(location, live.held))
                 live.held = None
             case Skill.OPEN:
@@ -290,10 +305,9 @@ class PhysicalWorld:
     def _go_to(self, location: Location) -> SkillResult:
         live = self._require()
         start = replace(live.pose)
-        if location.contains(live.pose.xy):
-            self._look_around()
-            return Succeeded()
         self._look_around()
+        if location.contains(live.pose.xy):
+            return Succeeded()
         radius = self.scenario.robot.radius
         for _ in range(self.config.max_replans + 1):
             plan_map = inflate(live.vmap.grid(), radius)
@@ -319,7 +333,7 @@ class PhysicalWorld:
         for index in waypoints(path, self.config.waypoint_spacing):
             yaw = heading(live.pose.xy, path[index], live.pose.yaw)
             self._set_pose(_Pose(live.pose.x, live.pose.y, yaw))
-            self._scan(yaw)
+            self.scan(yaw)
             if first_blocked(inflate(live.vmap.grid(), radius), path[here + 1 :]) is not None:
                 return False
             self._set_pose(_Pose(*path[index], yaw))
@@ -345,12 +359,21 @@ class PhysicalWorld:
         live = self._require()
         turns = self.config.look_around
         for step in range(turns):
-            self._scan(live.pose.yaw + 2 * math.pi * step / turns)
+            self.scan(live.pose.yaw + 2 * math.pi * step / turns)
 
-    def _scan(self, yaw: float) -> None:
+    def depth_scan(self, yaw: float | None = None) -> DepthScan:
+        """One depth image from the robot's camera turned to ``yaw`` (default: its heading),
+        back-projected; the map is left as it is."""
         live = self._require()
         spec = replace(self.config.camera, forward_offset=self.scenario.robot.radius + 0.02)
-        scan = capture(spec, mounted_pose(live.pose.x, live.pose.y, yaw, spec), live.client)
+        turned = live.pose.yaw if yaw is None else yaw
+        with self._quiet():
+            return capture(spec, mounted_pose(live.pose.x, live.pose.y, turned, spec), live.client)
+
+    def scan(self, yaw: float | None = None) -> None:
+        """Take one depth scan towards ``yaw`` (default: the heading) and add it to the map."""
+        live = self._require()
+        scan = self.depth_scan(yaw)
         live.vmap = integrate(live.vmap, scan, ignore=live.ignore)
         live.scans += 1
         for body in set(scan.body[scan.hit].tolist()) & live.unknown_obstacles.keys():

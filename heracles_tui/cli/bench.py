@@ -13,6 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from benchmarks import ground_truth as ground_truth_bench
+from benchmarks import world as world_bench
 from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
 
 bench_app = typer.Typer(
@@ -76,6 +77,20 @@ def ground_truth_bench_command(
 ) -> None:
     """Reachability, whole-mission ground truth and uniqueness checks on kitchen and city."""
     typer.echo(ground_truth_bench.table(ground_truth_bench.measure(repeats, samples)))
+
+
+@bench_app.command("world")
+def world_bench_command(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
+    repeats: int = typer.Option(3, "--repeats", min=1, help="Runs of each whole plan."),
+    scans: int = typer.Option(36, "--scans", min=1, help="Depth scans timed per scenario."),
+) -> None:
+    """Depth scan, map integration, "go to" and whole-plan times in the kitchen and city."""
+    rows = world_bench.measure(repeats=repeats, scans=scans)
+    if as_json:
+        typer.echo(json.dumps([dataclasses.asdict(row) for row in rows]))
+        return
+    typer.echo(world_bench.render(rows))
 
 
 def _ms(seconds: float) -> str:
