@@ -12,8 +12,6 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
-from benchmarks import ground_truth as ground_truth_bench
-from benchmarks import world as world_bench
 from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
 
 bench_app = typer.Typer(
@@ -76,6 +74,8 @@ def ground_truth_bench_command(
     samples: int = typer.Option(20, "--samples", min=1, help="Mission samples for uniqueness."),
 ) -> None:
     """Reachability, whole-mission ground truth and uniqueness checks on kitchen and city."""
+    from benchmarks import ground_truth as ground_truth_bench
+
     typer.echo(ground_truth_bench.table(ground_truth_bench.measure(repeats, samples)))
 
 
@@ -86,6 +86,8 @@ def world_bench_command(
     scans: int = typer.Option(36, "--scans", min=1, help="Depth scans timed per scenario."),
 ) -> None:
     """Depth scan, map integration, "go to" and whole-plan times in the kitchen and city."""
+    from benchmarks import world as world_bench
+
     rows = world_bench.measure(repeats=repeats, scans=scans)
     if as_json:
         typer.echo(json.dumps([dataclasses.asdict(row) for row in rows]))

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import ExitStack
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -18,7 +19,6 @@ from core.help import HelpAnswer, HelpProvider, HelpRequest
 
 if TYPE_CHECKING:
     from core.events import Event
-    from core.scenario.model import Scenario
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -29,6 +29,13 @@ class PlannerName(StrEnum):
     heracles = "heracles"
     knowno = "knowno"
     saycan = "saycan"
+
+
+class WorldKind(StrEnum):
+    """Where decisions are carried out."""
+
+    physical = "physical"
+    symbolic = "symbolic"
 
 
 class HelpPolicy(StrEnum):
@@ -59,20 +66,6 @@ AlphaOption = Annotated[
 ]
 
 
-def load_scenario(name_or_path: str) -> Scenario:
-    """A scenario file, or a shipped scenario by name."""
-    from importlib import resources
-
-    from core.scenario.loader import load
-
-    path = Path(name_or_path)
-    if not path.exists() and not path.suffix:
-        shipped = resources.files("scenarios") / f"{name_or_path}.yaml"
-        if shipped.is_file():
-            return load(Path(str(shipped)))
-    return load(path)
-
-
 def calibrate(
     scenario: ScenarioArgument,
     out: Annotated[Path, typer.Option("--out", help="Calibration file to write (JSON).")],
@@ -91,11 +84,12 @@ def calibrate(
 
     from core.errors import UserError
     from core.llm.choice import backend_for
+    from core.scenario.loader import load
     from core.session import RunConfig, calibration_for, prompt_builder, select_mission
 
     if out.exists():
         raise UserError(f"{out} exists already; choose another --out or remove it first.")
-    loaded = load_scenario(scenario)
+    loaded = load(scenario)
     config = RunConfig(
         scenario=loaded,
         mission=select_mission(loaded, None, None),
@@ -152,11 +146,23 @@ def run(
     ] = False,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the calibration draw.")] = 0,
     m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
+    distribution: Annotated[
+        str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
+    ] = "paper",
+    world: Annotated[
+        WorldKind,
+        typer.Option(
+            "--world",
+            help="physical: pybullet with mapping, blocks found by sensing; symbolic: blocks "
+            "decided on the true map.",
+        ),
+    ] = WorldKind.physical,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so."""
     from core.errors import UserError
     from core.help import NoHelp, OracleHelp
     from core.llm.choice import backend_for
+    from core.scenario.loader import load
     from core.session import (
         RunConfig,
         build_setup,
@@ -166,13 +172,13 @@ def run(
         select_mission,
     )
     from core.world.decisions import decisions
-    from core.world.executor import SymbolicExecutor
+    from core.world.executor import Executor, SymbolicExecutor
 
     if not headless:
         raise UserError(
             "The operator TUI is not built yet; pass --headless to run in this terminal."
         )
-    loaded = load_scenario(scenario)
+    loaded = load(scenario)
     chosen = select_mission(loaded, mission, formula)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     log_path = log or Path(f"heracles-{loaded.name}-{chosen.id}-{stamp}.jsonl")
@@ -184,14 +190,15 @@ def run(
         calibration=calibration,
         calibration_out=None if calibration else log_path.with_suffix(".calibration.json"),
         calibration_m=m,
+        distribution=distribution,
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
     )
-    executor = SymbolicExecutor(loaded)
+    symbolic = SymbolicExecutor(loaded)
     helper: HelpProvider
     if help_policy is HelpPolicy.oracle:
         predicates = dict(chosen.predicates)
-        helper = OracleHelp(loaded, predicates, decisions(loaded), executor.unreachable)
+        helper = OracleHelp(loaded, predicates, decisions(loaded), symbolic.unreachable)
     elif help_policy is HelpPolicy.none or planner is PlannerName.saycan:
         helper = NoHelp()
     else:
@@ -209,14 +216,22 @@ def run(
             f"{result.calibration.threshold:.4f}.",
             err=True,
         )
-    setup = build_setup(config, scorer, helper, result, executor)
-    start = time.perf_counter()
-    for event in logged_run(config, setup, log_path, result):
-        line = describe(event)
-        if line:
-            typer.echo(line)
-    ended = event
-    elapsed = time.perf_counter() - start
+    with ExitStack() as stack:
+        executor: Executor = symbolic
+        if world is WorldKind.physical:
+            from core.world.physical import PhysicalWorld
+            from core.world.physical_executor import PhysicalExecutor
+
+            err("Building the pybullet world ...", err=True)
+            executor = PhysicalExecutor(stack.enter_context(PhysicalWorld(loaded)))
+        setup = build_setup(config, scorer, helper, result, executor)
+        start = time.perf_counter()
+        for event in logged_run(config, setup, log_path, result):
+            line = describe(event)
+            if line:
+                typer.echo(line)
+        ended = event
+        elapsed = time.perf_counter() - start
     success = bool(getattr(ended, "success", False))
     typer.echo(
         f"{'Mission accomplished' if success else 'Mission failed'}: "

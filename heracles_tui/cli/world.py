@@ -7,10 +7,7 @@ from pathlib import Path
 import typer
 
 from core.errors import UserError
-from core.scenario.loader import load
 from core.world.grid import FREE, OCCUPIED, UNKNOWN
-from core.world.physical import Blocked, PhysicalWorld
-from core.world.snapshot import draw_png
 
 SCENARIO = typer.Argument(
     ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
@@ -23,6 +20,11 @@ EXPLORE = typer.Option(False, "--explore", help="Drive to every location first, 
 
 def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = EXPLORE) -> None:
     """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
+    # Imported here: the physics and mapping libraries take a second to load.
+    from core.scenario.loader import load
+    from core.world.physical import Blocked, PhysicalWorld
+    from core.world.snapshot import draw_png
+
     if not snapshot.parent.is_dir():
         raise UserError(
             f"Cannot write the snapshot {str(snapshot)!r}: the folder {str(snapshot.parent)!r} "

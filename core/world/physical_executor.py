@@ -1,0 +1,37 @@
+"""The runner's executor over the physical (pybullet) world.
+
+The physical world finds blocks by sensing: a "go to" fails once the robot's map shows no
+path. A decision whose preconditions do not hold (picking up from a closed fridge) is not
+the world's geometry blocking it but a wrong decision: as in :class:`SymbolicExecutor`, it
+is a no-op whose feedback says why, so Sigma_unc only ever holds what the world rules out.
+"""
+
+from __future__ import annotations
+
+from core.world.decisions import Decision
+from core.world.executor import Blocked, Done, Execution, Executor
+from core.world.physical import PhysicalWorld, Succeeded
+from core.world.symbolic import Failed, SymbolicState, apply
+
+
+class PhysicalExecutor(Executor):
+    """Executes decisions in a set-up :class:`PhysicalWorld`; its state is read back from it."""
+
+    def __init__(self, world: PhysicalWorld) -> None:
+        self.world = world
+
+    @property
+    def state(self) -> SymbolicState:
+        """The symbolic view of the simulated world now."""
+        return self.world.symbolic_view()
+
+    def execute(self, decision: Decision) -> Execution:
+        """Carry ``decision`` out in the simulation."""
+        before = self.state
+        outcome = apply(self.world.scenario, before, decision)
+        if isinstance(outcome, Failed):
+            return Done(before, outcome.reason)
+        result = self.world.execute(decision)
+        if isinstance(result, Succeeded):
+            return Done(self.state, result.perception)
+        return Blocked(result.reason)

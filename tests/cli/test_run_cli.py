@@ -1,0 +1,126 @@
+"""heracles calibrate and heracles run --headless with the embedded model, end to end."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from core.session_log import read_session_log
+
+HERACLES = [sys.executable, "-c", "from heracles_tui.cli import main; main()"]
+
+
+def _heracles(*args: str, stdin: str = "") -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [*HERACLES, *args], capture_output=True, text=True, input=stdin, timeout=600, check=False
+    )
+
+
+@pytest.fixture(scope="module")
+def calibration(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("calibration") / "easy.json"
+    done = _heracles(
+        "calibrate",
+        "kitchen",
+        "--distribution",
+        "easy",
+        "--m",
+        "2",
+        "--alpha",
+        "0.5",
+        "--out",
+        str(out),
+    )
+    assert done.returncode == 0, done.stderr
+    assert "Calibrated on 2 missions from 'easy'" in done.stdout
+    return out
+
+
+def test_calibration_file_records_what_it_was_made_for(calibration: Path) -> None:
+    record = json.loads(calibration.read_text())
+    assert record["m"] == 2 and record["alpha"] == 0.5
+    assert record["model"].startswith("SmolLM2-135M-Instruct")
+    assert record["mode"] == "option_likelihood" and record["method"] == "heracles"
+    assert len(record["scores"]) == 2 and all(len(s) == 7 for s in record["scores"])
+    assert 0.0 <= record["q_bar"] <= 1.0
+
+
+def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
+    calibration: Path, tmp_path: Path
+) -> None:
+    log = tmp_path / "run.jsonl"
+    done = _heracles(
+        "run",
+        "kitchen",
+        "--mission",
+        "apple_to_A",
+        "--alpha",
+        "0.5",
+        "--calibration",
+        str(calibration),
+        "--help-policy",
+        "oracle",
+        "--world",
+        "symbolic",
+        "--headless",
+        "--log",
+        str(log),
+    )
+    assert done.returncode in (0, 1), done.stderr
+    assert "Traceback" not in done.stderr
+    session = read_session_log(log)
+    assert session.header["mission"]["id"] == "apple_to_A"
+    assert session.header["calibration"] == str(calibration)
+    end = session.events[-1]
+    assert end["type"] == "mission_end" and end["success"] is (done.returncode == 0)
+    assert ("Mission accomplished" if end["success"] else "Mission failed") in done.stdout
+    kinds = [e["type"] for e in session.events]
+    assert kinds[0] == "subtask" and kinds.count("scores") >= 1
+
+
+def test_a_calibration_for_another_alpha_is_refused(calibration: Path, tmp_path: Path) -> None:
+    done = _heracles(
+        "run",
+        "kitchen",
+        "--alpha",
+        "0.1",
+        "--calibration",
+        str(calibration),
+        "--headless",
+        "--world",
+        "symbolic",
+        "--log",
+        str(tmp_path / "x.jsonl"),
+    )
+    assert done.returncode == 2
+    assert "calibrated for alpha = 0.5" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path) -> None:
+    log = tmp_path / "operator.jsonl"
+    done = _heracles(
+        "run",
+        "kitchen",
+        "--mission",
+        "apple_to_A",
+        "--alpha",
+        "0.5",
+        "--calibration",
+        str(calibration),
+        "--world",
+        "symbolic",
+        "--headless",
+        "--log",
+        str(log),
+        stdin="h\n" * 20,
+    )
+    assert done.returncode in (0, 1), done.stderr
+    answers = [e for e in read_session_log(log).events if e["type"] == "help_answer"]
+    # Two calibration missions at alpha 0.5 put q_bar at the worse one: with the embedded
+    # model's spread-out scores the sets are wide, so the run asks at its first step.
+    assert answers
+    assert all(a["who"] == "operator" and a["decision"] is None for a in answers)
