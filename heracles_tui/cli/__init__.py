@@ -14,6 +14,9 @@ import typer
 from core import __version__
 from core.errors import UserError
 from heracles_tui.cli.bench import bench_app
+from heracles_tui.cli.demo import demo
+from heracles_tui.cli.ltl import ltl_app
+from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.serve import serve
 
 app = typer.Typer(
@@ -40,7 +43,10 @@ def _root(
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
 
 
-app.add_typer(bench_app, name="bench")
+app.add_typer(ltl_app)
+app.add_typer(scenario_app)
+app.add_typer(bench_app)
+app.command("demo")(demo)
 app.command("serve")(serve)
 
 
