@@ -16,7 +16,9 @@ shared option prefix once per decision.
 
 from __future__ import annotations
 
+import contextlib
 import copy
+import io
 import os
 import shutil
 import tempfile
@@ -205,13 +207,18 @@ class TransformersBackend(ScoringBackend):
 
 def _load_pretrained(source: Path, extra: dict[str, str], device: torch.device) -> tuple[Any, Any]:
     from transformers import AutoModelForCausalLM, AutoTokenizer
+    from transformers.utils import logging as transformers_logging
 
+    quiet: Any = transformers_logging.disable_progress_bar
+    quiet()
     dtype = torch.float32 if device.type == "cpu" else "auto"
     try:
-        tokenizer = AutoTokenizer.from_pretrained(str(source), local_files_only=True, **extra)
-        model: Any = AutoModelForCausalLM.from_pretrained(
-            str(source), local_files_only=True, dtype=dtype, attn_implementation="sdpa", **extra
-        )
+        # The GGUF reader draws its own tqdm bar on stderr, which would garble a console.
+        with contextlib.redirect_stderr(io.StringIO()):
+            tokenizer = AutoTokenizer.from_pretrained(str(source), local_files_only=True, **extra)
+            model: Any = AutoModelForCausalLM.from_pretrained(
+                str(source), local_files_only=True, dtype=dtype, attn_implementation="sdpa", **extra
+            )
     except (OSError, ValueError, KeyError) as error:
         raise UserError(
             f"Could not load a model from {source / extra.get('gguf_file', '')}: "
