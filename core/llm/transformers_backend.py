@@ -177,6 +177,13 @@ class TransformersBackend(ScoringBackend):
             logits = self._model(input_ids=inputs, use_cache="cache" in kwargs, **moved).logits
             return torch.log_softmax(logits[0].float(), dim=-1)
 
+    def new_cache(self) -> Any:
+        """An empty key/value cache laid out for this model (sliding-window layers included)."""
+        from transformers import DynamicCache
+
+        self._require_loaded()
+        return DynamicCache(config=self._model.config)
+
     def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
         """Every token of ``text`` with its character offset and log-probability (one pass)."""
         ids = self.encode(text)
@@ -302,11 +309,8 @@ class _CachedSession(ScoringSession):
     """Keeps the key/value cache of the prompt; scores options in one packed trie pass."""
 
     def __init__(self, backend: TransformersBackend, prompt: str) -> None:
-        from transformers import DynamicCache
-
         self._backend = backend
-        self._new_cache = DynamicCache
-        self._cache: Any = DynamicCache()
+        self._cache: Any = backend.new_cache()
         self._ids: list[int] = []
         self._last = torch.empty(0)
         self._text = ""
@@ -342,7 +346,7 @@ class _CachedSession(ScoringSession):
 
     def _truncate(self, length: int) -> None:
         if length == 0:
-            self._cache = self._new_cache()
+            self._cache = self._backend.new_cache()
         elif length < len(self._ids):
             self._cache.crop(length - len(self._ids))
 

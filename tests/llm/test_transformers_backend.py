@@ -3,8 +3,10 @@
 import pytest
 
 from core.llm.letter_mcqa import LetterMcqa
+from core.llm.prompts import Step, TaskDescription, build_prompt, option_texts
 from core.llm.score import Score
 from core.llm.transformers_backend import TransformersBackend, _Trie, common_prefix_length
+from core.scenario.loader import load
 from tests.llm.kitchen import OPTIONS, PROMPTS, STEPS
 
 pytestmark = pytest.mark.slow
@@ -15,13 +17,10 @@ def _max_diff(a: Score, b: Score) -> float:
     return max(abs(x - y) for x, y in pairs)
 
 
-@pytest.mark.parametrize("prompt", PROMPTS)
-def test_cached_scores_equal_naive_scores_across_the_steps_of_a_subtask(
-    embedded_backend: TransformersBackend, prompt: str
-) -> None:
-    cached = embedded_backend.open_session(prompt)
-    naive = embedded_backend.open_session(prompt, cached=False)
-    for step in ("", *STEPS):
+def _check_subtask(backend: TransformersBackend, prompt: str, steps: tuple[str, ...]) -> None:
+    cached = backend.open_session(prompt)
+    naive = backend.open_session(prompt, cached=False)
+    for step in ("", *steps):
         cached.extend(step)
         naive.extend(step)
         fast, slow = cached.score(OPTIONS), naive.score(OPTIONS)
@@ -32,17 +31,36 @@ def test_cached_scores_equal_naive_scores_across_the_steps_of_a_subtask(
         assert fast.tokens_forwarded * 10 < slow.tokens_forwarded
 
 
+def test_cached_scores_equal_naive_scores_across_the_steps_of_a_subtask(
+    embedded_backend: TransformersBackend,
+) -> None:
+    _check_subtask(embedded_backend, PROMPTS[0], STEPS)
+
+
+def test_cached_scores_equal_naive_scores_on_a_built_kitchen_prompt(
+    embedded_backend: TransformersBackend,
+) -> None:
+    kitchen = load("kitchen")
+    task = TaskDescription("deliver the water bottle to the table", ("open the drawer",))
+    prompt = build_prompt(kitchen, task, [Step("go to the fridge", "The fridge is closed.")])
+    options = option_texts(kitchen)
+    cached = embedded_backend.open_session(prompt).score(options)
+    naive = embedded_backend.open_session(prompt, cached=False).score(options)
+    assert len(options) == 17
+    assert _max_diff(cached, naive) < 1e-4
+
+
 def test_letter_mode_cached_equals_naive_and_leaves_the_prompt_alone(
     embedded_backend: TransformersBackend,
 ) -> None:
-    cached = embedded_backend.open_session(PROMPTS[0])
-    naive = embedded_backend.open_session(PROMPTS[0], cached=False)
+    cached = embedded_backend.open_session(PROMPTS[1])
+    naive = embedded_backend.open_session(PROMPTS[1], cached=False)
     fast, slow = cached.score(OPTIONS, LetterMcqa()), naive.score(OPTIONS, LetterMcqa())
     assert _max_diff(fast, slow) < 1e-4
     assert fast.token_counts == (1,) * 17
-    assert cached.text == PROMPTS[0]
+    assert cached.text == PROMPTS[1]
     again = cached.score(OPTIONS)
-    assert _max_diff(again, embedded_backend.open_session(PROMPTS[0]).score(OPTIONS)) < 1e-6
+    assert _max_diff(again, embedded_backend.open_session(PROMPTS[1]).score(OPTIONS)) < 1e-6
 
 
 def test_an_option_that_merges_with_the_prompt_end_is_scored_like_the_naive_path(
