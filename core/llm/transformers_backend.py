@@ -306,16 +306,19 @@ class _NaiveSession(ScoringSession):
 
 
 class _CachedSession(ScoringSession):
-    """Keeps the key/value cache of the prompt; scores options in one packed trie pass."""
+    """Keeps the key/value cache of the prompt; scores options in one packed trie pass.
+
+    :meth:`extend` only appends text; the next scoring call encodes the new prompt tokens and
+    the options' trie in the same forward pass, so a decision costs one pass.
+    """
 
     def __init__(self, backend: TransformersBackend, prompt: str) -> None:
         self._backend = backend
         self._cache: Any = backend.new_cache()
         self._ids: list[int] = []
         self._last = torch.empty(0)
-        self._text = ""
+        self._text = prompt
         self._forwarded = 0
-        self._advance(prompt)
 
     @property
     def model(self) -> str:
@@ -330,61 +333,50 @@ class _CachedSession(ScoringSession):
         return self._forwarded
 
     def extend(self, text: str) -> None:
-        self._advance(self._text + text)
+        self._text += text
 
-    def _advance(self, text: str) -> None:
-        """Make the cache hold ``tokenize(text)``, re-encoding only what changed."""
-        ids = self._backend.encode(text)
-        if not ids:
-            raise UserError("The prompt is empty; scoring needs some context before the options.")
-        keep = min(common_prefix_length(self._ids, ids), len(ids) - 1)
-        self._truncate(keep)
-        new = ids[keep:]
-        self._last = self._backend.forward(new, cache=self._cache, logits_to_keep=1)[-1]
-        self._forwarded += len(new)
-        self._ids, self._text = ids, text
+    def continuation_logprobs(
+        self, continuations: Sequence[str], *, suffix: str = ""
+    ) -> tuple[tuple[float, ...], ...]:
+        if not suffix:
+            return self._score(self._text, continuations)
+        self._sync(self._backend.encode(self._text), _Trie(()))
+        saved_ids, saved_last = self._ids, self._last
+        try:
+            return self._score(self._text + suffix, continuations)
+        finally:
+            self._restore(saved_ids, saved_last)
+
+    def _restore(self, ids: list[int], last: torch.Tensor) -> None:
+        if common_prefix_length(self._ids, ids) == len(ids):
+            self._truncate(len(ids))
+            self._ids, self._last = ids, last
+        else:
+            self._sync(ids, _Trie(()))
 
     def _truncate(self, length: int) -> None:
         if length == 0:
             self._cache = self._backend.new_cache()
         elif length < len(self._ids):
             self._cache.crop(length - len(self._ids))
-
-    def continuation_logprobs(
-        self, continuations: Sequence[str], *, suffix: str = ""
-    ) -> tuple[tuple[float, ...], ...]:
-        saved_ids, saved_last, saved_text = self._ids, self._last, self._text
-        if suffix:
-            self._advance(saved_text + suffix)
-        try:
-            return self._score(self._text, continuations)
-        finally:
-            if suffix:
-                self._restore(saved_ids, saved_last, saved_text)
-
-    def _restore(self, ids: list[int], last: torch.Tensor, text: str) -> None:
-        if common_prefix_length(self._ids, ids) == len(ids):
-            self._truncate(len(ids))
-            self._ids, self._last, self._text = ids, last, text
-        else:
-            self._advance(text)
+        self._ids = self._ids[:length]
 
     def _score(self, context: str, continuations: Sequence[str]) -> tuple[tuple[float, ...], ...]:
-        context_ids = self._ids
+        context_ids = self._backend.encode(context)
         suffixes: list[list[int] | None] = []
         for continuation in continuations:
             ids = self._backend.encode(context + continuation)
             aligned = common_prefix_length(context_ids, ids) == len(context_ids)
             suffixes.append(ids[len(context_ids) :] if aligned else None)
         trie = _Trie([s for s in suffixes if s is not None])
-        node_logprobs = self._forward_trie(trie) if trie.tokens else torch.empty(0)
+        last, node_logprobs = self._sync(context_ids, trie)
         naive = _NaiveSession(self._backend, context)
         results: list[tuple[float, ...]] = []
         for continuation, tokens in zip(continuations, suffixes, strict=True):
             if tokens is None:
                 results.append(naive.continuation_logprobs([continuation])[0])
                 continue
-            values = [float(self._last[tokens[0]])]
+            values = [float(last[tokens[0]])]
             values.extend(
                 float(node_logprobs[trie.index(tokens[:k]), tokens[k]])
                 for k in range(1, len(tokens))
@@ -393,24 +385,47 @@ class _CachedSession(ScoringSession):
         self._forwarded += naive.tokens_forwarded
         return tuple(results)
 
-    def _forward_trie(self, trie: _Trie) -> torch.Tensor:
-        prompt_length = len(self._ids)
-        size = len(trie.tokens)
-        ancestry = torch.zeros(size, size, dtype=torch.bool)
-        for node, parent in enumerate(trie.parents):
-            if parent is not None:
-                ancestry[node] = ancestry[parent]
-            ancestry[node, node] = True
-        visible = torch.ones(size, prompt_length, dtype=torch.bool)
-        mask = torch.cat([visible, ancestry], dim=1)[None, None]
-        positions = torch.tensor([[prompt_length + d - 1 for d in trie.depths]], dtype=torch.long)
+    def _sync(self, ids: list[int], trie: _Trie) -> tuple[torch.Tensor, torch.Tensor]:
+        """Make the cache hold ``ids`` and forward ``trie`` after them, in one pass.
+
+        Returns the log-probabilities after the last of ``ids`` and at every trie node. Rows
+        for new prompt tokens are causal; trie rows see the whole prompt and their ancestors.
+        """
+        if not ids:
+            raise UserError("The prompt is empty; scoring needs some context before the options.")
+        if ids == self._ids:
+            new: list[int] = []
+        else:
+            self._truncate(min(common_prefix_length(self._ids, ids), len(ids) - 1))
+            new = ids[len(self._ids) :]
+        keep, size = len(self._ids), len(trie.tokens)
+        if not size:
+            if new:
+                self._last = self._backend.forward(new, cache=self._cache, logits_to_keep=1)[-1]
+                self._forwarded += len(new)
+                self._ids = ids
+            return self._last, torch.empty(0)
+        rows = len(new) + size
+        mask = torch.zeros(rows, keep + rows, dtype=torch.bool)
+        mask[:, :keep] = True
+        mask[: len(new), keep : keep + len(new)] = torch.ones(len(new), len(new)).tril().bool()
+        mask[len(new) :, keep : keep + len(new)] = True
+        mask[len(new) :, keep + len(new) :] = trie.ancestry()
+        positions = [*range(keep, len(ids)), *(len(ids) + d - 1 for d in trie.depths)]
         try:
-            return self._backend.forward(
-                trie.tokens, cache=self._cache, attention_mask=mask, position_ids=positions
+            logprobs = self._backend.forward(
+                [*new, *trie.tokens],
+                cache=self._cache,
+                attention_mask=mask[None, None],
+                position_ids=torch.tensor([positions], dtype=torch.long),
             )
         finally:
             self._cache.crop(-size)
-            self._forwarded += size
+            self._forwarded += rows
+        if new:
+            self._last = logprobs[len(new) - 1]
+        self._ids = ids
+        return self._last, logprobs[len(new) :]
 
 
 class _Trie:
@@ -434,6 +449,16 @@ class _Trie:
                 self.tokens.append(sequence[depth - 1])
                 self.parents.append(self._index.get(key[:-1]))
                 self.depths.append(depth)
+
+    def ancestry(self) -> torch.Tensor:
+        """Boolean matrix: entry ``[i, j]`` is whether node ``j`` is node ``i`` or its ancestor."""
+        size = len(self.tokens)
+        matrix = torch.zeros(size, size, dtype=torch.bool)
+        for node, parent in enumerate(self.parents):
+            if parent is not None:
+                matrix[node] = matrix[parent]
+            matrix[node, node] = True
+        return matrix
 
     def index(self, prefix: Sequence[int]) -> int:
         """Node of a proper prefix of one of the sequences."""
