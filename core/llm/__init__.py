@@ -3,4 +3,5 @@
 Start with :mod:`core.llm.scorer` (the interface), then a back end:
 :mod:`core.llm.transformers_backend` (local models, the embedded default) or
 :mod:`core.llm.openai_backend` (an OpenAI-compatible completions server).
+:mod:`core.llm.prompts` builds the prompts l(t) from the scenario and the sub-task.
 """
