@@ -3,4 +3,5 @@
 Start with :mod:`core.llm.scorer` (the interface), then a back end:
 :mod:`core.llm.transformers_backend` (local models, the embedded default) or
 :mod:`core.llm.openai_backend` (an OpenAI-compatible completions server).
+Prompts l(t) are built by :mod:`core.prompt.builder`.
 """
