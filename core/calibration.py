@@ -54,7 +54,27 @@ def scenario_digest(scenario: Scenario) -> str:
     return hashlib.sha256(scenario.model_dump_json().encode()).hexdigest()
 
 
-def ground_truth_scores(
+@dataclass(frozen=True, slots=True)
+class GroundTruthStep:
+    """One step along a ground-truth plan: every decision's score and the right one's index."""
+
+    probabilities: tuple[float, ...]
+    truth: int
+
+    @property
+    def score(self) -> float:
+        """g(ground-truth decision | l(t))."""
+        return self.probabilities[self.truth]
+
+    @property
+    def top1(self) -> bool:
+        """Whether the LLM's top-scored decision (first on ties, as the runner takes it) is
+        the ground truth."""
+        p = self.probabilities
+        return max(range(len(p)), key=lambda i: (p[i], -i)) == self.truth
+
+
+def ground_truth_steps(
     scenario: Scenario,
     mission: Mission,
     scorer: ScoringBackend,
@@ -62,8 +82,8 @@ def ground_truth_scores(
     *,
     method: Method = "heracles",
     truth: MissionTruth | None = None,
-) -> tuple[float, ...]:
-    """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
+) -> tuple[GroundTruthStep, ...]:
+    """The LLM's scores at every step of the mission's ground-truth plan."""
     truth = mission_truth(scenario, mission) if truth is None else truth
     if not truth.accepted:
         raise UserError(
@@ -77,17 +97,30 @@ def ground_truth_scores(
         )
         horizon = scenario.horizon * len(mission.predicates)
         plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
-        scores, _ = _follow(scenario, scorer, builder, builder.mission_prompt(state, english), plan)
-        return tuple(scores)
-    collected: list[float] = []
+        steps, _ = _follow(scenario, scorer, builder, builder.mission_prompt(state, english), plan)
+        return tuple(steps)
+    collected: list[GroundTruthStep] = []
     for step in truth.steps:
         if step.executed:
             texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
             task = mission.predicates[step.truth.target].text
             prompt = builder.subtask_prompt(state, task, texts)
-            scores, state = _follow(scenario, scorer, builder, prompt, step.executed, state=state)
-            collected.extend(scores)
+            steps, state = _follow(scenario, scorer, builder, prompt, step.executed, state=state)
+            collected.extend(steps)
     return tuple(collected)
+
+
+def ground_truth_scores(
+    scenario: Scenario,
+    mission: Mission,
+    scorer: ScoringBackend,
+    builder: PromptBuilder,
+    *,
+    method: Method = "heracles",
+) -> tuple[float, ...]:
+    """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
+    steps = ground_truth_steps(scenario, mission, scorer, builder, method=method)
+    return tuple(step.score for step in steps)
 
 
 def _follow(
@@ -98,23 +131,23 @@ def _follow(
     plan: Sequence[Decision],
     *,
     state: SymbolicState | None = None,
-) -> tuple[list[float], SymbolicState]:
-    """Score each planned decision on the prompt grown along the plan; the state after it."""
+) -> tuple[list[GroundTruthStep], SymbolicState]:
+    """Score each step on the prompt grown along the plan; the state after the plan."""
     options = decisions(scenario)
     texts = tuple(option_text(d) for d in options)
     index = {d: i for i, d in enumerate(options)}
     state = initial_state(scenario) if state is None else state
     session = scorer.open_session(prompt)
-    scores = []
+    steps = []
     for k, decision in enumerate(plan):
-        scores.append(session.score(texts).probabilities[index[decision]])
+        steps.append(GroundTruthStep(session.score(texts).probabilities, index[decision]))
         outcome = apply(scenario, state, decision)
         if not isinstance(outcome, Applied):
             raise AssertionError("ground-truth plans only use applicable decisions")
         if k + 1 < len(plan):
             session.extend(builder.step_text(k, decision, outcome.perception, state, outcome.state))
         state = outcome.state
-    return scores, state
+    return steps, state
 
 
 @dataclass(frozen=True, slots=True)

@@ -95,6 +95,21 @@ def world_bench_command(
     typer.echo(world_bench.render(rows))
 
 
+@bench_app.command("accuracy")
+def accuracy_bench_command(
+    missions: int = typer.Option(10, "--missions", min=1, help="Missions per difficulty."),
+    seed: int = typer.Option(1000, "--seed", help="Seed of the evaluation draw."),
+    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
+) -> None:
+    """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty."""
+    from benchmarks import accuracy
+    from core.llm.choice import backend_for
+
+    scorer = backend_for(model)
+    scorer.load()
+    typer.echo(accuracy.table(accuracy.measure(scorer, missions, seed), scorer.model))
+
+
 def _ms(seconds: float) -> str:
     return f"{seconds * 1e3:.2f}"
 

@@ -45,7 +45,7 @@ def _truth_script(scenario: Scenario, mission: ScenarioMission) -> dict[str, lis
     return script
 
 
-def _builder(scenario: Scenario, mission: ScenarioMission) -> PromptBuilder:
+def _builder(scenario: Scenario) -> PromptBuilder:
     return PromptBuilder(scenario, decisions(scenario), load_templates())
 
 
@@ -55,7 +55,7 @@ def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
 ) -> None:
     mission = kitchen.mission(mission_id)
     calibrating = ScriptedBackend(_truth_script(kitchen, mission))
-    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen, mission))
+    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen))
     assert len(scores) == kitchen.horizon * len(mission.predicates)
     assert min(scores) > 0.9  # the script favours every ground-truth decision
 
@@ -67,7 +67,7 @@ def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=SymbolicExecutor(kitchen),
-        prompter=_builder(kitchen, mission),
+        prompter=_builder(kitchen),
         scorer=running,
         helper=NoHelp(),
         calibration=None,
@@ -82,9 +82,7 @@ def test_knowno_calibration_uses_the_english_mission_over_t_times_k_steps(
 ) -> None:
     mission = kitchen.mission("coke_before_apple")
     backend = ScriptedBackend({})
-    scores = ground_truth_scores(
-        kitchen, mission, backend, _builder(kitchen, mission), method="knowno"
-    )
+    scores = ground_truth_scores(kitchen, mission, backend, _builder(kitchen), method="knowno")
     assert len(scores) == kitchen.horizon * 2
     english = to_english(parse(mission.formula), {n: p.text for n, p in mission.predicates.items()})
     assert all(f"Mission: {english}\n" in prompt for prompt in backend.scored_prompts)
@@ -100,7 +98,7 @@ def test_calibrate_missions_gives_q_bar_from_the_worst_steps(kitchen: Scenario) 
         kitchen,
         missions,
         ScriptedBackend(script),
-        _builder(kitchen, missions[0]),
+        _builder(kitchen),
         alpha=0.4,
         progress=lambda done, total: calls.append((done, total)),
     )
@@ -161,3 +159,15 @@ def test_malformed_calibration_files_are_clear_errors(
 def test_the_scenario_digest_follows_content(kitchen: Scenario) -> None:
     assert scenario_digest(kitchen) == scenario_digest(load(SCENARIOS / "kitchen.yaml"))
     assert scenario_digest(kitchen) != scenario_digest(load(SCENARIOS / "city.yaml"))
+
+
+def test_ground_truth_steps_report_top1_with_the_runners_tie_break(kitchen: Scenario) -> None:
+    from core.calibration import GroundTruthStep, ground_truth_steps
+
+    assert GroundTruthStep((0.2, 0.5, 0.3), 1).top1
+    assert not GroundTruthStep((0.5, 0.5), 1).top1
+    mission = kitchen.mission("apple_to_A")
+    steps = ground_truth_steps(
+        kitchen, mission, ScriptedBackend(_truth_script(kitchen, mission)), _builder(kitchen)
+    )
+    assert len(steps) == 7 and all(step.top1 for step in steps)
