@@ -57,24 +57,12 @@ def word_logprob(context: str, words: Sequence[str]) -> float:
 
 class _DeterministicSession(ScoringSession):
     def __init__(self, prompt: str, bias: Mapping[str, float]) -> None:
-        self._text = prompt
+        super().__init__(NAME, prompt)
         self._bias = bias
         self._forwarded = len(prompt.split())
 
-    @property
-    def model(self) -> str:
-        return NAME
-
-    @property
-    def text(self) -> str:
-        return self._text
-
-    @property
-    def tokens_forwarded(self) -> int:
-        return self._forwarded
-
     def extend(self, text: str) -> None:
-        self._text += text
+        super().extend(text)
         self._forwarded += len(text.split())
 
     def continuation_logprobs(

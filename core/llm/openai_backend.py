@@ -201,24 +201,8 @@ def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tup
 
 class _RemoteSession(ScoringSession):
     def __init__(self, backend: OpenAICompletionsBackend, prompt: str) -> None:
+        super().__init__(backend.model, prompt)
         self._backend = backend
-        self._text = prompt
-        self._forwarded = 0
-
-    @property
-    def model(self) -> str:
-        return self._backend.model
-
-    @property
-    def text(self) -> str:
-        return self._text
-
-    @property
-    def tokens_forwarded(self) -> int:
-        return self._forwarded
-
-    def extend(self, text: str) -> None:
-        self._text += text
 
     def continuation_logprobs(
         self, continuations: Sequence[str], *, suffix: str = ""

@@ -32,31 +32,37 @@ class ScoringSession(ABC):
     """A prompt that grows by appending text, scored by one back end.
 
     Sessions are not thread-safe; use one per worker. They are created by
-    :meth:`ScoringBackend.open_session`, never directly.
+    :meth:`ScoringBackend.open_session`, never directly. A back end adds to
+    ``_forwarded`` the token positions its model computes.
     """
 
+    def __init__(self, model: str, prompt: str) -> None:
+        self._model = model
+        self._text = prompt
+        self._forwarded = 0
+
     @property
-    @abstractmethod
     def model(self) -> str:
         """Name of the model that scores, as recorded in every :class:`Score`."""
+        return self._model
 
     @property
-    @abstractmethod
     def text(self) -> str:
         """The prompt so far."""
+        return self._text
 
     @property
-    @abstractmethod
     def tokens_forwarded(self) -> int:
         """Token positions the model has computed for this session so far, padding included."""
+        return self._forwarded
 
-    @abstractmethod
     def extend(self, text: str) -> None:
         """Append ``text`` to the prompt (a decision, perception feedback, a new line).
 
-        Caching back ends encode only the new tokens; the result is the same as opening a new
-        session on the whole text.
+        Caching back ends encode only the new tokens, when they next score; the result is the
+        same as opening a new session on the whole text.
         """
+        self._text += text
 
     @abstractmethod
     def continuation_logprobs(

@@ -269,24 +269,8 @@ class _NaiveSession(ScoringSession):
     """The reference: one full forward pass per continuation, nothing reused."""
 
     def __init__(self, backend: TransformersBackend, prompt: str) -> None:
+        super().__init__(backend.model, prompt)
         self._backend = backend
-        self._text = prompt
-        self._forwarded = 0
-
-    @property
-    def model(self) -> str:
-        return self._backend.model
-
-    @property
-    def text(self) -> str:
-        return self._text
-
-    @property
-    def tokens_forwarded(self) -> int:
-        return self._forwarded
-
-    def extend(self, text: str) -> None:
-        self._text += text
 
     def continuation_logprobs(
         self, continuations: Sequence[str], *, suffix: str = ""
@@ -313,27 +297,11 @@ class _CachedSession(ScoringSession):
     """
 
     def __init__(self, backend: TransformersBackend, prompt: str) -> None:
+        super().__init__(backend.model, prompt)
         self._backend = backend
         self._cache: Any = backend.new_cache()
         self._ids: list[int] = []
         self._last = torch.empty(0)
-        self._text = prompt
-        self._forwarded = 0
-
-    @property
-    def model(self) -> str:
-        return self._backend.model
-
-    @property
-    def text(self) -> str:
-        return self._text
-
-    @property
-    def tokens_forwarded(self) -> int:
-        return self._forwarded
-
-    def extend(self, text: str) -> None:
-        self._text += text
 
     def continuation_logprobs(
         self, continuations: Sequence[str], *, suffix: str = ""

@@ -45,25 +45,10 @@ class ScriptedBackend(ScoringBackend):
 
 class ScriptedSession(ScoringSession):
     def __init__(self, prompt: str, backend: ScriptedBackend) -> None:
-        self._text = prompt
+        super().__init__("scripted-test-scorer", prompt)
         found = re.findall(r"^(?:Task|Mission): (.*)$", prompt, flags=re.M)
         self.task = found[-1].rstrip(".")
         self._backend = backend
-
-    @property
-    def model(self) -> str:
-        return "scripted-test-scorer"
-
-    @property
-    def text(self) -> str:
-        return self._text
-
-    @property
-    def tokens_forwarded(self) -> int:
-        return 0
-
-    def extend(self, text: str) -> None:
-        self._text += text
 
     def continuation_logprobs(
         self, continuations: Sequence[str], *, suffix: str = ""
