@@ -1,0 +1,59 @@
+"""One line of the event log pane for each event of a run."""
+
+from __future__ import annotations
+
+from rich.text import Text
+
+from core.events import (
+    ActionBlocked,
+    ActionExecuted,
+    DfaTransition,
+    Event,
+    HelpAnswered,
+    HelpRequested,
+    MissionEnded,
+    PredictionSetFormed,
+    PromptBuilt,
+    Scored,
+    SubtaskAssigned,
+    UncChanged,
+)
+
+
+def log_line(event: Event) -> Text:
+    """The event as a short line, prefixed with its time step."""
+    line = Text(f"t={event.t:<3}", style="dim")
+    match event:
+        case SubtaskAssigned():
+            unsafe = ", ".join(sorted(event.unsafe)) or "none"
+            line.append(f"sub-task {event.next}: {event.text} (unsafe: {unsafe})", "bold")
+        case PromptBuilt():
+            line.append(f"prompt for step {event.k + 1}: {len(event.prompt)} characters", "dim")
+        case Scored():
+            line.append(f"scored {len(event.options)} decisions in {event.seconds:.2f} s", "dim")
+        case PredictionSetFormed():
+            line.append(f"prediction set of {len(event.members)} (1-q̄ {event.threshold:.3f})")
+        case HelpRequested():
+            line.append(f"help requested: {event.reason.value} set", "bold yellow")
+        case HelpAnswered():
+            answer = "halt" if event.decision is None else f"decision {event.decision}"
+            line.append(f"{event.who} answered {answer} after {event.seconds:.1f} s", "yellow")
+        case ActionExecuted():
+            done = f" completes {', '.join(sorted(event.completed))}" if event.completed else ""
+            line.append(f"step {event.k + 1}: {event.text}{done}", "green" if done else "")
+        case ActionBlocked():
+            line.append(f"step {event.k + 1}: {event.text} BLOCKED: {event.reason}", "bold red")
+        case DfaTransition():
+            if event.source == event.target:
+                return Text()
+            line.append(f"DFA {event.source} -> {event.target}", "cyan")
+        case UncChanged():
+            verb = "enters" if event.added else "leaves"
+            line.append(f"{event.atom} {verb} Σ_unc ({event.reason.value})", "yellow")
+        case MissionEnded():
+            style = "bold green" if event.success else "bold red"
+            line.append(f"mission {'accomplished' if event.success else 'failed'}: ", style)
+            line.append(event.reason)
+        case _:
+            line.append(event.type)
+    return line

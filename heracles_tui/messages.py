@@ -1,0 +1,49 @@
+"""Messages the run's worker thread posts to the app ("messages up").
+
+``post_message`` is thread-safe, so the worker posts these directly; the app's handlers run
+on the UI thread and turn them into state the widgets are given.
+"""
+
+from __future__ import annotations
+
+from textual.message import Message
+
+from core.events import Event
+from core.help import HelpRequest
+
+
+class StageChanged(Message):
+    """The run's preparation moved on: a stage name and, when countable, its progress."""
+
+    def __init__(self, stage: str, done: int | None = None, total: int | None = None) -> None:
+        super().__init__()
+        self.stage = stage
+        self.done = done
+        self.total = total
+
+
+class Prepared(Message):
+    """The model is loaded and the calibration known; the mission can start."""
+
+    def __init__(self, model: str, threshold: float | None, q_bar: float | None) -> None:
+        super().__init__()
+        self.model = model
+        self.threshold = threshold
+        """1 - q_bar, or None when the run forms no prediction sets."""
+        self.q_bar = q_bar
+
+
+class RunEventPosted(Message):
+    """One event of the run, already written to the session log."""
+
+    def __init__(self, event: Event) -> None:
+        super().__init__()
+        self.event = event
+
+
+class HelpNeeded(Message):
+    """The robot asks the operator; the worker waits until the app answers."""
+
+    def __init__(self, request: HelpRequest) -> None:
+        super().__init__()
+        self.request = request

@@ -1,0 +1,91 @@
+"""The run behind the console: prepare, then drive the runner, posting what happens.
+
+:func:`drive` is the body of the app's worker thread. It loads the model and the
+calibration (posting progress), opens the world, and iterates the logged run, posting each
+event. Before each decision is scored it waits at the :class:`DecisionGate`, so stepping
+really pauses the robot; a help request pauses auto-running.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from contextlib import AbstractContextManager, nullcontext
+from dataclasses import dataclass
+from pathlib import Path
+
+from textual.message import Message
+
+from core.events import HelpRequested, PromptBuilt
+from core.help import HelpProvider
+from core.llm.scorer import ScoringBackend
+from core.scenario.model import Scenario
+from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
+from core.world.executor import Executor, SymbolicExecutor
+from heracles_tui.gate import DecisionGate, RunCancelledError
+from heracles_tui.messages import Prepared, RunEventPosted, StageChanged
+
+WorldOpener = Callable[[Scenario], AbstractContextManager[Executor]]
+"""Opens the world decisions are carried out in, for the length of a run."""
+
+
+def symbolic_world(scenario: Scenario) -> AbstractContextManager[Executor]:
+    """The symbolic world: blocks decided on the true map, nothing to open or close."""
+    return nullcontext(SymbolicExecutor(scenario))
+
+
+@dataclass(frozen=True, slots=True)
+class MissionSession:
+    """What the console runs: the run's configuration, its scorer, log and world."""
+
+    config: RunConfig
+    scorer: ScoringBackend
+    log: Path
+    """The session log to write; it must not exist yet."""
+    open_world: WorldOpener = symbolic_world
+    helper: HelpProvider | None = None
+    """Who answers help requests; None is the operator at this console."""
+
+
+def drive(
+    session: MissionSession,
+    helper: HelpProvider,
+    gate: DecisionGate,
+    post: Callable[[Message], object],
+) -> None:
+    """Prepare and run the mission, posting progress and events; returns when it is over
+    or the gate is closed (raises :class:`RunCancelledError` when closed while calibrating)."""
+    config, scorer = session.config, session.scorer
+    post(StageChanged(f"Loading {scorer.model}"))
+    scorer.load()
+    calibration = None
+    if config.use_conformal:
+        total = None if config.calibration is not None else config.calibration_m
+        post(StageChanged("Calibrating", 0, total))
+
+        def progress(done: int, count: int) -> None:
+            if gate.closed:
+                raise RunCancelledError
+            post(StageChanged("Calibrating", done, count))
+
+        calibration = calibration_for(config, scorer, prompt_builder(config), progress)
+    post(StageChanged("Opening the world"))
+    with session.open_world(config.scenario) as executor:
+        setup = build_setup(config, scorer, helper, calibration, executor)
+        conformal = setup.calibration
+        post(
+            Prepared(
+                scorer.model,
+                None if conformal is None else conformal.threshold,
+                None if conformal is None else conformal.q_bar,
+            )
+        )
+        events = logged_run(config, setup, session.log, calibration)
+        try:
+            for event in events:
+                post(RunEventPosted(event))
+                if isinstance(event, HelpRequested):
+                    gate.pause()
+                if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
+                    return
+        finally:
+            events.close()

@@ -1,0 +1,131 @@
+"""What the screen shows about a run, folded from its events by a pure function.
+
+:func:`apply` takes the view so far and one event and returns the next view; the app keeps
+the result in a reactive attribute and hands it to the widgets. A recorded session folds the
+same way, so the screen can be rebuilt at any event.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from core.events import (
+    ActionBlocked,
+    ActionExecuted,
+    DfaTransition,
+    Event,
+    HelpAnswered,
+    HelpRequested,
+    MissionEnded,
+    PredictionSetFormed,
+    Scored,
+    SubtaskAssigned,
+    UncChanged,
+    UncReason,
+)
+
+
+@dataclass(frozen=True, slots=True)
+class PlanStep:
+    """One executed or blocked decision of the plan so far."""
+
+    t: int
+    """The mission's step number (1 for the first decision; a blocked one keeps its number)."""
+    text: str
+    perception: str
+    completed: frozenset[str]
+    blocked: str | None = None
+    """Why the world refused the decision, or None when it was carried out."""
+    helped: str | None = None
+    """Who picked the decision when the robot asked for help."""
+
+
+@dataclass(frozen=True, slots=True)
+class Transition:
+    """A DFA move the executed plan made (self-loops are not kept)."""
+
+    source: str
+    target: str
+    letter: frozenset[str]
+
+
+@dataclass(frozen=True, slots=True)
+class Decisions:
+    """The current step's scores and prediction set: indices into ``options``."""
+
+    k: int
+    options: tuple[str, ...]
+    scores: tuple[float, ...]
+    members: tuple[int, ...] | None = None
+    """The set C, best first; None until it is formed."""
+    threshold: float | None = None
+
+    def ranked(self) -> tuple[int, ...]:
+        """Every decision's index, highest score first (ties keep decision order)."""
+        return tuple(sorted(range(len(self.options)), key=lambda i: (-self.scores[i], i)))
+
+
+@dataclass(frozen=True, slots=True)
+class RunView:
+    """The run as the operator sees it after some prefix of its events."""
+
+    dfa_state: str
+    subtask: SubtaskAssigned | None = None
+    unc: tuple[tuple[str, UncReason], ...] = ()
+    """Sigma_unc with why each sub-task is there, in the order they entered."""
+    decisions: Decisions | None = None
+    help: HelpRequested | None = None
+    """The help request waiting for an answer, if any."""
+    answered_by: str | None = None
+    """Who answered the help request of the decision being carried out."""
+    plan: tuple[PlanStep, ...] = ()
+    transitions: tuple[Transition, ...] = ()
+    completed: frozenset[str] = frozenset()
+    """Predicates some executed step made true."""
+    end: MissionEnded | None = None
+    events: int = 0
+
+
+def apply(view: RunView, event: Event) -> RunView:
+    """The view after ``event``."""
+    view = replace(view, events=view.events + 1)
+    match event:
+        case SubtaskAssigned():
+            return replace(view, subtask=event, decisions=None, dfa_state=event.dfa_state)
+        case Scored():
+            decisions = Decisions(event.k, event.options, event.probabilities)
+            return replace(view, decisions=decisions, help=None)
+        case PredictionSetFormed() if view.decisions is not None:
+            formed = replace(view.decisions, members=event.members, threshold=event.threshold)
+            return replace(view, decisions=formed)
+        case HelpRequested():
+            return replace(view, help=event)
+        case HelpAnswered():
+            return replace(view, help=None, answered_by=event.who)
+        case ActionExecuted():
+            step = PlanStep(
+                event.t, event.text, event.perception, event.completed, helped=view.answered_by
+            )
+            return replace(
+                view,
+                plan=(*view.plan, step),
+                completed=view.completed | event.completed,
+                answered_by=None,
+            )
+        case ActionBlocked():
+            step = PlanStep(
+                event.t + 1, event.text, "", frozenset(), event.reason, view.answered_by
+            )
+            return replace(view, plan=(*view.plan, step), answered_by=None)
+        case DfaTransition():
+            moved = view.transitions
+            if event.source != event.target:
+                moved = (*moved, Transition(event.source, event.target, event.letter))
+            return replace(view, dfa_state=event.target, transitions=moved)
+        case UncChanged():
+            kept = tuple((a, r) for a, r in view.unc if a != event.atom)
+            return replace(view, unc=(*kept, (event.atom, event.reason)) if event.added else kept)
+        case MissionEnded():
+            return replace(view, end=event, help=None)
+        case _:
+            return view

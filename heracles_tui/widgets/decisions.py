@@ -1,0 +1,66 @@
+"""The prediction-set panel: every decision's score, sorted, C marked, the threshold drawn."""
+
+from __future__ import annotations
+
+from rich.console import RenderableType
+from rich.table import Table
+from rich.text import Text
+from textual.reactive import reactive
+from textual.widget import Widget
+
+from heracles_tui.run_view import Decisions
+
+BAR = 10
+
+
+def score_bar(score: float, width: int = BAR) -> str:
+    """A bar of ``width`` cells, filled in proportion to ``score`` in [0, 1]."""
+    filled = round(max(0.0, min(1.0, score)) * width)
+    return "█" * filled + "░" * (width - filled)
+
+
+class DecisionsPanel(Widget):
+    """The current step's decisions, best first, cut to the panel's height."""
+
+    decisions: reactive[Decisions | None] = reactive(None)
+    """The step's scores and set; None before the first scoring."""
+
+    def render(self) -> RenderableType:
+        decisions = self.decisions
+        if decisions is None:
+            return Text("No decision scored yet.", style="dim")
+        members = decisions.members or ()
+        threshold = decisions.threshold
+        table = Table.grid(padding=(0, 1))
+        table.add_column(no_wrap=True)
+        table.add_column(justify="right", no_wrap=True)
+        table.add_column(no_wrap=True)
+        table.add_column(no_wrap=True, overflow="ellipsis")
+        ranked = decisions.ranked()
+        room = max(2, self.size.height - 1)
+        line_drawn = threshold is None or decisions.members is None
+        shown = 0
+        for position, index in enumerate(ranked):
+            score = decisions.scores[index]
+            if not line_drawn and score < threshold:  # type: ignore[operator]
+                table.add_row("", "", Text(f"── 1-q̄ {threshold:.3f}", style="yellow"), "")
+                line_drawn = True
+                shown += 1
+            if shown >= room - 1 and position < len(ranked) - 1:
+                rest = len(ranked) - position
+                table.add_row("", "", "", Text(f"… {rest} more, lower", style="dim"))
+                break
+            top = position == 0
+            marked = index in members
+            style = "bold reverse" if top else ("bold" if marked else "dim")
+            table.add_row(
+                Text(("▶" if top else " ") + ("●" if marked else " "), style="green"),
+                Text(f"{score:.3f}", style=style),
+                Text(score_bar(score), style="green" if marked else "dim"),
+                Text(decisions.options[index], style=style),
+            )
+            shown += 1
+        return table
+
+    def on_resize(self) -> None:
+        self.refresh()

@@ -1,0 +1,62 @@
+"""The mission panel: the LTL-NL formula, each predicate's text, alpha, model, threshold."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rich.console import RenderableType
+from rich.table import Table
+from rich.text import Text
+from textual.reactive import reactive
+from textual.widget import Widget
+
+
+@dataclass(frozen=True, slots=True)
+class MissionInfo:
+    """What the run plans for and with."""
+
+    formula: str
+    predicates: tuple[tuple[str, str], ...]
+    """Each predicate's name and natural-language text."""
+    planner: str
+    alpha: float
+    model: str
+    threshold: float | None = None
+    """1 - q_bar once calibrated; None before, or when the run forms no prediction sets."""
+    calibrated: bool = False
+
+
+class MissionPanel(Widget):
+    """The mission, as given: formula, predicates and the conformal settings."""
+
+    info: reactive[MissionInfo | None] = reactive(None, layout=True)
+    """The mission to show."""
+
+    def render(self) -> RenderableType:
+        info = self.info
+        if info is None:
+            return ""
+        table = Table.grid(padding=(0, 1))
+        table.add_column(style="bold cyan", no_wrap=True)
+        table.add_column()
+        table.add_row("φ", Text(info.formula, style="bold"))
+        for name, text in info.predicates:
+            table.add_row(name, text)
+        if not info.calibrated:
+            threshold = "calibrating ..."
+        elif info.threshold is None:
+            threshold = "none (no prediction sets)"
+        else:
+            threshold = f"{info.threshold:.3f}"
+        settings = Text.assemble(
+            ("alpha ", "dim"),
+            f"{info.alpha:g}",
+            ("  1-q̄ ", "dim"),
+            threshold,
+            ("  planner ", "dim"),
+            info.planner,
+            ("  model ", "dim"),
+            info.model,
+        )
+        table.add_row("", settings)
+        return table

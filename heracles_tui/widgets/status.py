@@ -1,0 +1,71 @@
+"""The status line: what the run is doing, and since when."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+from rich.console import RenderableType
+from rich.text import Text
+from textual.reactive import reactive
+from textual.widget import Widget
+
+
+class Phase(StrEnum):
+    """Where the run is."""
+
+    LOADING = "loading"
+    PAUSED = "paused"
+    RUNNING = "running"
+    HELP = "waiting for help"
+    BLOCKED = "blocked"
+    DONE = "done"
+    FAILED = "failed"
+
+
+_STYLE = {
+    Phase.LOADING: "black on cyan",
+    Phase.PAUSED: "black on white",
+    Phase.RUNNING: "black on green",
+    Phase.HELP: "black on yellow",
+    Phase.BLOCKED: "white on red",
+    Phase.DONE: "black on green",
+    Phase.FAILED: "white on red",
+}
+
+
+@dataclass(frozen=True, slots=True)
+class Status:
+    """The phase, one sentence about it, optional progress, and timings."""
+
+    phase: Phase
+    message: str
+    done: int | None = None
+    total: int | None = None
+    timings: str = ""
+
+
+def progress_text(done: int, total: int, width: int = 20) -> str:
+    """``[=====     ] 5/20``: a text progress bar."""
+    filled = round(width * done / total) if total else width
+    return f"[{'=' * filled}{' ' * (width - filled)}] {done}/{total}"
+
+
+class StatusLine(Widget):
+    """One line: the phase as a badge, the message, progress, timings on the right."""
+
+    status: reactive[Status] = reactive(Status(Phase.LOADING, "Starting ..."))
+    """What to show."""
+
+    def render(self) -> RenderableType:
+        status = self.status
+        line = Text.assemble((f" {status.phase.value.upper()} ", f"bold {_STYLE[status.phase]}"))
+        line.append(f" {status.message}")
+        if status.total:
+            line.append(f" {progress_text(status.done or 0, status.total)}", style="cyan")
+        if status.timings:
+            room = self.size.width - line.cell_len - len(status.timings) - 1
+            line.append(" " * max(1, room))
+            line.append(status.timings, style="dim")
+        line.truncate(self.size.width, overflow="ellipsis")
+        return line

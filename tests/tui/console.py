@@ -1,0 +1,66 @@
+"""A console session for tests: the kitchen, a scripted LLM, a fixed calibration, no model.
+
+Also runnable (``python -m tests.tui.console LOG [MISSION]``) to start the real app in a
+terminal with this scripted back end, for the tmux test and for looking at the screen; the
+product never selects it.
+"""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from core.calibration import CalibrationFile
+from core.conformal import Calibration
+from core.scenario.loader import load
+from core.session import RunConfig, prompt_builder, provenance, select_mission
+from heracles_tui.app import operator_app
+from heracles_tui.mission_run import MissionSession
+from tests.planner.scripted import Script, ScriptedBackend
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+CALIBRATED = Calibration(alpha=0.1, nonconformity=(0.7,), q_bar=0.7)
+"""Threshold 0.3: a confident option stands alone in C, two torn ones both enter."""
+
+APPLE = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
+TORN = [["go to the table", "go to the counter"]]
+"""Two decisions in C: the robot asks; "go to the table" is the right one."""
+LOST = [["go to the shelf", "go to the counter"]]
+"""Two wrong decisions in C: the operator should halt."""
+
+APPLE_TASK = "Deliver the apple to location A"
+
+
+def session(
+    folder: Path, script: Script, mission: str = "apple_to_A", formula: str | None = None
+) -> MissionSession:
+    """A session on the kitchen whose LLM follows ``script``, logging to ``folder/run.jsonl``."""
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    scorer = ScriptedBackend(script)
+    config = RunConfig(scenario=kitchen, mission=select_mission(kitchen, mission, formula))
+    calibration = folder / "calibration.json"
+    CalibrationFile(
+        calibration=CALIBRATED,
+        provenance=provenance(config, scorer, prompt_builder(config).digest),
+        distribution="paper",
+        seed=0,
+        missions=(),
+        scores=(),
+    ).save(calibration)
+    return MissionSession(replace(config, calibration=calibration), scorer, folder / "run.jsonl")
+
+
+if __name__ == "__main__":
+    log = Path(sys.argv[1])
+    chosen = sys.argv[2] if len(sys.argv) > 2 else "apple_to_A"
+    script = {
+        APPLE_TASK: TORN + APPLE[1:],
+        "Deliver Coke can 2 to location A": [
+            ["go to the table"],
+            ["pick up Coke can 2"],
+            ["go to location A"],
+            ["put down"],
+        ],
+    }
+    operator_app(session(log.parent, script, chosen)).run()
