@@ -49,7 +49,7 @@ from heracles_tui.widgets.plan import PlanPanel
 from heracles_tui.widgets.status import Phase, Status, StatusLine
 from heracles_tui.widgets.subtask import SubtaskPanel
 
-PAUSED_HINT = "space: one decision   a: run until help   ?: keys"
+PAUSED_HINT = "space: step, a: run"
 
 
 class OperatorApp(App[None]):
@@ -104,7 +104,7 @@ class OperatorApp(App[None]):
             with Vertical(id="right"):
                 yield DecisionsPanel(id="decisions", classes="panel")
                 yield PlanPanel(id="plan", classes="panel")
-                yield RichLog(id="log", classes="panel", wrap=True, max_lines=2000)
+                yield RichLog(id="log", classes="panel", wrap=True, min_width=20, max_lines=2000)
         yield StatusLine(id="status")
         yield Footer()
 

@@ -9,7 +9,6 @@ really pauses the robot; a help request pauses auto-running.
 from __future__ import annotations
 
 from collections.abc import Callable
-from contextlib import AbstractContextManager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,19 +17,10 @@ from textual.message import Message
 from core.events import HelpRequested, PromptBuilt
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
-from core.scenario.model import Scenario
 from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
-from core.world.executor import Executor, SymbolicExecutor
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import Prepared, RunEventPosted, StageChanged
-
-WorldOpener = Callable[[Scenario], AbstractContextManager[Executor]]
-"""Opens the world decisions are carried out in, for the length of a run."""
-
-
-def symbolic_world(scenario: Scenario) -> AbstractContextManager[Executor]:
-    """The symbolic world: blocks decided on the true map, nothing to open or close."""
-    return nullcontext(SymbolicExecutor(scenario))
+from heracles_tui.worlds import WorldOpener, symbolic_world
 
 
 @dataclass(frozen=True, slots=True)

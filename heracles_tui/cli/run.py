@@ -8,10 +8,9 @@ from __future__ import annotations
 
 import sys
 import time
-from contextlib import ExitStack
 from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
@@ -19,6 +18,7 @@ from core.help import HelpAnswer, HelpProvider, HelpRequest
 
 if TYPE_CHECKING:
     from core.events import Event
+    from heracles_tui.mission_run import MissionSession
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -158,8 +158,10 @@ def run(
         ),
     ] = WorldKind.physical,
 ) -> None:
-    """Run a mission: plan with the LLM, ask for help when the prediction set says so."""
-    from core.errors import UserError
+    """Run a mission: plan with the LLM, ask for help when the prediction set says so.
+
+    Opens the operator console; with --headless, prints the steps here instead.
+    """
     from core.help import NoHelp, OracleHelp
     from core.llm.choice import backend_for
     from core.scenario.loader import load
@@ -172,12 +174,9 @@ def run(
         select_mission,
     )
     from core.world.decisions import decisions
-    from core.world.executor import Executor, SymbolicExecutor
+    from core.world.executor import SymbolicExecutor
+    from heracles_tui.worlds import physical_world, symbolic_world
 
-    if not headless:
-        raise UserError(
-            "The operator TUI is not built yet; pass --headless to run in this terminal."
-        )
     loaded = load(scenario)
     chosen = select_mission(loaded, mission, formula)
     stamp = time.strftime("%Y%m%d-%H%M%S")
@@ -194,16 +193,20 @@ def run(
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
     )
-    symbolic = SymbolicExecutor(loaded)
-    helper: HelpProvider
+    automatic: HelpProvider | None = None
     if help_policy is HelpPolicy.oracle:
+        unreachable = SymbolicExecutor(loaded).unreachable
         predicates = dict(chosen.predicates)
-        helper = OracleHelp(loaded, predicates, decisions(loaded), symbolic.unreachable)
+        automatic = OracleHelp(loaded, predicates, decisions(loaded), unreachable)
     elif help_policy is HelpPolicy.none or planner is PlannerName.saycan:
-        helper = NoHelp()
-    else:
-        helper = TerminalOperator()
+        automatic = NoHelp()
     scorer = backend_for(model, server_model=server_model)
+    open_world = physical_world if world is WorldKind.physical else symbolic_world
+    if not headless:
+        from heracles_tui.mission_run import MissionSession
+
+        _operate(MissionSession(config, scorer, log_path, open_world, automatic))
+    helper = automatic or TerminalOperator()
     err = typer.echo
     err(f"Loading {scorer.model} ...", err=True)
     scorer.load()
@@ -216,14 +219,9 @@ def run(
             f"{result.calibration.threshold:.4f}.",
             err=True,
         )
-    with ExitStack() as stack:
-        executor: Executor = symbolic
-        if world is WorldKind.physical:
-            from core.world.physical import PhysicalWorld
-            from core.world.physical_executor import PhysicalExecutor
-
-            err("Building the pybullet world ...", err=True)
-            executor = PhysicalExecutor(stack.enter_context(PhysicalWorld(loaded)))
+    if world is WorldKind.physical:
+        err("Building the pybullet world ...", err=True)
+    with open_world(loaded) as executor:
         setup = build_setup(config, scorer, helper, result, executor)
         start = time.perf_counter()
         for event in logged_run(config, setup, log_path, result):
@@ -239,6 +237,26 @@ def run(
         f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log_path}"
     )
     raise typer.Exit(0 if success else 1)
+
+
+def _operate(session: MissionSession) -> NoReturn:
+    """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise."""
+    from core.world.quiet import terminal_reserved
+    from heracles_tui.app import operator_app
+
+    app = operator_app(session)
+    with terminal_reserved():
+        app.run()
+    end = app.view.end
+    if end is None:
+        typer.echo(f"Mission not finished: {app.status.message} Log: {session.log}")
+        raise typer.Exit(1)
+    outcome = "Mission accomplished" if end.success else "Mission failed"
+    typer.echo(
+        f"{outcome}: {end.reason} Steps {end.steps}, help requests {end.help_requests}. "
+        f"Log: {session.log}"
+    )
+    raise typer.Exit(0 if end.success else 1)
 
 
 def describe(event: Event) -> str:

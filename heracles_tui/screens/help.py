@@ -64,12 +64,12 @@ class HelpScreen(ModalScreen[int | None]):
                 id="help-task",
             )
             yield Static(why_help(request), id="help-why")
-            yield OptionList(*self._options(), id="help-options")
             yield Static(
-                "1-9 or ↑↓ Enter: pick   h: halt (the sub-task goes to Σ_unc, the planner "
+                "1-9 or ↑↓ Enter: pick   h: halt (the sub-task goes to Σ_unc and the planner "
                 "proposes another)",
                 id="help-keys",
             )
+            yield OptionList(*self._options(), id="help-options")
 
     def _options(self) -> list[Option]:
         request = self.request

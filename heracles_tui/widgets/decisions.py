@@ -43,7 +43,12 @@ class DecisionsPanel(Widget):
         for position, index in enumerate(ranked):
             score = decisions.scores[index]
             if not line_drawn and score < threshold:  # type: ignore[operator]
-                table.add_row("", "", Text(f"── 1-q̄ {threshold:.3f}", style="yellow"), "")
+                table.add_row(
+                    "",
+                    "",
+                    Text("─" * BAR, style="yellow"),
+                    Text(f"threshold 1-q̄ = {threshold:.3f}", style="yellow"),
+                )
                 line_drawn = True
                 shown += 1
             if shown >= room - 1 and position < len(ranked) - 1:

@@ -48,15 +48,8 @@ class MissionPanel(Widget):
             threshold = "none (no prediction sets)"
         else:
             threshold = f"{info.threshold:.3f}"
-        settings = Text.assemble(
-            ("alpha ", "dim"),
-            f"{info.alpha:g}",
-            ("  1-q̄ ", "dim"),
-            threshold,
-            ("  planner ", "dim"),
-            info.planner,
-            ("  model ", "dim"),
-            info.model,
+        table.add_row(
+            "alpha", Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
         )
-        table.add_row("", settings)
+        table.add_row("LLM", Text.assemble(info.model, ("   planner ", "dim"), info.planner))
         return table

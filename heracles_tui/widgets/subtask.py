@@ -25,7 +25,9 @@ class SubtaskPanel(Widget):
     view: reactive[RunView | None] = reactive(None, layout=True)
     """The run so far."""
 
-    def __init__(self, predicates: Mapping[str, str], *, id: str | None = None, classes: str | None = None) -> None:
+    def __init__(
+        self, predicates: Mapping[str, str], *, id: str | None = None, classes: str | None = None
+    ) -> None:
         super().__init__(id=id, classes=classes)
         self.predicates = dict(predicates)
 

@@ -1,0 +1,137 @@
+"""The operator console driven by key presses, on the kitchen with a scripted LLM.
+
+Each test asserts on what the run did (the app's folded view) and on the session log.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from textual.pilot import Pilot
+
+from core.session_log import read_session_log
+from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.screens.help import HelpScreen
+from heracles_tui.screens.quit import QuitScreen
+from heracles_tui.widgets.status import Phase
+from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
+
+pytestmark = pytest.mark.anyio
+
+COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+SIZE = (100, 30)
+
+
+async def until(pilot: Pilot[None], condition: Callable[[], bool], seconds: float = 20) -> None:
+    """Let the app run until ``condition`` holds; fail after ``seconds``."""
+    for _ in range(int(seconds / 0.05)):
+        if condition():
+            return
+        await pilot.pause(0.05)
+    raise AssertionError("the console did not get there in time")
+
+
+def _events(log: Path, kind: str) -> list[dict[str, object]]:
+    return [e for e in read_session_log(log).events if e["type"] == kind]
+
+
+def _done(app: OperatorApp) -> Callable[[], bool]:
+    return lambda: app.view.end is not None
+
+
+async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        assert app.status.phase is Phase.HELP
+        await pilot.press("2")  # 1 is "go to the counter", 2 "go to the table"
+        await until(pilot, lambda: len(app.view.plan) == 1)
+        await pilot.press("a")
+        await until(pilot, _done(app))
+        assert app.view.end is not None and app.view.end.success
+        assert app.view.plan[0].text == "go to the table" and app.view.plan[0].helped == "operator"
+    [answer] = _events(app.session.log, "help_answer")
+    assert answer["decision"] == 1 and answer["who"] == "operator"
+    assert isinstance(answer["seconds"], float) and answer["seconds"] >= 0
+
+
+async def test_halting_puts_the_subtask_in_sigma_unc(tmp_path: Path) -> None:
+    # Coke can 2 must come first; with it halted no sub-task is left, and the end says why.
+    script = {"Deliver Coke can 2 to location A": LOST + COKE}
+    app = operator_app(session(tmp_path, script, "coke_before_apple"))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await pilot.press("h")
+        await until(pilot, _done(app))
+        assert [(atom, why.value) for atom, why in app.view.unc] == [("pi2", "halt")]
+        assert app.view.end is not None and not app.view.end.success
+        assert "Sigma_unc holds pi2 (halt)" in app.view.end.reason
+        assert app.status.phase is Phase.FAILED
+    log = app.session.log
+    assert [a["decision"] for a in _events(log, "help_answer")] == [None]
+    [unc] = _events(log, "unc")
+    assert (unc["atom"], unc["reason"], unc["added"]) == ("pi2", "halt", True)
+
+
+async def test_stepping_lets_exactly_one_decision_through(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED and app.view.events > 0)
+        await pilot.pause(0.3)
+        assert app.view.decisions is None and app.view.plan == ()
+        await pilot.press("space")
+        await until(pilot, lambda: len(app.view.plan) == 1)
+        await pilot.pause(0.3)
+        assert len(app.view.plan) == 1 and app.status.phase is Phase.PAUSED
+        await pilot.press("s")
+        await until(pilot, lambda: len(app.view.plan) == 2)
+        await pilot.pause(0.3)
+        assert [s.text for s in app.view.plan] == ["go to the table", "pick up the apple"]
+    assert len(_events(app.session.log, "action")) == 2
+
+
+async def test_auto_run_stops_at_the_next_help_request(tmp_path: Path) -> None:
+    torn_late = [*APPLE[:2], ["go to location A", "go to location B"], APPLE[3]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_late}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        assert len(app.view.plan) == 2
+        await pilot.press("1")
+        await until(pilot, lambda: len(app.view.plan) == 3)
+        await pilot.pause(0.3)
+        assert len(app.view.plan) == 3 and app.status.phase is Phase.PAUSED
+        await pilot.press("a")
+        await until(pilot, _done(app))
+        assert app.view.end is not None and app.view.end.success
+        assert app.status.phase is Phase.DONE
+
+
+async def test_quitting_a_running_mission_asks_first(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await pilot.press("2")
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED and bool(app.view.plan))
+        await pilot.press("q")
+        assert isinstance(app.screen, QuitScreen)
+        await pilot.press("n")
+        assert not isinstance(app.screen, QuitScreen) and app.is_running
+        await pilot.press("q", "y")
+        await until(pilot, lambda: not app.is_running)
+    kinds = [e["type"] for e in read_session_log(app.session.log).events]
+    assert "mission_end" not in kinds and kinds.count("action") == 1
+
+
+async def test_quitting_after_the_mission_needs_no_confirmation(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, _done(app))
+        await pilot.press("q")
+        await until(pilot, lambda: not app.is_running)
