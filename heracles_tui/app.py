@@ -17,9 +17,8 @@ from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical
-from textual.css.query import NoMatches
 from textual.reactive import reactive
-from textual.widgets import Footer, HelpPanel, RichLog
+from textual.widgets import Footer, RichLog
 from textual.worker import Worker, WorkerState
 
 from core.errors import UserError
@@ -41,6 +40,7 @@ from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.operator import TuiOperator
 from heracles_tui.run_view import RunView, apply
 from heracles_tui.screens.help import HelpScreen
+from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.decisions import DecisionsPanel
 from heracles_tui.widgets.dfa import DfaPanel
@@ -258,13 +258,8 @@ class OperatorApp(App[None]):
             )
 
     def action_keys(self) -> None:
-        """Show or hide the key bindings."""
-        try:
-            self.screen.query_one(HelpPanel)
-        except NoMatches:
-            self.action_show_help_panel()
-        else:
-            self.action_hide_help_panel()
+        """Show what each key does."""
+        self.push_screen(KeysScreen())
 
     def action_quit_console(self) -> None:
         """Quit, asking first while a mission runs."""
