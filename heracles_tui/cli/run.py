@@ -205,7 +205,7 @@ def run(
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
-        _operate(MissionSession(config, scorer, log_path, open_world, automatic))
+        operate(MissionSession(config, scorer, log_path, open_world, automatic))
     helper = automatic or TerminalOperator()
     err = typer.echo
     err(f"Loading {scorer.model} ...", err=True)
@@ -239,7 +239,7 @@ def run(
     raise typer.Exit(0 if success else 1)
 
 
-def _operate(session: MissionSession) -> NoReturn:
+def operate(session: MissionSession) -> NoReturn:
     """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise."""
     from core.world.quiet import terminal_reserved
     from heracles_tui.app import operator_app

@@ -1,8 +1,8 @@
 """A console session for tests: the kitchen, a scripted LLM, a fixed calibration, no model.
 
 Also runnable (``python -m tests.tui.console LOG [MISSION]``) to start the real app in a
-terminal with this scripted back end, for the tmux test and for looking at the screen; the
-product never selects it.
+terminal the way ``heracles run`` does, with this scripted back end, for the tmux test and
+for looking at the screen; the product never selects it.
 """
 
 from __future__ import annotations
@@ -11,11 +11,13 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+import typer
+
 from core.calibration import CalibrationFile
 from core.conformal import Calibration
 from core.scenario.loader import load
 from core.session import RunConfig, prompt_builder, provenance, select_mission
-from heracles_tui.app import operator_app
+from heracles_tui.cli.run import operate
 from heracles_tui.mission_run import MissionSession
 from tests.planner.scripted import Script, ScriptedBackend
 
@@ -63,4 +65,7 @@ if __name__ == "__main__":
             ["put down"],
         ],
     }
-    operator_app(session(log.parent, script, chosen)).run()
+    try:
+        operate(session(log.parent, script, chosen))
+    except typer.Exit as done:
+        sys.exit(done.exit_code)

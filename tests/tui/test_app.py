@@ -135,3 +135,14 @@ async def test_quitting_after_the_mission_needs_no_confirmation(tmp_path: Path) 
         await until(pilot, _done(app))
         await pilot.press("q")
         await until(pilot, lambda: not app.is_running)
+
+
+async def test_a_run_that_cannot_start_says_why_and_quits_without_asking(tmp_path: Path) -> None:
+    made = session(tmp_path, {APPLE_TASK: APPLE})
+    made.log.write_text("taken\n")
+    app = operator_app(made)
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.FAILED)
+        assert "a session log already exists there" in app.status.message
+        await pilot.press("q")
+        await until(pilot, lambda: not app.is_running)

@@ -1,0 +1,96 @@
+"""Folding a run's events into what the screen shows, checked on every prefix of real runs."""
+
+from __future__ import annotations
+
+from functools import reduce
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from core.calibration import CalibrationFile
+from core.events import (
+    ActionBlocked,
+    ActionExecuted,
+    DfaTransition,
+    Event,
+    HelpRequested,
+    SubtaskAssigned,
+    UncReason,
+)
+from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp
+from core.runner import Run
+from core.session import build_setup
+from heracles_tui.run_view import RunView, apply
+from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
+
+COKE_TASK = "Deliver Coke can 2 to location A"
+COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+
+
+class Halts(HelpProvider):
+    """Halts at every help request."""
+
+    name = "halts"
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        return HelpAnswer(None, self.name, 0.0)
+
+
+def _events(
+    folder: Path, script: dict[str, list[list[str]]], mission: str, helper: HelpProvider
+) -> list[Event]:
+    folder.mkdir()
+    made = session(folder, script, mission)
+    assert made.config.calibration is not None
+    calibration = CalibrationFile.read(made.config.calibration)
+    setup = build_setup(made.config, made.scorer, helper, calibration)
+    return list(Run(setup).heracles())
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory: pytest.TempPathFactory) -> list[list[Event]]:
+    folder = tmp_path_factory.mktemp("runs")
+    return [
+        _events(folder / "a", {APPLE_TASK: TORN + APPLE[1:]}, "apple_to_A", NoHelp()),
+        _events(folder / "b", {COKE_TASK: LOST + COKE}, "coke_before_apple", Halts()),
+    ]
+
+
+def _fold(events: list[Event]) -> RunView:
+    return reduce(apply, events, RunView(dfa_state="0"))
+
+
+def test_a_whole_run_folds_to_its_plan_and_end(runs: list[list[Event]]) -> None:
+    view = _fold(runs[0])
+    assert view.end is not None and view.end == runs[0][-1]
+    assert [s.text for s in view.plan][:4] == ["go to the counter", *[s[0] for s in APPLE[1:]]]
+    assert view.help is None and view.events == len(runs[0])
+
+
+@given(data=st.data())
+def test_every_prefix_shows_what_happened_so_far(
+    runs: list[list[Event]], data: st.DataObject
+) -> None:
+    events = data.draw(st.sampled_from(runs))
+    prefix = events[: data.draw(st.integers(0, len(events)))]
+    view = _fold(prefix)
+    steps = [e for e in prefix if isinstance(e, ActionExecuted | ActionBlocked)]
+    assert [s.text for s in view.plan] == [e.text for e in steps]
+    moves = [e for e in prefix if isinstance(e, DfaTransition)]
+    assigned = [e for e in prefix if isinstance(e, SubtaskAssigned)]
+    if moves and (not assigned or prefix.index(moves[-1]) > prefix.index(assigned[-1])):
+        assert view.dfa_state == moves[-1].target
+    elif assigned:
+        assert view.dfa_state == assigned[-1].dfa_state
+    completed = frozenset().union(*(e.completed for e in steps if isinstance(e, ActionExecuted)))
+    assert view.completed == completed
+    waiting = bool(prefix) and isinstance(prefix[-1], HelpRequested)
+    assert (view.help is not None) == waiting
+
+
+def test_a_halt_shows_in_sigma_unc_until_it_leaves(runs: list[list[Event]]) -> None:
+    view = _fold(runs[1])
+    assert view.unc == (("pi2", UncReason.HALT),)
+    assert view.end is not None and not view.end.success

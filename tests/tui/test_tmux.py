@@ -1,0 +1,60 @@
+"""The real console in a real terminal: tmux runs it, sends keys and reads the screen."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from core.session_log import read_session_log
+
+ROOT = Path(__file__).parents[2]
+
+pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="needs tmux")
+
+
+def _tmux(*args: str) -> str:
+    done = subprocess.run(["tmux", *args], capture_output=True, text=True, check=True)
+    return done.stdout
+
+
+def _screen_shows(name: str, text: str, seconds: float = 30) -> str:
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        screen = _tmux("capture-pane", "-t", name, "-p")
+        if text in screen:
+            return screen
+        time.sleep(0.1)
+    raise AssertionError(f"{text!r} never appeared; the screen was:\n{screen}")
+
+
+def test_operating_a_mission_in_tmux(tmp_path: Path) -> None:
+    log = tmp_path / "run.jsonl"
+    name = f"heracles-test-{tmp_path.name}"
+    # Under pytest the new tmux server hands its shells COLUMNS=80 and LINES=24, which
+    # Textual would believe over the real window size.
+    console = f"env -u COLUMNS -u LINES {sys.executable} -m tests.tui.console {log}"
+    command = f"{console}; echo exit status $?; sleep 60"
+    _tmux("new-session", "-d", "-s", name, "-x", "100", "-y", "30", "-c", str(ROOT), command)
+    try:
+        screen = _screen_shows(name, "PAUSED")
+        assert "Deliver the apple to location A" in screen and "threshold 1-q̄ 0.300" in screen
+        _tmux("send-keys", "-t", name, "a")
+        screen = _screen_shows(name, "Help needed")
+        assert "The prediction set holds 2 decisions" in screen and "(outside C)" in screen
+        _tmux("send-keys", "-t", name, "2")
+        _screen_shows(name, "Paused before step 2")
+        _tmux("send-keys", "-t", name, "a")
+        screen = _screen_shows(name, "DONE")
+        assert "put down" in screen and "✓ pi1" in screen
+        _tmux("send-keys", "-t", name, "q")
+        screen = _screen_shows(name, "exit status 0")
+        assert "Mission accomplished" in screen and "Traceback" not in screen
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
+    kinds = [e["type"] for e in read_session_log(log).events]
+    assert kinds.count("help_answer") == 1 and kinds[-1] == "mission_end"
