@@ -10,6 +10,7 @@ decision, ``a`` until the next help request, ``p`` pause. Help requests become a
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import replace
 from typing import ClassVar
 
@@ -72,9 +73,13 @@ class OperatorApp(App[None]):
     info: reactive[MissionInfo | None] = reactive(None, init=False)
     """The mission and its conformal settings."""
 
-    def __init__(self, session: MissionSession) -> None:
+    def __init__(
+        self, session: MissionSession, clock: Callable[[], float] = time.perf_counter
+    ) -> None:
         super().__init__()
         self.session = session
+        self.clock = clock
+        """Seconds on a monotonic clock, for the elapsed time shown."""
         self.gate = DecisionGate()
         self.operator = TuiOperator(self.post_message)
         self.helper = session.helper or self.operator
@@ -92,6 +97,8 @@ class OperatorApp(App[None]):
                 model=session.scorer.model,
             ),
         )
+        self.error: BaseException | None = None
+        """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
         self._scored_seconds: float | None = None
 
@@ -162,7 +169,7 @@ class OperatorApp(App[None]):
             self.info = replace(
                 self.info, model=message.model, threshold=message.threshold, calibrated=True
             )
-        self._started = time.perf_counter()
+        self._started = self.clock()
         self.status = Status(Phase.PAUSED, f"Ready. {PAUSED_HINT}", timings=self._timings())
 
     def on_run_event_posted(self, message: RunEventPosted) -> None:
@@ -185,15 +192,22 @@ class OperatorApp(App[None]):
             case HelpRequested():
                 return Status(Phase.HELP, "The robot asks for help.", timings=timings)
             case ActionBlocked():
-                return Status(Phase.BLOCKED, f"{event.text}: {event.reason}", timings=timings)
+                blocked = f"{event.text!r} was blocked: {event.reason}"
+                return Status(Phase.BLOCKED, blocked, timings=timings)
             case PromptBuilt() if not self.gate.auto:
                 task = self.view.subtask.next if self.view.subtask is not None else "the mission"
                 where = f"Paused before step {event.k + 1} of {task}."
+                if self.status.phase is Phase.BLOCKED:
+                    return replace(self.status, message=f"{where} {self.status.message}")
                 return Status(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
             case HelpAnswered() | ActionExecuted() if self.status.phase is Phase.HELP:
                 return Status(Phase.RUNNING, "Carrying out the answer ...", timings=timings)
             case _:
-                if self.status.phase in (Phase.PAUSED, Phase.BLOCKED, Phase.HELP):
+                # A help request holds until answered; a pause or a block until the next key.
+                held = self.status.phase is Phase.HELP or (
+                    not self.gate.auto and self.status.phase in (Phase.PAUSED, Phase.BLOCKED)
+                )
+                if held:
                     return replace(self.status, timings=timings)
                 return Status(Phase.RUNNING, self._running_text(), timings=timings)
 
@@ -205,9 +219,9 @@ class OperatorApp(App[None]):
     def _timings(self) -> str:
         parts = [f"t={self.view.plan[-1].t if self.view.plan else 0}"]
         if self._scored_seconds is not None:
-            parts.append(f"scored in {self._scored_seconds:.2f} s")
+            parts.append(f"scored in {self._scored_seconds:.1f} s")
         if self._started is not None:
-            elapsed = int(time.perf_counter() - self._started)
+            elapsed = int(self.clock() - self._started)
             parts.append(f"{elapsed // 60:02d}:{elapsed % 60:02d}")
         return "  ".join(parts)
 
@@ -223,6 +237,7 @@ class OperatorApp(App[None]):
         if event.state is not WorkerState.ERROR:
             return
         error = event.worker.error
+        self.error = error
         text = error.message if isinstance(error, UserError) else f"{type(error).__name__}: {error}"
         self.query_one(RichLog).write(f"The run stopped: {text}")
         self.status = Status(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
@@ -236,7 +251,7 @@ class OperatorApp(App[None]):
         """Let one decision through."""
         if self.mission_running:
             self.gate.step()
-            if self.status.phase is Phase.PAUSED:
+            if self.status.phase in (Phase.PAUSED, Phase.BLOCKED):
                 self.status = Status(
                     Phase.RUNNING, "Deciding one step ...", timings=self._timings()
                 )
@@ -278,6 +293,11 @@ class OperatorApp(App[None]):
         self.operator.cancel()
 
 
-def operator_app(session: MissionSession) -> OperatorApp:
-    """The console for ``session``; the one way the CLI and the tests build it."""
-    return OperatorApp(session)
+def operator_app(
+    session: MissionSession, clock: Callable[[], float] = time.perf_counter
+) -> OperatorApp:
+    """The console for ``session``; the one way the CLI and the tests build it.
+
+    ``clock`` is for snapshot tests, whose elapsed time must not move.
+    """
+    return OperatorApp(session, clock)

@@ -30,7 +30,7 @@ def log_line(event: Event) -> Text:
         case PromptBuilt():
             line.append(f"prompt for step {event.k + 1}: {len(event.prompt)} characters", "dim")
         case Scored():
-            line.append(f"scored {len(event.options)} decisions in {event.seconds:.2f} s", "dim")
+            line.append(f"scored {len(event.options)} decisions in {event.seconds:.1f} s", "dim")
         case PredictionSetFormed():
             line.append(f"prediction set of {len(event.members)} (1-q̄ {event.threshold:.3f})")
         case HelpRequested():

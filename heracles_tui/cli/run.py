@@ -241,15 +241,22 @@ def run(
 
 def operate(session: MissionSession) -> NoReturn:
     """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise."""
+    from core.errors import UserError
     from core.world.quiet import terminal_reserved
     from heracles_tui.app import operator_app
 
     app = operator_app(session)
     with terminal_reserved():
         app.run()
+    if isinstance(app.error, UserError):
+        raise app.error
+    if app.error is not None:
+        typer.echo(f"heracles: the run stopped: {app.error!r}. Log: {session.log}", err=True)
+        raise typer.Exit(1)
     end = app.view.end
     if end is None:
-        typer.echo(f"Mission not finished: {app.status.message} Log: {session.log}")
+        steps = app.view.plan[-1].t if app.view.plan else 0
+        typer.echo(f"Mission not finished: quit after {steps} steps. Log: {session.log}")
         raise typer.Exit(1)
     outcome = "Mission accomplished" if end.success else "Mission failed"
     typer.echo(

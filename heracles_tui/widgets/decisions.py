@@ -28,7 +28,7 @@ class DecisionsPanel(Widget):
     def render(self) -> RenderableType:
         decisions = self.decisions
         if decisions is None:
-            return Text("No decision scored yet.", style="dim")
+            return Text("This step is not scored yet (space steps, a runs).", style="dim")
         members = decisions.members or ()
         threshold = decisions.threshold
         table = Table.grid(padding=(0, 1))

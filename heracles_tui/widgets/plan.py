@@ -20,25 +20,33 @@ class PlanPanel(Widget):
     def render(self) -> RenderableType:
         if not self.plan:
             return Text("Nothing done yet.", style="dim")
-        table = Table.grid(padding=(0, 1))
-        table.add_column(justify="right", no_wrap=True, style="dim")
-        table.add_column(no_wrap=True)
-        table.add_column(overflow="ellipsis", no_wrap=True)
-        for step in self.plan[-max(1, self.size.height) :]:
-            if step.blocked is not None:
-                what = Text(f"✗ {step.text}", style="bold red")
-                note = Text(f"blocked: {step.blocked}", style="red")
-            else:
-                what = Text(step.text)
-                note = Text(step.perception, style="italic")
-                if step.completed:
-                    note = Text.assemble(
-                        (f"✓ {', '.join(sorted(step.completed))} ", "bold green"), note
-                    )
-            if step.helped is not None:
-                what.append(f" [{step.helped}]", style="yellow")
+        shown = self.plan[-max(1, self.size.height) :]
+        rows = [_row(step) for step in shown]
+        widest = max(what.cell_len for what, _ in rows)
+        table = Table.grid(padding=(0, 1), expand=True)
+        table.add_column(
+            justify="right", no_wrap=True, style="dim", min_width=len(str(shown[-1].t))
+        )
+        table.add_column(no_wrap=True, min_width=min(widest, self.size.width // 2))
+        table.add_column(overflow="ellipsis", no_wrap=True, ratio=1)
+        for step, (what, note) in zip(shown, rows, strict=True):
             table.add_row(str(step.t), what, note)
         return table
 
     def on_resize(self) -> None:
         self.refresh()
+
+
+def _row(step: PlanStep) -> tuple[Text, Text]:
+    """The decision (marked when blocked or picked by a helper) and what followed it."""
+    if step.blocked is not None:
+        what = Text(f"✗ {step.text}", style="bold red")
+        note = Text(f"blocked: {step.blocked}", style="red")
+    else:
+        what = Text(step.text)
+        note = Text(step.perception, style="italic")
+        if step.completed:
+            note = Text.assemble((f"✓ {', '.join(sorted(step.completed))} ", "bold green"), note)
+    if step.helped is not None:
+        what.append(f" [{step.helped}]", style="yellow")
+    return what, note

@@ -1,4 +1,4 @@
-"""A console session for tests: the kitchen, a scripted LLM, a fixed calibration, no model.
+"""A console session for tests: a shipped scenario, a scripted LLM, a fixed calibration.
 
 Also runnable (``python -m tests.tui.console LOG [MISSION]``) to start the real app in a
 terminal the way ``heracles run`` does, with this scripted back end, for the tmux test and
@@ -35,12 +35,16 @@ APPLE_TASK = "Deliver the apple to location A"
 
 
 def session(
-    folder: Path, script: Script, mission: str = "apple_to_A", formula: str | None = None
+    folder: Path,
+    script: Script,
+    mission: str = "apple_to_A",
+    formula: str | None = None,
+    scenario: str = "kitchen",
 ) -> MissionSession:
-    """A session on the kitchen whose LLM follows ``script``, logging to ``folder/run.jsonl``."""
-    kitchen = load(SCENARIOS / "kitchen.yaml")
+    """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``."""
+    loaded = load(SCENARIOS / f"{scenario}.yaml")
     scorer = ScriptedBackend(script)
-    config = RunConfig(scenario=kitchen, mission=select_mission(kitchen, mission, formula))
+    config = RunConfig(scenario=loaded, mission=select_mission(loaded, mission, formula))
     calibration = folder / "calibration.json"
     CalibrationFile(
         calibration=CALIBRATED,

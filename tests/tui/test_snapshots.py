@@ -1,0 +1,69 @@
+"""The main screens at fixed sizes, against SVG snapshots a person has looked at.
+
+Update with ``pytest tests/tui/test_snapshots.py --snapshot-update``, then look at the SVGs
+in ``__snapshots__`` before committing them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+from textual.pilot import Pilot
+
+from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.screens.help import HelpScreen
+from heracles_tui.widgets.status import Phase
+from tests.tui.console import APPLE, APPLE_TASK, TORN, session
+
+Compare = Callable[..., bool]
+
+
+def _frozen() -> float:
+    return 100.0
+
+
+async def _until(pilot: Pilot[None], condition: Callable[[], bool]) -> None:
+    for _ in range(400):
+        if condition():
+            await pilot.pause(0.1)
+            return
+        await pilot.pause(0.05)
+    raise AssertionError("the console did not get there in time")
+
+
+def _app(folder: Path, script: dict[str, list[list[str]]], **where: str) -> OperatorApp:
+    return operator_app(session(folder, script, **where), clock=_frozen)
+
+
+@pytest.mark.parametrize("size", [(80, 24), (160, 48)])
+def test_help_requested(snap_compare: Compare, tmp_path: Path, size: tuple[int, int]) -> None:
+    app = _app(tmp_path, {APPLE_TASK: TORN + APPLE[1:]})
+
+    async def ask(pilot: Pilot[None]) -> None:
+        await pilot.press("a")
+        await _until(pilot, lambda: isinstance(app.screen, HelpScreen))
+
+    assert snap_compare(app, terminal_size=size, run_before=ask)
+
+
+def test_blocked(snap_compare: Compare, tmp_path: Path) -> None:
+    cone = "Deliver traffic cone 1 to location A"
+    app = _app(tmp_path, {cone: [["go to location C"]]}, mission="example_1", scenario="city")
+
+    async def block(pilot: Pilot[None]) -> None:
+        await pilot.press("space")
+        await _until(pilot, lambda: app.status.phase is Phase.BLOCKED)
+
+    assert snap_compare(app, terminal_size=(100, 30), run_before=block)
+
+
+def test_done(snap_compare: Compare, tmp_path: Path) -> None:
+    app = _app(tmp_path, {APPLE_TASK: APPLE})
+
+    async def finish(pilot: Pilot[None]) -> None:
+        await pilot.press("a")
+        await _until(pilot, lambda: app.status.phase is Phase.DONE)
+
+    assert snap_compare(app, terminal_size=(100, 30), run_before=finish)
