@@ -66,6 +66,3 @@ class DecisionsPanel(Widget):
             )
             shown += 1
         return table
-
-    def on_resize(self) -> None:
-        self.refresh()

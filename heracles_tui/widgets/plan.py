@@ -33,9 +33,6 @@ class PlanPanel(Widget):
             table.add_row(str(step.t), what, note)
         return table
 
-    def on_resize(self) -> None:
-        self.refresh()
-
 
 def _row(step: PlanStep) -> tuple[Text, Text]:
     """The decision (marked when blocked or picked by a helper) and what followed it."""
