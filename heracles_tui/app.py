@@ -17,7 +17,7 @@ from typing import ClassVar
 from textual import work
 from textual.app import App, ComposeResult
 from textual.binding import Binding, BindingType
-from textual.containers import Horizontal, Vertical
+from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.reactive import reactive
 from textual.widgets import Footer, RichLog
 from textual.worker import Worker, WorkerState
@@ -104,10 +104,11 @@ class OperatorApp(App[None]):
 
     def compose(self) -> ComposeResult:
         with Horizontal(id="body"):
-            with Vertical(id="left"):
+            # The sub-task before the DFA: on a small screen a large DFA is what gets cut.
+            with VerticalScroll(id="left"):
                 yield MissionPanel(id="mission", classes="panel")
-                yield DfaPanel(self.dfa, id="dfa", classes="panel")
                 yield SubtaskPanel(self.predicates, id="subtask", classes="panel")
+                yield DfaPanel(self.dfa, id="dfa", classes="panel")
             with Vertical(id="right"):
                 yield DecisionsPanel(id="decisions", classes="panel")
                 yield PlanPanel(id="plan", classes="panel")

@@ -40,10 +40,10 @@ class DfaPanel(Widget):
             return ""
         unc = frozenset(a for a, _ in view.unc)
         blocked = frozenset(a for a, why in view.unc if why is UncReason.BLOCKED)
-        table = Table.grid(padding=(0, 1))
-        table.add_column(no_wrap=True)
-        table.add_column(justify="right", no_wrap=True)
-        table.add_column(no_wrap=True, overflow="ellipsis")
+        table = Table.grid(padding=(0, 1), expand=True)
+        table.add_column(no_wrap=True, min_width=len("state"))
+        table.add_column(justify="right", no_wrap=True, min_width=len("to go"))
+        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         table.add_row(
             Text("state", style="dim"),
             Text("to go", style="dim"),

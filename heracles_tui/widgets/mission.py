@@ -36,20 +36,27 @@ class MissionPanel(Widget):
         info = self.info
         if info is None:
             return ""
-        table = Table.grid(padding=(0, 1))
+        table = Table.grid(padding=(0, 1), expand=True)
         table.add_column(style="bold cyan", no_wrap=True)
-        table.add_column()
+        table.add_column(ratio=1)
         table.add_row("φ", Text(info.formula, style="bold"))
         for name, text in info.predicates:
-            table.add_row(name, text)
+            table.add_row(name, _line(text))
         if not info.calibrated:
             threshold = "calibrating ..."
         elif info.threshold is None:
             threshold = "none (no prediction sets)"
         else:
             threshold = f"{info.threshold:.3f}"
-        table.add_row(
-            "alpha", Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
-        )
-        table.add_row("LLM", Text.assemble(info.model, ("   planner ", "dim"), info.planner))
+        settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
+        table.add_row("alpha", _line(settings))
+        table.add_row("LLM", _line(Text.assemble(info.model, ("   planner ", "dim"), info.planner)))
         return table
+
+
+def _line(text: str | Text) -> Text:
+    """One line, cut with an ellipsis when the panel is narrow (the formula wraps instead)."""
+    line = Text(text) if isinstance(text, str) else text
+    line.no_wrap = True
+    line.overflow = "ellipsis"
+    return line

@@ -14,8 +14,8 @@ from core.events import UncReason
 from heracles_tui.run_view import RunView
 
 _WHY = {
-    UncReason.HALT: "halted: the LLM was unsure; back when another sub-task completes",
-    UncReason.BLOCKED: "blocked by the world; out for the rest of the mission",
+    UncReason.HALT: "halted by the operator, until another sub-task completes",
+    UncReason.BLOCKED: "blocked by the world, for the rest of the mission",
 }
 
 
@@ -51,6 +51,6 @@ class SubtaskPanel(Widget):
         if not unc:
             table.add_row("Σ_unc", Text("none", style="dim"))
         for i, (atom, why) in enumerate(unc):
-            line = Text.assemble((atom, "bold yellow"), f" {why.value}: ", (_WHY[why], "dim"))
+            line = Text.assemble((atom, "bold yellow"), " ", (_WHY[why], "dim"))
             table.add_row("Σ_unc" if i == 0 else "", line)
         return table

@@ -146,3 +146,29 @@ async def test_a_run_that_cannot_start_says_why_and_quits_without_asking(tmp_pat
         assert "a session log already exists there" in app.status.message
         await pilot.press("q")
         await until(pilot, lambda: not app.is_running)
+
+
+async def test_arrows_and_enter_pick_the_highlighted_decision(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await pilot.press("down", "enter")
+        await until(pilot, lambda: len(app.view.plan) == 1)
+        assert app.view.plan[0].text == "go to the table"
+
+
+async def test_an_empty_set_offers_every_decision(tmp_path: Path) -> None:
+    # No decision favoured: all score alike, under the threshold, and C is empty.
+    app = operator_app(session(tmp_path, {APPLE_TASK: [[], *APPLE[1:]]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        screen = app.screen
+        assert isinstance(screen, HelpScreen)
+        assert screen.request.members == () and len(screen.choices) == 17
+        await pilot.press("2")
+        await until(pilot, lambda: len(app.view.plan) == 1)
+        assert app.view.plan[0].text == "go to the table"
+    [requested] = _events(app.session.log, "help_requested")
+    assert requested["reason"] == "empty"
