@@ -8,7 +8,7 @@ really pauses the robot; a help request pauses auto-running.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Generator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -78,4 +78,6 @@ def drive(
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
                     return
         finally:
-            events.close()
+            # Stopping early must close the run now, so the session log is closed with it.
+            if isinstance(events, Generator):
+                events.close()

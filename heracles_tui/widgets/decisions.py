@@ -38,18 +38,18 @@ class DecisionsPanel(Widget):
         table.add_column(no_wrap=True, overflow="ellipsis")
         ranked = decisions.ranked()
         room = max(2, self.size.height - 1)
-        line_drawn = threshold is None or decisions.members is None
+        line_at = None if decisions.members is None else threshold
         shown = 0
         for position, index in enumerate(ranked):
             score = decisions.scores[index]
-            if not line_drawn and score < threshold:  # type: ignore[operator]
+            if line_at is not None and score < line_at:
                 table.add_row(
                     "",
                     "",
                     Text("─" * BAR, style="yellow"),
-                    Text(f"threshold 1-q̄ = {threshold:.3f}", style="yellow"),
+                    Text(f"threshold 1-q̄ = {line_at:.3f}", style="yellow"),
                 )
-                line_drawn = True
+                line_at = None
                 shown += 1
             if shown >= room - 1 and position < len(ranked) - 1:
                 rest = len(ranked) - position
