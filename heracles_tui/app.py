@@ -36,7 +36,13 @@ from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from heracles_tui.event_text import log_line
 from heracles_tui.gate import DecisionGate, RunCancelledError
-from heracles_tui.messages import HelpNeeded, Prepared, RunEventPosted, StageChanged
+from heracles_tui.messages import (
+    HelpNeeded,
+    MapChanged,
+    Prepared,
+    RunEventPosted,
+    StageChanged,
+)
 from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.operator import TuiOperator
 from heracles_tui.run_view import RunView, apply
@@ -46,6 +52,7 @@ from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.decisions import DecisionsPanel
 from heracles_tui.widgets.dfa import DfaPanel
 from heracles_tui.widgets.mission import MissionInfo, MissionPanel
+from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.plan import PlanPanel
 from heracles_tui.widgets.status import Phase, Status, StatusLine
 from heracles_tui.widgets.subtask import SubtaskPanel
@@ -109,6 +116,7 @@ class OperatorApp(App[None]):
                 yield MissionPanel(id="mission", classes="panel")
                 yield SubtaskPanel(self.predicates, id="subtask", classes="panel")
                 yield DfaPanel(self.dfa, id="dfa", classes="panel")
+                yield OccupancyPanel(id="map", classes="panel")
             with Vertical(id="right"):
                 yield DecisionsPanel(id="decisions", classes="panel")
                 yield PlanPanel(id="plan", classes="panel")
@@ -124,12 +132,14 @@ class OperatorApp(App[None]):
             "decisions": "Prediction set C",
             "plan": "Plan",
             "log": "Events",
+            "map": "Map (the robot's, as it grows)",
         }
         for widget_id, title in titles.items():
             self.query_one(f"#{widget_id}").border_title = title
         self.query_one(MissionPanel).info = self.info
         self._show_view(self.view)
         self.query_one(StatusLine).status = self.status
+        self.query_one(OccupancyPanel).display = False
         self.set_interval(1.0, self._tick)
         self.run_mission()
 
@@ -229,6 +239,9 @@ class OperatorApp(App[None]):
     def _tick(self) -> None:
         if self.view.end is None and self._started is not None:
             self.status = replace(self.status, timings=self._timings())
+
+    def on_map_changed(self, message: MapChanged) -> None:
+        self.query_one(OccupancyPanel).picture = message.picture
 
     def on_help_needed(self, message: HelpNeeded) -> None:
         self.status = Status(Phase.HELP, "The robot asks for help: pick or halt.")

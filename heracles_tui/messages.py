@@ -10,6 +10,7 @@ from textual.message import Message
 
 from core.events import Event
 from core.help import HelpRequest
+from core.world.snapshot import WorldPicture
 
 
 class StageChanged(Message):
@@ -39,6 +40,14 @@ class RunEventPosted(Message):
     def __init__(self, event: Event) -> None:
         super().__init__()
         self.event = event
+
+
+class MapChanged(Message):
+    """A new picture of the world: the robot moved or its map grew."""
+
+    def __init__(self, picture: WorldPicture) -> None:
+        super().__init__()
+        self.picture = picture
 
 
 class HelpNeeded(Message):

@@ -14,12 +14,12 @@ from pathlib import Path
 
 from textual.message import Message
 
-from core.events import HelpRequested, PromptBuilt
+from core.events import ActionBlocked, ActionExecuted, HelpRequested, PromptBuilt
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
 from heracles_tui.gate import DecisionGate, RunCancelledError
-from heracles_tui.messages import Prepared, RunEventPosted, StageChanged
+from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
 from heracles_tui.worlds import WorldOpener, symbolic_world
 
 
@@ -59,8 +59,10 @@ def drive(
 
         calibration = calibration_for(config, scorer, prompt_builder(config), progress)
     post(StageChanged("Opening the world"))
-    with session.open_world(config.scenario) as executor:
-        setup = build_setup(config, scorer, helper, calibration, executor)
+    with session.open_world(config.scenario) as opened:
+        setup = build_setup(config, scorer, helper, calibration, opened.executor)
+        if opened.picture is not None:
+            post(MapChanged(opened.picture()))
         conformal = setup.calibration
         post(
             Prepared(
@@ -73,6 +75,8 @@ def drive(
         try:
             for event in events:
                 post(RunEventPosted(event))
+                if opened.picture is not None and isinstance(event, ActionExecuted | ActionBlocked):
+                    post(MapChanged(opened.picture()))
                 if isinstance(event, HelpRequested):
                     gate.pause()
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):

@@ -4,24 +4,36 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager, nullcontext
+from dataclasses import dataclass
 
 from core.scenario.model import Scenario
 from core.world.executor import Executor, SymbolicExecutor
+from core.world.snapshot import WorldPicture
 
-WorldOpener = Callable[[Scenario], AbstractContextManager[Executor]]
+
+@dataclass(frozen=True, slots=True)
+class OpenWorld:
+    """A world open for a run: where decisions go, and how to picture it, if it can."""
+
+    executor: Executor
+    picture: Callable[[], WorldPicture] | None = None
+    """A top-down picture of the world now (the robot's map so far); None: no map."""
+
+
+WorldOpener = Callable[[Scenario], AbstractContextManager[OpenWorld]]
 """Opens the world decisions are carried out in, for the length of a run."""
 
 
-def symbolic_world(scenario: Scenario) -> AbstractContextManager[Executor]:
-    """The symbolic world: blocks decided on the true map, nothing to open or close."""
-    return nullcontext(SymbolicExecutor(scenario))
+def symbolic_world(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
+    """The symbolic world: blocks decided on the true map, nothing to open, no map."""
+    return nullcontext(OpenWorld(SymbolicExecutor(scenario)))
 
 
 @contextmanager
-def physical_world(scenario: Scenario) -> Iterator[Executor]:
+def physical_world(scenario: Scenario) -> Iterator[OpenWorld]:
     """The pybullet world with mapping, open for the run and closed after it."""
     from core.world.physical import PhysicalWorld
     from core.world.physical_executor import PhysicalExecutor
 
     with PhysicalWorld(scenario) as world:
-        yield PhysicalExecutor(world)
+        yield OpenWorld(PhysicalExecutor(world), world.picture)

@@ -221,8 +221,8 @@ def run(
         )
     if world is WorldKind.physical:
         err("Building the pybullet world ...", err=True)
-    with open_world(loaded) as executor:
-        setup = build_setup(config, scorer, helper, result, executor)
+    with open_world(loaded) as opened:
+        setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
         for event in logged_run(config, setup, log_path, result):
             line = describe(event)

@@ -1,0 +1,63 @@
+"""The occupancy map in text cells: it fits, keeps north up, and marks what it should."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from core.scenario.loader import load
+from core.scenario.model import Scenario
+from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from core.world.snapshot import WorldPicture
+from heracles_tui.widgets.occupancy import map_rows, place_label, robot_glyph
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def kitchen() -> Scenario:
+    return load(SCENARIOS / "kitchen.yaml")
+
+
+def _picture(scenario: Scenario, robot: tuple[float, float, float]) -> WorldPicture:
+    """An 8 m x 6 m floor at 0.1 m: walled, the top half unknown, the rest free."""
+    cells = np.full((60, 80), FREE, dtype=np.int8)
+    cells[30:, :] = UNKNOWN
+    cells[0, :] = cells[:, 0] = cells[:, -1] = OCCUPIED
+    return WorldPicture(
+        scenario=scenario,
+        grid=OccupancyGrid(cells, 0.1),
+        robot=robot,
+        objects={"apple": (7.5, 0.5)},
+        held=None,
+        open_containers=frozenset(),
+        discovered=frozenset(),
+        path=((1.0, 1.0), (2.0, 1.0)),
+        scans=1,
+    )
+
+
+def test_north_is_up_and_everything_is_marked(kitchen: Scenario) -> None:
+    rows = [row.plain for row in map_rows(_picture(kitchen, (1.05, 1.05, 0.0)), 80, 30)]
+    assert len(rows) == 30 and all(len(row) == 80 for row in rows)
+    assert set(rows[-1]) == {"█"}, "the wall at y = 0 is the bottom row"
+    assert "·" in rows[0] and "·" not in rows[-2], "unknown (y > 3 m) is at the top"
+    assert rows[-6][10] == "→", "the robot at (1.05, 1.05) heading east"
+    assert rows[-5][20] == "•" and rows[-3][75] == "*", "the path and the apple"
+
+
+@given(width=st.integers(1, 200), height=st.integers(1, 60))
+def test_the_map_always_fits(kitchen: Scenario, width: int, height: int) -> None:
+    rows = map_rows(_picture(kitchen, (4.0, 3.0, 1.0)), width, height)
+    assert 1 <= len(rows) <= height and all(1 <= row.cell_len <= width for row in rows)
+
+
+def test_labels_and_headings() -> None:
+    assert [place_label(p) for p in ("location_A", "by_fridge", "table")] == ["A", "F", "T"]
+    assert robot_glyph(math.pi / 2) == "↑" and robot_glyph(-math.pi / 2) == "↓"
+    assert robot_glyph(math.pi) == "←" and robot_glyph(2 * math.pi) == "→"
