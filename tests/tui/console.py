@@ -8,10 +8,12 @@ for looking at the screen; the product never selects it.
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
 
 import typer
+from textual.pilot import Pilot
 
 from core.calibration import CalibrationFile
 from core.conformal import Calibration
@@ -32,6 +34,15 @@ LOST = [["go to the shelf", "go to the counter"]]
 """Two wrong decisions in C: the operator should halt."""
 
 APPLE_TASK = "Deliver the apple to location A"
+
+
+async def until(pilot: Pilot[None], condition: Callable[[], bool], seconds: float = 20) -> None:
+    """Let the app run until ``condition`` holds; fail after ``seconds``."""
+    for _ in range(int(seconds / 0.05)):
+        if condition():
+            return
+        await pilot.pause(0.05)
+    raise AssertionError("the console did not get there in time")
 
 
 def session(

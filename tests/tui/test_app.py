@@ -9,28 +9,18 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from textual.pilot import Pilot
 
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.status import Phase
-from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
+from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
 
 pytestmark = pytest.mark.anyio
 
 COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
 SIZE = (100, 30)
-
-
-async def until(pilot: Pilot[None], condition: Callable[[], bool], seconds: float = 20) -> None:
-    """Let the app run until ``condition`` holds; fail after ``seconds``."""
-    for _ in range(int(seconds / 0.05)):
-        if condition():
-            return
-        await pilot.pause(0.05)
-    raise AssertionError("the console did not get there in time")
 
 
 def _events(log: Path, kind: str) -> list[dict[str, object]]:

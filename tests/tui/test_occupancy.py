@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from contextlib import AbstractContextManager, nullcontext
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -12,9 +14,13 @@ from hypothesis import strategies as st
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.world.executor import SymbolicExecutor
 from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from core.world.snapshot import WorldPicture
-from heracles_tui.widgets.occupancy import map_rows, place_label, robot_glyph
+from heracles_tui.app import operator_app
+from heracles_tui.widgets.occupancy import OccupancyPanel, map_rows, place_label, robot_glyph
+from heracles_tui.worlds import OpenWorld
+from tests.tui.console import APPLE, APPLE_TASK, session, until
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 
@@ -61,3 +67,36 @@ def test_labels_and_headings() -> None:
     assert [place_label(p) for p in ("location_A", "by_fridge", "table")] == ["A", "F", "T"]
     assert robot_glyph(math.pi / 2) == "↑" and robot_glyph(-math.pi / 2) == "↓"
     assert robot_glyph(math.pi) == "←" and robot_glyph(2 * math.pi) == "→"
+
+
+@pytest.mark.anyio
+async def test_the_console_shows_the_map_of_a_world_that_draws_one(
+    kitchen: Scenario, tmp_path: Path
+) -> None:
+    pictures: list[WorldPicture] = []
+
+    def picture() -> WorldPicture:
+        pictures.append(_picture(kitchen, (1.0 + len(pictures), 1.0, 0.0)))
+        return pictures[-1]
+
+    def drawn_world(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
+        return nullcontext(OpenWorld(SymbolicExecutor(scenario), picture))
+
+    made = replace(session(tmp_path, {APPLE_TASK: APPLE}), open_world=drawn_world)
+    app = operator_app(made)
+    async with app.run_test(size=(160, 48)) as pilot:
+        panel = app.query_one(OccupancyPanel)
+        await until(pilot, lambda: panel.picture is not None)
+        assert panel.display
+        await pilot.press("space")
+        await until(pilot, lambda: len(pictures) == 2)
+        await pilot.pause(0.2)
+        assert panel.picture is pictures[-1]
+
+
+@pytest.mark.anyio
+async def test_the_symbolic_world_shows_no_map(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=(160, 48)) as pilot:
+        await until(pilot, lambda: app.view.events > 0)
+        assert not app.query_one(OccupancyPanel).display

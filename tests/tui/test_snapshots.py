@@ -15,7 +15,7 @@ from textual.pilot import Pilot
 from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.status import Phase
-from tests.tui.console import APPLE, APPLE_TASK, TORN, session
+from tests.tui.console import APPLE, APPLE_TASK, TORN, session, until
 
 Compare = Callable[..., bool]
 
@@ -24,13 +24,11 @@ def _frozen() -> float:
     return 100.0
 
 
-async def _until(pilot: Pilot[None], condition: Callable[[], bool]) -> None:
-    for _ in range(400):
-        if condition():
-            await pilot.pause(0.1)
-            return
-        await pilot.pause(0.05)
-    raise AssertionError("the console did not get there in time")
+async def _settled(pilot: Pilot[None], condition: Callable[[], bool]) -> None:
+    """Wait for ``condition``, then for the screen to finish drawing it."""
+    await until(pilot, condition)
+    await pilot.wait_for_scheduled_animations()
+    await pilot.pause(0.3)
 
 
 def _app(folder: Path, script: dict[str, list[list[str]]], **where: str) -> OperatorApp:
@@ -43,7 +41,7 @@ def test_help_requested(snap_compare: Compare, tmp_path: Path, size: tuple[int, 
 
     async def ask(pilot: Pilot[None]) -> None:
         await pilot.press("a")
-        await _until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await _settled(pilot, lambda: isinstance(app.screen, HelpScreen))
 
     assert snap_compare(app, terminal_size=size, run_before=ask)
 
@@ -54,7 +52,7 @@ def test_blocked(snap_compare: Compare, tmp_path: Path) -> None:
 
     async def block(pilot: Pilot[None]) -> None:
         await pilot.press("space")
-        await _until(pilot, lambda: app.status.phase is Phase.BLOCKED)
+        await _settled(pilot, lambda: app.status.phase is Phase.BLOCKED)
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=block)
 
@@ -64,6 +62,6 @@ def test_done(snap_compare: Compare, tmp_path: Path) -> None:
 
     async def finish(pilot: Pilot[None]) -> None:
         await pilot.press("a")
-        await _until(pilot, lambda: app.status.phase is Phase.DONE)
+        await _settled(pilot, lambda: app.status.phase is Phase.DONE)
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=finish)

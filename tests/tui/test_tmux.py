@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -34,7 +35,7 @@ def _screen_shows(name: str, text: str, seconds: float = 30) -> str:
 
 def test_operating_a_mission_in_tmux(tmp_path: Path) -> None:
     log = tmp_path / "run.jsonl"
-    name = f"heracles-test-{tmp_path.name}"
+    name = f"heracles-test-{os.getpid()}-{tmp_path.name}"
     # Under pytest the new tmux server hands its shells COLUMNS=80 and LINES=24, which
     # Textual would believe over the real window size.
     console = f"env -u COLUMNS -u LINES {sys.executable} -m tests.tui.console {log}"
