@@ -244,7 +244,9 @@ class OperatorApp(App[None]):
         self.query_one(OccupancyPanel).picture = message.picture
 
     def on_help_needed(self, message: HelpNeeded) -> None:
-        self.status = Status(Phase.HELP, "The robot asks for help: pick or halt.")
+        self.status = Status(
+            Phase.HELP, "The robot asks for help: pick or halt.", timings=self._timings()
+        )
         self.push_screen(HelpScreen(message.request), self.operator.give)
 
     def on_worker_state_changed(self, event: Worker.StateChanged) -> None:

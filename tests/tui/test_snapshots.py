@@ -28,7 +28,7 @@ async def _settled(pilot: Pilot[None], condition: Callable[[], bool]) -> None:
     """Wait for ``condition``, then for the screen to finish drawing it."""
     await until(pilot, condition)
     await pilot.wait_for_scheduled_animations()
-    await pilot.pause(0.3)
+    await pilot.pause(0.5)
 
 
 def _app(folder: Path, script: dict[str, list[list[str]]], **where: str) -> OperatorApp:
