@@ -42,6 +42,7 @@ class HelpScreen(ModalScreen[int | None]):
     BINDINGS: ClassVar[list[BindingType]] = [
         *(Binding(str(n), f"pick({n})", f"pick {n}", show=False) for n in range(1, 10)),
         Binding("h", "halt", "halt"),
+        Binding("q", "app.quit_console", "quit"),
     ]
 
     def __init__(self, request: HelpRequest) -> None:

@@ -162,3 +162,17 @@ async def test_an_empty_set_offers_every_decision(tmp_path: Path) -> None:
         assert app.view.plan[0].text == "go to the table"
     [requested] = _events(app.session.log, "help_requested")
     assert requested["reason"] == "empty"
+
+
+async def test_quitting_while_the_robot_waits_for_help_stops_the_run(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await pilot.press("q")
+        assert isinstance(app.screen, QuitScreen)
+        await pilot.press("y")
+        await until(pilot, lambda: not app.is_running)
+    kinds = [e["type"] for e in read_session_log(app.session.log).events]
+    assert kinds[-1] == "help_requested" and "help_answer" not in kinds
+    assert app.error is None
