@@ -1,7 +1,9 @@
 """``heracles calibrate`` and ``heracles run``: calibrate on sample missions, run a mission.
 
-Headless runs print each step and a summary; the operator answers help requests at a plain
-terminal prompt. Exit status of ``run``: 0 mission accomplished, 1 failed, 2 bad input.
+``run`` opens the operator console over the mission (:func:`operate`); with ``--headless`` it
+prints each step and a summary, and the operator answers help requests at a plain terminal
+prompt. Both build the run the same way. Exit status of ``run``: 0 mission accomplished,
+1 failed or quit, 2 bad input.
 """
 
 from __future__ import annotations
