@@ -29,7 +29,7 @@ $(STAMP): pyproject.toml Makefile $(wildcard */__init__.py)
 	@touch $(STAMP)
 
 run: install
-	$(BIN)/heracles demo
+	$(BIN)/heracles run kitchen
 
 check: install
 	$(BIN)/ruff check .

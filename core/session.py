@@ -31,7 +31,7 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.runner import Mission, Run, Setup
 from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission
-from core.scenario.model import Scenario
+from core.scenario.model import Predicate, Scenario
 from core.session_log import SessionLogWriter
 from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
@@ -72,10 +72,20 @@ def select_mission(
         if not scenario.missions:
             raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
         return scenario.missions[0]
-    known = {}
+    known: dict[str, Predicate] = {}
+    clashing: set[str] = set()
     for mission in scenario.missions:
-        known.update(mission.predicates)
+        for name, predicate in mission.predicates.items():
+            if known.setdefault(name, predicate) != predicate:
+                clashing.add(name)
     used = sorted(atoms(parse(formula)))
+    ambiguous = [a for a in used if a in clashing]
+    if ambiguous:
+        raise UserError(
+            f"The formula uses {', '.join(ambiguous)}, which the missions of scenario "
+            f"{scenario.name!r} define differently; add a mission with this formula to the "
+            "scenario file, or use predicate names that mean one thing."
+        )
     missing = [a for a in used if a not in known]
     if missing:
         raise UserError(
