@@ -10,19 +10,22 @@ calibrating are slow: call these from a worker thread.
 from __future__ import annotations
 
 import hashlib
+import json
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
 from core import __version__
 from core.calibration import CalibrationFile, Method, Provenance, calibrate_missions
 from core.calibration import scenario_digest as digest_of
+from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
 from core.help import HelpProvider
 from core.llm.scorer import DEFAULT_MODE, ScoringBackend
+from core.llm.weights_cache import cache_root
 from core.ltl.ast import atoms
 from core.ltl.dfa import build_dfa
 from core.ltl.natural import to_english
@@ -120,8 +123,15 @@ def calibration_for(
     scorer: ScoringBackend,
     builder: PromptBuilder,
     progress: Callable[[int, int], None] | None = None,
+    *,
+    cache: bool = True,
 ) -> CalibrationFile:
-    """The run's calibration: read and checked, or computed on missions drawn from D."""
+    """The run's calibration: read and checked, or computed on missions drawn from D.
+
+    A computed draw is kept in the user's cache and reused by later runs with the same
+    model, templates, scenario and draw, so only the first run pays for it; ``cache=False``
+    neither reads nor writes that cache.
+    """
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
         loaded = CalibrationFile.read(config.calibration)
@@ -133,6 +143,19 @@ def calibration_for(
                 f"{loaded.calibration.alpha} or calibrate again."
             )
         return loaded
+    cached = _cache_path(config, expected)
+    if cache and cached.is_file():
+        try:
+            earlier = CalibrationFile.read(cached)
+            earlier.check(expected, cached)
+        except UserError:
+            earlier = None
+        if earlier is not None and len(earlier.scores) == config.calibration_m:
+            nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
+            result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
+            if config.calibration_out is not None:
+                result.save(config.calibration_out)
+            return result
     drawn = draw(
         config.scenario, config.distribution, config.seed, config.calibration_m, unique_only=True
     )
@@ -154,9 +177,24 @@ def calibration_for(
         missions=tuple(m.id for m in missions),
         scores=scores,
     )
+    if cache:
+        cached.parent.mkdir(parents=True, exist_ok=True)
+        result.save(cached)
     if config.calibration_out is not None:
         result.save(config.calibration_out)
     return result
+
+
+def _cache_path(config: RunConfig, expected: Provenance) -> Path:
+    """Where the scores of this calibration draw are kept for the next run.
+
+    The scores depend on the model, mode, templates, scenario, method and the draw
+    (distribution, seed, M), not on alpha, so a cached draw serves any alpha.
+    """
+    key = json.dumps(
+        [asdict(expected), config.distribution, config.seed, config.calibration_m]
+    ).encode()
+    return cache_root() / "calibrations" / f"{hashlib.sha256(key).hexdigest()[:20]}.json"
 
 
 def build_setup(

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -98,6 +99,14 @@ class SessionLogWriter:
         traceback: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def default_log_path(scenario: str, mission: str) -> Path:
+    """A new log's path under ``$XDG_STATE_HOME/heracles/sessions`` (created if missing)."""
+    base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
+    folder = Path(base) / "heracles" / "sessions"
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder / f"{scenario}-{mission}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
 
 
 def read_session_log(path: Path) -> SessionLog:

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 import typer
 
 from core.help import HelpAnswer, HelpProvider, HelpRequest
+from core.session_log import default_log_path
 
 if TYPE_CHECKING:
     from core.events import Event
@@ -112,6 +113,7 @@ def calibrate(
             scorer,
             prompt_builder(config),
             progress=lambda done, total: progress.update(task, completed=done),
+            cache=False,
         )
     c = result.calibration
     typer.echo(
@@ -181,8 +183,7 @@ def run(
 
     loaded = load(scenario)
     chosen = select_mission(loaded, mission, formula)
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    log_path = log or Path(f"heracles-{loaded.name}-{chosen.id}-{stamp}.jsonl")
+    log_path = log or default_log_path(loaded.name, chosen.id)
     config = RunConfig(
         scenario=loaded,
         mission=chosen,

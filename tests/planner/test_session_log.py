@@ -122,3 +122,14 @@ def test_a_new_log_never_overwrites_an_old_one(tmp_path: Path) -> None:
 def test_missing_log_is_a_user_error(tmp_path: Path) -> None:
     with pytest.raises(UserError, match="no such session log"):
         read_session_log(tmp_path / "nope.jsonl")
+
+
+def test_default_logs_go_to_the_state_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from core.session_log import default_log_path
+
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path))
+    path = default_log_path("kitchen", "apple_to_A")
+    assert path.parent == tmp_path / "heracles" / "sessions" and path.parent.is_dir()
+    assert path.name.startswith("kitchen-apple_to_A-") and path.suffix == ".jsonl"
