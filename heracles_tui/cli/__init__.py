@@ -7,6 +7,7 @@ no traceback reaches a user.
 
 from __future__ import annotations
 
+import os
 import sys
 
 import typer
@@ -65,3 +66,13 @@ def main() -> None:
     except KeyboardInterrupt:
         print("heracles: interrupted.", file=sys.stderr)
         sys.exit(130)
+    except Exception as error:
+        if os.environ.get("HERACLES_DEBUG"):
+            raise
+        print(
+            f"heracles: internal error ({type(error).__name__}: {error}). This is a bug in "
+            "heracles, not in your input; run again with HERACLES_DEBUG=1 to see where it "
+            "happened, and report it.",
+            file=sys.stderr,
+        )
+        sys.exit(70)

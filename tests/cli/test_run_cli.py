@@ -124,3 +124,18 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
     # model's spread-out scores the sets are wide, so the run asks at its first step.
     assert answers
     assert all(a["who"] == "operator" and a["decision"] is None for a in answers)
+
+
+def test_an_internal_error_is_one_sentence_without_a_traceback() -> None:
+    script = (
+        "import heracles_tui.cli as cli\n"
+        "def boom(): raise RuntimeError('kaput')\n"
+        "cli.app = boom\n"
+        "cli.main()\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False
+    )
+    assert done.returncode == 70
+    assert "internal error (RuntimeError: kaput)" in done.stderr
+    assert "Traceback" not in done.stderr
