@@ -270,32 +270,26 @@ def operate(session: MissionSession) -> NoReturn:
 
 
 def describe(event: Event) -> str:
-    """One line for the events a person following a headless run wants to see."""
+    """The event log's line for the events a person following a headless run wants to see."""
     from core.events import (
         ActionBlocked,
         ActionExecuted,
+        HelpAnswered,
         HelpRequested,
         SubtaskAssigned,
         UncChanged,
     )
+    from heracles_tui.event_text import log_line
 
-    match event:
-        case SubtaskAssigned():
-            unsafe = ", ".join(sorted(event.unsafe)) or "none"
-            return f"[t={event.t}] sub-task {event.next}: {event.text} (unsafe: {unsafe})"
-        case ActionExecuted():
-            seen = f" - {event.perception}" if event.perception else ""
-            done = f" [completes {', '.join(sorted(event.completed))}]" if event.completed else ""
-            return f"  step {event.k + 1}: {event.text}{seen}{done}"
-        case ActionBlocked():
-            return f"  step {event.k + 1}: {event.text} BLOCKED - {event.reason}"
-        case HelpRequested():
-            return f"  help requested ({event.reason.value}, {len(event.members)} in the set)"
-        case UncChanged():
-            verb = "enters" if event.added else "leaves"
-            return f"  {event.atom} {verb} Sigma_unc ({event.reason.value})"
-        case _:
-            return ""
+    shown = (
+        SubtaskAssigned,
+        ActionExecuted,
+        ActionBlocked,
+        HelpRequested,
+        HelpAnswered,
+        UncChanged,
+    )
+    return log_line(event).plain if isinstance(event, shown) else ""
 
 
 class TerminalOperator(HelpProvider):
