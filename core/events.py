@@ -9,9 +9,13 @@ written as sorted lists).
 from __future__ import annotations
 
 import dataclasses
+import typing
+from collections.abc import Mapping
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any, ClassVar
+
+from core.errors import UserError
 
 
 class UncReason(StrEnum):
@@ -171,3 +175,52 @@ class MissionEnded(Event):
     steps: int
     help_requests: int
     reason: str
+
+
+EVENT_TYPES: dict[str, type[Event]] = {
+    kind.type: kind
+    for kind in (
+        SubtaskAssigned,
+        PromptBuilt,
+        Scored,
+        PredictionSetFormed,
+        HelpRequested,
+        HelpAnswered,
+        ActionExecuted,
+        ActionBlocked,
+        DfaTransition,
+        UncChanged,
+        MissionEnded,
+    )
+}
+"""Every event class by its log ``type``."""
+
+
+def event_from_record(record: Mapping[str, Any]) -> Event:
+    """The event a log record (from :meth:`Event.to_record`) describes.
+
+    Raises :class:`UserError` for an unknown type or missing fields, so a damaged log is
+    reported, not crashed on.
+    """
+    kind = EVENT_TYPES.get(str(record.get("type")))
+    if kind is None:
+        raise UserError(f"Unknown event type {record.get('type')!r} in the session log.")
+    hints = typing.get_type_hints(kind)
+    values = {}
+    for field in dataclasses.fields(kind):
+        if field.name not in record:
+            raise UserError(f"A {kind.type!r} event in the session log lacks {field.name!r}.")
+        values[field.name] = _typed(hints[field.name], record[field.name])
+    return kind(**values)
+
+
+def _typed(hint: Any, value: Any) -> Any:
+    """A JSON value back in the field's type (sets, tuples and enums were written as JSON)."""
+    origin = typing.get_origin(hint)
+    if origin is frozenset:
+        return frozenset(value)
+    if origin is tuple:
+        return tuple(value)
+    if isinstance(hint, type) and issubclass(hint, StrEnum):
+        return hint(value)
+    return value
