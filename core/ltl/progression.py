@@ -93,34 +93,39 @@ Term = bool | Lit | Conj | Disj | Next | Eventually | Until | StrongRelease
 
 def conj(parts: Iterable[Term]) -> Term:
     """The normal form of the conjunction of ``parts``."""
-    flat: set[Term] = set()
-    for part in parts:
-        if part is False:
-            return False
-        if isinstance(part, Conj):
-            flat.update(part.parts)
-        elif part is not True:
-            flat.add(part)
-    if any(isinstance(p, Lit) and Lit(p.name, not p.positive) in flat for p in flat):
-        return False
-    flat = {p for p in flat if not (isinstance(p, Disj) and not p.parts.isdisjoint(flat))}
-    return _collect(flat, Conj, True)
+    return _junction(parts, Conj, Disj, absorbing=False)
 
 
 def disj(parts: Iterable[Term]) -> Term:
     """The normal form of the disjunction of ``parts``."""
+    return _junction(parts, Disj, Conj, absorbing=True)
+
+
+def _junction(
+    parts: Iterable[Term],
+    kind: type[Conj] | type[Disj],
+    dual: type[Conj] | type[Disj],
+    absorbing: bool,
+) -> Term:
+    """The normal form of a conjunction or disjunction (``kind``), written once for both.
+
+    ``absorbing`` is the constant that decides the whole junction (false for a conjunction,
+    true for a disjunction), the other constant is its unit. Nested junctions of the same
+    kind are flattened, complementary literals give ``absorbing``, and a member of the
+    ``dual`` kind that shares a part with the junction is absorbed by it.
+    """
     flat: set[Term] = set()
     for part in parts:
-        if part is True:
-            return True
-        if isinstance(part, Disj):
+        if part is absorbing:
+            return absorbing
+        if isinstance(part, kind):
             flat.update(part.parts)
-        elif part is not False:
+        elif part is not (not absorbing):
             flat.add(part)
     if any(isinstance(p, Lit) and Lit(p.name, not p.positive) in flat for p in flat):
-        return True
-    flat = {p for p in flat if not (isinstance(p, Conj) and not p.parts.isdisjoint(flat))}
-    return _collect(flat, Disj, False)
+        return absorbing
+    flat = {p for p in flat if not (isinstance(p, dual) and not p.parts.isdisjoint(flat))}
+    return _collect(flat, kind, not absorbing)
 
 
 def _collect(flat: set[Term], kind: type[Conj] | type[Disj], unit: bool) -> Term:
