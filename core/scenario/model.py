@@ -13,6 +13,7 @@ the loader can point at the right line of the file.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from enum import StrEnum
 from typing import Annotated, Literal, TypeVar
 
@@ -309,9 +310,7 @@ def _problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:
 
 
 def _duplicate_ids(scenario: Scenario) -> list[tuple[FieldPath, str]]:
-    seen: dict[str, str] = {}
-    problems: list[tuple[FieldPath, str]] = []
-    sections: dict[str, tuple[Location | SemanticObject | Container | Solid, ...]] = {
+    everything: dict[str, tuple[Location | SemanticObject | Container | Solid, ...]] = {
         "locations": scenario.locations,
         "objects": scenario.objects,
         "containers": scenario.containers,
@@ -319,34 +318,11 @@ def _duplicate_ids(scenario: Scenario) -> list[tuple[FieldPath, str]]:
         "furniture": scenario.furniture,
         "obstacles": scenario.obstacles,
     }
-    for section, items in sections.items():
-        for index, item in enumerate(items):
-            if item.id in seen:
-                problems.append(
-                    (
-                        (section, index, "id"),
-                        f"the id {item.id!r} is already used in {seen[item.id]}; "
-                        "ids must be unique across the scenario",
-                    )
-                )
-            else:
-                seen[item.id] = section
-    names: dict[str, str] = {}
-    named: dict[str, tuple[Location | SemanticObject, ...]] = {
-        "locations": scenario.locations,
-        "objects": scenario.objects,
-    }
-    for section, things in named.items():
-        for index, thing in enumerate(things):
-            if thing.name in names:
-                problems.append(
-                    (
-                        (section, index, "name"),
-                        f"the name {thing.name!r} is already used in {names[thing.name]}; "
-                        "names must be unique so that decision texts are",
-                    )
-                )
-            names[thing.name] = section
+    named = {"locations": scenario.locations, "objects": scenario.objects}
+    problems = [
+        *_repeated(everything, "id", "ids must be unique across the scenario"),
+        *_repeated(named, "name", "names must be unique so that decision texts differ"),
+    ]
     for index, mission in enumerate(scenario.missions):
         if any(m.id == mission.id for m in scenario.missions[:index]):
             problems.append(
@@ -355,6 +331,23 @@ def _duplicate_ids(scenario: Scenario) -> list[tuple[FieldPath, str]]:
     for index, skill in enumerate(scenario.skills):
         if skill in scenario.skills[:index]:
             problems.append((("skills", index), f"the skill {skill.value!r} is listed twice"))
+    return problems
+
+
+def _repeated(
+    sections: Mapping[str, Sequence[BaseModel]], attribute: str, rule: str
+) -> list[tuple[FieldPath, str]]:
+    """A problem for every item whose ``attribute`` an earlier item of ``sections`` has."""
+    first: dict[str, str] = {}
+    problems: list[tuple[FieldPath, str]] = []
+    for section, items in sections.items():
+        for index, item in enumerate(items):
+            value = getattr(item, attribute)
+            if value in first:
+                message = f"the {attribute} {value!r} is already used in {first[value]}; {rule}"
+                problems.append(((section, index, attribute), message))
+            else:
+                first[value] = section
     return problems
 
 
