@@ -2,7 +2,7 @@
 
 Formulas are frozen, hashable dataclasses so they can key dictionaries (formula progression
 uses them as automaton states) and compare structurally. Binary operators are kept binary:
-``a & b & c`` is ``(a & b) & c``; the printer restores the minimal parentheses.
+``a & b & c`` is ``(a & b) & c``; the printer prints it back without parentheses.
 """
 
 from __future__ import annotations

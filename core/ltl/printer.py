@@ -1,10 +1,12 @@
-"""Print formulas in Spot's syntax with the fewest parentheses that read back the same tree.
+"""Print formulas in Spot's syntax, parenthesised the way Spot prints them.
 
 The output is valid input both for :func:`core.ltl.parser.parse` (``parse(to_string(f)) == f``
-for every formula) and for Spot. Binary operators are spaced (``a U b``); the letter operators
-``X``, ``F`` and ``G`` are followed by a space (``G F a``) and ``!`` is not (``!a``). An atom is
-printed bare when it is a plain identifier and in double quotes otherwise, with ``"`` and
-``\\`` escaped by a backslash.
+for every formula) and for Spot. A binary operand of a binary operator is always in
+parentheses, so a reader never needs the precedence table (``F a & (!a U b)``, not
+``F a & !a U b``), except along a left chain of one associative operator (``a & b & c``).
+Binary operators are spaced (``a U b``); the letter operators ``X``, ``F`` and ``G`` are
+followed by a space (``G F a``) and ``!`` is not (``!a``). An atom is printed bare when it is a
+plain identifier and in double quotes otherwise, with ``"`` and ``\\`` escaped by a backslash.
 """
 
 from __future__ import annotations
@@ -13,22 +15,8 @@ import re
 
 from core.ltl.ast import Atom, Binary, BinaryOp, Const, Formula, Unary, UnaryOp
 
-# Binding strength of each binary operator (higher binds tighter) and whether it groups to
-# the right; prefix operators bind tighter than all of them, operands tightest.
-_LEVEL = {
-    BinaryOp.IMPLIES: 1,
-    BinaryOp.EQUIV: 1,
-    BinaryOp.OR: 2,
-    BinaryOp.XOR: 3,
-    BinaryOp.AND: 4,
-    BinaryOp.UNTIL: 5,
-    BinaryOp.RELEASE: 5,
-    BinaryOp.WEAK_UNTIL: 5,
-    BinaryOp.STRONG_RELEASE: 5,
-}
-_RIGHT_GROUPING = frozenset(op for op, level in _LEVEL.items() if level in (1, 5))
-_PREFIX_LEVEL = 6
-_OPERAND_LEVEL = 7
+# The operators that group to the left, whose left chains print without parentheses.
+_CHAINING = frozenset({BinaryOp.AND, BinaryOp.OR, BinaryOp.XOR})
 
 # Bare atoms: identifiers that neither parser reads differently. Names starting with F, G or
 # X are quoted even where a digit follows, as Spot prints them; true and false are keywords
@@ -38,20 +26,19 @@ _KEYWORDS = frozenset({"true", "false", "xor", "U", "R", "W", "M", "V"})
 
 
 def to_string(formula: Formula) -> str:
-    """``formula`` in Spot's syntax with minimal parentheses."""
+    """``formula`` in Spot's syntax, binary operands of binary operators parenthesised."""
     match formula:
         case Const(value):
             return "true" if value else "false"
         case Atom(name):
             return atom_to_string(name)
         case Unary(op, operand):
-            text = _wrap(operand, _level(operand) < _PREFIX_LEVEL)
+            text = _wrap(operand, isinstance(operand, Binary))
             return f"!{text}" if op is UnaryOp.NOT else f"{op.value} {text}"
         case Binary(op, left, right):
-            level = _LEVEL[op]
-            right_grouping = op in _RIGHT_GROUPING
-            left_text = _wrap(left, _level(left) < level + right_grouping)
-            right_text = _wrap(right, _level(right) < level + (not right_grouping))
+            chained = isinstance(left, Binary) and left.op is op and op in _CHAINING
+            left_text = _wrap(left, isinstance(left, Binary) and not chained)
+            right_text = _wrap(right, isinstance(right, Binary))
             return f"{left_text} {op.value} {right_text}"
 
 
@@ -61,16 +48,6 @@ def atom_to_string(name: str) -> str:
         return name
     escaped = name.replace("\\", "\\\\").replace('"', '\\"')
     return f'"{escaped}"'
-
-
-def _level(formula: Formula) -> int:
-    match formula:
-        case Binary(op):
-            return _LEVEL[op]
-        case Unary():
-            return _PREFIX_LEVEL
-        case _:
-            return _OPERAND_LEVEL
 
 
 def _wrap(formula: Formula, parenthesise: bool) -> str:

@@ -48,7 +48,7 @@ def test_dfa_json_of_eventually() -> None:
 
 def test_dfa_json_guards_parse_and_split_every_letter() -> None:
     document = _json("ltl", "dfa", "F pi4&(!pi4 U (pi1||pi2||pi3))")
-    assert document["formula"] == "F pi4 & !pi4 U (pi1 | pi2 | pi3)"
+    assert document["formula"] == "F pi4 & (!pi4 U (pi1 | pi2 | pi3))"
     assert document["aps"] == ["pi4", "pi1", "pi2", "pi3"]
     transitions = document["transitions"]
     for state in document["states"]:

@@ -1,4 +1,4 @@
-"""The printer: minimal parentheses, quoting, and output that both parsers read back."""
+"""The printer: Spot's parentheses, quoting, and output that both parsers read back."""
 
 from __future__ import annotations
 
@@ -59,19 +59,19 @@ def test_spot_reads_quoted_atoms_as_the_same_atoms(formula: Formula) -> None:
         ("a | (b | c)", "a | (b | c)"),
         ("a xor b xor c", "a xor b xor c"),
         ("a xor (b xor c)", "a xor (b xor c)"),
-        ("a U (b U c)", "a U b U c"),
+        ("a U (b U c)", "a U (b U c)"),
         ("(a U b) U c", "(a U b) U c"),
-        ("a U (b R c)", "a U b R c"),
+        ("a U (b R c)", "a U (b R c)"),
         ("(a W b) M c", "(a W b) M c"),
-        ("a -> (b -> c)", "a -> b -> c"),
+        ("a -> (b -> c)", "a -> (b -> c)"),
         ("(a -> b) -> c", "(a -> b) -> c"),
-        ("a -> (b <-> c)", "a -> b <-> c"),
+        ("a -> (b <-> c)", "a -> (b <-> c)"),
         ("(a <-> b) -> c", "(a <-> b) -> c"),
-        ("a | (b & c)", "a | b & c"),
+        ("a | (b & c)", "a | (b & c)"),
         ("(a | b) & c", "(a | b) & c"),
-        ("(a & b) xor c", "a & b xor c"),
+        ("(a & b) xor c", "(a & b) xor c"),
         ("(a | b) xor c", "(a | b) xor c"),
-        ("(a U b) & c", "a U b & c"),
+        ("(a U b) & c", "(a U b) & c"),
         ("(a & b) U c", "(a & b) U c"),
         ("(F a) U b", "F a U b"),
         ("F (a U b)", "F (a U b)"),
@@ -81,10 +81,10 @@ def test_spot_reads_quoted_atoms_as_the_same_atoms(formula: Formula) -> None:
         ("X !a", "X !a"),
         ("(a -> b) | c", "(a -> b) | c"),
         ("1 U 0", "true U false"),
-        ("F pi4 & (!pi4 U (pi1 | pi2 | pi3))", "F pi4 & !pi4 U (pi1 | pi2 | pi3)"),
+        ("F pi4 & (!pi4 U (pi1 | pi2 | pi3))", "F pi4 & (!pi4 U (pi1 | pi2 | pi3))"),
     ],
 )
-def test_minimal_parentheses(text: str, printed: str) -> None:
+def test_binary_operands_of_binary_operators_are_parenthesised(text: str, printed: str) -> None:
     assert to_string(parse(text)) == printed
 
 
