@@ -85,10 +85,15 @@ class OccupancyGrid:
         return np.asarray(self.cells == FREE)
 
     def cells_in(self, region: Region) -> npt.NDArray[np.bool_]:
-        """Mask of the cells whose centre lies in ``region``."""
+        """Mask of the cells whose centre lies in ``region`` (its edges included).
+
+        A centre on an edge counts even when float rounding puts it a hair outside.
+        """
+        slack = 1e-9 * self.resolution
         x_min, y_min, x_max, y_max = region.bounds
         xs, ys = self._centres()
-        return np.asarray((xs >= x_min) & (xs <= x_max) & (ys >= y_min) & (ys <= y_max))
+        inside_x = (xs >= x_min - slack) & (xs <= x_max + slack)
+        return np.asarray(inside_x & (ys >= y_min - slack) & (ys <= y_max + slack))
 
     def _centres(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
         rows, cols = np.indices(self.shape, dtype=np.float64)

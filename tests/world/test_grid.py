@@ -185,3 +185,19 @@ def test_paths_are_connected_traversable_and_shortest(
             assert ok[r0, c1] and ok[r1, c0]
     length = sum(math.dist(a, b) for a, b in itertools.pairwise(path))
     assert length == pytest.approx(nx.dijkstra_path_length(graph, origin, goal))
+
+
+@given(
+    first=st.tuples(st.integers(0, 19), st.integers(0, 19)),
+    extent=st.tuples(st.integers(1, 10), st.integers(1, 10)),
+    resolution=st.sampled_from([0.05, 0.1, 0.3]),
+)
+def test_a_region_counts_the_cells_whose_centres_lie_on_its_edges(
+    first: tuple[int, int], extent: tuple[int, int], resolution: float
+) -> None:
+    grid = OccupancyGrid.filled((10.0, 10.0), resolution, origin=(-0.7, 0.3))
+    (col, row), (wide, deep) = first, extent
+    x0, y0 = grid.centre_of((row, col))
+    x1, y1 = grid.centre_of((row + deep, col + wide))
+    region = Region(centre=((x0 + x1) / 2, (y0 + y1) / 2), size=(x1 - x0, y1 - y0))
+    assert int(grid.cells_in(region).sum()) == (wide + 1) * (deep + 1)
