@@ -57,10 +57,19 @@ class Executor(ABC):
 class SymbolicExecutor(Executor):
     """Executes on the symbolic world; "go to" an unreachable place is blocked."""
 
-    def __init__(self, scenario: Scenario, state: SymbolicState | None = None) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        state: SymbolicState | None = None,
+        *,
+        unreachable: frozenset[str] | None = None,
+    ) -> None:
+        """``unreachable`` saves rasterising the map again when the caller already knows it."""
         self._scenario = scenario
         self._state = state if state is not None else initial_state(scenario)
-        self._unreachable = unreachable_locations(scenario)
+        self._unreachable = (
+            unreachable_locations(scenario) if unreachable is None else unreachable
+        )
 
     @property
     def state(self) -> SymbolicState:

@@ -165,3 +165,63 @@ def scoring(
         f"device {backend.device}, torch threads {torch.get_num_threads()}."
     )
     typer.echo(bench.report(result, note))
+
+
+@bench_app.command("paper")
+def paper_bench_command(
+    quick: bool = typer.Option(
+        False, "--quick", help="A few scenarios and draws: a pipeline test (labelled QUICK)."
+    ),
+    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
+    out: Annotated[
+        Path, typer.Option("--out", help="Directory for the tables, figures and results.json.")
+    ] = Path("paper-results"),
+    score_cache: Annotated[
+        Path | None,
+        typer.Option(
+            "--score-cache",
+            help="SQLite file of cached scores (default: scores/scores.sqlite in the user's "
+            "cache).",
+        ),
+    ] = None,
+    threads: int | None = typer.Option(None, "--threads", min=1, help="Torch CPU threads."),
+) -> None:
+    """The paper's experiments on this model: success, help, accuracy, granularity, runtime."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TaskID,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    from benchmarks.paper import experiment, report
+    from core.llm.choice import backend_for
+    from core.llm.score_cache import CachedBackend, ScoreStore
+    from core.llm.weights_cache import cache_root
+
+    path = score_cache or cache_root() / "scores" / "scores.sqlite"
+    scorer = CachedBackend(backend_for(model, threads=threads), ScoreStore(path))
+    settings = experiment.QUICK if quick else experiment.FULL
+    console = Console(stderr=True)
+    if quick:
+        console.print("[bold]QUICK run[/bold]: a few scenarios and draws, to test the pipeline.")
+    tasks: dict[str, TaskID] = {}
+    with Progress(
+        TextColumn("{task.description:<18}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=console,
+    ) as progress:
+
+        def advance(phase: str, done: int, total: int) -> None:
+            if phase not in tasks:
+                tasks[phase] = progress.add_task(phase, total=total)
+            progress.update(tasks[phase], completed=done, total=total)
+
+        results = experiment.run(scorer, settings, advance)
+    written = report.write(results, out)
+    typer.echo(report.markdown(results))
+    console.print("Wrote " + ", ".join(str(p) for p in written))

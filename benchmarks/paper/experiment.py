@@ -1,0 +1,289 @@
+"""The whole evaluation: every experiment of the paper, gathered into one JSON-ready record.
+
+The record is what ``results.json`` holds; the Markdown tables and the figures are drawn
+from it alone (:mod:`benchmarks.paper.report`, :mod:`benchmarks.paper.plots`).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+from benchmarks.paper import spec_length
+from benchmarks.paper.protocol import (
+    DIFFICULTIES,
+    METHODS,
+    Bench,
+    Case,
+    feasible_missions,
+    kitchen_missions,
+)
+from benchmarks.paper.rates import Rates, averaged, calibration_subsets, rates
+from core.conformal import calibrate
+from core.llm.score_cache import CachedBackend
+from core.ltl.dfa import build_dfa
+from core.ltl.parser import parse
+from core.ltl.planner import SymbolicPlanner
+from core.scenario.loader import load
+from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
+from core.session import Planner
+
+Report = Callable[[str, int, int], None]
+"""Progress: (phase, done, total)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Settings:
+    """How much of the protocol to run."""
+
+    quick: bool
+    counts: Mapping[str, int]
+    """Validation scenarios per difficulty (the paper: 25 easy, 15 medium, 71 hard)."""
+    draws: int
+    """Calibration draws averaged over (the paper: 100)."""
+    m: int
+    """Calibration sequences per draw (the paper: 20)."""
+    city_scenarios: int
+    city_m: int
+    seed: int = 2000
+    targets: tuple[float, ...] = (0.90, 0.95)
+    """Mission success targets 1 - alpha of the help table."""
+    sweep: tuple[float, ...] = (0.5, 0.6, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95)
+    """1 - alpha values of the calibration plots."""
+    no_help_alpha: float = 0.1
+    """KnowNo without help still forms sets (then takes the top decision); at this level."""
+
+
+FULL = Settings(
+    quick=False,
+    counts={"easy": 25, "medium": 15, "hard": 71},
+    draws=100,
+    m=20,
+    city_scenarios=30,
+    city_m=15,
+)
+QUICK = Settings(
+    quick=True,
+    counts={"easy": 2, "medium": 1, "hard": 1},
+    draws=5,
+    m=3,
+    city_scenarios=2,
+    city_m=1,
+)
+
+SPEC_MISSIONS: tuple[tuple[str, str, tuple[tuple[str, str], ...]], ...] = (
+    ("easy", "F pi1", (("water_bottle", "location_A"),)),
+    ("medium", "F pi1 & F pi2", (("apple", "location_A"), ("coke_2", "location_B"))),
+    (
+        "hard",
+        "F pi1 & F pi2 & F pi3 & F pi4 & (!pi4 U pi1)",
+        (
+            ("coke_1", "location_B"),
+            ("pen", "location_A"),
+            ("tin_can", "table"),
+            ("apple", "location_B"),
+        ),
+    ),
+)
+"""The paper's specification-length examples, one per difficulty, on kitchen deliveries."""
+
+
+def delivery_mission(
+    scenario: Scenario, mission_id: str, formula: str, deliveries: Sequence[tuple[str, str]]
+) -> Mission:
+    """A mission whose predicate ``pi<i>`` delivers object ``i`` to its place."""
+    predicates = {
+        f"pi{i}": Predicate(
+            text=f"Deliver {scenario.object(obj).name} to {scenario.location(to).name}",
+            goal=Goal(deliver=Deliver(object=obj, to=to)),
+        )
+        for i, (obj, to) in enumerate(deliveries, start=1)
+    }
+    return Mission(id=mission_id, formula=formula, predicates=predicates)
+
+
+def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, Any]:
+    """Every experiment, as the record ``results.json`` holds."""
+    started = time.perf_counter()
+    kitchen = load("kitchen")
+    bench = Bench(kitchen, scorer)
+    missions = kitchen_missions(kitchen, settings.counts, settings.seed)
+    cases = bench.cases(missions, progress=lambda d, n: report("ground truth", d, n))
+    subsets = calibration_subsets(
+        len(cases), range(len(cases)), settings.m, settings.draws, settings.seed
+    )
+    levels = sorted({*settings.sweep, *settings.targets})
+    sweep = _sweep(bench, cases, subsets, levels, report)
+    help_rows = [
+        row for row in sweep if any(abs(row["target"] - t) < 1e-9 for t in settings.targets)
+    ]
+    no_help = _no_help(bench, cases, subsets, settings, report)
+    city, city_bench = _city(scorer, settings, report)
+    spec = [
+        asdict(spec_length.compare(kitchen, d, delivery_mission(kitchen, f"spec_{d}", f, ds)))
+        for d, f, ds in SPEC_MISSIONS
+    ]
+    runtime = _runtime(scorer, (bench, city_bench), cases, no_help)
+    return {
+        "quick": settings.quick,
+        "model": scorer.model,
+        "validation_scenarios": len(cases),
+        "calibration_draws": settings.draws,
+        "calibration_m": min(settings.m, len(cases) - 1),
+        "seed": settings.seed,
+        "difficulties": {d: sum(c.difficulty == d for c in cases) for d in DIFFICULTIES},
+        "help": help_rows,
+        "sweep": sweep,
+        "no_help": no_help["rows"],
+        "no_help_runtime": no_help["runtime"],
+        "granularity": [],
+        "spec_length": spec,
+        "city": city,
+        "runtime": runtime,
+        "scores": {"cache_hits": scorer.hits, "model_calls": scorer.misses},
+        "wall_seconds": time.perf_counter() - started,
+    }
+
+
+def _rates_row(
+    method: str, target: float, mean: Rates, per_draw: Sequence[Rates]
+) -> dict[str, Any]:
+    return {
+        "method": method,
+        "target": target,
+        "success": mean.success,
+        "help_mission": mean.help_mission,
+        "help_step": mean.help_step,
+        "success_sd": statistics.pstdev(r.success for r in per_draw),
+        "decisions": mean.decisions,
+    }
+
+
+def _sweep(
+    bench: Bench,
+    cases: Sequence[Case],
+    subsets: Sequence[Sequence[Sequence[int]]],
+    levels: Sequence[float],
+    report: Report,
+) -> list[dict[str, Any]]:
+    """Success and help of both methods with the oracle user at every level."""
+    rows = []
+    total = len(METHODS) * len(levels)
+    for method in METHODS:
+        scores = [c.nonconformity[method] for c in cases]
+        for level in levels:
+            mean, per_draw = averaged(
+                subsets,
+                scores,
+                round(1.0 - level, 12),
+                lambda i, q, m=method: bench.with_help(cases[i].mission, m, q),
+            )
+            rows.append(_rates_row(method, level, mean, per_draw))
+            report("runs with help", len(rows), total)
+    return rows
+
+
+def _no_help(
+    bench: Bench,
+    cases: Sequence[Case],
+    subsets: Sequence[Sequence[Sequence[int]]],
+    settings: Settings,
+    report: Report,
+) -> dict[str, Any]:
+    """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo."""
+    plans: tuple[tuple[str, Planner, bool], ...] = (
+        ("heracles_no_cp", "heracles", False),
+        ("saycan", "saycan", False),
+        ("knowno_no_help", "knowno", True),
+    )
+    outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name, _, _ in plans}
+    for done, (i, case) in enumerate(enumerate(cases)):
+        for name, planner, conformal in plans:
+            calibration = None
+            if conformal:
+                pool = [cases[j].nonconformity["knowno"] for j in subsets[0][i]]
+                calibration = calibrate(pool, settings.no_help_alpha)
+            outcome = bench.without_help(case.mission, planner, calibration)
+            outcomes[name].append((case.difficulty, outcome))
+        report("runs without help", done + 1, len(cases))
+    rows = []
+    for name, found in outcomes.items():
+        for difficulty in DIFFICULTIES:
+            chosen = [o for d, o in found if d == difficulty]
+            if chosen:
+                rows.append(
+                    {
+                        "method": name,
+                        "difficulty": difficulty,
+                        "accuracy": rates(chosen).success,
+                        "missions": len(chosen),
+                    }
+                )
+    runtime = {
+        name: statistics.fmean(o.llm_seconds for _, o in found) for name, found in outcomes.items()
+    }
+    return {"rows": rows, "runtime": runtime}
+
+
+def _city(
+    scorer: CachedBackend, settings: Settings, report: Report
+) -> tuple[dict[str, Any], Bench]:
+    """HERACLEs with the oracle user where unknown obstacles block some sub-tasks."""
+    city = load("city")
+    bench = Bench(city, scorer)
+    missions = feasible_missions(city, settings.city_scenarios, settings.seed)
+    cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
+    subsets = calibration_subsets(
+        len(cases), range(len(cases)), settings.city_m, settings.draws, settings.seed
+    )
+    scores = [c.nonconformity["heracles"] for c in cases]
+    alpha = round(1.0 - settings.targets[0], 12)
+    mean, per_draw = averaged(
+        subsets, scores, alpha, lambda i, q: bench.with_help(cases[i].mission, "heracles", q)
+    )
+    report("city runs", 1, 1)
+    return {
+        "scenarios": len(cases),
+        "difficulties": {d: sum(c.difficulty == d for c in cases) for d in DIFFICULTIES},
+        "calibration_m": min(settings.city_m, len(cases) - 1),
+        "target": settings.targets[0],
+        "success": mean.success,
+        "help_mission": mean.help_mission,
+        "help_step": mean.help_step,
+        "rescued": mean.rescued,
+        "success_sd": statistics.pstdev(r.success for r in per_draw),
+    }, bench
+
+
+def _runtime(
+    scorer: CachedBackend,
+    benches: Sequence[Bench],
+    cases: Sequence[Case],
+    no_help: Mapping[str, Any],
+) -> dict[str, Any]:
+    """Model load, decision latency, LLM time per plan and symbolic planner time."""
+    latencies = [s for b in benches for s in b.seconds.values()]
+    return {
+        "model_load_seconds": scorer.load_seconds,
+        "decision_seconds_median": statistics.median(latencies) if latencies else None,
+        "decisions_timed": len(latencies),
+        "llm_seconds_per_plan": dict(no_help["runtime"]),
+        "planner_seconds_per_subtask": _planner_seconds(cases),
+    }
+
+
+def _planner_seconds(cases: Sequence[Case]) -> float:
+    """Mean time of one symbolic planner query, over every DFA state of every mission."""
+    elapsed, queries = 0.0, 0
+    for case in cases:
+        planner = SymbolicPlanner(build_dfa(parse(case.mission.formula)))
+        states = list(planner.dfa.states)
+        start = time.perf_counter()
+        for state in states:
+            planner.plan(state)
+        elapsed += time.perf_counter() - start
+        queries += len(states)
+    return elapsed / queries

@@ -1,0 +1,135 @@
+"""The figures, as PNG files, drawn with matplotlib's Agg canvas (no display, no pyplot)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+COLOURS = {
+    "heracles": "#1f77b4",
+    "knowno": "#d62728",
+    "heracles_no_cp": "#1f77b4",
+    "saycan": "#2ca02c",
+    "knowno_no_help": "#d62728",
+}
+LABELS = {
+    "heracles": "HERACLEs",
+    "knowno": "KnowNo",
+    "heracles_no_cp": "HERACLEs (no CP)",
+    "saycan": "SayCan",
+    "knowno_no_help": "KnowNo (no help)",
+}
+
+
+def _figure() -> Figure:
+    figure = Figure(figsize=(6.4, 4.4), dpi=110, layout="constrained")
+    FigureCanvasAgg(figure)
+    return figure
+
+
+def _title(results: Mapping[str, Any], text: str) -> str:
+    quick = "QUICK run, a pipeline test, not a result: " if results["quick"] else ""
+    model = results["model"].split()[0]
+    return f"{text}\n{quick}{results['validation_scenarios']} scenarios, {model}"
+
+
+def success_plot(results: Mapping[str, Any], path: Path) -> Path:
+    """Empirical mission success against the target 1 - alpha, with the diagonal."""
+    figure = _figure()
+    axes = figure.add_subplot()
+    levels = sorted({row["target"] for row in results["sweep"]})
+    axes.plot([levels[0], 1.0], [levels[0], 1.0], ":", color="grey", label="target (diagonal)")
+    for method in ("heracles", "knowno"):
+        rows = sorted((r for r in results["sweep"] if r["method"] == method), key=_target)
+        axes.errorbar(
+            [r["target"] for r in rows],
+            [r["success"] for r in rows],
+            yerr=[r["success_sd"] for r in rows],
+            marker="o",
+            capsize=3,
+            color=COLOURS[method],
+            label=LABELS[method],
+        )
+    axes.set_xlabel("target mission success 1 - alpha")
+    axes.set_ylabel("empirical mission success (mean over draws, ±1 sd)")
+    axes.set_ylim(0.0, 1.02)
+    axes.grid(alpha=0.3)
+    axes.legend(loc="lower right")
+    axes.set_title(_title(results, "Mission success with the oracle user"))
+    figure.savefig(path)
+    return path
+
+
+def help_plot(results: Mapping[str, Any], path: Path) -> Path:
+    """Both help rates of both methods against the target 1 - alpha."""
+    figure = _figure()
+    axes = figure.add_subplot()
+    for method in ("heracles", "knowno"):
+        rows = sorted((r for r in results["sweep"] if r["method"] == method), key=_target)
+        targets = [r["target"] for r in rows]
+        colour = COLOURS[method]
+        axes.plot(
+            targets,
+            [r["help_mission"] for r in rows],
+            "o-",
+            color=colour,
+            label=f"{LABELS[method]}: missions that asked",
+        )
+        axes.plot(
+            targets,
+            [r["help_step"] for r in rows],
+            "s--",
+            color=colour,
+            label=f"{LABELS[method]}: decisions that asked",
+        )
+    axes.set_xlabel("target mission success 1 - alpha")
+    axes.set_ylabel("help rate")
+    axes.set_ylim(0.0, 1.02)
+    axes.grid(alpha=0.3)
+    axes.legend(loc="lower right", fontsize="small")
+    axes.set_title(_title(results, "Help with the oracle user"))
+    figure.savefig(path)
+    return path
+
+
+def accuracy_plot(results: Mapping[str, Any], path: Path) -> Path:
+    """Mission success without help, grouped by difficulty, one bar per method."""
+    figure = _figure()
+    axes = figure.add_subplot()
+    difficulties = ("easy", "medium", "hard")
+    methods = list(dict.fromkeys(r["method"] for r in results["no_help"]))
+    width = 0.8 / max(len(methods), 1)
+    for k, method in enumerate(methods):
+        cells = {
+            r["difficulty"]: r["accuracy"] for r in results["no_help"] if r["method"] == method
+        }
+        xs = [d + (k - (len(methods) - 1) / 2) * width for d in range(len(difficulties))]
+        values = [cells.get(d, 0.0) for d in difficulties]
+        hatch = "//" if method == "knowno_no_help" else None
+        bars = axes.bar(xs, values, width, color=COLOURS[method], hatch=hatch, label=LABELS[method])
+        axes.bar_label(bars, labels=[f"{v:.0%}" for v in values], fontsize="small")
+    axes.set_xticks(range(len(difficulties)), [d.capitalize() for d in difficulties])
+    axes.set_ylabel("mission success without help")
+    axes.set_ylim(0.0, 1.1)
+    axes.grid(alpha=0.3, axis="y")
+    axes.legend(loc="upper right", fontsize="small")
+    axes.set_title(_title(results, "Planning accuracy without help"))
+    figure.savefig(path)
+    return path
+
+
+def draw_all(results: Mapping[str, Any], out: Path) -> list[Path]:
+    """Every figure into ``out``."""
+    return [
+        success_plot(results, out / "success_vs_target.png"),
+        help_plot(results, out / "help_vs_target.png"),
+        accuracy_plot(results, out / "accuracy_no_help.png"),
+    ]
+
+
+def _target(row: Mapping[str, Any]) -> float:
+    return float(row["target"])

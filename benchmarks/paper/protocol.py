@@ -1,0 +1,213 @@
+"""The paper's protocol on one scenario: draw validation scenarios, score, run, memoise.
+
+Validation scenarios are drawn per difficulty with their own seed (2000 by default; seed 0
+is the calibration default, 1000 the accuracy benchmark's and 7000 the prompt tuning's).
+Each scenario's ground-truth plan is scored once per prompt style (sub-task prompts for
+HERACLEs, the whole mission for KnowNo); the minimum over its steps gives its
+non-conformity score, and the scenarios' scores are the calibration pool
+(:func:`benchmarks.paper.rates.calibration_subsets`).
+
+A run with the oracle user depends on its calibration only through q_bar, so runs are
+memoised on (scenario, planner, q_bar); with the score cache the repeated runs are cheap
+arithmetic on the symbolic executor. The oracle's ground-truth searches are memoised too.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, replace
+
+from benchmarks.paper.rates import Outcome
+from core.calibration import Method, ground_truth_scores
+from core.conformal import Calibration, sequence_nonconformity
+from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
+from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
+from core.llm.scorer import ScoringBackend
+from core.prompt.builder import PromptBuilder, load_templates
+from core.runner import Run, Setup
+from core.scenario.distributions import draw
+from core.scenario.model import Mission, Predicate, Scenario
+from core.session import Planner, RunConfig, build_setup
+from core.world.decisions import Decision, decisions
+from core.world.executor import SymbolicExecutor
+from core.world.ground_truth import mission_truth
+from core.world.reachability import unreachable_locations
+
+DIFFICULTIES = ("easy", "medium", "hard")
+METHODS: tuple[Method, ...] = ("heracles", "knowno")
+
+Progress = Callable[[int, int], None]
+"""Called with (done, total) as work advances."""
+
+
+@dataclass(frozen=True, slots=True)
+class Case:
+    """One validation scenario: its mission, difficulty and non-conformity per method."""
+
+    mission: Mission
+    difficulty: str
+    nonconformity: Mapping[Method, float]
+
+
+def kitchen_missions(
+    scenario: Scenario, counts: Mapping[str, int], seed: int
+) -> list[tuple[str, Mission]]:
+    """``counts[d]`` unique-plan missions of each difficulty ``d``, drawn with ``seed``."""
+    return [
+        (difficulty, d.sample.mission)
+        for difficulty in DIFFICULTIES
+        for d in draw(scenario, difficulty, seed, counts.get(difficulty, 0), unique_only=True)
+    ]
+
+
+def feasible_missions(scenario: Scenario, n: int, seed: int) -> list[tuple[str, Mission]]:
+    """``n`` missions of the paper's mix whose ground truth completes them on the true map.
+
+    For a scenario with unknown obstacles: several sub-task sequences are allowed (the
+    paper's city experiment), so a blocked sub-task may have an alternative.
+    """
+    unreachable = unreachable_locations(scenario)
+    kept: list[tuple[str, Mission]] = []
+    batch = 0
+    while len(kept) < n:
+        for d in draw(scenario, "paper", seed + batch, 50):
+            truth = mission_truth(scenario, d.sample.mission, unreachable=unreachable)
+            if truth.accepted and len(kept) < n:
+                kept.append((d.sample.category.value, d.sample.mission))
+        batch += 1
+        if batch > 20:
+            raise RuntimeError(f"too few feasible missions in {scenario.name!r}")
+    return kept
+
+
+class _MemoOracle(OracleHelp):
+    """The oracle user with its ground-truth searches remembered across runs."""
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        predicates: dict[str, Predicate],
+        options: Sequence[Decision],
+        unreachable: frozenset[str],
+    ) -> None:
+        super().__init__(scenario, predicates, options, unreachable)
+        self._known: dict[tuple[object, ...], frozenset[int]] = {}
+
+    def correct(self, request: HelpRequest) -> frozenset[int]:
+        key = (
+            request.state,
+            request.subtask,
+            request.unsafe,
+            request.remaining_steps,
+            request.completed,
+        )
+        if key not in self._known:
+            self._known[key] = super().correct(request)
+        return self._known[key]
+
+
+def outcome_of(events: Iterable[Event]) -> Outcome:
+    """Count a run's decisions, help requests and model time, and whether it succeeded."""
+    decisions_made, seconds, set_aside = 0, 0.0, False
+    for event in events:
+        if isinstance(event, Scored):
+            decisions_made += 1
+            seconds += event.seconds
+        elif isinstance(event, UncChanged) and event.added:
+            set_aside = True
+        elif isinstance(event, MissionEnded):
+            return Outcome(event.success, decisions_made, event.help_requests, seconds, set_aside)
+    raise AssertionError("every run ends with MissionEnded")
+
+
+class Bench:
+    """Runs missions of one scenario with one scorer, remembering what it computed."""
+
+    def __init__(self, scenario: Scenario, scorer: ScoringBackend) -> None:
+        self.scenario = scenario
+        self.scorer = scorer
+        self.options = decisions(scenario)
+        self.unreachable = unreachable_locations(scenario)
+        self.builder = PromptBuilder(scenario, self.options, load_templates())
+        self._setups: dict[tuple[str, Planner], Setup] = {}
+        self._oracles: dict[str, _MemoOracle] = {}
+        self._runs: dict[tuple[str, Planner, float], Outcome] = {}
+        self.seconds: dict[str, float] = {}
+        """The model time of each distinct prompt's score in the runs, for the runtime table."""
+
+    def case(self, difficulty: str, mission: Mission, methods: Sequence[Method]) -> Case:
+        """Score the mission's ground truth in each method's prompt style."""
+        nonconformity = {
+            method: sequence_nonconformity(
+                ground_truth_scores(
+                    self.scenario, mission, self.scorer, self.builder, method=method
+                )
+            )
+            for method in methods
+        }
+        return Case(mission, difficulty, nonconformity)
+
+    def cases(
+        self,
+        missions: Sequence[tuple[str, Mission]],
+        methods: Sequence[Method] = METHODS,
+        progress: Progress | None = None,
+    ) -> list[Case]:
+        """:meth:`case` for every mission, reporting progress."""
+        found = []
+        for done, (difficulty, mission) in enumerate(missions):
+            found.append(self.case(difficulty, mission, methods))
+            if progress is not None:
+                progress(done + 1, len(missions))
+        return found
+
+    def with_help(self, mission: Mission, planner: Planner, q_bar: float) -> Outcome:
+        """The run with the oracle user at threshold ``q_bar`` (memoised)."""
+        key = (mission.id, planner, q_bar)
+        if key not in self._runs:
+            calibration = Calibration(alpha=0.0, nonconformity=(), q_bar=q_bar)
+            self._runs[key] = self.run(mission, planner, calibration, self._oracle(mission))
+        return self._runs[key]
+
+    def without_help(
+        self, mission: Mission, planner: Planner, calibration: Calibration | None
+    ) -> Outcome:
+        """The run where nobody helps: the robot takes its top-scored decision."""
+        return self.run(mission, planner, calibration, NoHelp())
+
+    def run(
+        self,
+        mission: Mission,
+        planner: Planner,
+        calibration: Calibration | None,
+        helper: HelpProvider,
+    ) -> Outcome:
+        """One run of ``planner`` on ``mission`` on the symbolic executor."""
+        setup = replace(
+            self._setup(mission, planner),
+            executor=SymbolicExecutor(self.scenario, unreachable=self.unreachable),
+            helper=helper,
+            calibration=calibration,
+        )
+        run = Run(setup)
+        events = list(run.heracles() if planner == "heracles" else run.whole_mission())
+        prompts = [e.prompt for e in events if isinstance(e, PromptBuilt)]
+        scores = [e.seconds for e in events if isinstance(e, Scored)]
+        self.seconds.update(zip(prompts, scores, strict=True))
+        return outcome_of(events)
+
+    def _setup(self, mission: Mission, planner: Planner) -> Setup:
+        key = (mission.id, planner)
+        if key not in self._setups:
+            config = RunConfig(self.scenario, mission, planner=planner)
+            self._setups[key] = replace(
+                build_setup(config, self.scorer, NoHelp(), None), prompter=self.builder
+            )
+        return self._setups[key]
+
+    def _oracle(self, mission: Mission) -> _MemoOracle:
+        if mission.id not in self._oracles:
+            self._oracles[mission.id] = _MemoOracle(
+                self.scenario, dict(mission.predicates), self.options, self.unreachable
+            )
+        return self._oracles[mission.id]

@@ -1,0 +1,173 @@
+"""The evaluation record as Markdown tables, and written out with the figures.
+
+Every table and figure is drawn from the record alone, so a ``results.json`` can be
+rendered again without running anything. A quick run says QUICK in every output.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from benchmarks.paper.plots import draw_all
+
+NAMES = {
+    "heracles": "HERACLEs",
+    "knowno": "KnowNo",
+    "heracles_no_cp": "HERACLEs (no CP)",
+    "saycan": "SayCan",
+    "knowno_no_help": "KnowNo (no help)",
+}
+
+
+def banner(results: Mapping[str, Any]) -> str:
+    """The line that opens every output: what run this is."""
+    kind = "QUICK run (few scenarios and draws; a test of the pipeline, not a result)"
+    if not results["quick"]:
+        kind = "Full run"
+    return (
+        f"{kind}: model {results['model']}, {results['validation_scenarios']} kitchen "
+        f"validation scenarios, {results['calibration_draws']} calibration draws of "
+        f"{results['calibration_m']} sequences."
+    )
+
+
+def _pct(value: float | None) -> str:
+    return "n/a" if value is None else f"{value:.1%}"
+
+
+def help_table(results: Mapping[str, Any]) -> str:
+    """Table 1: success and both help rates with the oracle user at each target."""
+    lines = [
+        "| method | 1 - alpha | success | help: missions that asked | help: decisions that asked |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    lines.extend(
+        f"| {NAMES[r['method']]} | {r['target']:.2f} | {_pct(r['success'])} | "
+        f"{_pct(r['help_mission'])} | {_pct(r['help_step'])} |"
+        for r in results["help"]
+    )
+    return "\n".join(lines)
+
+
+def no_help_table(results: Mapping[str, Any]) -> str:
+    """Table 2: mission success without help, by difficulty, and model time per plan."""
+    lines = [
+        "| method | easy | medium | hard | LLM seconds per plan |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    runtime = results["no_help_runtime"]
+    for method, seconds in runtime.items():
+        cells = {
+            r["difficulty"]: r["accuracy"] for r in results["no_help"] if r["method"] == method
+        }
+        row = " | ".join(_pct(cells.get(d)) for d in ("easy", "medium", "hard"))
+        lines.append(f"| {NAMES[method]} | {row} | {seconds:.1f} |")
+    return "\n".join(lines)
+
+
+def granularity_table(results: Mapping[str, Any]) -> str:
+    """Table 3: help with predicates of different granularity at 1 - alpha = 0.9."""
+    rows = results["granularity"]
+    if not rows:
+        return "Not run: grouped predicates need conjunctive goals (see docs/benchmarks/paper.md)."
+    lines = ["| formula | help (missions that asked) |", "|---|---:|"]
+    lines.extend(f"| {r['formula']} | {_pct(r['help_mission'])} |" for r in rows)
+    return "\n".join(lines)
+
+
+def spec_table(results: Mapping[str, Any]) -> str:
+    """Table 4: length of the LTL-NL formula and of its robot-state expansion."""
+    lines = [
+        "| difficulty | LTL-NL predicates (distinct) | LTL-NL operators | state-level predicates "
+        "(distinct) | state-level operators |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for r in results["spec_length"]:
+        n, s = r["natural_length"], r["state_length"]
+        lines.append(
+            f"| {r['difficulty']} | {n['occurrences']} ({n['atoms']}) | {n['operators']} | "
+            f"{s['occurrences']} ({s['atoms']}) | {s['operators']} |"
+        )
+    formulas = [
+        f"- {r['difficulty']}: `{r['natural']}` becomes `{r['state_level']}`"
+        for r in results["spec_length"]
+    ]
+    return "\n".join([*lines, "", *formulas])
+
+
+def runtime_table(results: Mapping[str, Any]) -> str:
+    """Table 5: where the time goes."""
+    r = results["runtime"]
+    load = r["model_load_seconds"]
+    median = r["decision_seconds_median"]
+    lines = [
+        "| quantity | value |",
+        "|---|---:|",
+        "| model load | "
+        + ("not loaded (every score was cached)" if load is None else f"{load:.1f} s")
+        + " |",
+        "| median decision latency (LLM, as computed) | "
+        + ("n/a" if median is None else f"{median * 1e3:.0f} ms")
+        + f" over {r['decisions_timed']} decisions |",
+    ]
+    lines.extend(
+        f"| LLM time per plan, {NAMES[m]}, no help | {s:.1f} s |"
+        for m, s in r["llm_seconds_per_plan"].items()
+    )
+    lines.append(
+        f"| symbolic planner per sub-task | {r['planner_seconds_per_subtask'] * 1e6:.1f} µs |"
+    )
+    return "\n".join(lines)
+
+
+def city_table(results: Mapping[str, Any]) -> str:
+    """The city with unknown obstacles: success, help and rescues by alternative sub-tasks."""
+    c = results["city"]
+    return "\n".join(
+        [
+            "| scenarios | 1 - alpha | success | help (missions) | help (decisions) | rescued |",
+            "|---:|---:|---:|---:|---:|---:|",
+            f"| {c['scenarios']} | {c['target']:.2f} | {_pct(c['success'])} | "
+            f"{_pct(c['help_mission'])} | {_pct(c['help_step'])} | {_pct(c['rescued'])} |",
+        ]
+    )
+
+
+def markdown(results: Mapping[str, Any]) -> str:
+    """Every table, with a heading and what its columns mean."""
+    quick = " (QUICK)" if results["quick"] else ""
+    sections = [
+        f"# HERACLEs paper benchmark{quick}",
+        banner(results),
+        "Help rates: *missions that asked* is the share of missions in which the robot asked "
+        "at least once (the paper's help rate); *decisions that asked* is the share of all "
+        "decisions at which it asked. Rates are means over the calibration draws.",
+        f"## 1. HERACLEs vs KnowNo with the oracle user{quick}",
+        help_table(results),
+        f"## 2. Without help: mission success by difficulty{quick}",
+        no_help_table(results),
+        f"## 3. Predicate granularity, 1 - alpha = 0.9{quick}",
+        granularity_table(results),
+        f"## 4. Specification length{quick}",
+        spec_table(results),
+        f"## 5. Runtime{quick}",
+        runtime_table(results),
+        f"## City with unknown obstacles (HERACLEs, oracle user){quick}",
+        city_table(results),
+        "*rescued*: missions in which a sub-task was set aside (a halt or a block) and the "
+        "mission still succeeded through the symbolic planner's alternatives.",
+    ]
+    return "\n\n".join(sections) + "\n"
+
+
+def write(results: Mapping[str, Any], out: Path) -> list[Path]:
+    """``results.json``, ``tables.md`` and the figures into ``out``; the paths written."""
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / "results.json", out / "tables.md"]
+    written[0].write_text(json.dumps(results, indent=1) + "\n", encoding="utf-8")
+    written[1].write_text(markdown(results), encoding="utf-8")
+    written.extend(draw_all(results, out))
+    return written
