@@ -67,9 +67,7 @@ class SymbolicExecutor(Executor):
         """``unreachable`` saves rasterising the map again when the caller already knows it."""
         self._scenario = scenario
         self._state = state if state is not None else initial_state(scenario)
-        self._unreachable = (
-            unreachable_locations(scenario) if unreachable is None else unreachable
-        )
+        self._unreachable = unreachable_locations(scenario) if unreachable is None else unreachable
 
     @property
     def state(self) -> SymbolicState:
