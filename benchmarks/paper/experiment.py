@@ -67,9 +67,9 @@ FULL = Settings(
 )
 QUICK = Settings(
     quick=True,
-    counts={"easy": 2, "medium": 1, "hard": 1},
+    counts={"easy": 1, "medium": 1, "hard": 1},
     draws=5,
-    m=3,
+    m=2,
     city_scenarios=2,
     city_m=1,
 )
