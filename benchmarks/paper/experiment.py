@@ -126,7 +126,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         asdict(spec_length.compare(kitchen, d, delivery_mission(kitchen, f"spec_{d}", f, ds)))
         for d, f, ds in SPEC_MISSIONS
     ]
-    runtime = _runtime(scorer, (bench, city_bench), cases, no_help)
+    runtime = _runtime(scorer, (bench, city_bench), cases, no_help, help_rows)
     return {
         "quick": settings.quick,
         "model": scorer.model,
@@ -159,6 +159,7 @@ def _rates_row(
         "help_step": mean.help_step,
         "success_sd": statistics.pstdev(r.success for r in per_draw),
         "decisions": mean.decisions,
+        "llm_seconds_per_plan": mean.llm_seconds,
     }
 
 
@@ -263,6 +264,7 @@ def _runtime(
     benches: Sequence[Bench],
     cases: Sequence[Case],
     no_help: Mapping[str, Any],
+    help_rows: Sequence[Mapping[str, Any]],
 ) -> dict[str, Any]:
     """Model load, decision latency, LLM time per plan and symbolic planner time."""
     latencies = [s for b in benches for s in b.seconds.values()]
@@ -271,6 +273,9 @@ def _runtime(
         "decision_seconds_median": statistics.median(latencies) if latencies else None,
         "decisions_timed": len(latencies),
         "llm_seconds_per_plan": dict(no_help["runtime"]),
+        "llm_seconds_per_plan_with_help": {
+            f"{row['method']}@{row['target']:.2f}": row["llm_seconds_per_plan"] for row in help_rows
+        },
         "planner_seconds_per_subtask": _planner_seconds(cases),
     }
 

@@ -60,6 +60,8 @@ class Rates:
     decisions: int
     rescued: float = 0.0
     """Share of runs that set a sub-task aside and still succeeded."""
+    llm_seconds: float = 0.0
+    """Mean model time per run."""
 
 
 def rates(outcomes: Sequence[Outcome]) -> Rates:
@@ -75,6 +77,7 @@ def rates(outcomes: Sequence[Outcome]) -> Rates:
         missions=len(outcomes),
         decisions=decisions,
         rescued=sum(o.rescued for o in outcomes) / len(outcomes),
+        llm_seconds=statistics.fmean(o.llm_seconds for o in outcomes),
     )
 
 
@@ -89,6 +92,7 @@ def mean_rates(per_draw: Sequence[Rates]) -> Rates:
         missions=round(statistics.fmean(r.missions for r in per_draw)),
         decisions=round(statistics.fmean(r.decisions for r in per_draw)),
         rescued=statistics.fmean(r.rescued for r in per_draw),
+        llm_seconds=statistics.fmean(r.llm_seconds for r in per_draw),
     )
 
 

@@ -117,6 +117,11 @@ def runtime_table(results: Mapping[str, Any]) -> str:
         f"| LLM time per plan, {NAMES[m]}, no help | {s:.1f} s |"
         for m, s in r["llm_seconds_per_plan"].items()
     )
+    for key, seconds in r["llm_seconds_per_plan_with_help"].items():
+        method, target = key.split("@")
+        lines.append(
+            f"| LLM time per plan, {NAMES[method]}, oracle user at {target} | {seconds:.1f} s |"
+        )
     lines.append(
         f"| symbolic planner per sub-task | {r['planner_seconds_per_subtask'] * 1e6:.1f} µs |"
     )

@@ -1,0 +1,62 @@
+"""The paper benchmark's runs and specification lengths, on the deterministic test scorer."""
+
+from benchmarks.paper import spec_length
+from benchmarks.paper.experiment import SPEC_MISSIONS, delivery_mission
+from benchmarks.paper.protocol import Bench
+from core.conformal import Calibration
+from core.llm.deterministic import DeterministicTestBackend
+from core.scenario.loader import load
+
+KITCHEN = load("kitchen")
+APPLE = delivery_mission(KITCHEN, "apple", "F pi1", (("apple", "location_A"),))
+TWO = delivery_mission(
+    KITCHEN, "two", "F pi1 & (!pi1 U pi2)", (("apple", "location_A"), ("coke_2", "location_B"))
+)
+
+
+def test_with_full_sets_the_oracle_is_asked_at_every_decision_and_the_mission_succeeds() -> None:
+    bench = Bench(KITCHEN, DeterministicTestBackend())
+    for planner in ("heracles", "knowno"):
+        outcome = bench.with_help(TWO, planner, 1.0)
+        assert outcome.success
+        assert outcome.help_requests == outcome.decisions > 0
+        assert not outcome.set_aside
+    assert bench.with_help(TWO, "heracles", 1.0).decisions == 2 * KITCHEN.horizon
+
+
+def test_runs_with_help_are_memoised_per_q_bar() -> None:
+    bench = Bench(KITCHEN, DeterministicTestBackend())
+    first = bench.with_help(APPLE, "heracles", 1.0)
+    assert bench.with_help(APPLE, "heracles", 1.0) is first
+    assert bench.with_help(APPLE, "heracles", 0.0) is not first
+
+
+def test_an_empty_set_halts_and_sets_the_sub_task_aside() -> None:
+    outcome = Bench(KITCHEN, DeterministicTestBackend()).with_help(APPLE, "heracles", 0.0)
+    assert not outcome.success
+    assert outcome.set_aside and not outcome.rescued
+    assert outcome.help_requests == outcome.decisions == 1
+
+
+def test_without_help_nobody_is_asked() -> None:
+    bench = Bench(KITCHEN, DeterministicTestBackend())
+    everything = Calibration(alpha=0.1, nonconformity=(1.0,), q_bar=1.0)
+    for planner, calibration in (("heracles", None), ("saycan", None), ("knowno", everything)):
+        outcome = bench.without_help(TWO, planner, calibration)
+        assert outcome.decisions > 0
+        expected = outcome.decisions if calibration is not None else 0
+        assert outcome.help_requests == expected
+
+
+def test_the_medium_example_has_the_papers_length_over_robot_states() -> None:
+    lengths = {}
+    for difficulty, formula, deliveries in SPEC_MISSIONS:
+        mission = delivery_mission(KITCHEN, difficulty, formula, deliveries)
+        lengths[difficulty] = spec_length.compare(KITCHEN, difficulty, mission)
+    medium = lengths["medium"]
+    assert (medium.natural_length.occurrences, medium.natural_length.operators) == (2, 3)
+    assert (medium.state_length.occurrences, medium.state_length.operators) == (8, 15)
+    assert medium.state_level.startswith("F (at_table & F (holding_apple & F (at_location_A")
+    hard = lengths["hard"]
+    assert (hard.natural_length.atoms, hard.natural_length.operators) == (4, 10)
+    assert hard.state_length.operators > 4 * hard.natural_length.operators
