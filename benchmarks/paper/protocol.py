@@ -20,6 +20,7 @@ from dataclasses import dataclass, replace
 from benchmarks.paper.rates import Outcome
 from core.calibration import Method, ground_truth_scores
 from core.conformal import Calibration, sequence_nonconformity
+from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.scorer import ScoringBackend
@@ -75,8 +76,11 @@ def feasible_missions(scenario: Scenario, n: int, seed: int) -> list[tuple[str, 
             if truth.accepted and len(kept) < n:
                 kept.append((d.sample.category.value, d.sample.mission))
         batch += 1
-        if batch > 20:
-            raise RuntimeError(f"too few feasible missions in {scenario.name!r}")
+        if batch > 20 and len(kept) < n:
+            raise UserError(
+                f"Only {len(kept)} of {50 * batch} missions drawn over {scenario.name!r} can be "
+                f"completed on its true map, fewer than the {n} asked for; ask for fewer."
+            )
     return kept
 
 
