@@ -65,33 +65,33 @@ def success_plot(results: Mapping[str, Any], path: Path) -> Path:
 
 
 def help_plot(results: Mapping[str, Any], path: Path) -> Path:
-    """Both help rates of both methods against the target 1 - alpha."""
-    figure = _figure()
-    axes = figure.add_subplot()
-    for method in ("heracles", "knowno"):
-        rows = sorted((r for r in results["sweep"] if r["method"] == method), key=_target)
-        targets = [r["target"] for r in rows]
-        colour = COLOURS[method]
-        axes.plot(
-            targets,
-            [r["help_mission"] for r in rows],
-            "o-",
-            color=colour,
-            label=f"{LABELS[method]}: missions that asked",
-        )
-        axes.plot(
-            targets,
-            [r["help_step"] for r in rows],
-            "s--",
-            color=colour,
-            label=f"{LABELS[method]}: decisions that asked",
-        )
-    axes.set_xlabel("target mission success 1 - alpha")
-    axes.set_ylabel("help rate")
-    axes.set_ylim(0.0, 1.02)
-    axes.grid(alpha=0.3)
-    axes.legend(loc="lower right", fontsize="small")
-    axes.set_title(_title(results, "Help with the oracle user"))
+    """Both help rates of both methods against the target 1 - alpha, one panel per rate.
+
+    KnowNo is drawn first with large markers and HERACLEs over it with small ones, so both
+    stay visible where they coincide (often at 100%).
+    """
+    figure = Figure(figsize=(9.6, 4.4), dpi=110, layout="constrained")
+    FigureCanvasAgg(figure)
+    panels = figure.subplots(1, 2, sharey=True)
+    rates = (("help_mission", "missions that asked"), ("help_step", "decisions that asked"))
+    for axes, (key, name) in zip(panels, rates, strict=True):
+        for method, size in (("knowno", 10), ("heracles", 5)):
+            rows = sorted((r for r in results["sweep"] if r["method"] == method), key=_target)
+            axes.plot(
+                [r["target"] for r in rows],
+                [r[key] for r in rows],
+                "o-",
+                markersize=size,
+                color=COLOURS[method],
+                label=LABELS[method],
+            )
+        axes.set_title(f"help rate: {name}")
+        axes.set_xlabel("target mission success 1 - alpha")
+        axes.set_ylim(0.0, 1.05)
+        axes.grid(alpha=0.3)
+        axes.legend(loc="lower right")
+    panels[0].set_ylabel("help rate (mean over draws)")
+    figure.suptitle(_title(results, "Help with the oracle user"))
     figure.savefig(path)
     return path
 

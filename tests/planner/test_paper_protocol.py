@@ -6,6 +6,7 @@ from benchmarks.paper.protocol import Bench
 from core.conformal import Calibration
 from core.llm.deterministic import DeterministicTestBackend
 from core.scenario.loader import load
+from tests.planner.scripted import ScriptedBackend
 
 KITCHEN = load("kitchen")
 APPLE = delivery_mission(KITCHEN, "apple", "F pi1", (("apple", "location_A"),))
@@ -60,3 +61,17 @@ def test_the_medium_example_has_the_papers_length_over_robot_states() -> None:
     hard = lengths["hard"]
     assert (hard.natural_length.atoms, hard.natural_length.operators) == (4, 10)
     assert hard.state_length.operators > 4 * hard.natural_length.operators
+
+
+def test_without_help_an_llm_that_follows_the_ground_truth_succeeds() -> None:
+    script = {
+        "Deliver the apple to location A": [
+            ["go to the table"],
+            ["pick up the apple"],
+            ["go to location A"],
+            ["put down"],
+        ]
+    }
+    outcome = Bench(KITCHEN, ScriptedBackend(script)).without_help(APPLE, "heracles", None)
+    assert outcome.success
+    assert (outcome.decisions, outcome.help_requests) == (KITCHEN.horizon, 0)
