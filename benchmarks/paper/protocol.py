@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 from benchmarks.paper.rates import Outcome
 from core.calibration import Method, ground_truth_scores
@@ -27,9 +28,9 @@ from core.llm.scorer import ScoringBackend
 from core.prompt.builder import PromptBuilder, load_templates
 from core.runner import Run, Setup
 from core.scenario.distributions import draw
-from core.scenario.model import Mission, Predicate, Scenario
+from core.scenario.model import Mission, Scenario
 from core.session import Planner, RunConfig, build_setup
-from core.world.decisions import Decision, decisions
+from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from core.world.ground_truth import mission_truth
 from core.world.reachability import unreachable_locations
@@ -87,14 +88,8 @@ def feasible_missions(scenario: Scenario, n: int, seed: int) -> list[tuple[str, 
 class _MemoOracle(OracleHelp):
     """The oracle user with its ground-truth searches remembered across runs."""
 
-    def __init__(
-        self,
-        scenario: Scenario,
-        predicates: dict[str, Predicate],
-        options: Sequence[Decision],
-        unreachable: frozenset[str],
-    ) -> None:
-        super().__init__(scenario, predicates, options, unreachable)
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
         self._known: dict[tuple[object, ...], frozenset[int]] = {}
 
     def correct(self, request: HelpRequest) -> frozenset[int]:
