@@ -161,7 +161,11 @@ class Bench:
         return found
 
     def with_help(self, mission: Mission, planner: Planner, q_bar: float) -> Outcome:
-        """The run with the oracle user at threshold ``q_bar`` (memoised)."""
+        """The run with the oracle user at threshold ``q_bar`` (memoised).
+
+        The runner reads only q_bar from a calibration, so the one built here carries no
+        scores and no level; the caller's draw decided q_bar.
+        """
         key = (mission.id, planner, q_bar)
         if key not in self._runs:
             calibration = Calibration(alpha=0.0, nonconformity=(), q_bar=q_bar)
