@@ -5,8 +5,10 @@ ground-truth plan (the prompt grows with the ground-truth decisions and their pe
 and at every step the LLM's confidence in the ground-truth decision is recorded. The
 minimum over a mission's steps gives its non-conformity score (``core.conformal``).
 
-HERACLEs prompts sub-task by sub-task; the whole-mission baselines (KnowNo) prompt with the
-mission in English over the concatenated plan, padded with "remain idle" to H = T x K.
+HERACLEs prompts sub-task by sub-task, each sub-task's plan padded with "remain idle" to T,
+as its runs go. The whole-mission baselines (KnowNo) prompt with the mission in English over
+the sub-tasks' plans back to back, without padding: their runs go on to the next sub-task at
+once and stop when the DFA accepts, and calibration must score the sequences runs make.
 
 A calibration file (JSON) records what the scores depend on (model, scoring mode,
 prompt-template digest, scenario digest, distribution, seed), so a run can refuse one made
@@ -29,7 +31,7 @@ from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, option_text
 from core.scenario.model import Mission, Scenario
-from core.world.decisions import Decision, decisions, idle
+from core.world.decisions import Decision, decisions
 from core.world.ground_truth import MissionTruth, mission_truth
 from core.world.symbolic import Applied, SymbolicState, apply, initial_state
 
@@ -95,8 +97,9 @@ def ground_truth_steps(
         english = to_english(
             parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
         )
-        horizon = scenario.horizon * len(mission.predicates)
-        plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
+        plan = tuple(
+            d for step in truth.steps if step.executed for d in step.executed[: step.truth.length]
+        )
         steps, _ = _follow(scenario, scorer, builder, builder.mission_prompt(state, english), plan)
         return tuple(steps)
     collected: list[GroundTruthStep] = []

@@ -8,6 +8,7 @@ import pytest
 
 from core.calibration import (
     CalibrationFile,
+    Method,
     Provenance,
     calibrate_missions,
     ground_truth_scores,
@@ -49,41 +50,65 @@ def _builder(scenario: Scenario) -> PromptBuilder:
     return PromptBuilder(scenario, decisions(scenario), load_templates())
 
 
-@pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])
-def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
-    kitchen: Scenario, mission_id: str
-) -> None:
-    mission = kitchen.mission(mission_id)
-    calibrating = ScriptedBackend(_truth_script(kitchen, mission))
-    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen))
-    assert len(scores) == kitchen.horizon * len(mission.predicates)
-    assert min(scores) > 0.9  # the script favours every ground-truth decision
+def _mission_script(scenario: Scenario, mission: ScenarioMission) -> dict[str, list[list[str]]]:
+    """A script that favours the ground truth of the whole mission, sub-tasks back to back."""
+    english = to_english(parse(mission.formula), {n: p.text for n, p in mission.predicates.items()})
+    plan = [
+        [d.text]
+        for step in mission_truth(scenario, mission).steps
+        for d in step.executed[: step.truth.length]
+    ]
+    return {english.rstrip("."): plan}
 
-    running = ScriptedBackend(_truth_script(kitchen, mission))
-    options = decisions(kitchen)
+
+def _run_prompts(
+    scenario: Scenario, mission: ScenarioMission, backend: ScriptedBackend, method: str
+) -> bool:
+    """Run the mission without help on ``backend``; whether it succeeded."""
+    options = decisions(scenario)
     parsed = parse(mission.formula)
+    english = to_english(parsed, {n: p.text for n, p in mission.predicates.items()})
     setup = Setup(
-        mission=Mission(build_dfa(parsed), mission.predicates, kitchen.horizon, ""),
+        mission=Mission(build_dfa(parsed), mission.predicates, scenario.horizon, english),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
-        executor=SymbolicExecutor(kitchen),
-        prompter=_builder(kitchen),
-        scorer=running,
+        executor=SymbolicExecutor(scenario),
+        prompter=_builder(scenario),
+        scorer=backend,
         helper=NoHelp(),
         calibration=None,
     )
-    events = list(Run(setup).heracles())
-    assert events[-1].success  # type: ignore[attr-defined]
+    run = Run(setup)
+    events = list(run.heracles() if method == "heracles" else run.whole_mission())
+    return bool(events[-1].success)  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize("method", ["heracles", "knowno"])
+@pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])
+def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
+    kitchen: Scenario, mission_id: str, method: Method
+) -> None:
+    mission = kitchen.mission(mission_id)
+    script = _truth_script if method == "heracles" else _mission_script
+    calibrating = ScriptedBackend(script(kitchen, mission))
+    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen), method=method)
+    assert min(scores) > 0.9  # the script favours every ground-truth decision
+
+    running = ScriptedBackend(script(kitchen, mission))
+    assert _run_prompts(kitchen, mission, running, method)
     assert running.scored_prompts == calibrating.scored_prompts
 
 
-def test_knowno_calibration_uses_the_english_mission_over_t_times_k_steps(
+def test_heracles_calibration_pads_each_subtask_to_t_and_knowno_stops_at_acceptance(
     kitchen: Scenario,
 ) -> None:
     mission = kitchen.mission("coke_before_apple")
+    truth = mission_truth(kitchen, mission)
+    heracles = ground_truth_scores(kitchen, mission, ScriptedBackend({}), _builder(kitchen))
+    assert len(heracles) == kitchen.horizon * len(mission.predicates)
     backend = ScriptedBackend({})
-    scores = ground_truth_scores(kitchen, mission, backend, _builder(kitchen), method="knowno")
-    assert len(scores) == kitchen.horizon * 2
+    knowno = ground_truth_scores(kitchen, mission, backend, _builder(kitchen), method="knowno")
+    assert len(knowno) == sum(step.truth.length or 0 for step in truth.steps) < len(heracles)
     english = to_english(parse(mission.formula), {n: p.text for n, p in mission.predicates.items()})
     assert all(f"Mission: {english}\n" in prompt for prompt in backend.scored_prompts)
 
