@@ -9,8 +9,12 @@ def test_every_difficulty_and_prompt_style_is_measured_over_whole_plans() -> Non
     assert [(r.difficulty, r.method) for r in rows] == [
         (d, m) for d in DIFFICULTIES for m in ("heracles", "knowno")
     ]
+    # The scripted scorer always favours "remain idle": only HERACLEs' padding steps are
+    # right, and the whole-mission plan, sub-tasks back to back, has none.
     for row in rows:
-        assert row.missions == 1 and row.steps % 7 == 0 and 0.0 <= row.top1 <= 1.0
-        # The scripted scorer always favours "remain idle": only the padding steps are right.
-        assert 0.0 < row.top1 < 1.0
+        assert row.missions == 1 and row.steps > 0
+        if row.method == "heracles":
+            assert row.steps % 7 == 0 and 0.0 < row.top1 < 1.0
+        else:
+            assert row.top1 == 0.0
     assert "| hard | whole mission (KnowNo/SayCan) | 1 |" in table(rows, "scripted")
