@@ -134,17 +134,24 @@ class OracleHelp(HelpProvider):
 
 
 class ReplayHelp(HelpProvider):
-    """Answers from a session log's recorded help answers, in the order they were given."""
+    """Answers from a session log's recorded help answers, in the order they were given.
+
+    With ``then``, a request past the last recorded answer goes to that provider: a resumed
+    run replays the answers it logged, then asks for help live.
+    """
 
     name = "replay"
 
-    def __init__(self, answers: Iterable[HelpAnswer]) -> None:
+    def __init__(self, answers: Iterable[HelpAnswer], then: HelpProvider | None = None) -> None:
         self._answers = list(answers)
         self._next = 0
+        self._then = then
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
         """The next recorded answer; it must fit the request (any decision fits an empty set)."""
         if self._next >= len(self._answers):
+            if self._then is not None:
+                return self._then.answer(request)
             raise UserError(
                 "The session log has no more recorded help answers, but the run asked for "
                 f"help again (sub-task {request.subtask}, step {request.k}); the log does not "

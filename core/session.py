@@ -23,7 +23,7 @@ from core.calibration import scenario_digest as digest_of
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
-from core.help import HelpProvider
+from core.help import HelpProvider, NoHelp, OracleHelp
 from core.llm.scorer import DEFAULT_MODE, ScoringBackend
 from core.llm.weights_cache import cache_root
 from core.ltl.ast import atoms
@@ -40,6 +40,8 @@ from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
 
 Planner = Literal["heracles", "knowno", "saycan"]
+WorldKind = Literal["physical", "symbolic"]
+HelpPolicy = Literal["operator", "oracle", "none"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,6 +60,8 @@ class RunConfig:
     seed: int = 0
     use_conformal: bool = True
     """False: no prediction sets at all (the "without help" variants)."""
+    world: WorldKind = "symbolic"
+    """Where decisions are carried out; recorded so a replay rebuilds the same world."""
     extra_header: dict[str, str] = field(default_factory=dict)
 
 
@@ -244,29 +248,64 @@ def _calibration_source(
     }
 
 
-def logged_run(
-    config: RunConfig, setup: Setup, log: Path, calibration: CalibrationFile | None
-) -> Iterator[Event]:
-    """Run the configured planner, appending each event to ``log`` before yielding it."""
-    header = {
+def automatic_helper(
+    policy: HelpPolicy, scenario: Scenario, mission: ScenarioMission, planner: Planner
+) -> HelpProvider | None:
+    """The help provider a policy names, or None for the operator (who needs a front end).
+
+    SayCan never asks, so it gets :class:`NoHelp` whatever the policy.
+    """
+    if policy == "none" or planner == "saycan":
+        return NoHelp()
+    if policy == "oracle":
+        unreachable = SymbolicExecutor(scenario).unreachable
+        return OracleHelp(scenario, dict(mission.predicates), decisions(scenario), unreachable)
+    return None
+
+
+def session_header(
+    config: RunConfig, setup: Setup, calibration: CalibrationFile | None
+) -> dict[str, object]:
+    """The log header: everything a replay needs to rebuild this run without guessing.
+
+    The scenario is embedded whole (with its digest), so a log replays anywhere, also where
+    the scenario file is gone or has changed.
+    """
+    conformal = setup.calibration
+    return {
         "program_version": __version__,
         "scenario": config.scenario.name,
         "scenario_digest": digest_of(config.scenario),
+        "scenario_model": config.scenario.model_dump(mode="json"),
         "mission": config.mission.model_dump(mode="json"),
         "planner": config.planner,
         "alpha": config.alpha,
-        "q_bar": None if setup.calibration is None else setup.calibration.q_bar,
+        "q_bar": None if conformal is None else conformal.q_bar,
+        "nonconformity": None if conformal is None else list(conformal.nonconformity),
         **_calibration_source(config, calibration),
         "model": setup.scorer.model,
         "mode": DEFAULT_MODE.name,
+        "templates": prompt_builder(config).digest,
+        "world": config.world,
         "help": setup.helper.name,
         "seed": config.seed,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
         **config.extra_header,
     }
+
+
+def planned_events(config: RunConfig, setup: Setup) -> Iterator[Event]:
+    """The configured planner's events: Algorithm 1, or a whole-mission baseline."""
     run = Run(setup)
-    events = run.heracles() if config.planner == "heracles" else run.whole_mission()
+    return run.heracles() if config.planner == "heracles" else run.whole_mission()
+
+
+def logged_run(
+    config: RunConfig, setup: Setup, log: Path, calibration: CalibrationFile | None
+) -> Iterator[Event]:
+    """Run the configured planner, appending each event to ``log`` before yielding it."""
+    header = session_header(config, setup, calibration)
     with SessionLogWriter.create(log, header) as writer:
-        for event in events:
+        for event in planned_events(config, setup):
             writer.append(event.to_record())
             yield event

@@ -1,0 +1,177 @@
+"""A session log read back as a recording: the run's configuration and its typed events.
+
+The header says everything the run was made with (the embedded scenario, the mission, the
+planner, the calibration, model, scoring mode, templates, world and help policy), so a
+replay or a resume rebuilds the run from the log alone. Anything missing or inconsistent is
+a :class:`UserError` naming the log and line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, get_args
+
+from pydantic import ValidationError
+
+from core.calibration import scenario_digest
+from core.conformal import Calibration
+from core.errors import UserError
+from core.events import Event, HelpAnswered, MissionEnded, event_from_record
+from core.help import HelpAnswer
+from core.prompt.builder import load_templates
+from core.scenario.model import Mission, Scenario
+from core.session import HelpPolicy, Planner, RunConfig, WorldKind
+from core.session_log import Record, SessionLog
+
+FIRST_EVENT_LINE = 2
+"""Line 1 of a log is its header; event ``i`` (from 0) is on line ``i + 2``."""
+
+_REQUIRED = (
+    "scenario_model",
+    "scenario_digest",
+    "mission",
+    "planner",
+    "alpha",
+    "q_bar",
+    "nonconformity",
+    "model",
+    "mode",
+    "templates",
+    "world",
+    "help",
+    "seed",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Recording:
+    """What a log recorded: the run's configuration, its calibration and its events."""
+
+    path: Path
+    config: RunConfig
+    calibration: Calibration | None
+    """The conformal calibration the run used; None: no prediction sets."""
+    model: str
+    mode: str
+    help_policy: HelpPolicy
+    records: tuple[Record, ...]
+    """The event records as logged, for field-by-field comparison."""
+    events: tuple[Event, ...]
+    truncated_tail: bool
+    """Whether the log's last line was cut (a crash mid-write) and dropped."""
+
+    @property
+    def finished(self) -> bool:
+        """Whether the log reaches the mission's end."""
+        return bool(self.events) and isinstance(self.events[-1], MissionEnded)
+
+    def line(self, index: int) -> int:
+        """The log line of event ``index``."""
+        return index + FIRST_EVENT_LINE
+
+    def help_answers(self) -> tuple[HelpAnswer, ...]:
+        """The recorded help answers, in order."""
+        return tuple(
+            HelpAnswer(e.decision, e.who, e.seconds)
+            for e in self.events
+            if isinstance(e, HelpAnswered)
+        )
+
+
+def recording_of(log: SessionLog) -> Recording:
+    """The recording a session log holds; a log that cannot be rebuilt is a UserError."""
+    header = log.header
+    missing = [key for key in _REQUIRED if key not in header]
+    if missing:
+        raise UserError(
+            f"{log.path}, line 1: the header lacks {', '.join(missing)}; the log was written "
+            "by an older heracles and cannot be replayed or resumed."
+        )
+    scenario = _scenario(log.path, header)
+    try:
+        mission = Mission.model_validate(header["mission"])
+    except ValidationError as error:
+        raise UserError(
+            f"{log.path}, line 1: the recorded mission is not valid ({error})."
+        ) from None
+    templates = load_templates().digest
+    if header["templates"] != templates:
+        raise UserError(
+            f"{log.path}, line 1: the log was made with other prompt templates (digest "
+            f"{str(header['templates'])[:12]}, this heracles has {templates[:12]}), so its "
+            "prompts cannot be rebuilt; replay it with the heracles version that wrote it "
+            f"({header.get('program_version', 'unknown')})."
+        )
+    config = RunConfig(
+        scenario=scenario,
+        mission=mission,
+        planner=_choice(log.path, header, "planner", Planner),
+        alpha=float(header["alpha"]),
+        seed=int(header["seed"]),
+        use_conformal=header["q_bar"] is not None,
+        world=_choice(log.path, header, "world", WorldKind),
+    )
+    return Recording(
+        path=log.path,
+        config=config,
+        calibration=_calibration(header),
+        model=str(header["model"]),
+        mode=str(header["mode"]),
+        help_policy=_choice(log.path, header, "help", HelpPolicy),
+        records=log.events,
+        events=tuple(_events(log)),
+        truncated_tail=log.truncated_tail,
+    )
+
+
+def _scenario(path: Path, header: Record) -> Scenario:
+    """The embedded scenario, checked against its recorded digest."""
+    try:
+        scenario = Scenario.model_validate(header["scenario_model"])
+    except (ValidationError, ValueError) as error:
+        raise UserError(f"{path}, line 1: the embedded scenario is not valid ({error}).") from None
+    if scenario_digest(scenario) != header["scenario_digest"]:
+        raise UserError(
+            f"{path}, line 1: the embedded scenario does not match its recorded digest; the "
+            "header was edited or damaged."
+        )
+    return scenario
+
+
+def _calibration(header: Record) -> Calibration | None:
+    if header["q_bar"] is None:
+        return None
+    return Calibration(
+        alpha=float(header["alpha"]),
+        nonconformity=tuple(float(r) for r in header["nonconformity"]),
+        q_bar=float(header["q_bar"]),
+    )
+
+
+def _choice(path: Path, header: Record, key: str, kind: Any) -> Any:
+    """A header field that must be one of a Literal's values."""
+    allowed = get_args(kind)
+    if header[key] not in allowed:
+        raise UserError(
+            f"{path}, line 1: the header's {key!r} is {header[key]!r}, not one of "
+            f"{', '.join(allowed)}."
+        )
+    return header[key]
+
+
+def _events(log: SessionLog) -> list[Event]:
+    events = []
+    for index, record in enumerate(log.events):
+        try:
+            events.append(event_from_record(record))
+        except UserError as error:
+            raise UserError(
+                f"{log.path}, line {index + FIRST_EVENT_LINE}: {error.message}"
+            ) from None
+        except (TypeError, ValueError) as error:
+            raise UserError(
+                f"{log.path}, line {index + FIRST_EVENT_LINE}: a {record['type']!r} event has a "
+                f"field of the wrong kind ({error})."
+            ) from None
+    return events
