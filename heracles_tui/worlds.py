@@ -7,6 +7,7 @@ from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass
 
 from core.scenario.model import Scenario
+from core.session import WorldKind
 from core.world.executor import Executor, SymbolicExecutor
 from core.world.snapshot import WorldPicture
 
@@ -37,3 +38,8 @@ def physical_world(scenario: Scenario) -> Iterator[OpenWorld]:
 
     with PhysicalWorld(scenario) as world:
         yield OpenWorld(PhysicalExecutor(world), world.picture)
+
+
+def world_opener(kind: WorldKind) -> WorldOpener:
+    """The opener of the world a run (or its log's header) names."""
+    return physical_world if kind == "physical" else symbolic_world

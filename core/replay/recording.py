@@ -19,6 +19,7 @@ from core.conformal import Calibration
 from core.errors import UserError
 from core.events import Event, HelpAnswered, MissionEnded, event_from_record
 from core.help import HelpAnswer
+from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
 from core.scenario.model import Mission, Scenario
 from core.session import HelpPolicy, Planner, RunConfig, WorldKind
@@ -123,6 +124,25 @@ def recording_of(log: SessionLog) -> Recording:
         events=tuple(_events(log)),
         truncated_tail=log.truncated_tail,
     )
+
+
+def model_backend(recording: Recording, model: str | None, server_model: str) -> ScoringBackend:
+    """The back end to re-score a recording with: ``model``, or else the recorded one.
+
+    Without ``model`` the embedded model is meant; a log scored by another model is refused,
+    since its scores would not be repeated. (Imported here: a model back end pulls in torch,
+    which a replay on the recorded scores does without.)
+    """
+    from core.llm.choice import backend_for
+
+    scorer = backend_for(model, server_model=server_model)
+    if model is None and scorer.model != recording.model:
+        raise UserError(
+            f"{recording.path}: the log was scored by {recording.model}, not the embedded "
+            f"{scorer.model}; pass --model with that model's path or server URL (or use "
+            "--recorded, which needs no model)."
+        )
+    return scorer
 
 
 def _scenario(path: Path, header: Record) -> Scenario:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from core.errors import UserError
 from core.events import PromptBuilt, Scored
 from core.llm.score import Score, ScoringMode
 from core.llm.scorer import DEFAULT_MODE, ScoringBackend, ScoringSession
@@ -95,17 +96,20 @@ class RecordedScorer(ScoringBackend):
                 f"{recorded.score.mode!r}."
             )
         s = recorded.score
-        return Score(
-            options=tuple(options),
-            probabilities=s.probabilities,
-            logprobs=s.logprobs,
-            token_counts=(0,) * len(options),
-            mode=s.mode,
-            params=mode.params(),
-            model=s.model,
-            seconds=s.seconds,
-            tokens_forwarded=0,
-        )
+        try:
+            return Score(
+                options=tuple(options),
+                probabilities=s.probabilities,
+                logprobs=s.logprobs,
+                token_counts=(0,) * len(options),
+                mode=s.mode,
+                params=mode.params(),
+                model=s.model,
+                seconds=s.seconds,
+                tokens_forwarded=0,
+            )
+        except ValueError as error:
+            raise UserError(f"{where}: the recorded scores are damaged ({error})") from None
 
     def live_session(self, prompt: str) -> ScoringSession:
         """A live session on ``prompt``, once the recorded scores are used up."""

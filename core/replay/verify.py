@@ -14,7 +14,6 @@ from collections.abc import Generator
 from dataclasses import dataclass, replace
 from typing import Any
 
-from core.errors import UserError
 from core.events import Event
 from core.help import HelpProvider, ReplayHelp
 from core.llm.scorer import ScoringBackend
@@ -91,7 +90,7 @@ def verify(recording: Recording, scorer: ScoringBackend, executor: Executor) -> 
                 checked = index + 1
                 if checked == count:
                     break
-        except (DivergenceError, UserError) as error:
+        except DivergenceError as error:
             divergence = str(error)
         finally:
             events.close()

@@ -20,6 +20,8 @@ from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session_log import default_log_path
 
 if TYPE_CHECKING:
+    from collections.abc import Iterable
+
     from core.events import Event
     from heracles_tui.mission_run import MissionSession
 
@@ -161,26 +163,35 @@ def run(
             "decided on the true map.",
         ),
     ] = WorldKind.physical,
+    resume: Annotated[
+        Path | None,
+        typer.Option(
+            "--resume",
+            help="Continue the killed run in this session log: replay what it recorded, then "
+            "go on live, appending to it. The scenario, mission, planner, calibration, world "
+            "and help policy come from the log; other options are ignored.",
+        ),
+    ] = None,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
     Opens the operator console; with --headless, prints the steps here instead.
     """
-    from core.help import NoHelp, OracleHelp
     from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import (
         RunConfig,
+        automatic_helper,
         build_setup,
         calibration_for,
         logged_run,
         prompt_builder,
         select_mission,
     )
-    from core.world.decisions import decisions
-    from core.world.executor import SymbolicExecutor
-    from heracles_tui.worlds import physical_world, symbolic_world
+    from heracles_tui.worlds import world_opener
 
+    if resume is not None:
+        resume_run(resume, model, server_model, headless)
     loaded = load(scenario)
     chosen = select_mission(loaded, mission, formula)
     log_path = log or default_log_path(loaded.name, chosen.id)
@@ -195,16 +206,11 @@ def run(
         distribution=distribution,
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
+        world=world.value,
     )
-    automatic: HelpProvider | None = None
-    if help_policy is HelpPolicy.oracle:
-        unreachable = SymbolicExecutor(loaded).unreachable
-        predicates = dict(chosen.predicates)
-        automatic = OracleHelp(loaded, predicates, decisions(loaded), unreachable)
-    elif help_policy is HelpPolicy.none or planner is PlannerName.saycan:
-        automatic = NoHelp()
+    automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
-    open_world = physical_world if world is WorldKind.physical else symbolic_world
+    open_world = world_opener(world.value)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
@@ -227,17 +233,53 @@ def run(
     with open_world(loaded) as opened:
         setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
-        for event in logged_run(config, setup, log_path, result):
-            line = describe(event)
-            if line:
-                typer.echo(line)
-        ended = event
-        elapsed = time.perf_counter() - start
+        ended = _print_run(logged_run(config, setup, log_path, result))
+    _summarise(ended, time.perf_counter() - start, log_path)
+
+
+def resume_run(log: Path, model: str | None, server_model: str, headless: bool) -> NoReturn:
+    """Continue the killed run in ``log``: replay what it recorded, then go on live."""
+    from core.errors import UserError
+    from core.replay.recording import model_backend
+    from core.replay.resume import resumable, resume
+    from core.session import automatic_helper
+    from heracles_tui.worlds import world_opener
+
+    if not headless:
+        raise UserError("--resume works with --headless for now; add --headless.")
+    recording = resumable(log)
+    config = recording.config
+    scorer = model_backend(recording, model, server_model)
+    automatic = automatic_helper(
+        recording.help_policy, config.scenario, config.mission, config.planner
+    )
+    typer.echo(f"Loading {scorer.model} ...", err=True)
+    scorer.load()
+    with world_opener(config.world)(config.scenario) as opened:
+        start = time.perf_counter()
+        resumed = resume(recording, scorer, automatic or TerminalOperator(), opened.executor)
+        typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
+        ended = _print_run(item.event for item in resumed)
+    _summarise(ended, time.perf_counter() - start, log)
+
+
+def _print_run(events: Iterable[Event]) -> Event | None:
+    """Print each event a person following the run wants to see; the last event."""
+    last = None
+    for last in events:
+        line = describe(last)
+        if line:
+            typer.echo(line)
+    return last
+
+
+def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
+    """The headless summary line; exit 0 if the mission was accomplished, 1 otherwise."""
     success = bool(getattr(ended, "success", False))
     typer.echo(
         f"{'Mission accomplished' if success else 'Mission failed'}: "
         f"{getattr(ended, 'reason', '')} Steps {getattr(ended, 'steps', 0)}, help requests "
-        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log_path}"
+        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log}"
     )
     raise typer.Exit(0 if success else 1)
 

@@ -1,0 +1,57 @@
+"""``heracles replay LOG --verify | --recorded``: re-run a session log and check every event.
+
+``--verify`` re-scores with the log's model (loaded from disk); ``--recorded`` uses the
+scores the log recorded and needs no model. Either way the run is rebuilt from the log's
+header, with its recorded help answers, in the world it names. Exit status: 0 every event
+matched, 1 the re-run diverged (the first divergence names the log line), 2 bad input.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from heracles_tui.cli.run import ModelOption, ServerModelOption
+
+
+def replay(
+    log: Annotated[Path, typer.Argument(help="A session log (JSON Lines) written by a run.")],
+    verify: Annotated[
+        bool, typer.Option("--verify", help="Re-score with the log's model and compare.")
+    ] = False,
+    recorded: Annotated[
+        bool,
+        typer.Option("--recorded", help="Re-run on the recorded scores (no model) and compare."),
+    ] = False,
+    model: ModelOption = None,
+    server_model: ServerModelOption = "default",
+) -> None:
+    """Re-run a recorded mission from its log and check that every event matches."""
+    from core.errors import UserError
+    from core.replay.recording import model_backend, recording_of
+    from core.replay.scorer import RecordedScorer
+    from core.replay.verify import verify as verify_run
+    from core.session_log import read_session_log
+    from heracles_tui.worlds import world_opener
+
+    if verify == recorded:
+        raise UserError("Pass --verify or --recorded (one of them) to replay a session log.")
+    recording = recording_of(read_session_log(log))
+    if recording.truncated_tail:
+        typer.echo(f"{log}: the last line was cut (a crash mid-write); checking the rest.")
+    if recorded:
+        scorer = RecordedScorer(recording)
+    else:
+        scorer = model_backend(recording, model, server_model)
+        typer.echo(f"Loading {scorer.model} ...", err=True)
+        scorer.load()
+    with world_opener(recording.config.world)(recording.config.scenario) as opened:
+        verdict = verify_run(recording, scorer, opened.executor)
+    how = "on the recorded scores" if recorded else f"with {scorer.model}"
+    if verdict.divergence is not None:
+        typer.echo(f"Diverged after {verdict.checked} matching events {how}: {verdict.divergence}")
+        raise typer.Exit(1)
+    ending = "" if verdict.finished else " The log stops before the mission's end."
+    typer.echo(f"Replay matches: {verdict.checked} events checked {how}.{ending}")
