@@ -1,0 +1,54 @@
+"""Recording runs for the replay and resume tests: a mission run to a session log."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+from core.conformal import Calibration
+from core.help import HelpProvider
+from core.llm.scorer import ScoringBackend
+from core.scenario.model import Scenario
+from core.session import RunConfig, WorldKind, automatic_helper, build_setup, logged_run
+from core.world.executor import Executor, SymbolicExecutor
+
+SCENARIOS = Path(__file__).parents[2] / "scenarios"
+WIDE = Calibration(alpha=0.1, nonconformity=(1.0,), q_bar=1.0)
+"""q_bar = 1: every set is every decision, so the oracle answers at every step."""
+
+
+def record(
+    log: Path,
+    scenario: Scenario,
+    mission: str,
+    scorer: ScoringBackend,
+    *,
+    calibration: Calibration | None = WIDE,
+    helper: HelpProvider | None = None,
+    executor: Executor | None = None,
+    world: WorldKind = "symbolic",
+) -> list[dict[str, Any]]:
+    """Run ``mission`` (the oracle helping) and log it to ``log``; its event records."""
+    config = RunConfig(scenario=scenario, mission=scenario.mission(mission), world=world)
+    oracle = automatic_helper("oracle", scenario, config.mission, "heracles")
+    setup = build_setup(
+        config,
+        scorer,
+        helper or oracle,  # type: ignore[arg-type]
+        None,
+        executor or SymbolicExecutor(scenario),
+    )
+    setup = replace(setup, calibration=calibration)
+    return [event.to_record() for event in logged_run(config, setup, log, None)]
+
+
+def untimed(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Records without their timings, which no re-run repeats."""
+    return [{k: v for k, v in r.items() if k not in ("seconds", "started")} for r in records]
+
+
+def lines(log: Path) -> list[dict[str, Any]]:
+    """Every record of a log, header first."""
+    return [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]

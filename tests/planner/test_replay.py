@@ -1,0 +1,221 @@
+"""Replaying session logs: the header rebuilds the run, and every re-run event is checked."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from core.errors import UserError
+from core.llm.deterministic import DeterministicTestBackend
+from core.llm.scorer import DEFAULT_MODE
+from core.replay.recording import Recording, recording_of
+from core.replay.scorer import DivergenceError, RecordedScorer
+from core.replay.verify import TOLERANCE, verify
+from core.scenario.loader import load
+from core.scenario.model import Scenario
+from core.session_log import read_session_log
+from core.world.executor import SymbolicExecutor
+from core.world.physical import PhysicalWorld
+from core.world.physical_executor import PhysicalExecutor
+from tests.planner.replayed import SCENARIOS, WIDE, lines, record
+from tests.planner.scripted import ScriptedBackend
+
+
+@pytest.fixture(scope="module")
+def city() -> Scenario:
+    return load(SCENARIOS / "city.yaml")
+
+
+@pytest.fixture(scope="module")
+def logged(city: Scenario, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The paper's Example 1, the oracle answering every step (halting the blocked cones)."""
+    log = tmp_path_factory.mktemp("replay") / "example_1.jsonl"
+    record(log, city, "example_1", DeterministicTestBackend())
+    return log
+
+
+def _recording(log: Path) -> Recording:
+    return recording_of(read_session_log(log))
+
+
+def _rewrite(log: Path, out: Path, line: int, **changes: Any) -> Path:
+    """A copy of ``log`` with fields of one record (1-based ``line``) changed."""
+    records = lines(log)
+    records[line - 1] = {**records[line - 1], **changes}
+    out.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
+    return out
+
+
+def _line_of(log: Path, kind: str, nth: int = 0) -> int:
+    """The 1-based line of the ``nth`` record of type ``kind``."""
+    found = [i + 1 for i, r in enumerate(lines(log)) if r["type"] == kind]
+    return found[nth]
+
+
+def test_the_header_rebuilds_the_run(logged: Path, city: Scenario) -> None:
+    recording = _recording(logged)
+    assert recording.config.scenario == city
+    assert recording.config.mission == city.mission("example_1")
+    assert recording.config.planner == "heracles" and recording.config.world == "symbolic"
+    assert recording.calibration == WIDE
+    assert recording.model == "deterministic-test-scorer"
+    assert recording.mode == DEFAULT_MODE.name and recording.help_policy == "oracle"
+    assert recording.finished and len(recording.events) == len(recording.records)
+
+
+def test_recorded_scores_replay_every_event(logged: Path, city: Scenario) -> None:
+    recording = _recording(logged)
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.matches and verdict.finished
+    assert verdict.checked == len(recording.records)
+    kinds = {r["type"] for r in recording.records}
+    assert {"help_answer", "unc", "action", "dfa", "mission_end"} <= kinds
+
+
+def test_rescoring_with_the_same_model_verifies(logged: Path, city: Scenario) -> None:
+    recording = _recording(logged)
+    verdict = verify(recording, DeterministicTestBackend(), SymbolicExecutor(city))
+    assert verdict.matches and verdict.checked == len(recording.records)
+
+
+def test_another_model_diverges_at_the_first_score_naming_line_event_and_field(
+    logged: Path, city: Scenario
+) -> None:
+    recording = _recording(logged)
+    other = DeterministicTestBackend({"go to location A": 2.0})
+    verdict = verify(recording, other, SymbolicExecutor(city))
+    line = _line_of(logged, "scores")
+    assert verdict.checked == line - 2
+    assert verdict.divergence is not None
+    assert f"line {line}: the re-run's 'scores' event differs in 'logprobs[" in verdict.divergence
+
+
+def test_timings_are_ignored_and_numbers_compared_within_the_tolerance(
+    logged: Path, city: Scenario, tmp_path: Path
+) -> None:
+    line = _line_of(logged, "scores")
+    record = lines(logged)[line - 1]
+    nudged = [record["probabilities"][0] + TOLERANCE / 2, *record["probabilities"][1:]]
+    close = _rewrite(logged, tmp_path / "close.jsonl", line, seconds=99.0, probabilities=nudged)
+    assert verify(_recording(close), DeterministicTestBackend(), SymbolicExecutor(city)).matches
+    moved = [record["probabilities"][0] + 10 * TOLERANCE, *record["probabilities"][1:]]
+    far = _rewrite(logged, tmp_path / "far.jsonl", line, probabilities=moved)
+    verdict = verify(_recording(far), DeterministicTestBackend(), SymbolicExecutor(city))
+    assert verdict.divergence is not None and "differs in 'probabilities[0]'" in verdict.divergence
+
+
+def test_an_edited_event_is_the_first_divergence(
+    logged: Path, city: Scenario, tmp_path: Path
+) -> None:
+    line = _line_of(logged, "action", 2)
+    edited = _rewrite(logged, tmp_path / "edited.jsonl", line, perception="It rained.")
+    recording = _recording(edited)
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.checked == line - 2
+    assert verdict.divergence is not None
+    assert f"line {line}: the re-run's 'action' event differs in 'perception'" in verdict.divergence
+
+
+def test_a_recorded_score_for_another_prompt_is_a_divergence(logged: Path) -> None:
+    recording = _recording(logged)
+    scorer = RecordedScorer(recording)
+    session = scorer.open_session("Another prompt altogether.")
+    with pytest.raises(DivergenceError, match=rf"line {_line_of(logged, 'scores')}: .*another"):
+        session.score([" go to location A"])
+
+
+def test_past_the_recorded_scores_there_is_nothing_to_score(logged: Path) -> None:
+    recording = _recording(logged)
+    prompts = [r["prompt"] for r in recording.records if r["type"] == "prompt"]
+    options = next(r["options"] for r in recording.records if r["type"] == "scores")
+    scorer = RecordedScorer(recording)
+    for prompt in prompts:
+        scorer.open_session(prompt).score([" " + o for o in options])
+    with pytest.raises(DivergenceError, match="after the last one the log recorded"):
+        scorer.open_session(prompts[0]).score([" " + o for o in options])
+
+
+def test_a_truncated_log_verifies_its_complete_lines(
+    logged: Path, city: Scenario, tmp_path: Path
+) -> None:
+    cut = tmp_path / "cut.jsonl"
+    data = logged.read_bytes()
+    cut.write_bytes(data[: data.index(b"\n", len(data) // 2) + 30])
+    recording = _recording(cut)
+    assert recording.truncated_tail and not recording.finished
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.matches and verdict.checked == len(recording.records)
+    assert not verdict.finished and verdict.truncated_tail
+
+
+def test_a_log_that_goes_on_after_the_re_run_ended_is_reported(
+    logged: Path, city: Scenario, tmp_path: Path
+) -> None:
+    records = lines(logged)
+    longer = tmp_path / "longer.jsonl"
+    extra = {"type": "dfa", "t": 14, "source": "0", "target": "0", "letter": []}
+    longer.write_text("".join(json.dumps(r) + "\n" for r in [*records, extra]))
+    recording = _recording(longer)
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.divergence is not None
+    assert f"line {len(records) + 1}: the re-run ended" in verdict.divergence
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"scenario_model": None}, "the embedded scenario is not valid"),
+        ({"scenario_digest": "0" * 64}, "does not match its recorded digest"),
+        ({"templates": "f" * 64}, "other prompt templates"),
+        ({"world": "moon"}, "'world' is 'moon', not one of physical, symbolic"),
+        ({"mission": {"id": "x"}}, "the recorded mission is not valid"),
+    ],
+)
+def test_a_damaged_header_is_a_user_error(
+    logged: Path, tmp_path: Path, changes: dict[str, Any], message: str
+) -> None:
+    damaged = _rewrite(logged, tmp_path / "damaged.jsonl", 1, **changes)
+    with pytest.raises(UserError, match=rf"damaged.jsonl, line 1: .*{message}"):
+        _recording(damaged)
+
+
+def test_a_header_from_before_replay_says_so(logged: Path, tmp_path: Path) -> None:
+    records = lines(logged)
+    del records[0]["scenario_model"], records[0]["world"]
+    old = tmp_path / "old.jsonl"
+    old.write_text("".join(json.dumps(r) + "\n" for r in records))
+    with pytest.raises(UserError, match=r"lacks scenario_model, world; .* older heracles"):
+        _recording(old)
+
+
+def test_a_damaged_event_names_its_line(logged: Path, tmp_path: Path) -> None:
+    line = _line_of(logged, "unc")
+    damaged = _rewrite(logged, tmp_path / "damaged.jsonl", line, reason="bored")
+    with pytest.raises(UserError, match=rf"line {line}: a 'unc' event has a field of the wrong"):
+        _recording(damaged)
+
+
+def test_a_physical_world_log_replays_in_a_rebuilt_physical_world(tmp_path: Path) -> None:
+    """pybullet is deterministic: the same decisions drive the robot to the same states."""
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    apple = [["go to the table", "go to the shelf"], ["pick up the apple"], ["go to location A"]]
+    script = {"Deliver the apple to location A": [*apple, ["put down"]]}
+    log = tmp_path / "physical.jsonl"
+    with PhysicalWorld(kitchen) as world:
+        records = record(
+            log,
+            kitchen,
+            "apple_to_A",
+            ScriptedBackend(script),
+            executor=PhysicalExecutor(world),
+            world="physical",
+        )
+    assert records[-1]["success"] and [r["type"] for r in records].count("help_answer") == 7
+    recording = _recording(log)
+    assert recording.config.world == "physical"
+    with PhysicalWorld(kitchen) as world:
+        verdict = verify(recording, RecordedScorer(recording), PhysicalExecutor(world))
+    assert verdict.matches and verdict.checked == len(records)
