@@ -9,7 +9,10 @@ from pathlib import Path
 
 import pytest
 
+from core.events import event_from_record
+from core.replay.verify import compare
 from core.session_log import read_session_log
+from tests.planner.replayed import lines, untimed
 
 HERACLES = [sys.executable, "-c", "from heracles_tui.cli import main; main()"]
 
@@ -49,10 +52,12 @@ def test_calibration_file_records_what_it_was_made_for(calibration: Path) -> Non
     assert 0.0 <= record["q_bar"] <= 1.0
 
 
-def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
-    calibration: Path, tmp_path: Path
-) -> None:
-    log = tmp_path / "run.jsonl"
+@pytest.fixture(scope="module")
+def oracle_run(
+    calibration: Path, tmp_path_factory: pytest.TempPathFactory
+) -> tuple[Path, subprocess.CompletedProcess[str]]:
+    """A headless run with the oracle answering, in the symbolic world: its log and output."""
+    log = tmp_path_factory.mktemp("oracle") / "run.jsonl"
     done = _heracles(
         "run",
         "kitchen",
@@ -70,16 +75,84 @@ def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
         "--log",
         str(log),
     )
+    return log, done
+
+
+def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
+    calibration: Path, oracle_run: tuple[Path, subprocess.CompletedProcess[str]]
+) -> None:
+    log, done = oracle_run
     assert done.returncode in (0, 1), done.stderr
     assert "Traceback" not in done.stderr
     session = read_session_log(log)
     assert session.header["mission"]["id"] == "apple_to_A"
     assert session.header["calibration"] == str(calibration)
+    assert session.header["world"] == "symbolic" and session.header["help"] == "oracle"
     end = session.events[-1]
     assert end["type"] == "mission_end" and end["success"] is (done.returncode == 0)
     assert ("Mission accomplished" if end["success"] else "Mission failed") in done.stdout
     kinds = [e["type"] for e in session.events]
     assert kinds[0] == "subtask" and kinds.count("scores") >= 1
+
+
+def _cut(log: Path, out: Path, keep: int, partial: int = 0) -> Path:
+    """The first ``keep`` lines of ``log``, then ``partial`` bytes of the next one."""
+    kept = log.read_bytes().split(b"\n")
+    out.write_bytes(b"".join(line + b"\n" for line in kept[:keep]) + kept[keep][:partial])
+    return out
+
+
+def test_replay_verify_rescores_with_the_real_model(
+    oracle_run: tuple[Path, subprocess.CompletedProcess[str]], tmp_path: Path
+) -> None:
+    log, _ = oracle_run
+    records = lines(log)
+    second_score = [i for i, r in enumerate(records) if r["type"] == "scores"][1]
+    prefix = _cut(log, tmp_path / "prefix.jsonl", second_score + 1)
+    done = _heracles("replay", str(prefix), "--verify")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f"Replay matches: {second_score} events checked with SmolLM2" in done.stdout
+    assert "stops before the mission's end" in done.stdout
+
+
+def test_replay_recorded_needs_no_model(
+    oracle_run: tuple[Path, subprocess.CompletedProcess[str]],
+) -> None:
+    log, _ = oracle_run
+    script = (
+        "import sys\n"
+        "from heracles_tui.cli import app\n"
+        f"sys.argv = ['heracles', 'replay', {str(log)!r}, '--recorded']\n"
+        "try:\n"
+        "    app()\n"
+        "except SystemExit as end:\n"
+        "    print('exit', end.code, 'torch' in sys.modules)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=120, check=False
+    )
+    events = len(lines(log)) - 1
+    assert f"Replay matches: {events} events checked on the recorded scores." in done.stdout
+    assert "exit 0 False" in done.stdout, done.stderr
+
+
+def test_resume_after_a_kill_ends_as_the_uninterrupted_run(
+    oracle_run: tuple[Path, subprocess.CompletedProcess[str]], tmp_path: Path
+) -> None:
+    log, original = oracle_run
+    records = lines(log)
+    last_prompt = max(i for i, r in enumerate(records) if r["type"] == "prompt")
+    killed = _cut(log, tmp_path / "killed.jsonl", last_prompt, partial=30)
+    done = _heracles("run", "--resume", str(killed), "--headless")
+    assert done.returncode == original.returncode, done.stderr
+    assert f"Replaying the {last_prompt - 1} events" in done.stderr
+    resumed = lines(killed)
+    assert len(resumed) == len(records) and untimed(resumed[:1]) == untimed(records[:1])
+    # The model's numbers may differ in the last bits from one load to the next.
+    for line, (mine, theirs) in enumerate(zip(records[1:], resumed[1:], strict=True), start=2):
+        assert compare(mine, event_from_record(theirs)) is None, f"line {line}"
+    again = _heracles("run", "--resume", str(killed), "--headless")
+    assert again.returncode == 2 and "nothing to resume" in again.stderr
 
 
 def test_a_calibration_for_another_alpha_is_refused(calibration: Path, tmp_path: Path) -> None:
