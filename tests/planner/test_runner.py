@@ -10,10 +10,13 @@ from core.conformal import Calibration
 from core.events import (
     ActionBlocked,
     ActionExecuted,
+    DfaTransition,
     Event,
     HelpAnswered,
+    HelpReason,
     HelpRequested,
     MissionEnded,
+    PromptBuilt,
     SubtaskAssigned,
     UncChanged,
     UncReason,
@@ -206,3 +209,56 @@ def test_whole_mission_baseline_runs_on_the_english_mission(kitchen: Scenario) -
     assert _of(events, SubtaskAssigned) == []
     end = events[-1]
     assert isinstance(end, MissionEnded) and end.success and end.steps == 8
+
+
+def _knowno_mission(kitchen: Scenario) -> tuple[str, dict[str, Predicate], str]:
+    predicates = dict(kitchen.mission("coke_before_apple").predicates)
+    formula = "F pi1 & (!pi1 U pi2)"
+    english = to_english(parse(formula), {n: p.text for n, p in predicates.items()})
+    return formula, predicates, english.rstrip(".")
+
+
+COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+APPLE = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
+
+
+def test_knowno_asks_when_the_set_is_not_one_decision_and_the_dfa_grades_the_plan(
+    kitchen: Scenario,
+) -> None:
+    formula, predicates, english = _knowno_mission(kitchen)
+    torn = [["go to the table", "go to the shelf"]]
+    script = {english: torn + COKE[1:] + APPLE}
+    events = _run(kitchen, formula, predicates, script, whole=True)
+    assert _of(events, SubtaskAssigned) == []
+    prompts = _of(events, PromptBuilt)
+    tasks = [f"Task: {p.text}" for p in predicates.values()]
+    assert all(f"Mission: {english}" in p.prompt for p in prompts)
+    assert not any(task in p.prompt for p in prompts for task in tasks)
+    asked = _of(events, HelpRequested)
+    assert [(e.t, e.reason, len(e.members)) for e in asked] == [(0, HelpReason.AMBIGUOUS, 2)]
+    assert [(e.who, e.decision) for e in _of(events, HelpAnswered)] == [
+        ("oracle", _of(events, ActionExecuted)[0].decision)
+    ]
+    assert _of(events, ActionExecuted)[0].text == "go to the table"
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.help_requests == 1
+    assert end.steps == 8 and _of(events, DfaTransition)[-1].letter == frozenset({"pi1"})
+
+
+def test_knowno_that_breaks_the_order_fails_by_the_dfa(kitchen: Scenario) -> None:
+    formula, predicates, english = _knowno_mission(kitchen)
+    events = _run(kitchen, formula, predicates, {english: APPLE + COKE}, whole=True)
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and not end.success and end.steps == 4
+    assert "made the mission impossible" in end.reason
+
+
+def test_knowno_with_an_empty_set_asks_and_a_halt_ends_the_mission(kitchen: Scenario) -> None:
+    formula, predicates, english = _knowno_mission(kitchen)
+    events = _run(kitchen, formula, predicates, {english: [[]]}, whole=True)
+    assert [(e.reason, e.members) for e in _of(events, HelpRequested)] == [(HelpReason.EMPTY, ())]
+    assert [e.decision for e in _of(events, HelpAnswered)] == [None]
+    assert _of(events, UncChanged) == []
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and not end.success and end.steps == 0
+    assert "halted and cannot go on" in end.reason
