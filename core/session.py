@@ -12,10 +12,12 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Literal
+
+from pydantic import ValidationError
 
 from core import __version__
 from core.calibration import CalibrationFile, Method, Provenance, calibrate_missions
@@ -66,19 +68,27 @@ class RunConfig:
 
 
 def select_mission(
-    scenario: Scenario, mission_id: str | None, formula: str | None
+    scenario: Scenario,
+    mission_id: str | None,
+    formula: str | None,
+    named: Mapping[str, str] | None = None,
 ) -> ScenarioMission:
     """The scenario's mission ``mission_id``, or a formula over the scenario's predicates.
 
     A formula may use the predicates of every mission in the scenario by name, provided
-    they agree; without either, the scenario's first mission is used.
+    they agree; ``named`` maps further names to predicate texts (``--pred NAME=TEXT``), each
+    the text of a scenario predicate, whose goal then judges it (see
+    :func:`predicate_by_text`). Without a formula, the scenario's first mission is used.
     """
     if formula is None:
+        if named:
+            raise UserError("--pred names the predicates of a --formula; pass --formula as well.")
         if mission_id is not None:
             return scenario.mission(mission_id)
         if not scenario.missions:
             raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
         return scenario.missions[0]
+    named = dict(named or {})
     known: dict[str, Predicate] = {}
     clashing: set[str] = set()
     for mission in scenario.missions:
@@ -86,23 +96,74 @@ def select_mission(
             if known.setdefault(name, predicate) != predicate:
                 clashing.add(name)
     used = sorted(atoms(parse(formula)))
-    ambiguous = [a for a in used if a in clashing]
+    unused = sorted(set(named) - set(used))
+    if unused:
+        raise UserError(
+            f"--pred names {', '.join(unused)}, which the formula {formula!r} does not use; "
+            "name only the formula's atoms."
+        )
+    given = {name: predicate_by_text(scenario, text) for name, text in named.items()}
+    ambiguous = [a for a in used if a in clashing and a not in given]
     if ambiguous:
         raise UserError(
             f"The formula uses {', '.join(ambiguous)}, which the missions of scenario "
-            f"{scenario.name!r} define differently; add a mission with this formula to the "
-            "scenario file, or use predicate names that mean one thing."
+            f"{scenario.name!r} define differently; say which you mean with --pred "
+            f"{ambiguous[0]}=TEXT, or add a mission with this formula to the scenario file."
         )
-    missing = [a for a in used if a not in known]
+    missing = [a for a in used if a not in known and a not in given]
     if missing:
         raise UserError(
             f"The formula uses {', '.join(missing)}, which no mission of scenario "
-            f"{scenario.name!r} defines; use the predicates {', '.join(sorted(known))}, or add "
-            "a mission with them to the scenario file."
+            f"{scenario.name!r} defines; use the predicates {', '.join(sorted(known))}, give "
+            f"its text with --pred {missing[0]}=TEXT, or add a mission with them to the "
+            "scenario file."
         )
-    return ScenarioMission(
-        id=mission_id or "cli", formula=formula, predicates={a: known[a] for a in used}
+    try:
+        return ScenarioMission(
+            id=mission_id or "cli",
+            formula=formula,
+            predicates={a: given.get(a) or known[a] for a in used},
+        )
+    except ValidationError as error:
+        names = ", ".join(str(e["loc"][-1]) for e in error.errors())
+        raise UserError(
+            f"{names}: not a predicate name; names are letters, digits and underscores, "
+            "starting with a letter."
+        ) from None
+
+
+def predicate_by_text(scenario: Scenario, text: str) -> Predicate:
+    """The scenario predicate whose text is ``text`` (case, spacing and a final period aside).
+
+    A predicate is judged by its goal in the world, and the world cannot judge free text,
+    so a text must be one of the scenario's; any mission of the scenario may define it.
+    """
+    wanted = _plain(text)
+    found = {
+        p for m in scenario.missions for p in m.predicates.values() if _plain(p.text) == wanted
+    }
+    if len(found) == 1:
+        (predicate,) = found
+        if predicate.goal is not None:
+            return predicate
+    texts = sorted({p.text for m in scenario.missions for p in m.predicates.values()})
+    if not found:
+        raise UserError(
+            f"--pred text {text!r} is not a sub-task of scenario {scenario.name!r}, and the "
+            "world cannot judge free text; use one of: "
+            + "; ".join(texts)
+            + ". For another sub-task, add a mission with a goal for it to the scenario file."
+        )
+    raise UserError(
+        f"--pred text {text!r} names "
+        + ("sub-tasks with different goals" if len(found) > 1 else "a sub-task without a goal")
+        + f" in scenario {scenario.name!r}; give it one goal in the scenario file."
     )
+
+
+def _plain(text: str) -> str:
+    """A text as compared: case-folded, single-spaced, without a final period."""
+    return " ".join(text.split()).rstrip(".").casefold()
 
 
 def method_of(planner: Planner) -> Method:

@@ -135,6 +135,17 @@ def run(
         str | None,
         typer.Option("--formula", help="An LTL-NL formula over the scenario's predicates."),
     ] = None,
+    pred: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--pred",
+            metavar="NAME=TEXT",
+            help="A --formula atom given by its text, e.g. --pred a='Deliver the apple to "
+            "location A' (repeatable). The text must be a sub-task of the scenario (case, "
+            "spacing and a final period aside): its goal judges when it is done, since the "
+            "world cannot judge free text.",
+        ),
+    ] = None,
     alpha: AlphaOption = 0.1,
     calibration: Annotated[
         Path | None,
@@ -193,7 +204,7 @@ def run(
     if resume is not None:
         resume_run(resume, model, server_model, headless)
     loaded = load(scenario)
-    chosen = select_mission(loaded, mission, formula)
+    chosen = select_mission(loaded, mission, formula, named_predicates(pred or []))
     log_path = log or default_log_path(loaded.name, chosen.id)
     config = RunConfig(
         scenario=loaded,
@@ -235,6 +246,24 @@ def run(
         start = time.perf_counter()
         ended = _print_run(logged_run(config, setup, log_path, result))
     _summarise(ended, time.perf_counter() - start, log_path)
+
+
+def named_predicates(given: list[str]) -> dict[str, str]:
+    """``--pred NAME=TEXT`` options as a name-to-text map; a malformed one is a UserError."""
+    from core.errors import UserError
+
+    named: dict[str, str] = {}
+    for item in given:
+        name, sep, text = item.partition("=")
+        if not sep or not name.strip() or not text.strip():
+            raise UserError(
+                f"--pred {item!r}: write NAME=TEXT, e.g. --pred a='Deliver the apple to "
+                "location A'."
+            )
+        if name.strip() in named:
+            raise UserError(f"--pred names {name.strip()} twice; give each name once.")
+        named[name.strip()] = text.strip()
+    return named
 
 
 def resume_run(log: Path, model: str | None, server_model: str, headless: bool) -> NoReturn:

@@ -55,3 +55,30 @@ def test_a_calibration_draw_is_cached_and_serves_any_alpha(
     fresh = ScriptedBackend({})
     calibration_for(stricter, fresh, prompt_builder(stricter), cache=False)
     assert fresh.sessions  # heracles calibrate always scores anew
+
+
+def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    named = {"a": "open the FRIDGE.", "pi1": "Deliver  the apple to location A"}
+    chosen = select_mission(kitchen, None, "F a & F pi1", named)
+    fridge = next(p for m in kitchen.missions for p in m.predicates.values() if "fridge" in p.text)
+    assert chosen.predicates["a"] == fridge and chosen.predicates["a"].goal is not None
+    assert chosen.predicates["pi1"].text == "Deliver the apple to location A"
+
+
+@pytest.mark.parametrize(
+    ("formula", "named", "message"),
+    [
+        ("F a", {"a": "Fly to the moon"}, "not a sub-task of scenario 'kitchen'.*Open the fridge"),
+        ("F a", {"a": "x", "b": "y"}, "--pred names b, which the formula"),
+        (None, {"a": "Open the fridge"}, "pass --formula as well"),
+        ("F a", {}, "which no mission of scenario 'kitchen' defines.*--pred a=TEXT"),
+        ("F pi1", {}, "define differently; say which you mean with --pred pi1=TEXT"),
+    ],
+)
+def test_pred_that_the_world_cannot_judge_is_refused(
+    formula: str | None, named: dict[str, str], message: str
+) -> None:
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    with pytest.raises(UserError, match=message):
+        select_mission(kitchen, None, formula, named)
