@@ -1,9 +1,10 @@
 """The run behind the console: prepare, then drive the runner, posting what happens.
 
 :func:`drive` is the body of the app's worker thread. It loads the model and the
-calibration (posting progress), opens the world, and iterates the logged run, posting each
-event. Before each decision is scored it waits at the :class:`DecisionGate`, so stepping
-really pauses the robot; a help request pauses auto-running.
+calibration (posting progress), opens the world, and iterates the logged run (or a killed
+run resumed from its log), posting each event. Before each decision is scored it waits at
+the :class:`DecisionGate`, so stepping really pauses the robot; a help request pauses
+auto-running. A resumed run's recorded events go by without waiting.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ from textual.message import Message
 from core.events import ActionBlocked, ActionExecuted, HelpRequested, PromptBuilt
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
+from core.replay.recording import Recording
+from core.replay.resume import resume
 from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
@@ -30,10 +33,12 @@ class MissionSession:
     config: RunConfig
     scorer: ScoringBackend
     log: Path
-    """The session log to write; it must not exist yet."""
+    """The session log to write; it must not exist yet (unless the run is resumed)."""
     open_world: WorldOpener = symbolic_world
     helper: HelpProvider | None = None
     """Who answers help requests; None is the operator at this console."""
+    resume: Recording | None = None
+    """A killed run's recording to continue (``log`` is its file); None: a new run."""
 
 
 def drive(
@@ -48,7 +53,7 @@ def drive(
     post(StageChanged(f"Loading {scorer.model}"))
     scorer.load()
     calibration = None
-    if config.use_conformal:
+    if config.use_conformal and session.resume is None:
         total = None if config.calibration is not None else config.calibration_m
         post(StageChanged("Calibrating", 0, total))
 
@@ -60,10 +65,17 @@ def drive(
         calibration = calibration_for(config, scorer, prompt_builder(config), progress)
     post(StageChanged("Opening the world"))
     with session.open_world(config.scenario) as opened:
-        setup = build_setup(config, scorer, helper, calibration, opened.executor)
         if opened.picture is not None:
             post(MapChanged(opened.picture()))
-        conformal = setup.calibration
+        if session.resume is None:
+            setup = build_setup(config, scorer, helper, calibration, opened.executor)
+            conformal = setup.calibration
+            events = logged_run(config, setup, session.log, calibration)
+            replayed = 0
+        else:
+            conformal = session.resume.calibration
+            events = resume(session.resume, scorer, helper, opened.executor)
+            replayed = len(session.resume.records)
         post(
             Prepared(
                 scorer.model,
@@ -71,12 +83,13 @@ def drive(
                 None if conformal is None else conformal.q_bar,
             )
         )
-        events = logged_run(config, setup, session.log, calibration)
         try:
-            for event in events:
+            for index, event in enumerate(events):
                 post(RunEventPosted(event))
                 if opened.picture is not None and isinstance(event, ActionExecuted | ActionBlocked):
                     post(MapChanged(opened.picture()))
+                if index < replayed:
+                    continue  # what the log recorded goes by without stopping
                 if isinstance(event, HelpRequested):
                     gate.pause()
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):

@@ -9,7 +9,6 @@ appending to the same log.
 from __future__ import annotations
 
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 
 from core.errors import UserError
@@ -21,14 +20,6 @@ from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import replay_setup, rerun
 from core.session_log import SessionLogWriter, read_session_log
 from core.world.executor import Executor
-
-
-@dataclass(frozen=True, slots=True)
-class Resumed:
-    """An event of a resumed run, and whether it was replayed from the log or is new."""
-
-    event: Event
-    replayed: bool
 
 
 def resumable(path: Path) -> Recording:
@@ -44,12 +35,13 @@ def resumable(path: Path) -> Recording:
 
 def resume(
     recording: Recording, scorer: ScoringBackend, helper: HelpProvider, executor: Executor
-) -> Iterator[Resumed]:
+) -> Iterator[Event]:
     """Replay the recorded prefix, then run on live, appending each new event to the log.
 
-    ``scorer`` must be the recorded model (it scores what comes after the log) and is loaded
-    by the caller. A prefix that re-runs differently is a :class:`UserError`: the log cannot
-    be continued faithfully.
+    Yields every event of the run, the replayed ones (the first ``len(recording.records)``)
+    included, so a front end can show the whole mission. ``scorer`` must be the recorded
+    model (it scores what comes after the log) and is loaded by the caller. A prefix that
+    re-runs differently is a :class:`UserError`: the log cannot be continued faithfully.
     """
     if scorer.model != recording.model or DEFAULT_MODE.name != recording.mode:
         raise UserError(
@@ -69,7 +61,7 @@ def resume(
             for index, event in events:
                 if index >= count:
                     writer.append(event.to_record())
-                yield Resumed(event, index < count)
+                yield event
     except DivergenceError as error:
         raise UserError(
             f"Cannot resume: re-running the recorded part went another way. {error}"

@@ -268,27 +268,29 @@ def named_predicates(given: list[str]) -> dict[str, str]:
 
 def resume_run(log: Path, model: str | None, server_model: str, headless: bool) -> NoReturn:
     """Continue the killed run in ``log``: replay what it recorded, then go on live."""
-    from core.errors import UserError
     from core.replay.recording import model_backend
     from core.replay.resume import resumable, resume
     from core.session import automatic_helper
     from heracles_tui.worlds import world_opener
 
-    if not headless:
-        raise UserError("--resume works with --headless for now; add --headless.")
     recording = resumable(log)
     config = recording.config
     scorer = model_backend(recording, model, server_model)
     automatic = automatic_helper(
         recording.help_policy, config.scenario, config.mission, config.planner
     )
+    if not headless:
+        from heracles_tui.mission_run import MissionSession
+
+        opener = world_opener(config.world)
+        operate(MissionSession(config, scorer, log, opener, automatic, resume=recording))
     typer.echo(f"Loading {scorer.model} ...", err=True)
     scorer.load()
     with world_opener(config.world)(config.scenario) as opened:
         start = time.perf_counter()
         resumed = resume(recording, scorer, automatic or TerminalOperator(), opened.executor)
         typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
-        ended = _print_run(item.event for item in resumed)
+        ended = _print_run(resumed)
     _summarise(ended, time.perf_counter() - start, log)
 
 

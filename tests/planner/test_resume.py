@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from core.errors import UserError
+from core.events import Event
 from core.llm.deterministic import DeterministicTestBackend
 from core.replay.recording import Recording
 from core.replay.resume import resumable, resume
@@ -41,12 +42,11 @@ def _killed(full: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
     return out
 
 
-def _resume(recording: Recording, city: Scenario) -> list[bool]:
-    """Resume with the live scorer and oracle; whether each event was replayed."""
+def _resume(recording: Recording, city: Scenario) -> list[Event]:
+    """Resume with the live scorer and the oracle; every event of the run."""
     helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
     assert helper is not None
-    items = resume(recording, DeterministicTestBackend(), helper, SymbolicExecutor(city))
-    return [item.replayed for item in items]
+    return list(resume(recording, DeterministicTestBackend(), helper, SymbolicExecutor(city)))
 
 
 def _line(full: Path, kind: str) -> int:
@@ -76,8 +76,8 @@ def test_a_killed_run_resumes_to_the_uninterrupted_result(
     killed = _killed(full, tmp_path / "killed.jsonl", kept, partial)
     recording = resumable(killed)
     assert recording.truncated_tail is (partial > 0)
-    replayed = _resume(recording, city)
-    assert replayed == [True] * (kept - 1) + [False] * (len(replayed) - kept + 1)
+    events = _resume(recording, city)
+    assert len(events) == len(lines(full)) - 1
     assert untimed(lines(killed)) == untimed(lines(full))
 
 

@@ -10,11 +10,17 @@ from pathlib import Path
 
 import pytest
 
+from core.llm.deterministic import DeterministicTestBackend
+from core.replay.resume import resumable
+from core.scenario.loader import load
+from core.session import automatic_helper
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.mission_run import MissionSession
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.status import Phase
+from tests.planner.replayed import SCENARIOS, lines, record, untimed
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
 
 pytestmark = pytest.mark.anyio
@@ -176,3 +182,35 @@ async def test_quitting_while_the_robot_waits_for_help_stops_the_run(tmp_path: P
     kinds = [e["type"] for e in read_session_log(app.session.log).events]
     assert kinds[-1] == "help_requested" and "help_answer" not in kinds
     assert app.error is None
+
+
+async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision(
+    tmp_path: Path,
+) -> None:
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    full = tmp_path / "full.jsonl"
+    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
+    third_action = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][2]
+    killed = tmp_path / "killed.jsonl"
+    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: third_action + 1]))
+    recording = resumable(killed)
+    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
+    app = operator_app(
+        MissionSession(
+            recording.config,
+            DeterministicTestBackend(),
+            killed,
+            helper=oracle,
+            resume=recording,
+        )
+    )
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED and len(app.view.plan) == 3)
+        await pilot.pause(0.3)
+        assert len(app.view.plan) == 3, "the recorded steps went by; the next one waits"
+        for _ in range(100):  # every set is full: auto-running stops at each help request
+            if app.view.end is not None:
+                break
+            await pilot.press("a")
+            await pilot.pause(0.1)
+    assert untimed(lines(killed)) == untimed(lines(full))
