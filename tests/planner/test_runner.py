@@ -262,3 +262,22 @@ def test_knowno_with_an_empty_set_asks_and_a_halt_ends_the_mission(kitchen: Scen
     end = events[-1]
     assert isinstance(end, MissionEnded) and not end.success and end.steps == 0
     assert "halted and cannot go on" in end.reason
+
+
+def test_sigma_unc_drops_halts_but_keeps_blocks_once_a_subtask_completes(city: Scenario) -> None:
+    mission = city.mission("example_1")
+    script = {
+        "Deliver traffic cone 1 to location A": [["go to location C"]],
+        "Deliver traffic cone 2 to location A": [["go to the depot", "go to location D"]],
+        "Deliver traffic cone 3 to location A": CONE_3,
+        "Deliver fire hydrant 1 to location B": HYDRANT_1,
+    }
+    events = _run(city, mission.formula, dict(mission.predicates), script)
+    assert [(e.atom, e.reason, e.added) for e in _of(events, UncChanged)] == [
+        ("pi1", UncReason.BLOCKED, True),
+        ("pi2", UncReason.HALT, True),
+        ("pi2", UncReason.HALT, False),
+    ]
+    assert [e.next for e in _of(events, SubtaskAssigned)] == ["pi1", "pi2", "pi3", "pi4"]
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success
