@@ -11,7 +11,14 @@ from core.conformal import Calibration
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.scenario.model import Scenario
-from core.session import RunConfig, WorldKind, automatic_helper, build_setup, logged_run
+from core.session import (
+    Planner,
+    RunConfig,
+    WorldKind,
+    automatic_helper,
+    build_setup,
+    logged_run,
+)
 from core.world.executor import Executor, SymbolicExecutor
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -29,18 +36,16 @@ def record(
     helper: HelpProvider | None = None,
     executor: Executor | None = None,
     world: WorldKind = "symbolic",
+    planner: Planner = "heracles",
 ) -> list[dict[str, Any]]:
     """Run ``mission`` (the oracle helping) and log it to ``log``; its event records."""
-    config = RunConfig(scenario=scenario, mission=scenario.mission(mission), world=world)
-    oracle = automatic_helper("oracle", scenario, config.mission, "heracles")
-    setup = build_setup(
-        config,
-        scorer,
-        helper or oracle,  # type: ignore[arg-type]
-        None,
-        executor or SymbolicExecutor(scenario),
+    config = RunConfig(
+        scenario=scenario, mission=scenario.mission(mission), world=world, planner=planner
     )
-    setup = replace(setup, calibration=calibration)
+    helper = helper or automatic_helper("oracle", scenario, config.mission, planner)
+    assert helper is not None
+    executor = executor or SymbolicExecutor(scenario)
+    setup = replace(build_setup(config, scorer, helper, None, executor), calibration=calibration)
     return [event.to_record() for event in logged_run(config, setup, log, None)]
 
 

@@ -16,6 +16,7 @@ from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.session import Planner
 from core.session_log import read_session_log
 from core.world.executor import SymbolicExecutor
 from core.world.physical import PhysicalWorld
@@ -73,6 +74,22 @@ def test_recorded_scores_replay_every_event(logged: Path, city: Scenario) -> Non
     assert verdict.checked == len(recording.records)
     kinds = {r["type"] for r in recording.records}
     assert {"help_answer", "unc", "action", "dfa", "mission_end"} <= kinds
+
+
+@pytest.mark.parametrize("planner", ["knowno", "saycan"])
+def test_whole_mission_baselines_replay_too(
+    city: Scenario, tmp_path: Path, planner: Planner
+) -> None:
+    log = tmp_path / f"{planner}.jsonl"
+    calibration = WIDE if planner == "knowno" else None
+    scorer = DeterministicTestBackend()
+    records = record(log, city, "cone_4_to_A", scorer, calibration=calibration, planner=planner)
+    assert ("help_answer" in {r["type"] for r in records}) is (planner == "knowno")
+    recording = _recording(log)
+    assert recording.config.planner == planner
+    for scorer in (RecordedScorer(recording), DeterministicTestBackend()):
+        verdict = verify(recording, scorer, SymbolicExecutor(city))
+        assert verdict.matches and verdict.checked == len(records)
 
 
 def test_rescoring_with_the_same_model_verifies(logged: Path, city: Scenario) -> None:
