@@ -25,19 +25,6 @@ from tests.planner.replayed import SCENARIOS, WIDE, lines, record
 from tests.planner.scripted import ScriptedBackend
 
 
-@pytest.fixture(scope="module")
-def city() -> Scenario:
-    return load(SCENARIOS / "city.yaml")
-
-
-@pytest.fixture(scope="module")
-def logged(city: Scenario, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The paper's Example 1, the oracle answering every step (halting the blocked cones)."""
-    log = tmp_path_factory.mktemp("replay") / "example_1.jsonl"
-    record(log, city, "example_1", DeterministicTestBackend())
-    return log
-
-
 def _recording(log: Path) -> Recording:
     return recording_of(read_session_log(log))
 
@@ -56,8 +43,8 @@ def _line_of(log: Path, kind: str, nth: int = 0) -> int:
     return found[nth]
 
 
-def test_the_header_rebuilds_the_run(logged: Path, city: Scenario) -> None:
-    recording = _recording(logged)
+def test_the_header_rebuilds_the_run(example_1_log: Path, city: Scenario) -> None:
+    recording = _recording(example_1_log)
     assert recording.config.scenario == city
     assert recording.config.mission == city.mission("example_1")
     assert recording.config.planner == "heracles" and recording.config.world == "symbolic"
@@ -67,8 +54,8 @@ def test_the_header_rebuilds_the_run(logged: Path, city: Scenario) -> None:
     assert recording.finished and len(recording.events) == len(recording.records)
 
 
-def test_recorded_scores_replay_every_event(logged: Path, city: Scenario) -> None:
-    recording = _recording(logged)
+def test_recorded_scores_replay_every_event(example_1_log: Path, city: Scenario) -> None:
+    recording = _recording(example_1_log)
     verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
     assert verdict.matches and verdict.finished
     assert verdict.checked == len(recording.records)
@@ -92,43 +79,45 @@ def test_whole_mission_baselines_replay_too(
         assert verdict.matches and verdict.checked == len(records)
 
 
-def test_rescoring_with_the_same_model_verifies(logged: Path, city: Scenario) -> None:
-    recording = _recording(logged)
+def test_rescoring_with_the_same_model_verifies(example_1_log: Path, city: Scenario) -> None:
+    recording = _recording(example_1_log)
     verdict = verify(recording, DeterministicTestBackend(), SymbolicExecutor(city))
     assert verdict.matches and verdict.checked == len(recording.records)
 
 
 def test_another_model_diverges_at_the_first_score_naming_line_event_and_field(
-    logged: Path, city: Scenario
+    example_1_log: Path, city: Scenario
 ) -> None:
-    recording = _recording(logged)
+    recording = _recording(example_1_log)
     other = DeterministicTestBackend({"go to location A": 2.0})
     verdict = verify(recording, other, SymbolicExecutor(city))
-    line = _line_of(logged, "scores")
+    line = _line_of(example_1_log, "scores")
     assert verdict.checked == line - 2
     assert verdict.divergence is not None
     assert f"line {line}: the re-run's 'scores' event differs in 'logprobs[" in verdict.divergence
 
 
 def test_timings_are_ignored_and_numbers_compared_within_the_tolerance(
-    logged: Path, city: Scenario, tmp_path: Path
+    example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    line = _line_of(logged, "scores")
-    record = lines(logged)[line - 1]
+    line = _line_of(example_1_log, "scores")
+    record = lines(example_1_log)[line - 1]
     nudged = [record["probabilities"][0] + TOLERANCE / 2, *record["probabilities"][1:]]
-    close = _rewrite(logged, tmp_path / "close.jsonl", line, seconds=99.0, probabilities=nudged)
+    close = _rewrite(
+        example_1_log, tmp_path / "close.jsonl", line, seconds=99.0, probabilities=nudged
+    )
     assert verify(_recording(close), DeterministicTestBackend(), SymbolicExecutor(city)).matches
     moved = [record["probabilities"][0] + 10 * TOLERANCE, *record["probabilities"][1:]]
-    far = _rewrite(logged, tmp_path / "far.jsonl", line, probabilities=moved)
+    far = _rewrite(example_1_log, tmp_path / "far.jsonl", line, probabilities=moved)
     verdict = verify(_recording(far), DeterministicTestBackend(), SymbolicExecutor(city))
     assert verdict.divergence is not None and "differs in 'probabilities[0]'" in verdict.divergence
 
 
 def test_an_edited_event_is_the_first_divergence(
-    logged: Path, city: Scenario, tmp_path: Path
+    example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    line = _line_of(logged, "action", 2)
-    edited = _rewrite(logged, tmp_path / "edited.jsonl", line, perception="It rained.")
+    line = _line_of(example_1_log, "action", 2)
+    edited = _rewrite(example_1_log, tmp_path / "edited.jsonl", line, perception="It rained.")
     recording = _recording(edited)
     verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
     assert verdict.checked == line - 2
@@ -136,16 +125,18 @@ def test_an_edited_event_is_the_first_divergence(
     assert f"line {line}: the re-run's 'action' event differs in 'perception'" in verdict.divergence
 
 
-def test_a_recorded_score_for_another_prompt_is_a_divergence(logged: Path) -> None:
-    recording = _recording(logged)
+def test_a_recorded_score_for_another_prompt_is_a_divergence(example_1_log: Path) -> None:
+    recording = _recording(example_1_log)
     scorer = RecordedScorer(recording)
     session = scorer.open_session("Another prompt altogether.")
-    with pytest.raises(DivergenceError, match=rf"line {_line_of(logged, 'scores')}: .*another"):
+    with pytest.raises(
+        DivergenceError, match=rf"line {_line_of(example_1_log, 'scores')}: .*another"
+    ):
         session.score([" go to location A"])
 
 
-def test_past_the_recorded_scores_there_is_nothing_to_score(logged: Path) -> None:
-    recording = _recording(logged)
+def test_past_the_recorded_scores_there_is_nothing_to_score(example_1_log: Path) -> None:
+    recording = _recording(example_1_log)
     prompts = [r["prompt"] for r in recording.records if r["type"] == "prompt"]
     options = next(r["options"] for r in recording.records if r["type"] == "scores")
     scorer = RecordedScorer(recording)
@@ -156,10 +147,10 @@ def test_past_the_recorded_scores_there_is_nothing_to_score(logged: Path) -> Non
 
 
 def test_a_truncated_log_verifies_its_complete_lines(
-    logged: Path, city: Scenario, tmp_path: Path
+    example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
     cut = tmp_path / "cut.jsonl"
-    data = logged.read_bytes()
+    data = example_1_log.read_bytes()
     cut.write_bytes(data[: data.index(b"\n", len(data) // 2) + 30])
     recording = _recording(cut)
     assert recording.truncated_tail and not recording.finished
@@ -169,9 +160,9 @@ def test_a_truncated_log_verifies_its_complete_lines(
 
 
 def test_a_log_that_goes_on_after_the_re_run_ended_is_reported(
-    logged: Path, city: Scenario, tmp_path: Path
+    example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    records = lines(logged)
+    records = lines(example_1_log)
     longer = tmp_path / "longer.jsonl"
     extra = {"type": "dfa", "t": 14, "source": "0", "target": "0", "letter": []}
     longer.write_text("".join(json.dumps(r) + "\n" for r in [*records, extra]))
@@ -192,15 +183,15 @@ def test_a_log_that_goes_on_after_the_re_run_ended_is_reported(
     ],
 )
 def test_a_damaged_header_is_a_user_error(
-    logged: Path, tmp_path: Path, changes: dict[str, Any], message: str
+    example_1_log: Path, tmp_path: Path, changes: dict[str, Any], message: str
 ) -> None:
-    damaged = _rewrite(logged, tmp_path / "damaged.jsonl", 1, **changes)
+    damaged = _rewrite(example_1_log, tmp_path / "damaged.jsonl", 1, **changes)
     with pytest.raises(UserError, match=rf"damaged.jsonl, line 1: .*{message}"):
         _recording(damaged)
 
 
-def test_a_header_from_before_replay_says_so(logged: Path, tmp_path: Path) -> None:
-    records = lines(logged)
+def test_a_header_from_before_replay_says_so(example_1_log: Path, tmp_path: Path) -> None:
+    records = lines(example_1_log)
     del records[0]["scenario_model"], records[0]["world"]
     old = tmp_path / "old.jsonl"
     old.write_text("".join(json.dumps(r) + "\n" for r in records))
@@ -208,9 +199,9 @@ def test_a_header_from_before_replay_says_so(logged: Path, tmp_path: Path) -> No
         _recording(old)
 
 
-def test_a_damaged_event_names_its_line(logged: Path, tmp_path: Path) -> None:
-    line = _line_of(logged, "unc")
-    damaged = _rewrite(logged, tmp_path / "damaged.jsonl", line, reason="bored")
+def test_a_damaged_event_names_its_line(example_1_log: Path, tmp_path: Path) -> None:
+    line = _line_of(example_1_log, "unc")
+    damaged = _rewrite(example_1_log, tmp_path / "damaged.jsonl", line, reason="bored")
     with pytest.raises(UserError, match=rf"line {line}: a 'unc' event has a field of the wrong"):
         _recording(damaged)
 

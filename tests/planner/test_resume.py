@@ -11,31 +11,17 @@ from core.events import Event
 from core.llm.deterministic import DeterministicTestBackend
 from core.replay.recording import Recording
 from core.replay.resume import resumable, resume
-from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.session import automatic_helper
 from core.world.executor import SymbolicExecutor
-from tests.planner.replayed import SCENARIOS, lines, record, untimed
+from tests.planner.replayed import lines, untimed
 from tests.planner.scripted import ScriptedBackend
 
 
-@pytest.fixture(scope="module")
-def city() -> Scenario:
-    return load(SCENARIOS / "city.yaml")
-
-
-@pytest.fixture(scope="module")
-def full(city: Scenario, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Example 1 run to its end without interruption."""
-    log = tmp_path_factory.mktemp("resume") / "full.jsonl"
-    record(log, city, "example_1", DeterministicTestBackend())
-    return log
-
-
-def _killed(full: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
+def _killed(log: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
     """The log as a kill would leave it: ``lines_kept`` lines, then ``partial`` bytes of the
     next one (a write cut short)."""
-    kept = full.read_bytes().split(b"\n")
+    kept = log.read_bytes().split(b"\n")
     out.write_bytes(
         b"".join(line + b"\n" for line in kept[:lines_kept]) + kept[lines_kept][:partial]
     )
@@ -49,8 +35,8 @@ def _resume(recording: Recording, city: Scenario) -> list[Event]:
     return list(resume(recording, DeterministicTestBackend(), helper, SymbolicExecutor(city)))
 
 
-def _line(full: Path, kind: str) -> int:
-    return next(i + 1 for i, r in enumerate(lines(full)) if r["type"] == kind)
+def _line(log: Path, kind: str) -> int:
+    return next(i + 1 for i, r in enumerate(lines(log)) if r["type"] == kind)
 
 
 @pytest.mark.parametrize(
@@ -67,27 +53,29 @@ def _line(full: Path, kind: str) -> int:
     ],
 )
 def test_a_killed_run_resumes_to_the_uninterrupted_result(
-    full: Path, city: Scenario, tmp_path: Path, where: str, partial: int
+    example_1_log: Path, city: Scenario, tmp_path: Path, where: str, partial: int
 ) -> None:
     """Killed while writing the first record of each kind (some half-written), resumed, the
     log ends as the uninterrupted run's, with the events already logged replayed, not
     rewritten."""
-    kept = _line(full, where) - 1
-    killed = _killed(full, tmp_path / "killed.jsonl", kept, partial)
+    kept = _line(example_1_log, where) - 1
+    killed = _killed(example_1_log, tmp_path / "killed.jsonl", kept, partial)
     recording = resumable(killed)
     assert recording.truncated_tail is (partial > 0)
     events = _resume(recording, city)
-    assert len(events) == len(lines(full)) - 1
-    assert untimed(lines(killed)) == untimed(lines(full))
+    assert len(events) == len(lines(example_1_log)) - 1
+    assert untimed(lines(killed)) == untimed(lines(example_1_log))
 
 
-def test_a_finished_log_is_not_resumed(full: Path) -> None:
+def test_a_finished_log_is_not_resumed(example_1_log: Path) -> None:
     with pytest.raises(UserError, match=r"already ended .* nothing to resume"):
-        resumable(full)
+        resumable(example_1_log)
 
 
-def test_another_model_cannot_continue_the_run(full: Path, city: Scenario, tmp_path: Path) -> None:
-    recording = resumable(_killed(full, tmp_path / "killed.jsonl", 10))
+def test_another_model_cannot_continue_the_run(
+    example_1_log: Path, city: Scenario, tmp_path: Path
+) -> None:
+    recording = resumable(_killed(example_1_log, tmp_path / "killed.jsonl", 10))
     helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
     assert helper is not None
     other = ScriptedBackend({})
@@ -96,11 +84,11 @@ def test_another_model_cannot_continue_the_run(full: Path, city: Scenario, tmp_p
 
 
 def test_a_prefix_that_re_runs_differently_is_refused(
-    full: Path, city: Scenario, tmp_path: Path
+    example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    killed = _killed(full, tmp_path / "killed.jsonl", _line(full, "action") + 1)
+    killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "action") + 1)
     text = killed.read_text().splitlines()
-    action = _line(full, "action")
+    action = _line(example_1_log, "action")
     text[action - 1] = text[action - 1].replace('"perception": "', '"perception": "Edited. ')
     killed.write_text("\n".join(text) + "\n")
     before = killed.read_bytes()
