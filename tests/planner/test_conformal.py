@@ -5,12 +5,14 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from core.calibration import CalibrationFile
 from core.conformal import (
     calibrate,
     prediction_set,
@@ -134,3 +136,25 @@ def test_coverage_holds_when_test_missions_repeat_calibration_missions() -> None
 
     trials = 4000
     assert _coverage(sequence, 20, 0.1, trials, seed=2) >= _lower_bound(0.9, trials)
+
+
+RECORDED = Path(__file__).parent / "fixtures" / "kitchen-paper-20.json"
+"""The embedded model's ground-truth scores along 20 kitchen missions drawn from D = paper,
+made by: heracles calibrate kitchen --distribution paper --m 20 --seed 0 --alpha 0.1
+--out tests/planner/fixtures/kitchen-paper-20.json"""
+
+
+@pytest.mark.parametrize("alpha", [0.1, 0.2, 0.3])
+def test_coverage_on_recorded_real_model_scores_reaches_one_minus_alpha(alpha: float) -> None:
+    """Calibration and test missions are drawn from the 20 recorded ones (the empirical
+    distribution of a real draw from D, repeats and ties included)."""
+    recorded = CalibrationFile.read(RECORDED)
+    assert recorded.provenance.model.startswith("SmolLM2") and len(recorded.scores) == 20
+    sequences = [list(s) for s in recorded.scores]
+    assert len({min(s) for s in sequences}) > 10, "real scores, not a constant"
+
+    def sequence(rng: random.Random) -> list[float]:
+        return rng.choice(sequences)
+
+    trials = 4000
+    assert _coverage(sequence, 10, alpha, trials, seed=3) >= _lower_bound(1 - alpha, trials)
