@@ -107,11 +107,11 @@ def test_replay_verify_rescores_with_the_real_model(
 ) -> None:
     log, _ = oracle_run
     records = lines(log)
-    second_score = [i for i, r in enumerate(records) if r["type"] == "scores"][1]
-    prefix = _cut(log, tmp_path / "prefix.jsonl", second_score + 1)
+    first_score = next(i for i, r in enumerate(records) if r["type"] == "scores")
+    prefix = _cut(log, tmp_path / "prefix.jsonl", first_score + 1)
     done = _heracles("replay", str(prefix), "--verify")
     assert done.returncode == 0, done.stdout + done.stderr
-    assert f"Replay matches: {second_score} events checked with SmolLM2" in done.stdout
+    assert f"Replay matches: {first_score} events checked with SmolLM2" in done.stdout
     assert "stops before the mission's end" in done.stdout
 
 
