@@ -1,0 +1,69 @@
+"""heracles replay in-process on recorded logs: the summary, the exit status, bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from core.errors import UserError
+from heracles_tui.cli import app
+from tests.planner.replayed import lines
+
+runner = CliRunner()
+
+
+def _replay(*args: str) -> tuple[int, str, BaseException | None]:
+    result = runner.invoke(app, ["replay", *args])
+    return result.exit_code, result.output, result.exception
+
+
+def test_a_recorded_replay_prints_a_summary_and_exits_0(example_1_log: Path) -> None:
+    code, output, _ = _replay(str(example_1_log), "--recorded")
+    assert code == 0
+    assert f"Replay matches: {len(lines(example_1_log)) - 1} events checked" in output
+
+
+def test_a_divergence_exits_1_naming_the_line(example_1_log: Path, tmp_path: Path) -> None:
+    records = lines(example_1_log)
+    at = next(i for i, r in enumerate(records) if r["type"] == "action")
+    records[at]["perception"] = "Something else."
+    edited = tmp_path / "edited.jsonl"
+    edited.write_text("".join(json.dumps(r) + "\n" for r in records))
+    code, output, _ = _replay(str(edited), "--recorded")
+    assert code == 1
+    assert f"Diverged after {at - 1} matching events" in output
+    assert f"line {at + 1}: the re-run's 'action' event differs in 'perception'" in output
+
+
+def test_a_cut_last_line_is_reported_and_the_rest_checked(
+    example_1_log: Path, tmp_path: Path
+) -> None:
+    cut = tmp_path / "cut.jsonl"
+    cut.write_bytes(example_1_log.read_bytes()[:-9])
+    code, output, _ = _replay(str(cut), "--recorded")
+    assert code == 0 and "the last line was cut" in output
+    assert "stops before the mission's end" in output
+
+
+@pytest.mark.parametrize("flags", [[], ["--verify", "--recorded"]])
+def test_one_of_the_flags_is_needed(example_1_log: Path, flags: list[str]) -> None:
+    _, _, error = _replay(str(example_1_log), *flags)
+    assert isinstance(error, UserError) and "Pass --verify or --recorded" in str(error)
+
+
+def test_a_corrupt_middle_line_is_an_error_naming_it(example_1_log: Path, tmp_path: Path) -> None:
+    text = example_1_log.read_text().splitlines()
+    text[4] = text[4][: len(text[4]) // 2]
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text("\n".join(text) + "\n")
+    _, _, error = _replay(str(broken), "--recorded")
+    assert isinstance(error, UserError) and "broken.jsonl, line 5: not a JSON object" in str(error)
+
+
+def test_verify_refuses_a_log_of_another_model_without_model(example_1_log: Path) -> None:
+    _, _, error = _replay(str(example_1_log), "--verify")
+    assert isinstance(error, UserError)
+    assert "scored by deterministic-test-scorer" in str(error) and "--model" in str(error)
