@@ -1,0 +1,97 @@
+"""Resuming a killed run from its log ends where the uninterrupted run ends."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from core.errors import UserError
+from core.events import Event
+from core.llm.deterministic import DeterministicTestBackend
+from core.replay.recording import Recording
+from core.replay.resume import resumable, resume
+from core.scenario.model import Scenario
+from core.session import automatic_helper
+from core.world.executor import SymbolicExecutor
+from tests.planner.replayed import lines, untimed
+from tests.planner.scripted import ScriptedBackend
+
+
+def _killed(log: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
+    """The log as a kill would leave it: ``lines_kept`` lines, then ``partial`` bytes of the
+    next one (a write cut short)."""
+    kept = log.read_bytes().split(b"\n")
+    out.write_bytes(
+        b"".join(line + b"\n" for line in kept[:lines_kept]) + kept[lines_kept][:partial]
+    )
+    return out
+
+
+def _resume(recording: Recording, city: Scenario) -> list[Event]:
+    """Resume with the live scorer and the oracle; every event of the run."""
+    helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
+    assert helper is not None
+    return list(resume(recording, DeterministicTestBackend(), helper, SymbolicExecutor(city)))
+
+
+def _line(log: Path, kind: str) -> int:
+    return next(i + 1 for i, r in enumerate(lines(log)) if r["type"] == kind)
+
+
+@pytest.mark.parametrize(
+    ("where", "partial"),
+    [
+        ("subtask", 0),
+        ("subtask", 17),
+        ("help_requested", 0),
+        ("help_answer", 25),
+        ("unc", 0),
+        ("action", 40),
+        ("mission_end", 0),
+        ("mission_end", 30),
+    ],
+)
+def test_a_killed_run_resumes_to_the_uninterrupted_result(
+    example_1_log: Path, city: Scenario, tmp_path: Path, where: str, partial: int
+) -> None:
+    """Killed while writing the first record of each kind (some half-written), resumed, the
+    log ends as the uninterrupted run's, with the events already logged replayed, not
+    rewritten."""
+    kept = _line(example_1_log, where) - 1
+    killed = _killed(example_1_log, tmp_path / "killed.jsonl", kept, partial)
+    recording = resumable(killed)
+    assert recording.truncated_tail is (partial > 0)
+    events = _resume(recording, city)
+    assert len(events) == len(lines(example_1_log)) - 1
+    assert untimed(lines(killed)) == untimed(lines(example_1_log))
+
+
+def test_a_finished_log_is_not_resumed(example_1_log: Path) -> None:
+    with pytest.raises(UserError, match=r"already ended .* nothing to resume"):
+        resumable(example_1_log)
+
+
+def test_another_model_cannot_continue_the_run(
+    example_1_log: Path, city: Scenario, tmp_path: Path
+) -> None:
+    recording = resumable(_killed(example_1_log, tmp_path / "killed.jsonl", 10))
+    helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
+    assert helper is not None
+    other = ScriptedBackend({})
+    with pytest.raises(UserError, match="made with deterministic-test-scorer"):
+        list(resume(recording, other, helper, SymbolicExecutor(city)))
+
+
+def test_a_prefix_that_re_runs_differently_is_refused(
+    example_1_log: Path, city: Scenario, tmp_path: Path
+) -> None:
+    killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "action") + 1)
+    text = killed.read_text().splitlines()
+    action = _line(example_1_log, "action")
+    text[action - 1] = text[action - 1].replace('"perception": "', '"perception": "Edited. ')
+    killed.write_text("\n".join(text) + "\n")
+    before = killed.read_bytes()
+    with pytest.raises(UserError, match=rf"Cannot resume: .*line {action}: .*'perception'"):
+        _resume(resumable(killed), city)
+    assert killed.read_bytes() == before, "a refused resume appends nothing"
