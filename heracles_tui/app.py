@@ -1,10 +1,10 @@
-"""The operator console: one screen over a mission run, and the keys to drive it.
+"""The operator console over a live mission run, and the keys to drive it.
 
-The app owns the state (the folded :class:`RunView`, the status, the mission info) and hands
-it to the panels; the run lives in a thread worker that posts messages back. Between
-decisions the worker waits at a :class:`DecisionGate` the keys open: ``space``/``s`` one
-decision, ``a`` until the next help request, ``p`` pause. Help requests become a
-:class:`HelpScreen` whose answer goes back to the worker.
+The run lives in a thread worker that posts messages back; the screen itself is the shared
+:class:`ConsoleApp`. Between decisions the worker waits at a :class:`DecisionGate` the keys
+open: ``space``/``s`` one decision, ``a`` until the next help request, ``p`` pause. Help
+requests become a :class:`HelpScreen` whose answer goes back to the worker; an answer while
+auto-running lets the run go on.
 """
 
 from __future__ import annotations
@@ -14,12 +14,9 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import ClassVar
 
+from rich.text import Text
 from textual import work
-from textual.app import App, ComposeResult
 from textual.binding import Binding, BindingType
-from textual.containers import Horizontal, Vertical, VerticalScroll
-from textual.reactive import reactive
-from textual.widgets import Footer, RichLog
 from textual.worker import Worker, WorkerState
 
 from core.errors import UserError
@@ -30,11 +27,9 @@ from core.events import (
     HelpRequested,
     MissionEnded,
     PromptBuilt,
-    Scored,
 )
-from core.ltl.dfa import build_dfa
-from core.ltl.parser import parse
-from heracles_tui.event_text import log_line
+from heracles_tui.console_app import ConsoleApp
+from heracles_tui.event_text import in_event_log, log_line
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import (
     HelpNeeded,
@@ -45,25 +40,18 @@ from heracles_tui.messages import (
 )
 from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.operator import TuiOperator
-from heracles_tui.run_view import RunView, apply
+from heracles_tui.run_view import apply
 from heracles_tui.screens.help import HelpScreen
-from heracles_tui.screens.keys import KeysScreen
-from heracles_tui.screens.quit import QuitScreen
-from heracles_tui.widgets.decisions import DecisionsPanel
-from heracles_tui.widgets.dfa import DfaPanel
-from heracles_tui.widgets.mission import MissionInfo, MissionPanel
+from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.plan import PlanPanel
-from heracles_tui.widgets.status import Phase, Status, StatusLine
-from heracles_tui.widgets.subtask import SubtaskPanel
+from heracles_tui.widgets.status import Phase, Status, timings_text
 
 PAUSED_HINT = "space: step, a: run"
 
 
-class OperatorApp(App[None]):
+class OperatorApp(ConsoleApp):
     """Operate one mission: watch the planner, answer its help requests."""
 
-    CSS_PATH = "operator.tcss"
     TITLE = "HERACLEs operator console"
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("space,s", "step", "step", key_display="space"),
@@ -72,74 +60,43 @@ class OperatorApp(App[None]):
         Binding("question_mark", "keys", "keys", key_display="?"),
         Binding("q", "quit_console", "quit"),
     ]
-
-    view: reactive[RunView] = reactive(RunView(dfa_state=""), init=False)
-    """The run as folded from its events so far."""
-    status: reactive[Status] = reactive(Status(Phase.LOADING, "Starting ..."), init=False)
-    """What the run is doing now."""
-    info: reactive[MissionInfo | None] = reactive(None, init=False)
-    """The mission and its conformal settings."""
+    KEYS = (
+        ("space, s", "step: let one decision through, then pause"),
+        ("a", "auto-run until the robot next asks for help"),
+        ("p", "pause before the next decision"),
+        ("q", "quit (asks first while a mission runs)"),
+        ("?", "show this list (Escape closes it)"),
+    )
+    HELP_KEYS = (
+        ("1-9", "pick the decision with that number"),
+        ("↑ ↓ Enter", "pick the highlighted decision"),
+        ("h", "halt: the sub-task goes to Σ_unc, the planner proposes another"),
+    )
 
     def __init__(
         self, session: MissionSession, clock: Callable[[], float] = time.perf_counter
     ) -> None:
-        super().__init__()
+        config = session.config
+        predicates = {name: p.text for name, p in config.mission.predicates.items()}
+        info = MissionInfo(
+            formula=config.mission.formula,
+            predicates=tuple(predicates.items()),
+            planner=config.planner,
+            alpha=config.alpha,
+            model=session.scorer.model,
+        )
+        super().__init__(config.mission.formula, predicates, info)
         self.session = session
         self.clock = clock
         """Seconds on a monotonic clock, for the elapsed time shown."""
         self.gate = DecisionGate()
         self.operator = TuiOperator(self.post_message)
         self.helper = session.helper or self.operator
-        config = session.config
-        self.dfa = build_dfa(parse(config.mission.formula))
-        self.predicates = {name: p.text for name, p in config.mission.predicates.items()}
-        self.set_reactive(OperatorApp.view, RunView(dfa_state=self.dfa.initial))
-        self.set_reactive(
-            OperatorApp.info,
-            MissionInfo(
-                formula=config.mission.formula,
-                predicates=tuple(self.predicates.items()),
-                planner=config.planner,
-                alpha=config.alpha,
-                model=session.scorer.model,
-            ),
-        )
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
-        self._scored_seconds: float | None = None
 
-    def compose(self) -> ComposeResult:
-        with Horizontal(id="body"):
-            # The sub-task before the DFA: on a small screen a large DFA is what gets cut.
-            with VerticalScroll(id="left"):
-                yield MissionPanel(id="mission", classes="panel")
-                yield SubtaskPanel(self.predicates, id="subtask", classes="panel")
-                yield DfaPanel(self.dfa, id="dfa", classes="panel")
-                yield OccupancyPanel(id="map", classes="panel")
-            with Vertical(id="right"):
-                yield DecisionsPanel(id="decisions", classes="panel")
-                yield PlanPanel(id="plan", classes="panel")
-                yield RichLog(id="log", classes="panel", wrap=True, min_width=20, max_lines=2000)
-        yield StatusLine(id="status")
-        yield Footer()
-
-    def on_mount(self) -> None:
-        titles = {
-            "mission": "Mission",
-            "dfa": "DFA",
-            "subtask": "Sub-task",
-            "decisions": "Prediction set C",
-            "plan": "Plan",
-            "log": "Events",
-            "map": "Map (the robot's, as it grows)",
-        }
-        for widget_id, title in titles.items():
-            self.query_one(f"#{widget_id}").border_title = title
-        self.query_one(MissionPanel).info = self.info
-        self._show_view(self.view)
-        self.query_one(StatusLine).status = self.status
-        self.query_one(OccupancyPanel).display = False
+    def begin(self) -> None:
         self.set_interval(1.0, self._tick)
         self.run_mission()
 
@@ -150,27 +107,6 @@ class OperatorApp(App[None]):
             drive(self.session, self.helper, self.gate, self.post_message)
         except RunCancelledError:
             return
-
-    def watch_view(self, view: RunView) -> None:
-        self._show_view(view)
-
-    def watch_status(self, status: Status) -> None:
-        self.query_one(StatusLine).status = status
-
-    def watch_info(self, info: MissionInfo | None) -> None:
-        self.query_one(MissionPanel).info = info
-
-    def _show_view(self, view: RunView) -> None:
-        self.query_one(DfaPanel).view = view
-        self.query_one(SubtaskPanel).view = view
-        self.query_one(DecisionsPanel).decisions = view.decisions
-        self.query_one(PlanPanel).plan = view.plan
-        decisions = self.query_one("#decisions")
-        if view.decisions is None:
-            decisions.border_title = "Prediction set C"
-        else:
-            size = len(view.decisions.members or ())
-            decisions.border_title = f"Prediction set C, step {view.decisions.k + 1}: |C| = {size}"
 
     def on_stage_changed(self, message: StageChanged) -> None:
         self.status = Status(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
@@ -185,19 +121,18 @@ class OperatorApp(App[None]):
 
     def on_run_event_posted(self, message: RunEventPosted) -> None:
         event = message.event
+        if in_event_log(event):
+            self.event_log.add(log_line(event, self.view))
         self.view = apply(self.view, event)
-        line = log_line(event)
-        if line:
-            self.query_one(RichLog).write(line)
-        if isinstance(event, Scored):
-            self._scored_seconds = event.seconds
         self.status = self._status_after(event)
 
     def _status_after(self, event: object) -> Status:
         timings = self._timings()
         match event:
             case MissionEnded(success=True):
-                return Status(Phase.DONE, f"Mission accomplished. {event.reason}", timings=timings)
+                asked = _counted(event.help_requests, "help request")
+                done = f"Mission accomplished in {_counted(event.steps, 'step')}, {asked}."
+                return Status(Phase.DONE, f"{done} q quits.", timings=timings)
             case MissionEnded():
                 return Status(Phase.FAILED, f"Mission failed. {event.reason}", timings=timings)
             case HelpRequested():
@@ -228,13 +163,12 @@ class OperatorApp(App[None]):
         return "Deciding one step ..."
 
     def _timings(self) -> str:
-        parts = [f"t={self.view.plan[-1].t if self.view.plan else 0}"]
-        if self._scored_seconds is not None:
-            parts.append(f"scored in {self._scored_seconds:.1f} s")
-        if self._started is not None:
-            elapsed = int(self.clock() - self._started)
-            parts.append(f"{elapsed // 60:02d}:{elapsed % 60:02d}")
-        return "  ".join(parts)
+        view = self.view
+        return timings_text(
+            view.steps,
+            view.decisions.seconds if view.decisions is not None else None,
+            None if self._started is None else self.clock() - self._started,
+        )
 
     def _tick(self) -> None:
         if self.view.end is None and self._started is not None:
@@ -255,7 +189,7 @@ class OperatorApp(App[None]):
         error = event.worker.error
         self.error = error
         text = error.message if isinstance(error, UserError) else f"{type(error).__name__}: {error}"
-        self.query_one(RichLog).write(f"The run stopped: {text}")
+        self.event_log.add(Text(f"The run stopped: {text}", style="bold red"))
         self.status = Status(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
 
     @property
@@ -288,25 +222,14 @@ class OperatorApp(App[None]):
                 timings=self._timings(),
             )
 
-    def action_keys(self) -> None:
-        """Show what each key does."""
-        self.push_screen(KeysScreen())
-
-    def action_quit_console(self) -> None:
-        """Quit, asking first while a mission runs."""
-        if not self.mission_running:
-            self.exit()
-            return
-
-        def answered(quit_now: bool | None) -> None:
-            if quit_now:
-                self.exit()
-
-        self.push_screen(QuitScreen(), answered)
-
     def on_unmount(self) -> None:
         self.gate.close()
         self.operator.cancel()
+
+
+def _counted(number: int, noun: str) -> str:
+    """``1 step``, ``7 steps``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 def operator_app(

@@ -1,4 +1,8 @@
-"""One line of the event log pane for each event of a run."""
+"""One line of the event log pane for each event of a run.
+
+A line is read in the context of the run so far (the :class:`RunView` before the event), so
+that a help answer names the decision picked, not only its index.
+"""
 
 from __future__ import annotations
 
@@ -18,10 +22,17 @@ from core.events import (
     SubtaskAssigned,
     UncChanged,
 )
+from heracles_tui.run_view import RunView
 
 
-def log_line(event: Event) -> Text:
-    """The event as a short line, prefixed with its time step."""
+def in_event_log(event: Event) -> bool:
+    """Whether the event log pane lists the event: a DFA self-loop is not worth a line."""
+    return not (isinstance(event, DfaTransition) and event.source == event.target)
+
+
+def log_line(event: Event, before: RunView | None = None) -> Text:
+    """The event as a short line, prefixed with its time step; ``before`` is the run as it
+    was when the event happened."""
     line = Text(f"t={event.t:<3}", style="dim")
     match event:
         case SubtaskAssigned():
@@ -36,16 +47,16 @@ def log_line(event: Event) -> Text:
         case HelpRequested():
             line.append(f"help requested: {event.reason.value} set", "bold yellow")
         case HelpAnswered():
-            answer = "halt" if event.decision is None else f"decision {event.decision}"
+            answer = "halt" if event.decision is None else _decision_text(event.decision, before)
             line.append(f"{event.who} answered {answer} after {event.seconds:.1f} s", "yellow")
         case ActionExecuted():
             done = f" completes {', '.join(sorted(event.completed))}" if event.completed else ""
             line.append(f"step {event.k + 1}: {event.text}{done}", "green" if done else "")
         case ActionBlocked():
             line.append(f"step {event.k + 1}: {event.text} BLOCKED: {event.reason}", "bold red")
+        case DfaTransition() if event.source == event.target:
+            line.append(f"DFA stays in {event.target}", "dim")
         case DfaTransition():
-            if event.source == event.target:
-                return Text()
             line.append(f"DFA {event.source} -> {event.target}", "cyan")
         case UncChanged():
             verb = "enters" if event.added else "leaves"
@@ -57,3 +68,9 @@ def log_line(event: Event) -> Text:
         case _:
             line.append(event.type)
     return line
+
+
+def _decision_text(index: int, before: RunView | None) -> str:
+    """The decision's text, quoted, from the step's scores; its index when they are unknown."""
+    options = before.decisions.options if before is not None and before.decisions else ()
+    return f'"{options[index]}"' if index < len(options) else f"decision {index}"

@@ -1,4 +1,5 @@
-"""Messages the run's worker thread posts to the app ("messages up").
+"""Messages the worker threads post to the app ("messages up"): a run's, or a replay's
+map rebuilding.
 
 ``post_message`` is thread-safe, so the worker posts these directly; the app's handlers run
 on the UI thread and turn them into state the widgets are given.
@@ -48,6 +49,14 @@ class MapChanged(Message):
     def __init__(self, picture: WorldPicture) -> None:
         super().__init__()
         self.picture = picture
+
+
+class MapUnavailable(Message):
+    """The map cannot be drawn (further): why, in a sentence."""
+
+    def __init__(self, reason: str) -> None:
+        super().__init__()
+        self.reason = reason
 
 
 class HelpNeeded(Message):

@@ -3,7 +3,8 @@
 :func:`drive` is the body of the app's worker thread. It loads the model and the
 calibration (posting progress), opens the world, and iterates the logged run, posting each
 event. Before each decision is scored it waits at the :class:`DecisionGate`, so stepping
-really pauses the robot; a help request pauses auto-running.
+really pauses the robot. A help request waits for its answer (the help provider blocks), and
+auto-running goes on after it.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 
 from textual.message import Message
 
-from core.events import ActionBlocked, ActionExecuted, HelpRequested, PromptBuilt
+from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
@@ -77,8 +78,6 @@ def drive(
                 post(RunEventPosted(event))
                 if opened.picture is not None and isinstance(event, ActionExecuted | ActionBlocked):
                     post(MapChanged(opened.picture()))
-                if isinstance(event, HelpRequested):
-                    gate.pause()
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
                     return
         finally:

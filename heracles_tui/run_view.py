@@ -59,6 +59,8 @@ class Decisions:
     members: tuple[int, ...] | None = None
     """The set C, best first; None until it is formed."""
     threshold: float | None = None
+    seconds: float | None = None
+    """How long the scoring took."""
 
     def ranked(self) -> tuple[int, ...]:
         """Every decision's index, highest score first (ties keep decision order)."""
@@ -85,6 +87,11 @@ class RunView:
     end: MissionEnded | None = None
     events: int = 0
 
+    @property
+    def steps(self) -> int:
+        """The step number of the last decision carried out or blocked; 0 before any."""
+        return self.plan[-1].t if self.plan else 0
+
 
 def apply(view: RunView, event: Event) -> RunView:
     """The view after ``event``."""
@@ -93,7 +100,9 @@ def apply(view: RunView, event: Event) -> RunView:
         case SubtaskAssigned():
             return replace(view, subtask=event, decisions=None, dfa_state=event.dfa_state)
         case Scored():
-            decisions = Decisions(event.k, event.options, event.probabilities)
+            decisions = Decisions(
+                event.k, event.options, event.probabilities, seconds=event.seconds
+            )
             return replace(view, decisions=decisions, help=None)
         case PredictionSetFormed() if view.decisions is not None:
             formed = replace(view.decisions, members=event.members, threshold=event.threshold)

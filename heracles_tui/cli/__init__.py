@@ -17,6 +17,7 @@ from core.errors import UserError
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
+from heracles_tui.cli.replay import replay
 from heracles_tui.cli.run import calibrate, run
 from heracles_tui.cli.scenario import scenario_app
 from heracles_tui.cli.serve import serve
@@ -54,6 +55,7 @@ app.command()(world)
 app.command("serve")(serve)
 app.command("calibrate")(calibrate)
 app.command("run")(run)
+app.command("replay")(replay)
 
 
 def main() -> None:

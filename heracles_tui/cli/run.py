@@ -22,6 +22,7 @@ from core.session_log import default_log_path
 if TYPE_CHECKING:
     from core.events import Event
     from heracles_tui.mission_run import MissionSession
+    from heracles_tui.run_view import RunView
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -179,6 +180,7 @@ def run(
     )
     from core.world.decisions import decisions
     from core.world.executor import SymbolicExecutor
+    from heracles_tui.run_view import RunView, apply
     from heracles_tui.worlds import physical_world, symbolic_world
 
     loaded = load(scenario)
@@ -195,6 +197,7 @@ def run(
         distribution=distribution,
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
+        extra_header={"world": world.value},
     )
     automatic: HelpProvider | None = None
     if help_policy is HelpPolicy.oracle:
@@ -227,8 +230,10 @@ def run(
     with open_world(loaded) as opened:
         setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
+        view = RunView(dfa_state="")
         for event in logged_run(config, setup, log_path, result):
-            line = describe(event)
+            line = describe(event, view)
+            view = apply(view, event)
             if line:
                 typer.echo(line)
         ended = event
@@ -258,8 +263,7 @@ def operate(session: MissionSession) -> NoReturn:
         raise typer.Exit(1)
     end = app.view.end
     if end is None:
-        steps = app.view.plan[-1].t if app.view.plan else 0
-        typer.echo(f"Mission not finished: quit after {steps} steps. Log: {session.log}")
+        typer.echo(f"Mission not finished: quit after {app.view.steps} steps. Log: {session.log}")
         raise typer.Exit(1)
     outcome = "Mission accomplished" if end.success else "Mission failed"
     typer.echo(
@@ -269,8 +273,9 @@ def operate(session: MissionSession) -> NoReturn:
     raise typer.Exit(0 if end.success else 1)
 
 
-def describe(event: Event) -> str:
-    """The event log's line for the events a person following a headless run wants to see."""
+def describe(event: Event, before: RunView) -> str:
+    """The event log's line for the events a person following a headless run wants to see;
+    ``before`` is the run so far."""
     from core.events import (
         ActionBlocked,
         ActionExecuted,
@@ -289,7 +294,7 @@ def describe(event: Event) -> str:
         HelpAnswered,
         UncChanged,
     )
-    return log_line(event).plain if isinstance(event, shown) else ""
+    return log_line(event, before).plain if isinstance(event, shown) else ""
 
 
 class TerminalOperator(HelpProvider):

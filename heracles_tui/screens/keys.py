@@ -1,4 +1,7 @@
-"""The key bindings, explained: ``?`` opens this list, any of ``?``, Escape or Enter closes it."""
+"""The key bindings, explained: ``?`` opens this list, any of ``?``, Escape or Enter closes it.
+
+Each screen names its own keys (a live run and a replay have different ones).
+"""
 
 from __future__ import annotations
 
@@ -11,21 +14,11 @@ from textual.containers import Vertical
 from textual.screen import ModalScreen
 from textual.widgets import Static
 
-MAIN_KEYS = (
-    ("space, s", "step: let one decision through, then pause"),
-    ("a", "auto-run until the robot next asks for help"),
-    ("p", "pause before the next decision"),
-    ("q", "quit (asks first while a mission runs)"),
-    ("?", "show this list (Escape closes it)"),
-)
-HELP_KEYS = (
-    ("1-9", "pick the decision with that number"),
-    ("↑ ↓ Enter", "pick the highlighted decision"),
-    ("h", "halt: the sub-task goes to Σ_unc, the planner proposes another"),
-)
+Keys = tuple[tuple[str, str], ...]
+"""Keys and what each does, in the order to list them."""
 
 
-def _table(keys: tuple[tuple[str, str], ...]) -> Table:
+def _table(keys: Keys) -> Table:
     table = Table.grid(padding=(0, 2))
     table.add_column(style="bold cyan", no_wrap=True, min_width=9)
     table.add_column()
@@ -35,18 +28,24 @@ def _table(keys: tuple[tuple[str, str], ...]) -> Table:
 
 
 class KeysScreen(ModalScreen[None]):
-    """What each key does, on the main screen and in a help request."""
+    """What each key does, on the main screen and, if it asks any, in a help request."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
         Binding("question_mark,escape,enter", "close", "close"),
     ]
 
+    def __init__(self, keys: Keys, help_keys: Keys = ()) -> None:
+        super().__init__()
+        self.keys = keys
+        self.help_keys = help_keys
+
     def compose(self) -> ComposeResult:
         with Vertical(id="keys-dialog") as dialog:
             dialog.border_title = "Keys"
-            yield Static(_table(MAIN_KEYS))
-            yield Static("\nWhen the robot asks for help:", classes="keys-heading")
-            yield Static(_table(HELP_KEYS))
+            yield Static(_table(self.keys))
+            if self.help_keys:
+                yield Static("\nWhen the robot asks for help:", classes="keys-heading")
+                yield Static(_table(self.help_keys))
 
     def action_close(self) -> None:
         """Back to the mission."""

@@ -11,6 +11,9 @@ from textual.widget import Widget
 from heracles_tui.run_view import Decisions
 
 BAR = 10
+SHORT_BAR = 6
+WIDE = 44
+"""Panels at least this wide draw the full-length bars."""
 
 
 def score_bar(score: float, width: int = BAR) -> str:
@@ -20,7 +23,11 @@ def score_bar(score: float, width: int = BAR) -> str:
 
 
 class DecisionsPanel(Widget):
-    """The current step's decisions, best first, cut to the panel's height."""
+    """The current step's decisions, best first, cut to the panel's height.
+
+    The marks, scores and bars keep their width; a decision's text is what gets cut (with an
+    ellipsis) on a narrow screen, and the bars shorten below :data:`WIDE` cells.
+    """
 
     decisions: reactive[Decisions | None] = reactive(None)
     """The step's scores and set; None before the first scoring."""
@@ -28,26 +35,26 @@ class DecisionsPanel(Widget):
     def render(self) -> RenderableType:
         decisions = self.decisions
         if decisions is None:
-            return Text("This step is not scored yet (space steps, a runs).", style="dim")
+            return Text("This step is not scored yet.", style="dim")
         members = decisions.members or ()
-        threshold = decisions.threshold
-        table = Table.grid(padding=(0, 1))
-        table.add_column(no_wrap=True)
-        table.add_column(justify="right", no_wrap=True)
-        table.add_column(no_wrap=True)
-        table.add_column(no_wrap=True, overflow="ellipsis")
+        bar = BAR if self.size.width >= WIDE else SHORT_BAR
+        table = Table.grid(padding=(0, 1), expand=True)
+        table.add_column(no_wrap=True, width=2)
+        table.add_column(justify="right", no_wrap=True, width=5)
+        table.add_column(no_wrap=True, width=bar)
+        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         ranked = decisions.ranked()
-        room = max(2, self.size.height - 1)
-        line_at = None if decisions.members is None else threshold
+        room = max(2, self.size.height)
+        line_at = None if decisions.members is None else decisions.threshold
         shown = 0
         for position, index in enumerate(ranked):
             score = decisions.scores[index]
             if line_at is not None and score < line_at:
                 table.add_row(
                     "",
-                    "",
-                    Text("─" * BAR, style="yellow"),
-                    Text(f"threshold 1-q̄ = {line_at:.3f}", style="yellow"),
+                    Text(f"{line_at:.3f}", style="yellow"),
+                    Text("─" * bar, style="yellow"),
+                    Text("threshold 1-q̄", style="yellow"),
                 )
                 line_at = None
                 shown += 1
@@ -61,7 +68,7 @@ class DecisionsPanel(Widget):
             table.add_row(
                 Text(("▶" if top else " ") + ("●" if marked else " "), style="green"),
                 Text(f"{score:.3f}", style=style),
-                Text(score_bar(score), style="green" if marked else "dim"),
+                Text(score_bar(score, bar), style="green" if marked else "dim"),
                 Text(decisions.options[index], style=style),
             )
             shown += 1

@@ -87,16 +87,29 @@ def map_rows(picture: WorldPicture, width: int, height: int) -> list[Text]:
 
 
 class OccupancyPanel(Widget):
-    """The robot's map as it grows; hidden while the world draws none (the symbolic one)."""
+    """The robot's map as it grows; hidden while there is neither a map nor a note about it
+    (the symbolic world draws none)."""
 
     picture: reactive[WorldPicture | None] = reactive(None)
     """The latest picture of the world."""
+    note: reactive[str] = reactive("")
+    """Why there is no map yet, or none at all (a replay rebuilding it, or unable to)."""
 
-    def watch_picture(self, picture: WorldPicture | None) -> None:
-        self.display = picture is not None
+    def on_mount(self) -> None:
+        self._update_display()
+
+    def watch_picture(self) -> None:
+        self._update_display()
+
+    def watch_note(self) -> None:
+        self._update_display()
+
+    def _update_display(self) -> None:
+        self.display = self.picture is not None or bool(self.note)
+        self.set_class(self.picture is None, "note-only")
 
     def render(self) -> RenderableType:
         if self.picture is None:
-            return ""
+            return Text(self.note, style="dim")
         rows = map_rows(self.picture, self.size.width, max(1, self.size.height - 1))
         return Group(*rows, LEGEND)

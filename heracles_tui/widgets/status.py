@@ -21,6 +21,7 @@ class Phase(StrEnum):
     BLOCKED = "blocked"
     DONE = "done"
     FAILED = "failed"
+    REPLAY = "replay"
 
 
 _STYLE = {
@@ -31,6 +32,7 @@ _STYLE = {
     Phase.BLOCKED: "white on red",
     Phase.DONE: "black on green",
     Phase.FAILED: "white on red",
+    Phase.REPLAY: "black on magenta",
 }
 
 
@@ -45,6 +47,18 @@ class Status:
     timings: str = ""
 
 
+def timings_text(t: int, scored: float | None = None, elapsed: float | None = None) -> str:
+    """``t=3  scored in 2.9 s  01:05``: the mission's step, the last scoring's duration and
+    the time since the mission started, each when known."""
+    parts = [f"t={t}"]
+    if scored is not None:
+        parts.append(f"scored in {scored:.1f} s")
+    if elapsed is not None:
+        seconds = int(elapsed)
+        parts.append(f"{seconds // 60:02d}:{seconds % 60:02d}")
+    return "  ".join(parts)
+
+
 def progress_text(done: int, total: int, width: int = 20) -> str:
     """``[=====     ] 5/20``: a text progress bar."""
     filled = round(width * done / total) if total else width
@@ -52,7 +66,10 @@ def progress_text(done: int, total: int, width: int = 20) -> str:
 
 
 class StatusLine(Widget):
-    """One line: the phase as a badge, the message, progress, timings on the right."""
+    """One line: the phase as a badge, the message, progress, timings on the right.
+
+    A long message is cut with an ellipsis so that the timings always show.
+    """
 
     status: reactive[Status] = reactive(Status(Phase.LOADING, "Starting ..."))
     """What to show."""
@@ -64,8 +81,8 @@ class StatusLine(Widget):
         if status.total:
             line.append(f" {progress_text(status.done or 0, status.total)}", style="cyan")
         if status.timings:
-            room = self.size.width - line.cell_len - len(status.timings) - 1
-            line.append(" " * max(1, room))
+            line.truncate(max(0, self.size.width - len(status.timings) - 1), overflow="ellipsis")
+            line.append(" " * max(1, self.size.width - line.cell_len - len(status.timings)))
             line.append(status.timings, style="dim")
         line.truncate(self.size.width, overflow="ellipsis")
         return line

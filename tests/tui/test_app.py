@@ -34,7 +34,7 @@ def _done(app: OperatorApp) -> Callable[[], bool]:
 async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> None:
     app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.press("a")
+        await pilot.press("space")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         assert app.status.phase is Phase.HELP
         await pilot.press("2")  # 1 is "go to the counter", 2 "go to the table"
@@ -43,6 +43,8 @@ async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> 
         await until(pilot, _done(app))
         assert app.view.end is not None and app.view.end.success
         assert app.view.plan[0].text == "go to the table" and app.view.plan[0].helped == "operator"
+        answered = 't=0  operator answered "go to the table" after'
+        assert any(line.plain.startswith(answered) for line in app.event_log.texts)
     [answer] = _events(app.session.log, "help_answer")
     assert answer["decision"] == 1 and answer["who"] == "operator"
     assert isinstance(answer["seconds"], float) and answer["seconds"] >= 0
@@ -84,27 +86,29 @@ async def test_stepping_lets_exactly_one_decision_through(tmp_path: Path) -> Non
     assert len(_events(app.session.log, "action")) == 2
 
 
-async def test_auto_run_stops_at_the_next_help_request(tmp_path: Path) -> None:
-    torn_late = [*APPLE[:2], ["go to location A", "go to location B"], APPLE[3]]
-    app = operator_app(session(tmp_path, {APPLE_TASK: torn_late}))
+async def test_auto_run_goes_on_after_an_answer_until_the_next_help_request(
+    tmp_path: Path,
+) -> None:
+    torn_twice = [*TORN, APPLE[1], ["go to location A", "go to location B"], APPLE[3]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_twice}))
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
-        assert len(app.view.plan) == 2
+        assert app.view.plan == ()
+        await pilot.press("2")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen) and len(app.view.plan) == 2)
+        assert app.gate.auto and app.status.phase is Phase.HELP
         await pilot.press("1")
-        await until(pilot, lambda: len(app.view.plan) == 3)
-        await pilot.pause(0.3)
-        assert len(app.view.plan) == 3 and app.status.phase is Phase.PAUSED
-        await pilot.press("a")
         await until(pilot, _done(app))
         assert app.view.end is not None and app.view.end.success
         assert app.status.phase is Phase.DONE
+        assert [s.helped for s in app.view.plan[:3]] == ["operator", None, "operator"]
 
 
 async def test_quitting_a_running_mission_asks_first(tmp_path: Path) -> None:
     app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.press("a")
+        await pilot.press("space")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         await pilot.press("2")
         await until(pilot, lambda: app.status.phase is Phase.PAUSED and bool(app.view.plan))
@@ -144,7 +148,7 @@ async def test_arrows_and_enter_pick_the_highlighted_decision(tmp_path: Path) ->
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         await pilot.press("down", "enter")
-        await until(pilot, lambda: len(app.view.plan) == 1)
+        await until(pilot, lambda: len(app.view.plan) >= 1)
         assert app.view.plan[0].text == "go to the table"
 
 
@@ -158,7 +162,7 @@ async def test_an_empty_set_offers_every_decision(tmp_path: Path) -> None:
         assert isinstance(screen, HelpScreen)
         assert screen.request.members == () and len(screen.choices) == 17
         await pilot.press("2")
-        await until(pilot, lambda: len(app.view.plan) == 1)
+        await until(pilot, lambda: len(app.view.plan) >= 1)
         assert app.view.plan[0].text == "go to the table"
     [requested] = _events(app.session.log, "help_requested")
     assert requested["reason"] == "empty"

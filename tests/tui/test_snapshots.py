@@ -13,9 +13,12 @@ import pytest
 from textual.pilot import Pilot
 
 from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.replay_app import replay_app
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.status import Phase
 from tests.tui.console import APPLE, APPLE_TASK, TORN, session, until
+from tests.tui.recorded import FIXTURE
+from tests.tui.test_replay import PICKED
 
 Compare = Callable[..., bool]
 
@@ -65,3 +68,14 @@ def test_done(snap_compare: Compare, tmp_path: Path) -> None:
         await _settled(pilot, lambda: app.status.phase is Phase.DONE)
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=finish)
+
+
+@pytest.mark.parametrize("size", [(80, 24), (120, 36)])
+def test_replay(snap_compare: Compare, size: tuple[int, int]) -> None:
+    app = replay_app(FIXTURE)
+
+    async def to_the_operators_pick(pilot: Pilot[None]) -> None:
+        await pilot.press("n", "n", "n", "n")
+        await _settled(pilot, lambda: app.position == PICKED)
+
+    assert snap_compare(app, terminal_size=size, run_before=to_the_operators_pick)

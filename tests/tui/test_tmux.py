@@ -33,14 +33,17 @@ def _screen_shows(name: str, text: str, seconds: float = 30) -> str:
     raise AssertionError(f"{text!r} never appeared; the screen was:\n{screen}")
 
 
-def test_operating_a_mission_in_tmux(tmp_path: Path) -> None:
-    log = tmp_path / "run.jsonl"
-    name = f"heracles-test-{os.getpid()}-{tmp_path.name}"
+def _session(name: str, command: str) -> None:
     # Under pytest the new tmux server hands its shells COLUMNS=80 and LINES=24, which
     # Textual would believe over the real window size.
-    console = f"env -u COLUMNS -u LINES {sys.executable} -m tests.tui.console {log}"
-    command = f"{console}; echo exit status $?; sleep 60"
-    _tmux("new-session", "-d", "-s", name, "-x", "100", "-y", "30", "-c", str(ROOT), command)
+    shell = f"env -u COLUMNS -u LINES {command}; echo exit status $?; sleep 60"
+    _tmux("new-session", "-d", "-s", name, "-x", "100", "-y", "30", "-c", str(ROOT), shell)
+
+
+def test_operating_a_mission_then_replaying_it_in_tmux(tmp_path: Path) -> None:
+    log = tmp_path / "run.jsonl"
+    name = f"heracles-test-{os.getpid()}-{tmp_path.name}"
+    _session(name, f"{sys.executable} -m tests.tui.console {log}")
     try:
         screen = _screen_shows(name, "PAUSED")
         assert "Deliver the apple to location A" in screen and "threshold 1-q̄ 0.300" in screen
@@ -48,8 +51,6 @@ def test_operating_a_mission_in_tmux(tmp_path: Path) -> None:
         screen = _screen_shows(name, "Help needed")
         assert "The prediction set holds 2 decisions" in screen and "(outside C)" in screen
         _tmux("send-keys", "-t", name, "2")
-        _screen_shows(name, "Paused before step 2")
-        _tmux("send-keys", "-t", name, "a")
         screen = _screen_shows(name, "DONE")
         assert "put down" in screen and "✓ pi1" in screen
         _tmux("send-keys", "-t", name, "q")
@@ -59,3 +60,20 @@ def test_operating_a_mission_in_tmux(tmp_path: Path) -> None:
         subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
     kinds = [e["type"] for e in read_session_log(log).events]
     assert kinds.count("help_answer") == 1 and kinds[-1] == "mission_end"
+
+    heracles = Path(sys.executable).parent / "heracles"
+    _session(name, f"{heracles} replay {log}")
+    try:
+        screen = _screen_shows(name, f"Event 0 of {len(kinds)}")
+        assert "REPLAY" in screen and "Nothing done yet." in screen
+        _tmux("send-keys", "-t", name, "n")
+        screen = _screen_shows(name, "help requested")
+        assert "|C| = 2" in screen and "go to the counter" in screen
+        _tmux("send-keys", "-t", name, "End")
+        screen = _screen_shows(name, f"Event {len(kinds)} of {len(kinds)}")
+        assert "mission accomplished" in screen and "✓ pi1" in screen
+        _tmux("send-keys", "-t", name, "q")
+        screen = _screen_shows(name, "exit status 0")
+        assert "Traceback" not in screen
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)

@@ -1,0 +1,103 @@
+"""A session log read back for replay: its mission, its events and the view after each.
+
+:func:`read_recording` checks the whole log up front (a damaged line is a :class:`UserError`
+naming the file and line), rebuilds the events with :func:`event_from_record`, and folds them
+with :func:`~heracles_tui.run_view.apply`, so that moving to any position is a look-up. Nothing
+here loads a model or opens a world.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from core.errors import UserError
+from core.events import (
+    ActionBlocked,
+    ActionExecuted,
+    Event,
+    HelpRequested,
+    MissionEnded,
+    event_from_record,
+)
+from core.ltl.dfa import build_dfa
+from core.ltl.parser import parse
+from core.scenario.model import Mission
+from core.session_log import SessionLog, read_session_log
+from heracles_tui.run_view import RunView, apply
+
+MARKS = (ActionExecuted, ActionBlocked, HelpRequested, MissionEnded)
+"""The events a jump stops at: a decision carried out or blocked, a help request, the end."""
+
+
+@dataclass(frozen=True, slots=True)
+class Recording:
+    """A recorded session, folded: ``views[i]`` is the run after its first ``i`` events."""
+
+    log: SessionLog
+    mission: Mission
+    events: tuple[Event, ...]
+    views: tuple[RunView, ...]
+
+    @property
+    def header(self) -> dict[str, Any]:
+        """The log's header line: what the run was (scenario, planner, model, alpha ...)."""
+        return self.log.header
+
+    @property
+    def size(self) -> int:
+        """How many events the log holds."""
+        return len(self.events)
+
+    def next_mark(self, position: int) -> int:
+        """The first position after ``position`` just past a decision, a help request or the
+        end; the last position when there is none."""
+        for later in range(position + 1, self.size + 1):
+            if isinstance(self.events[later - 1], MARKS):
+                return later
+        return self.size
+
+    def previous_mark(self, position: int) -> int:
+        """The last such position before ``position``; 0 (the start) when there is none."""
+        for earlier in range(min(position, self.size + 1) - 1, 0, -1):
+            if isinstance(self.events[earlier - 1], MARKS):
+                return earlier
+        return 0
+
+
+def read_recording(path: Path) -> Recording:
+    """Read, check and fold the session log at ``path``."""
+    log = read_session_log(path)
+    mission = _mission(log)
+    events = []
+    for line, record in enumerate(log.events, start=2):
+        try:
+            events.append(event_from_record(record))
+        except UserError as error:
+            message = f"{path}, line {line}: {error.message} The log is damaged there."
+            raise UserError(message) from None
+        except (TypeError, ValueError) as error:
+            raise UserError(
+                f"{path}, line {line}: a {record['type']!r} event holds a value of the wrong "
+                f"kind ({error}). The log is damaged there."
+            ) from None
+    view = RunView(dfa_state=build_dfa(parse(mission.formula)).initial)
+    views = [view]
+    for event in events:
+        view = apply(view, event)
+        views.append(view)
+    return Recording(log, mission, tuple(events), tuple(views))
+
+
+def _mission(log: SessionLog) -> Mission:
+    """The mission the header records."""
+    try:
+        return Mission.model_validate(log.header.get("mission"))
+    except ValidationError:
+        raise UserError(
+            f"{log.path}, line 1: the header does not record a valid mission (formula and "
+            "predicates); this is not a session log heracles run wrote, or it is damaged."
+        ) from None

@@ -1,0 +1,193 @@
+"""``heracles replay``: the operator screen over a recorded session, stepped by keys.
+
+The screen is the live console's (:class:`ConsoleApp`); the events come from a
+:class:`Recording` instead of a run, and no model is loaded. ``position`` says how many of
+the log's events have happened; every pane shows the folded view at that position. When the
+session ran in the physical world, its map is rebuilt in a thread worker by carrying the
+logged decisions out again (:mod:`heracles_tui.map_rebuild`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from textual import work
+from textual.binding import Binding, BindingType
+from textual.reactive import reactive
+from textual.worker import get_current_worker
+
+from core.errors import UserError
+from core.world.snapshot import WorldPicture
+from heracles_tui.console_app import ConsoleApp
+from heracles_tui.event_text import in_event_log, log_line
+from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
+from heracles_tui.messages import MapChanged, MapUnavailable
+from heracles_tui.recording import Recording, read_recording
+from heracles_tui.widgets.mission import MissionInfo
+from heracles_tui.widgets.occupancy import OccupancyPanel
+from heracles_tui.widgets.status import Phase, Status, timings_text
+
+ONE_EVENT = Binding.Group("event", compact=True)
+ONE_DECISION = Binding.Group("decision", compact=True)
+
+
+class ReplayApp(ConsoleApp):
+    """Step forwards and backwards through a recorded session."""
+
+    TITLE = "HERACLEs replay"
+    # The arrows, Home and End take priority over the panes, which would scroll with them.
+    BINDINGS: ClassVar[list[BindingType]] = [
+        Binding("left", "previous_event", "back", key_display="←", priority=True, group=ONE_EVENT),
+        Binding("right", "next_event", "on", key_display="→", priority=True, group=ONE_EVENT),
+        Binding("p", "previous_mark", "back", group=ONE_DECISION),
+        Binding("n,space", "next_mark", "on", key_display="n", group=ONE_DECISION),
+        Binding("home", "start", "start", show=False, priority=True),
+        Binding("end", "finish", "end", show=False, priority=True),
+        Binding("question_mark", "keys", "keys", key_display="?"),
+        Binding("q", "quit_console", "quit"),
+    ]
+    KEYS = (
+        ("→ ←", "one event forward, one back"),
+        ("n, space", "to just after the next decision, help request or the end"),
+        ("p", "back to just after the previous one"),
+        ("Home End", "to the start, to the end"),
+        ("q", "quit"),
+        ("?", "show this list (Escape closes it)"),
+    )
+
+    position: reactive[int] = reactive(0, init=False)
+    """How many of the log's events have happened on screen."""
+
+    def __init__(self, recording: Recording, scenario: Path | None = None) -> None:
+        header = recording.header
+        mission = recording.mission
+        predicates = {name: p.text for name, p in mission.predicates.items()}
+        q_bar = header.get("q_bar")
+        info = MissionInfo(
+            formula=mission.formula,
+            predicates=tuple(predicates.items()),
+            planner=str(header.get("planner", "?")),
+            alpha=float(header.get("alpha", 0.0)),
+            model=str(header.get("model", "?")),
+            threshold=None if q_bar is None else 1.0 - float(q_bar),
+            calibrated=True,
+        )
+        super().__init__(mission.formula, predicates, info)
+        self.recording = recording
+        self.scenario_file = scenario
+        """The scenario file the session ran in, when it is not a shipped one."""
+        self.lines = tuple(
+            log_line(event, before)
+            for event, before in zip(recording.events, recording.views, strict=False)
+        )
+        """Each event's line in the event log pane."""
+        self.listed = tuple(i for i, event in enumerate(recording.events) if in_event_log(event))
+        """The events the pane lists (not the DFA's self-loops), by index."""
+        self.pictures: list[WorldPicture] = []
+        """The rebuilt map before the first step and after each step, as far as rebuilt."""
+        self.map_note = ""
+        """Why the map is missing, or how far its rebuilding has come."""
+
+    def begin(self) -> None:
+        self.query_one("#log").border_title = f"Events: {self.recording.log.path.name}"
+        if self.recording.header.get("world") == "physical":
+            self.map_note = "Rebuilding the map from the log ..."
+            self.rebuild_map()
+        self._show(self.position)
+
+    @work(thread=True, exclusive=True, exit_on_error=False)
+    def rebuild_map(self) -> None:
+        """Carry the logged decisions out again, posting the map before the first step and
+        after each."""
+        recording = self.recording
+        worker = get_current_worker()
+        try:
+            scenario = recorded_scenario(recording.header, recording.log.path, self.scenario_file)
+            pictures = rebuilt_pictures(scenario, recording.events)
+            for picture in pictures:
+                if worker.is_cancelled:
+                    pictures.close()
+                    return
+                self.post_message(MapChanged(picture))
+        except UserError as error:
+            self.post_message(MapUnavailable(error.message))
+
+    def on_map_changed(self, message: MapChanged) -> None:
+        self.pictures.append(message.picture)
+        steps = len(self.recording.views[-1].plan)
+        done = len(self.pictures) - 1
+        self.map_note = "" if done == steps else f"Rebuilding the map: step {done} of {steps} ..."
+        self._show_map()
+
+    def on_map_unavailable(self, message: MapUnavailable) -> None:
+        self.map_note = message.reason
+        self._show_map()
+
+    def watch_position(self, position: int) -> None:
+        self._show(position)
+
+    def _show(self, position: int) -> None:
+        recording = self.recording
+        self.view = recording.views[position]
+        self.event_log.show([self.lines[i] for i in self.listed if i < position])
+        self.status = Status(
+            Phase.REPLAY,
+            self._where(position),
+            timings=timings_text(
+                self.view.steps,
+                self.view.decisions.seconds if self.view.decisions is not None else None,
+            ),
+        )
+        self._show_map()
+
+    def _where(self, position: int) -> str:
+        """The status line's message: the position, and what its event was."""
+        size = self.recording.size
+        cut = self.recording.log.truncated_tail
+        where = f"Event {position} of {size}"
+        if position == size and cut:
+            return f"{where}, the last: the log's final line was cut off mid-write, left out."
+        if cut:
+            where += " (log cut short)"
+        if position == 0:
+            return f"{where}: the start. → steps, n jumps to the next decision."
+        line = self.lines[position - 1]
+        return f"{where}: {line.plain.split(maxsplit=1)[-1]}"
+
+    def _show_map(self) -> None:
+        panel = self.query_one(OccupancyPanel)
+        step = len(self.view.plan)
+        panel.picture = self.pictures[step] if step < len(self.pictures) else None
+        panel.note = self.map_note if panel.picture is None else ""
+
+    def action_next_event(self) -> None:
+        """One event forward."""
+        self.position = min(self.recording.size, self.position + 1)
+
+    def action_previous_event(self) -> None:
+        """One event back."""
+        self.position = max(0, self.position - 1)
+
+    def action_next_mark(self) -> None:
+        """To just after the next decision, help request or the end."""
+        self.position = self.recording.next_mark(self.position)
+
+    def action_previous_mark(self) -> None:
+        """Back to just after the previous decision or help request, or to the start."""
+        self.position = self.recording.previous_mark(self.position)
+
+    def action_start(self) -> None:
+        """To the start, before any event."""
+        self.position = 0
+
+    def action_finish(self) -> None:
+        """To the end, after the last event."""
+        self.position = self.recording.size
+
+
+def replay_app(log: Path, scenario: Path | None = None) -> ReplayApp:
+    """The replay screen over the session log ``log``; the one way the CLI and the tests
+    build it. Raises :class:`UserError` when the log cannot be read; ``scenario`` is the
+    scenario file the session ran in, needed for its map when it is not a shipped one."""
+    return ReplayApp(read_recording(log), scenario)

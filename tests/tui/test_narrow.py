@@ -1,0 +1,56 @@
+"""At 80x24 what matters stays visible: every score in C's panel, the status line's timings."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import replace
+
+import pytest
+from rich.console import Console
+
+from heracles_tui.replay_app import replay_app
+from heracles_tui.widgets.decisions import DecisionsPanel
+from heracles_tui.widgets.status import Phase, Status, StatusLine, timings_text
+from tests.tui.recorded import FIXTURE
+
+pytestmark = pytest.mark.anyio
+
+
+def _text(renderable: object, width: int) -> list[str]:
+    console = Console(width=width, color_system=None)
+    with console.capture() as captured:
+        console.print(renderable)
+    return captured.get().splitlines()
+
+
+async def test_every_score_shows_at_80x24_and_long_texts_are_cut_instead() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("n", "n", "n")  # the help request for cone 3: C = {B, D}
+        panel = app.query_one(DecisionsPanel)
+        decisions = panel.decisions
+        assert decisions is not None
+        width, height = panel.content_size
+        assert width < 40
+        rows = _text(panel.render(), width)
+        assert len(rows) == height and rows[-1].strip().startswith("… ")
+        for row in rows[:-1]:
+            assert re.match(r"^[▶ ][● ] \d\.\d{3} ", row), f"a score is cut: {row!r}"
+        assert "0.300 ────── threshold 1-q̄" in "\n".join(rows)
+        long = "go to the far end of the longest street in the whole city"
+        panel.decisions = replace(decisions, options=(long, *decisions.options[1:]))
+        rows = _text(panel.render(), width)
+        cut = next(row for row in rows if "go to the far" in row)
+        assert re.match(r"^[▶ ][● ] \d\.\d{3} ", cut) and cut.rstrip().endswith("…")
+
+
+async def test_the_timings_stay_on_the_status_line_when_the_message_is_long() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=(80, 24)) as pilot:
+        line = app.query_one(StatusLine)
+        timings = timings_text(12, 3.25, 65)
+        line.status = Status(Phase.BLOCKED, "a very long sentence " * 8, timings=timings)
+        await pilot.pause()
+        [shown] = _text(line.render(), 80)
+        assert shown.endswith("t=12  scored in 3.2 s  01:05") and "…" in shown
+        assert len(shown) <= 80

@@ -1,0 +1,276 @@
+"""``heracles replay``: the operator screen over a recorded session, stepped by keys.
+
+The session is the committed fixture (``recorded.py`` makes it): cone 1 blocked, cone 2
+halted, cone 3 picked by the operator, then the hydrant. Tests assert on the app's folded
+view, its status and its event log at the positions the keys reach.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from contextlib import AbstractContextManager, nullcontext
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from core.errors import UserError
+from core.events import UncReason
+from core.scenario.loader import load
+from core.scenario.model import Scenario
+from core.session_log import read_session_log
+from core.world.decisions import Decision
+from core.world.executor import Execution, SymbolicExecutor
+from core.world.grid import OccupancyGrid
+from core.world.snapshot import WorldPicture
+from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
+from heracles_tui.recording import read_recording
+from heracles_tui.replay_app import replay_app
+from heracles_tui.widgets.occupancy import OccupancyPanel
+from heracles_tui.widgets.status import Phase
+from heracles_tui.worlds import OpenWorld, WorldOpener
+from tests.tui.console import until
+from tests.tui.recorded import FIXTURE, record
+
+SIZE = (100, 30)
+BLOCKED, HALT_ASKED, PICK_ASKED, PICKED, END = 5, 11, 18, 20, 89
+"""Positions just past the fixture's blocked step, its two help requests, the operator's
+pick being carried out, and its last event."""
+
+
+def _stable(record: dict[str, object]) -> dict[str, object]:
+    """A log record without what depends on the clock or the machine."""
+    volatile = {"seconds", "started", "calibration", "calibration_digest"}
+    return {k: v for k, v in record.items() if k not in volatile or record["type"] == "help_answer"}
+
+
+def test_the_committed_fixture_is_what_the_script_records(tmp_path: Path) -> None:
+    fresh = tmp_path / "fresh.jsonl"
+    record(fresh)
+    recorded, committed = read_session_log(fresh), read_session_log(FIXTURE)
+    assert _stable(recorded.header) == _stable(committed.header)
+    assert [_stable(e) for e in recorded.events] == [_stable(e) for e in committed.events], (
+        "the fixture is stale: run python -m tests.tui.recorded"
+    )
+
+
+def test_jumps_stop_after_decisions_help_requests_and_the_end() -> None:
+    recording = read_recording(FIXTURE)
+    assert recording.size == END
+    assert recording.next_mark(0) == BLOCKED
+    assert recording.next_mark(BLOCKED) == HALT_ASKED
+    assert recording.next_mark(HALT_ASKED) == PICK_ASKED
+    assert recording.next_mark(PICK_ASKED) == PICKED
+    assert recording.next_mark(END) == END
+    assert recording.previous_mark(PICKED) == PICK_ASKED
+    assert recording.previous_mark(BLOCKED) == 0 and recording.previous_mark(0) == 0
+    assert recording.previous_mark(END) < END
+
+
+@pytest.mark.anyio
+async def test_stepping_forward_and_back_shows_each_position() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=SIZE) as pilot:
+        assert app.position == 0 and app.view.subtask is None and app.view.plan == ()
+        assert app.status.phase is Phase.REPLAY
+        assert app.status.message.startswith(f"Event 0 of {END}")
+        await pilot.press("right", "right")
+        assert app.position == 2 and app.view.subtask is not None
+        assert app.view.subtask.next == "pi1" and app.status.message.startswith("Event 2 of")
+        await pilot.press("n")
+        assert app.position == BLOCKED
+        [step] = app.view.plan
+        assert step.text == "go to location C" and step.blocked is not None
+        await pilot.press("right")
+        assert app.view.unc == (("pi1", UncReason.BLOCKED),)
+        await pilot.press("left", "left")
+        assert app.position == BLOCKED - 1 and app.view.plan == () and app.view.unc == ()
+        await pilot.press("n", "n")
+        assert app.position == HALT_ASKED and app.view.help is not None
+        assert app.view.subtask is not None and app.view.subtask.next == "pi2"
+        await pilot.press("n", "n")
+        assert app.position == PICKED
+        assert app.view.plan[-1].text == "go to location B"
+        assert app.view.plan[-1].helped == "operator"
+        assert ("pi2", UncReason.HALT) in app.view.unc
+        await pilot.press("p")
+        assert app.position == PICK_ASKED and app.view.decisions is not None
+        assert app.view.decisions.members == (1, 3) and app.view.help is not None
+
+
+@pytest.mark.anyio
+async def test_home_and_end_go_to_the_start_and_the_end() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("end")
+        assert app.position == END
+        end = app.view.end
+        assert end is not None and end.success and app.view.dfa_state == "3"
+        assert app.view.completed == {"pi3", "pi4"} and app.view.unc == (("pi1", "blocked"),)
+        assert app.status.message.startswith(f"Event {END} of {END}: mission accomplished")
+        await pilot.press("right")
+        assert app.position == END
+        await pilot.press("home")
+        assert app.position == 0 and app.view.plan == () and app.view.end is None
+        await pilot.press("left")
+        assert app.position == 0
+
+
+@pytest.mark.anyio
+async def test_the_event_log_follows_the_position_and_names_the_answers() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("end")
+        texts = [line.plain for line in app.event_log.texts]
+        assert 't=0  operator answered "go to location B" after 2.5 s' in texts
+        assert "t=0  operator answered halt after 2.5 s" in texts
+        assert not any("DFA stays" in text for text in texts), "self-loops are left out"
+        await pilot.press("home", "n")
+        texts = [line.plain for line in app.event_log.texts]
+        assert texts[-1].startswith("t=0  step 1: go to location C BLOCKED")
+        assert len(texts) == BLOCKED
+        await pilot.press("p")
+        assert app.event_log.texts == []
+
+
+@pytest.mark.anyio
+async def test_the_event_log_rewraps_when_the_terminal_narrows() -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=(160, 40)) as pilot:
+        await pilot.press("end")
+        await pilot.pause()
+        log = app.event_log
+        wide = len(log.lines)
+        await pilot.resize_terminal(80, 40)
+        await pilot.pause(0.3)
+        narrow = len(log.lines)
+        assert narrow > wide, "long lines wrap onto more rows in a narrower pane"
+        assert all(strip.cell_length <= log.scrollable_content_region.width for strip in log.lines)
+        await pilot.resize_terminal(160, 40)
+        await pilot.pause(0.3)
+        assert len(log.lines) == wide
+
+
+def _cut(tmp_path: Path) -> Path:
+    """The fixture with its last line cut off mid-write."""
+    cut = tmp_path / "cut.jsonl"
+    text = FIXTURE.read_text()
+    cut.write_text(text[: text.rstrip("\n").rfind("\n") + 30])
+    return cut
+
+
+@pytest.mark.anyio
+async def test_a_cut_last_line_is_reported_in_the_status_line(tmp_path: Path) -> None:
+    app = replay_app(_cut(tmp_path))
+    async with app.run_test(size=SIZE) as pilot:
+        assert app.recording.size == END - 1
+        assert app.status.message.startswith(f"Event 0 of {END - 1} (log cut short): the start")
+        await pilot.press("right")
+        assert app.status.message.startswith(f"Event 1 of {END - 1} (log cut short): ")
+        await pilot.press("end")
+        assert "final line was cut off" in app.status.message
+
+
+def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
+    """The fixture with the record on ``line`` (1-based) changed."""
+    lines = FIXTURE.read_text().splitlines()
+    record = json.loads(lines[line - 1])
+    record.update(change)
+    lines[line - 1] = json.dumps(record)
+    damaged = tmp_path / "damaged.jsonl"
+    damaged.write_text("\n".join(lines) + "\n")
+    return damaged
+
+
+def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
+    with pytest.raises(UserError, match=r"damaged.jsonl, line 7: Unknown event type 'gossip'"):
+        read_recording(_damaged(tmp_path, 7, {"type": "gossip"}))
+    with pytest.raises(UserError, match=r"line 14: a 'unc' event holds a value of the wrong"):
+        read_recording(_damaged(tmp_path, 14, {"reason": "boredom"}))
+    with pytest.raises(UserError, match=r"line 1: the header does not record a valid mission"):
+        read_recording(_damaged(tmp_path, 1, {"mission": "none"}))
+
+
+def test_the_cli_reports_a_corrupt_log_with_exit_status_2(tmp_path: Path) -> None:
+    corrupt = tmp_path / "corrupt.jsonl"
+    lines = FIXTURE.read_text().splitlines()
+    corrupt.write_text("\n".join([*lines[:3], "{not json", *lines[4:]]) + "\n")
+    done = subprocess.run(
+        [sys.executable, "-c", "from heracles_tui.cli import main; main()", "replay", str(corrupt)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert f"{corrupt}, line 4: not a JSON object" in done.stderr
+    assert "Traceback" not in done.stderr
+
+
+def _drawn_symbolic_world(executed: list[str]) -> WorldOpener:
+    """The symbolic world with a stand-in picture whose ``scans`` counts the steps done."""
+
+    class Recording(SymbolicExecutor):
+        def execute(self, decision: Decision) -> Execution:
+            executed.append(decision.text)
+            return super().execute(decision)
+
+    def picture(scenario: Scenario) -> WorldPicture:
+        grid = OccupancyGrid(np.zeros((2, 2), dtype=np.int8), 1.0)
+        return WorldPicture(
+            scenario, grid, (0.0, 0.0, 0.0), {}, None, frozenset(), frozenset(), (), len(executed)
+        )
+
+    def opened(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
+        return nullcontext(OpenWorld(Recording(scenario), lambda: picture(scenario)))
+
+    return opened
+
+
+def test_the_map_is_rebuilt_step_by_step_and_stops_where_the_world_disagrees(
+    tmp_path: Path,
+) -> None:
+    recording = read_recording(FIXTURE)
+    scenario = recorded_scenario(recording.header, FIXTURE, None)
+    executed: list[str] = []
+    pictures = list(rebuilt_pictures(scenario, recording.events, _drawn_symbolic_world(executed)))
+    steps = [s.text for s in recording.views[-1].plan]
+    assert executed == steps and [p.scans for p in pictures] == list(range(len(steps) + 1))
+
+    tampered = read_recording(_damaged(tmp_path, 26, {"type": "blocked", "reason": "rubble"}))
+    world = _drawn_symbolic_world([])
+    with pytest.raises(UserError, match="The map stops at step 3: the log says 'pick up traffic"):
+        list(rebuilt_pictures(scenario, tampered.events, world))
+
+
+def test_the_map_needs_the_scenario_the_session_ran_in(tmp_path: Path) -> None:
+    header = read_session_log(FIXTURE).header
+    assert recorded_scenario(header, FIXTURE, None) == load("city")
+    changed = {**header, "scenario_digest": "0" * 64}
+    with pytest.raises(UserError, match=r"has changed since city_session\.jsonl was recorded"):
+        recorded_scenario(changed, FIXTURE, None)
+    unknown = {**header, "scenario": "atlantis"}
+    with pytest.raises(UserError, match="'atlantis', which cannot be loaded"):
+        recorded_scenario(unknown, FIXTURE, None)
+
+
+@pytest.mark.slow
+@pytest.mark.anyio
+async def test_a_session_in_the_physical_world_gets_its_map_back(tmp_path: Path) -> None:
+    physical = _damaged(tmp_path, 1, {"world": "physical"})
+    app = replay_app(physical)
+    async with app.run_test(size=(160, 48)) as pilot:
+        panel = app.query_one(OccupancyPanel)
+        assert panel.picture is None and panel.note.startswith("Rebuilding the map")
+        steps = len(app.recording.views[-1].plan)
+        await until(pilot, lambda: len(app.pictures) == steps + 1, seconds=120)
+        assert panel.picture is app.pictures[0] and panel.note == ""
+        assert app.pictures[0].robot[:2] == load("city").robot.position
+        await pilot.press("n", "n", "n", "n")
+        assert app.view.plan[-1].text == "go to location B"
+        assert panel.picture is app.pictures[2]
+        x, y, _ = panel.picture.robot
+        assert load("city").location("location_B").contains((x, y))
+        await pilot.press("end")
+        assert panel.picture is app.pictures[-1] and panel.picture.held is None
