@@ -197,6 +197,12 @@ class OperatorApp(ConsoleApp):
         """Whether a mission is under way (so quitting needs a confirmation)."""
         return self.view.end is None and self.status.phase is not Phase.FAILED
 
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Stepping, auto-running and pausing show dimmed once the mission is over."""
+        if action in ("step", "auto", "pause") and not self.mission_running:
+            return None
+        return True
+
     def action_step(self) -> None:
         """Let one decision through."""
         if self.mission_running:

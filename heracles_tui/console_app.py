@@ -53,8 +53,10 @@ class ConsoleApp(App[None]):
 
     view: reactive[RunView] = reactive(RunView(dfa_state=""), init=False)
     """The run as folded from its events so far."""
-    status: reactive[Status] = reactive(Status(Phase.LOADING, "Starting ..."), init=False)
-    """What the run is doing now."""
+    status: reactive[Status] = reactive(
+        Status(Phase.LOADING, "Starting ..."), init=False, bindings=True
+    )
+    """What the run is doing now (which keys are of use depends on it)."""
     info: reactive[MissionInfo | None] = reactive(None, init=False)
     """The mission and its conformal settings."""
 

@@ -56,7 +56,7 @@ class ReplayApp(ConsoleApp):
         ("?", "show this list (Escape closes it)"),
     )
 
-    position: reactive[int] = reactive(0, init=False)
+    position: reactive[int] = reactive(0, init=False, bindings=True)
     """How many of the log's events have happened on screen."""
 
     def __init__(self, recording: Recording, scenario: Path | None = None) -> None:
@@ -160,6 +160,14 @@ class ReplayApp(ConsoleApp):
         step = len(self.view.plan)
         panel.picture = self.pictures[step] if step < len(self.pictures) else None
         panel.note = self.map_note if panel.picture is None else ""
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """The keys that would not move show dimmed at the start and at the end."""
+        if action in ("previous_event", "previous_mark", "start") and self.position == 0:
+            return None
+        if action in ("next_event", "next_mark", "finish") and self.position == self.recording.size:
+            return None
+        return True
 
     def action_next_event(self) -> None:
         """One event forward."""

@@ -30,10 +30,19 @@ def offered(request: HelpRequest) -> tuple[int, ...]:
 
 
 def why_help(request: HelpRequest) -> str:
-    """One sentence on why the robot asks."""
+    """Why the robot asks, and, once the sub-task is accomplished, what is left to do: a
+    sub-task runs for its whole horizon, so the right decision after that is to idle."""
     if request.reason is HelpReason.EMPTY:
-        return "No decision is confident enough to enter the prediction set: choose any."
-    return f"The prediction set holds {len(request.members)} decisions: the LLM is unsure."
+        why = "No decision is confident enough to enter the prediction set: choose any."
+    else:
+        why = f"The prediction set holds {len(request.members)} decisions: the LLM is unsure."
+    if request.completed:
+        left = request.remaining_steps
+        why += (
+            f" {request.subtask} is accomplished already; for this sub-task's last {left} "
+            f"step{'' if left == 1 else 's'}, remain idle."
+        )
+    return why
 
 
 class HelpScreen(ModalScreen[int | None]):

@@ -9,6 +9,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from textual.widgets import Static
 
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
@@ -180,3 +181,14 @@ async def test_quitting_while_the_robot_waits_for_help_stops_the_run(tmp_path: P
     kinds = [e["type"] for e in read_session_log(app.session.log).events]
     assert kinds[-1] == "help_requested" and "help_answer" not in kinds
     assert app.error is None
+
+
+async def test_a_help_request_after_the_subtask_is_done_says_to_idle(tmp_path: Path) -> None:
+    torn_after = [*APPLE, ["remain idle", "go to location B"]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_after}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        assert app.view.completed == {"pi1"} and len(app.view.plan) == 4
+        why = str(app.screen.query_one("#help-why", Static).render())
+        assert "pi1 is accomplished already; for this sub-task's last 3 steps, remain idle" in why

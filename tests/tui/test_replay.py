@@ -112,10 +112,12 @@ async def test_home_and_end_go_to_the_start_and_the_end() -> None:
         assert app.status.message.startswith(f"Event {END} of {END}: mission accomplished")
         await pilot.press("right")
         assert app.position == END
+        assert app.check_action("next_mark", ()) is None, "shown dimmed: it would not move"
+        assert app.check_action("previous_event", ()) is True
         await pilot.press("home")
         assert app.position == 0 and app.view.plan == () and app.view.end is None
         await pilot.press("left")
-        assert app.position == 0
+        assert app.position == 0 and app.check_action("previous_mark", ()) is None
 
 
 @pytest.mark.anyio
