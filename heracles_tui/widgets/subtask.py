@@ -14,7 +14,7 @@ from core.events import UncReason
 from heracles_tui.run_view import RunView
 
 _WHY = {
-    UncReason.HALT: "halted by the operator, until another sub-task completes",
+    UncReason.HALT: "halted at a help request, until another sub-task completes",
     UncReason.BLOCKED: "blocked by the world, for the rest of the mission",
 }
 
