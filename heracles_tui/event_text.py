@@ -39,7 +39,7 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
             unsafe = ", ".join(sorted(event.unsafe)) or "none"
             line.append(f"sub-task {event.next}: {event.text} (unsafe: {unsafe})", "bold")
         case PromptBuilt():
-            line.append(f"prompt for step {event.k + 1}: {len(event.prompt)} characters", "dim")
+            line.append(f"prompt for step {event.k + 1} ({len(event.prompt)} chars)", "dim")
         case Scored():
             line.append(f"scored {len(event.options)} decisions in {event.seconds:.1f} s", "dim")
         case PredictionSetFormed():
