@@ -3,8 +3,9 @@
 :func:`drive` is the body of the app's worker thread. It loads the model and the
 calibration (posting progress), opens the world, and iterates the logged run (or a killed
 run resumed from its log), posting each event. Before each decision is scored it waits at
-the :class:`DecisionGate`, so stepping really pauses the robot; a help request pauses
-auto-running. A resumed run's recorded events go by without waiting.
+the :class:`DecisionGate`, so stepping really pauses the robot. A help request waits for its
+answer (the help provider blocks), and auto-running goes on after it. A resumed run's
+recorded events go by without waiting.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 from textual.message import Message
 
-from core.events import ActionBlocked, ActionExecuted, HelpRequested, PromptBuilt
+from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.replay.recording import Recording
@@ -90,8 +91,6 @@ def drive(
                     post(MapChanged(opened.picture()))
                 if index < replayed:
                     continue  # what the log recorded goes by without stopping
-                if isinstance(event, HelpRequested):
-                    gate.pause()
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
                     return
         finally:

@@ -89,7 +89,7 @@ def recording_of(log: SessionLog) -> Recording:
             f"{log.path}, line 1: the header lacks {', '.join(missing)}; the log was written "
             "by an older heracles and cannot be replayed or resumed."
         )
-    scenario = _scenario(log.path, header)
+    scenario = embedded_scenario(log.path, header)
     try:
         mission = Mission.model_validate(header["mission"])
     except ValidationError as error:
@@ -145,8 +145,9 @@ def model_backend(recording: Recording, model: str | None, server_model: str) ->
     return scorer
 
 
-def _scenario(path: Path, header: Record) -> Scenario:
-    """The embedded scenario, checked against its recorded digest."""
+def embedded_scenario(path: Path, header: Record) -> Scenario:
+    """The scenario embedded in the header of the log at ``path``, checked against its
+    recorded digest."""
     try:
         scenario = Scenario.model_validate(header["scenario_model"])
     except (ValidationError, ValueError) as error:

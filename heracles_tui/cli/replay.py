@@ -1,9 +1,11 @@
-"""``heracles replay LOG --verify | --recorded``: re-run a session log and check every event.
+"""``heracles replay LOG [--verify | --recorded]``: look through a session log, or check it.
 
-``--verify`` re-scores with the log's model (loaded from disk); ``--recorded`` uses the
-scores the log recorded and needs no model. Either way the run is rebuilt from the log's
-header, with its recorded help answers, in the world it names. Exit status: 0 every event
-matched, 1 the re-run diverged (the first divergence names the log line), 2 bad input.
+Without a flag the log opens on the operator screen, stepping through its events with no
+model loaded (the map of a physical-world session is rebuilt from the log). ``--verify``
+re-scores with the log's model (loaded from disk); ``--recorded`` uses the scores the log
+recorded and needs no model. Either way the run is rebuilt from the log's header, with its
+recorded help answers, in the world it names. Exit status: 0 every event matched, 1 the
+re-run diverged (the first divergence names the log line), 2 bad input.
 """
 
 from __future__ import annotations
@@ -28,7 +30,8 @@ def replay(
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
 ) -> None:
-    """Re-run a recorded mission from its log and check that every event matches."""
+    """Step through a session log on the operator screen (→ ← one event, n p one decision);
+    with --verify or --recorded, re-run it and check that every event matches."""
     from core.errors import UserError
     from core.replay.recording import model_backend, recording_of
     from core.replay.scorer import RecordedScorer
@@ -36,8 +39,16 @@ def replay(
     from core.session_log import read_session_log
     from heracles_tui.worlds import world_opener
 
-    if verify == recorded:
-        raise UserError("Pass --verify or --recorded (one of them) to replay a session log.")
+    if verify and recorded:
+        raise UserError("Pass one of --verify and --recorded, not both.")
+    if not (verify or recorded):
+        from core.world.quiet import terminal_reserved
+        from heracles_tui.replay_app import replay_app
+
+        app = replay_app(log)
+        with terminal_reserved():
+            app.run()
+        return
     recording = recording_of(read_session_log(log))
     if recording.truncated_tail:
         typer.echo(f"{log}: the last line was cut (a crash mid-write); checking the rest.")

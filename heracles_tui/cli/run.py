@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 
     from core.events import Event
     from heracles_tui.mission_run import MissionSession
+    from heracles_tui.run_view import RunView
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -296,9 +297,13 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
 
 def _print_run(events: Iterable[Event]) -> Event | None:
     """Print each event a person following the run wants to see; the last event."""
+    from heracles_tui.run_view import RunView, apply
+
     last = None
+    view = RunView(dfa_state="")
     for last in events:
-        line = describe(last)
+        line = describe(last, view)
+        view = apply(view, last)
         if line:
             typer.echo(line)
     return last
@@ -331,8 +336,7 @@ def operate(session: MissionSession) -> NoReturn:
         raise typer.Exit(1)
     end = app.view.end
     if end is None:
-        steps = app.view.plan[-1].t if app.view.plan else 0
-        typer.echo(f"Mission not finished: quit after {steps} steps. Log: {session.log}")
+        typer.echo(f"Mission not finished: quit after {app.view.steps} steps. Log: {session.log}")
         raise typer.Exit(1)
     outcome = "Mission accomplished" if end.success else "Mission failed"
     typer.echo(
@@ -342,8 +346,9 @@ def operate(session: MissionSession) -> NoReturn:
     raise typer.Exit(0 if end.success else 1)
 
 
-def describe(event: Event) -> str:
-    """The event log's line for the events a person following a headless run wants to see."""
+def describe(event: Event, before: RunView) -> str:
+    """The event log's line for the events a person following a headless run wants to see;
+    ``before`` is the run so far."""
     from core.events import (
         ActionBlocked,
         ActionExecuted,
@@ -362,7 +367,7 @@ def describe(event: Event) -> str:
         HelpAnswered,
         UncChanged,
     )
-    return log_line(event).plain if isinstance(event, shown) else ""
+    return log_line(event, before).plain if isinstance(event, shown) else ""
 
 
 class TerminalOperator(HelpProvider):

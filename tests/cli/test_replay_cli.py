@@ -48,10 +48,9 @@ def test_a_cut_last_line_is_reported_and_the_rest_checked(
     assert "stops before the mission's end" in output
 
 
-@pytest.mark.parametrize("flags", [[], ["--verify", "--recorded"]])
-def test_one_of_the_flags_is_needed(example_1_log: Path, flags: list[str]) -> None:
-    _, _, error = _replay(str(example_1_log), *flags)
-    assert isinstance(error, UserError) and "Pass --verify or --recorded" in str(error)
+def test_verify_and_recorded_exclude_each_other(example_1_log: Path) -> None:
+    _, _, error = _replay(str(example_1_log), "--verify", "--recorded")
+    assert isinstance(error, UserError) and "Pass one of --verify and --recorded" in str(error)
 
 
 def test_a_corrupt_middle_line_is_an_error_naming_it(example_1_log: Path, tmp_path: Path) -> None:
