@@ -14,9 +14,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from core.calibration import Method, ground_truth_steps
+from core.calibration import ground_truth_steps
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import PromptBuilder, load_templates
+from core.prompt.walk import Method
 from core.scenario.distributions import draw
 from core.scenario.loader import load
 from core.world.decisions import decisions

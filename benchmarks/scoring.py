@@ -1,38 +1,31 @@
 """Naive versus cached scoring of kitchen decisions with |S| = 17, in the same run.
 
-Each sub-task of ``kitchen_scoring.json`` starts from the fixed prompt
-``kitchen_prompt.txt`` (the paper's parts A-E; the history, part D, comes last so the prompt
-only grows) and takes its listed steps: after every decision the chosen action and the
-perception feedback are appended, l(t+k+1) = l(t+k) + s(t+k) + p(t+k). The naive path scores
-every decision with one full forward pass per option on the whole prompt; the cached path
-opens one session per sub-task and extends it. A cached decision's latency includes
+The decisions are those of a kitchen mission's ground-truth plan (``MISSION``, two sub-tasks
+of T = 7 steps), with the prompts the planner builds (``core.prompt``, the paper's parts A-E):
+each sub-task starts from its prompt l(t), and after every decision the chosen action and
+its perception feedback are appended, l(t+k+1) = l(t+k) + s(t+k) + p(t+k). The naive path
+scores every decision with one full forward pass per option on the whole prompt; the cached
+path opens one session per sub-task and extends it. A cached decision's latency includes
 encoding what was appended since the last decision (the whole prompt for a sub-task's first
-decision). Until the prompt builder exists, this fixed template stands in for it.
+decision).
 """
 
 from __future__ import annotations
 
-import json
 import statistics
-import string
 import time
 from dataclasses import dataclass
-from importlib import resources
 from typing import Any
 
 from core.llm.score import Score, ScoringMode
 from core.llm.scorer import ScoringBackend
+from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.prompt.walk import PromptedPlan, ground_truth_prompts
+from core.scenario.loader import load
+from core.world.decisions import decisions
 
-PROMPT_FILE = "kitchen_prompt.txt"
-DECISIONS_FILE = "kitchen_scoring.json"
-
-
-@dataclass(frozen=True)
-class SubTask:
-    """A first prompt, then the text appended after each decision (one entry per decision)."""
-
-    prompt: str
-    appended: tuple[str, ...]
+MISSION = "coke_before_apple"
+"""The kitchen mission whose ground-truth decisions are scored (the paper's Fig. 5)."""
 
 
 @dataclass(frozen=True)
@@ -86,20 +79,13 @@ def _path_json(figures: PathFigures) -> dict[str, Any]:
     return {"median_decision_s": figures.median, "tokens_forwarded": figures.tokens_forwarded}
 
 
-def kitchen_decisions() -> tuple[tuple[str, ...], tuple[SubTask, ...]]:
-    """The 17 options and the sub-tasks, from the template files next to this module."""
-    folder = resources.files("benchmarks")
-    template = string.Template(folder.joinpath(PROMPT_FILE).read_text())
-    spec = json.loads(folder.joinpath(DECISIONS_FILE).read_text())
-    subtasks = []
-    for entry in spec["subtasks"]:
-        prompt = template.substitute(task=entry["task"], constraints=entry["constraints"]).rstrip()
-        appended = []
-        for number, (action, feedback) in enumerate(entry["steps"], start=2):
-            status = f"\n{feedback}" if feedback else ""
-            appended.append(f"{action}{status}\n{number}.")
-        subtasks.append(SubTask(prompt=prompt, appended=tuple(appended)))
-    return tuple(spec["options"]), tuple(subtasks)
+def kitchen_decisions() -> tuple[tuple[str, ...], tuple[PromptedPlan, ...]]:
+    """The 17 option texts and the built prompts of ``MISSION``'s sub-tasks."""
+    kitchen = load("kitchen")
+    options = decisions(kitchen)
+    builder = PromptBuilder(kitchen, options, load_templates())
+    prompted = ground_truth_prompts(kitchen, kitchen.mission(MISSION), builder)
+    return tuple(option_text(d) for d in options), prompted
 
 
 def run(
@@ -112,9 +98,7 @@ def run(
     cached_times: list[float] = []
     naive_tokens = cached_tokens = 0
     largest = 0.0
-    remaining = (
-        max_decisions if max_decisions is not None else sum(len(s.appended) for s in subtasks)
-    )
+    remaining = max_decisions if max_decisions is not None else sum(len(s.plan) for s in subtasks)
     for subtask in subtasks:
         if remaining <= 0:
             break
@@ -122,7 +106,7 @@ def run(
         start = time.perf_counter()
         session = backend.open_session(text)
         opened = time.perf_counter() - start
-        for appended in subtask.appended[:remaining]:
+        for k in range(min(len(subtask.plan), remaining)):
             start = time.perf_counter()
             cached = session.score(options, mode)
             cached_times.append(opened + time.perf_counter() - start)
@@ -132,10 +116,12 @@ def run(
             naive_times.append(time.perf_counter() - start)
             naive_tokens += naive_session.tokens_forwarded
             largest = max(largest, _max_diff(cached, naive))
-            start = time.perf_counter()
-            session.extend(appended)
-            opened = time.perf_counter() - start
-            text += appended
+            opened = 0.0
+            if k < len(subtask.appended):
+                start = time.perf_counter()
+                session.extend(subtask.appended[k])
+                opened = time.perf_counter() - start
+                text += subtask.appended[k]
             remaining -= 1
         cached_tokens += session.tokens_forwarded
     return ScoringBench(
@@ -163,8 +149,7 @@ def report(bench: ScoringBench, load_note: str) -> str:
     lines = [
         f"Scoring benchmark: {bench.model}, mode {bench.mode}, {bench.options} options, "
         f"{decisions} decisions.",
-        f"Prompt: the fixed kitchen template benchmarks/{PROMPT_FILE} (paper parts A-E), "
-        "standing in for the prompt builder.",
+        f"Prompts: the prompt builder's, along the ground-truth plan of kitchen mission {MISSION}.",
         load_note,
         "",
         f"{'':24}{'naive':>12}{'cached':>12}",

@@ -20,20 +20,17 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any
 
 from core.conformal import Calibration, calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.llm.scorer import ScoringBackend
-from core.ltl.natural import to_english
-from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, option_text
+from core.prompt.walk import Method, ground_truth_prompts
 from core.scenario.model import Mission, Scenario
-from core.world.decisions import Decision, decisions, idle
-from core.world.ground_truth import MissionTruth, mission_truth
-from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+from core.world.decisions import decisions
+from core.world.ground_truth import MissionTruth
 
-Method = Literal["heracles", "knowno"]
 FILE_VERSION = 1
 
 
@@ -84,30 +81,17 @@ def ground_truth_steps(
     truth: MissionTruth | None = None,
 ) -> tuple[GroundTruthStep, ...]:
     """The LLM's scores at every step of the mission's ground-truth plan."""
-    truth = mission_truth(scenario, mission) if truth is None else truth
-    if not truth.accepted:
-        raise UserError(
-            f"Mission {mission.id} has no ground-truth plan in scenario {scenario.name!r} "
-            "(its sub-tasks cannot all be completed), so it cannot calibrate."
-        )
-    state = initial_state(scenario)
-    if method == "knowno":
-        english = to_english(
-            parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
-        )
-        horizon = scenario.horizon * len(mission.predicates)
-        plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
-        steps, _ = _follow(scenario, scorer, builder, builder.mission_prompt(state, english), plan)
-        return tuple(steps)
-    collected: list[GroundTruthStep] = []
-    for step in truth.steps:
-        if step.executed:
-            texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
-            task = mission.predicates[step.truth.target].text
-            prompt = builder.subtask_prompt(state, task, texts)
-            steps, state = _follow(scenario, scorer, builder, prompt, step.executed, state=state)
-            collected.extend(steps)
-    return tuple(collected)
+    options = decisions(scenario)
+    texts = tuple(option_text(d) for d in options)
+    index = {d: i for i, d in enumerate(options)}
+    steps = []
+    for prompted in ground_truth_prompts(scenario, mission, builder, method=method, truth=truth):
+        session = scorer.open_session(prompted.prompt)
+        for k, decision in enumerate(prompted.plan):
+            steps.append(GroundTruthStep(session.score(texts).probabilities, index[decision]))
+            if k < len(prompted.appended):
+                session.extend(prompted.appended[k])
+    return tuple(steps)
 
 
 def ground_truth_scores(
@@ -121,33 +105,6 @@ def ground_truth_scores(
     """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
     steps = ground_truth_steps(scenario, mission, scorer, builder, method=method)
     return tuple(step.score for step in steps)
-
-
-def _follow(
-    scenario: Scenario,
-    scorer: ScoringBackend,
-    builder: PromptBuilder,
-    prompt: str,
-    plan: Sequence[Decision],
-    *,
-    state: SymbolicState | None = None,
-) -> tuple[list[GroundTruthStep], SymbolicState]:
-    """Score each step on the prompt grown along the plan; the state after the plan."""
-    options = decisions(scenario)
-    texts = tuple(option_text(d) for d in options)
-    index = {d: i for i, d in enumerate(options)}
-    state = initial_state(scenario) if state is None else state
-    session = scorer.open_session(prompt)
-    steps = []
-    for k, decision in enumerate(plan):
-        steps.append(GroundTruthStep(session.score(texts).probabilities, index[decision]))
-        outcome = apply(scenario, state, decision)
-        if not isinstance(outcome, Applied):
-            raise AssertionError("ground-truth plans only use applicable decisions")
-        if k + 1 < len(plan):
-            session.extend(builder.step_text(k, decision, outcome.perception, state, outcome.state))
-        state = outcome.state
-    return steps, state
 
 
 @dataclass(frozen=True, slots=True)

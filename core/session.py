@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Literal
 
 from core import __version__
-from core.calibration import CalibrationFile, Method, Provenance, calibrate_missions
+from core.calibration import CalibrationFile, Provenance, calibrate_missions
 from core.calibration import scenario_digest as digest_of
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
@@ -31,6 +31,7 @@ from core.ltl.dfa import build_dfa
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.prompt.walk import Method
 from core.runner import Mission, Run, Setup
 from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission

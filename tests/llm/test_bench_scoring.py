@@ -9,19 +9,24 @@ from core.llm.deterministic import DeterministicTestBackend
 from core.llm.option_likelihood import OptionLikelihood
 
 
-def test_the_kitchen_decisions_follow_the_paper() -> None:
+def test_the_decisions_are_the_builders_prompts_along_a_ground_truth_plan() -> None:
     options, subtasks = scoring.kitchen_decisions()
     assert len(options) == 17
     assert len(set(options)) == 17
-    assert all(option.startswith(" ") for option in options)
+    assert [len(s.plan) for s in subtasks] == [7, 7]
     for subtask in subtasks:
-        for part in ("(A)", "(B)", "(C)", "(E)", "(D)"):
-            assert part in subtask.prompt
-        assert "$" not in subtask.prompt
-        assert subtask.prompt.endswith("Actions taken:\n1.")
-        for number, appended in enumerate(subtask.appended, start=2):
-            assert appended.split("\n")[0] in options
-            assert appended.endswith(f"\n{number}.")
+        assert subtask.prompt.endswith("\nStep 1:")
+        assert len(subtask.appended) == len(subtask.plan) - 1
+        for k, (decision, appended) in enumerate(
+            zip(subtask.plan[:-1], subtask.appended, strict=True)
+        ):
+            assert appended.startswith(" " + decision.text + "\n")
+            assert appended.endswith(f"Step {k + 2}:")
+    assert "Task: Deliver Coke can 2 to location A." in subtasks[0].prompt
+    assert "Forbidden until the task is done: Deliver the apple to location A." in (
+        subtasks[0].prompt
+    )
+    assert "Task: Deliver the apple to location A." in subtasks[1].prompt
 
 
 def test_the_json_object_has_exactly_the_agreed_fields() -> None:
@@ -47,7 +52,7 @@ def test_the_json_object_has_exactly_the_agreed_fields() -> None:
     assert record["max_abs_prob_diff"] == 0.0
     assert isinstance(record["speedup"], float)
     text = scoring.report(result, "Model load: none.")
-    assert "standing in for the prompt builder" in text
+    assert f"kitchen mission {scoring.MISSION}" in text
     assert "deterministic-test-scorer" in text
 
 

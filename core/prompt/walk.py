@@ -1,0 +1,95 @@
+"""The prompts along a mission's ground-truth plan, as the planner would build them.
+
+HERACLEs prompts sub-task by sub-task: one prompt per executed sub-task (pi_next and
+Sigma_unsafe), each starting from the state the earlier sub-tasks left. The whole-mission
+baselines (KnowNo, SayCan) get one prompt with the mission in English over the concatenated
+plan, padded with "remain idle" to H = T x K. After every decision but the last, the decision
+and its perception feedback are appended, l(t+k+1) = l(t+k) + s(t+k) + p(t+k), so a scorer
+extends one session per prompt. Calibration, the accuracy benchmark and the scoring benchmark
+all score these prompts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from core.errors import UserError
+from core.ltl.natural import to_english
+from core.ltl.parser import parse
+from core.prompt.builder import PromptBuilder
+from core.scenario.model import Mission, Scenario
+from core.world.decisions import Decision, idle
+from core.world.ground_truth import MissionTruth, mission_truth
+from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+
+Method = Literal["heracles", "knowno"]
+"""Sub-task prompts (HERACLEs) or the whole mission in one prompt (KnowNo, SayCan)."""
+
+
+@dataclass(frozen=True, slots=True)
+class PromptedPlan:
+    """A first prompt, the ground-truth decisions taken from it, and what each one appends.
+
+    ``appended[k]`` follows ``plan[k]``; the last decision appends nothing, so there is one
+    entry fewer than there are decisions.
+    """
+
+    prompt: str
+    plan: tuple[Decision, ...]
+    appended: tuple[str, ...]
+
+
+def ground_truth_prompts(
+    scenario: Scenario,
+    mission: Mission,
+    builder: PromptBuilder,
+    *,
+    method: Method = "heracles",
+    truth: MissionTruth | None = None,
+) -> tuple[PromptedPlan, ...]:
+    """The prompts of the mission's ground-truth plan: one per sub-task, or one in all."""
+    truth = mission_truth(scenario, mission) if truth is None else truth
+    if not truth.accepted:
+        raise UserError(
+            f"Mission {mission.id} has no ground-truth plan in scenario {scenario.name!r} "
+            "(its sub-tasks cannot all be completed), so it cannot calibrate."
+        )
+    state = initial_state(scenario)
+    if method == "knowno":
+        english = to_english(
+            parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
+        )
+        horizon = scenario.horizon * len(mission.predicates)
+        plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
+        prompted, _ = _walk(scenario, builder, builder.mission_prompt(state, english), plan, state)
+        return (prompted,)
+    walked: list[PromptedPlan] = []
+    for step in truth.steps:
+        if step.executed:
+            texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
+            task = mission.predicates[step.truth.target].text
+            prompt = builder.subtask_prompt(state, task, texts)
+            prompted, state = _walk(scenario, builder, prompt, step.executed, state)
+            walked.append(prompted)
+    return tuple(walked)
+
+
+def _walk(
+    scenario: Scenario,
+    builder: PromptBuilder,
+    prompt: str,
+    plan: tuple[Decision, ...],
+    state: SymbolicState,
+) -> tuple[PromptedPlan, SymbolicState]:
+    """Apply the plan from ``state``; the text each step appends, and the state after."""
+    appended = []
+    for k, decision in enumerate(plan):
+        outcome = apply(scenario, state, decision)
+        if not isinstance(outcome, Applied):
+            raise AssertionError("ground-truth plans only use applicable decisions")
+        if k + 1 < len(plan):
+            step = builder.step_text(k, decision, outcome.perception, state, outcome.state)
+            appended.append(step)
+        state = outcome.state
+    return PromptedPlan(prompt, plan, tuple(appended)), state
