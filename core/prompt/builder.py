@@ -2,7 +2,8 @@
 
 (A) ``system.txt``: the robot's actions (the decision set S) and the objective;
 (B) ``environment.txt``: where every object is at the start;
-(E) ``example.txt``: a worked example of the response structure, in another room;
+(E) ``example.txt``: worked examples of the response structure, in another room and in
+    the form of a real sub-task (environment, constraint, status, perception lines);
 (C) ``subtask.txt``: the sub-task pi_next and the Sigma_unsafe constraints, or, for the
     whole-mission baselines, ``mission.txt``: the mission in English;
 (D) ``status.txt``: the robot's state now, then one line per step taken.

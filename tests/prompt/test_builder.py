@@ -34,15 +34,26 @@ def test_parts_come_in_the_papers_order_and_end_at_the_first_cue(kitchen: Scenar
     marks = [
         "- go to the counter",
         "The environment at the start:",
-        "Example, in another room",
+        "Two examples, in another room",
         "Task: Deliver the water bottle to location B.",
-        "Now: The robot",
     ]
-    positions = [prompt.index(m) for m in marks]
+    positions = [prompt.index(m) for m in marks] + [prompt.rindex("\nNow: The robot")]
     assert positions == sorted(positions)
     assert prompt.endswith("\nStep 1:")
     assert "The water bottle is in the fridge; whether the fridge is open is unknown." in prompt
     assert all(f"- {d.text}\n" in prompt for d in decisions(kitchen))
+
+
+def test_the_worked_example_has_the_form_of_a_real_subtask(kitchen: Scenario) -> None:
+    prompt = _builder(kitchen).subtask_prompt(initial_state(kitchen), WATER, [])
+    example = prompt[prompt.index("examples, in another room") : prompt.index(f"Task: {WATER}")]
+    assert "The environment at the start:" in example
+    assert "Forbidden until the task is done: " in example
+    assert "Now: The robot is at its start position and holds nothing." in example
+    assert "The fridge is closed." in example
+    assert "The fridge is open; inside it: " in example
+    assert "Step 1: go to " in example
+    assert example.rstrip().endswith("Step 7: remain idle")
 
 
 def test_unsafe_predicates_become_forbidden_tasks(kitchen: Scenario) -> None:
