@@ -24,7 +24,8 @@ from typing import Any
 
 from core.conformal import Calibration, calibrate, sequence_nonconformity
 from core.errors import UserError
-from core.llm.scorer import ScoringBackend
+from core.llm.score import ScoringMode
+from core.llm.scorer import DEFAULT_MODE, ScoringBackend
 from core.prompt.builder import PromptBuilder, option_text
 from core.prompt.walk import Method, ground_truth_prompts
 from core.scenario.model import Mission, Scenario
@@ -79,8 +80,9 @@ def ground_truth_steps(
     *,
     method: Method = "heracles",
     truth: MissionTruth | None = None,
+    mode: ScoringMode = DEFAULT_MODE,
 ) -> tuple[GroundTruthStep, ...]:
-    """The LLM's scores at every step of the mission's ground-truth plan."""
+    """The LLM's scores (in ``mode``) at every step of the mission's ground-truth plan."""
     options = decisions(scenario)
     texts = tuple(option_text(d) for d in options)
     index = {d: i for i, d in enumerate(options)}
@@ -88,7 +90,7 @@ def ground_truth_steps(
     for prompted in ground_truth_prompts(scenario, mission, builder, method=method, truth=truth):
         session = scorer.open_session(prompted.prompt)
         for k, decision in enumerate(prompted.plan):
-            steps.append(GroundTruthStep(session.score(texts).probabilities, index[decision]))
+            steps.append(GroundTruthStep(session.score(texts, mode).probabilities, index[decision]))
             if k < len(prompted.appended):
                 session.extend(prompted.appended[k])
     return tuple(steps)

@@ -13,6 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
+from core.llm.score import ScoringMode
 
 bench_app = typer.Typer(
     name="bench", help="Benchmarks (medians over repeats).", no_args_is_help=True
@@ -95,21 +96,6 @@ def world_bench_command(
     typer.echo(world_bench.render(rows))
 
 
-@bench_app.command("accuracy")
-def accuracy_bench_command(
-    missions: int = typer.Option(10, "--missions", min=1, help="Missions per difficulty."),
-    seed: int = typer.Option(1000, "--seed", help="Seed of the evaluation draw."),
-    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
-) -> None:
-    """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty."""
-    from benchmarks import accuracy
-    from core.llm.choice import backend_for
-
-    scorer = backend_for(model)
-    scorer.load()
-    typer.echo(accuracy.table(accuracy.measure(scorer, missions, seed), scorer.model))
-
-
 def _ms(seconds: float) -> str:
     return f"{seconds * 1e3:.2f}"
 
@@ -127,7 +113,63 @@ class ModeName(StrEnum):
     """Scoring modes selectable from the command line."""
 
     option_likelihood = "option-likelihood"
+    length_normalised = "length-normalised"
     letter = "letter"
+
+
+def _scoring_mode(name: ModeName) -> ScoringMode:
+    """The mode object of a command-line mode name (default parameters otherwise)."""
+    from core.llm.letter_mcqa import LetterMcqa
+    from core.llm.option_likelihood import OptionLikelihood
+
+    if name is ModeName.letter:
+        return LetterMcqa()
+    return OptionLikelihood(length_normalised=name is ModeName.length_normalised)
+
+
+ModeOption = Annotated[ModeName, typer.Option("--mode", help="Scoring mode.")]
+
+
+class Prompts(StrEnum):
+    """Which prompt styles the accuracy benchmark measures."""
+
+    both = "both"
+    subtask = "subtask"
+    mission = "mission"
+
+
+@bench_app.command("accuracy")
+def accuracy_bench_command(
+    missions: int = typer.Option(10, "--missions", min=1, help="Missions per difficulty."),
+    seed: int = typer.Option(1000, "--seed", help="Seed of the evaluation draw."),
+    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
+    templates: Annotated[
+        Path | None,
+        typer.Option("--templates", help="Prompt template directory (default: the shipped one)."),
+    ] = None,
+    prompts: Annotated[
+        Prompts,
+        typer.Option("--prompts", help="Sub-task prompts, whole-mission prompts, or both."),
+    ] = Prompts.both,
+    mode: ModeOption = ModeName.option_likelihood,
+) -> None:
+    """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty."""
+    from benchmarks import accuracy
+    from core.llm.choice import backend_for
+    from core.prompt.builder import load_templates
+
+    methods = {
+        Prompts.both: accuracy.METHODS,
+        Prompts.subtask: ("heracles",),
+        Prompts.mission: ("knowno",),
+    }[prompts]
+    chosen = load_templates(templates)
+    scorer = backend_for(model)
+    scorer.load()
+    rows = accuracy.measure(
+        scorer, missions, seed, templates=chosen, methods=methods, mode=_scoring_mode(mode)
+    )
+    typer.echo(accuracy.table(rows, scorer.model))
 
 
 @bench_app.command("scoring")
@@ -136,9 +178,7 @@ def scoring(
         bool, typer.Option("--json", help="Print one JSON object only.")
     ] = False,
     model: ModelOption = None,
-    mode: Annotated[ModeName, typer.Option("--mode", help="Scoring mode.")] = (
-        ModeName.option_likelihood
-    ),
+    mode: ModeOption = ModeName.option_likelihood,
     decisions: Annotated[
         int | None,
         typer.Option("--decisions", min=1, help="Stop after this many decisions (default: all)."),
@@ -149,14 +189,11 @@ def scoring(
     import torch
 
     from benchmarks import scoring as bench
-    from core.llm.letter_mcqa import LetterMcqa
-    from core.llm.option_likelihood import OptionLikelihood
     from core.llm.transformers_backend import TransformersBackend
 
     backend = TransformersBackend(model, threads=threads)
     backend.load()
-    chosen = LetterMcqa() if mode is ModeName.letter else OptionLikelihood()
-    result = bench.run(backend, chosen, decisions)
+    result = bench.run(backend, _scoring_mode(mode), decisions)
     if json_output:
         typer.echo(json.dumps(result.to_json()))
         return
