@@ -9,7 +9,7 @@ from __future__ import annotations
 import statistics
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from benchmarks.paper import spec_length
@@ -65,6 +65,25 @@ FULL = Settings(
     city_scenarios=30,
     city_m=15,
 )
+
+
+def reduced(scenarios: int) -> Settings:
+    """The full protocol on ``scenarios`` validation scenarios instead of the paper's 111,
+    split across difficulties in the paper's proportions (largest remainders), with the
+    city run shrunk alike; for a machine that cannot afford the whole run."""
+    paper = FULL.counts
+    total = sum(paper.values())
+    if scenarios >= total:
+        return FULL
+    shares = {d: scenarios * n / total for d, n in paper.items()}
+    counts = {d: max(1, int(share)) for d, share in shares.items()}
+    by_remainder = sorted(paper, key=lambda d: shares[d] - int(shares[d]), reverse=True)
+    for d in by_remainder[: max(0, scenarios - sum(counts.values()))]:
+        counts[d] += 1
+    city = max(3, round(FULL.city_scenarios * scenarios / total))
+    return replace(FULL, counts=counts, city_scenarios=city)
+
+
 QUICK = Settings(
     quick=True,
     counts={"easy": 1, "medium": 1, "hard": 1},

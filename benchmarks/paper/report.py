@@ -22,11 +22,23 @@ NAMES = {
 }
 
 
+PAPER_SCENARIOS = 111
+"""Validation scenarios of the paper's protocol (25 easy, 15 medium, 71 hard)."""
+
+
 def banner(results: Mapping[str, Any]) -> str:
     """The line that opens every output: what run this is."""
     kind = "QUICK run (few scenarios and draws; a test of the pipeline, not a result)"
     if not results["quick"]:
-        kind = "Full run"
+        n = results["validation_scenarios"]
+        kind = (
+            "Full run"
+            if n >= PAPER_SCENARIOS
+            else (
+                f"Reduced run ({n} of the paper's {PAPER_SCENARIOS} validation scenarios, in its "
+                "proportions of easy, medium and hard)"
+            )
+        )
     return (
         f"{kind}: model {results['model']}, {results['validation_scenarios']} kitchen "
         f"validation scenarios, {results['calibration_draws']} calibration draws of "

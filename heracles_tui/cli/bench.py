@@ -222,6 +222,13 @@ def paper_bench_command(
         ),
     ] = None,
     threads: int | None = typer.Option(None, "--threads", min=1, help="Torch CPU threads."),
+    scenarios: int = typer.Option(
+        111,
+        "--scenarios",
+        min=21,
+        help="Validation scenarios, split as the paper's 25 easy, 15 medium, 71 hard (fewer "
+        "than 111 is labelled a reduced run; at least 21, for 20 calibration sequences).",
+    ),
 ) -> None:
     """The paper's experiments on this model: success, help, accuracy, granularity, runtime."""
     from rich.progress import (
@@ -240,7 +247,7 @@ def paper_bench_command(
 
     path = score_cache or cache_root() / "scores" / "scores.sqlite"
     scorer = CachedBackend(backend_for(model, threads=threads), ScoreStore(path))
-    settings = experiment.QUICK if quick else experiment.FULL
+    settings = experiment.QUICK if quick else experiment.reduced(scenarios)
     console = Console(stderr=True)
     if quick:
         console.print("[bold]QUICK run[/bold]: a few scenarios and draws, to test the pipeline.")

@@ -1,8 +1,12 @@
 """The paper benchmark's runs and specification lengths, on the deterministic test scorer."""
 
+from hypothesis import given
+from hypothesis import strategies as st
+
 from benchmarks.paper import spec_length
-from benchmarks.paper.experiment import SPEC_MISSIONS, delivery_mission
+from benchmarks.paper.experiment import FULL, SPEC_MISSIONS, delivery_mission, reduced
 from benchmarks.paper.protocol import Bench
+from benchmarks.paper.report import banner
 from core.conformal import Calibration
 from core.llm.deterministic import DeterministicTestBackend
 from core.scenario.loader import load
@@ -75,3 +79,16 @@ def test_without_help_an_llm_that_follows_the_ground_truth_succeeds() -> None:
     outcome = Bench(KITCHEN, ScriptedBackend(script)).without_help(APPLE, "heracles", None)
     assert outcome.success
     assert (outcome.decisions, outcome.help_requests) == (KITCHEN.horizon, 0)
+
+
+@given(st.integers(21, 200))
+def test_a_reduced_run_keeps_the_papers_proportions_and_says_it_is_reduced(n: int) -> None:
+    settings = reduced(n)
+    counts = settings.counts
+    assert sum(counts.values()) == min(n, 111)
+    for difficulty, paper in FULL.counts.items():
+        assert abs(counts[difficulty] - paper * min(n, 111) / 111) < 1
+    assert settings.draws == FULL.draws and settings.m == FULL.m
+    results = {"quick": False, "model": "m", "validation_scenarios": sum(counts.values())}
+    results |= {"calibration_draws": settings.draws, "calibration_m": settings.m}
+    assert banner(results).startswith("Full run" if n >= 111 else f"Reduced run ({n} of")
