@@ -12,6 +12,11 @@ whole cached prompt and to its own ancestors in the trie only (a 4-D attention m
 the position id it would have in ``prompt + option``. So the pass computes exactly what one
 full forward per option computes, with each prompt token encoded once per sub-task and each
 shared option prefix once per decision.
+
+Across sessions, the backend keeps the cache of the last prompt a session started from: a
+new session begins from a copy of it cut to the tokens the two prompts share. Every prompt of
+a scenario opens with the same system text, environment and worked examples, so a sub-task's
+first decision encodes only what follows them.
 """
 
 from __future__ import annotations
@@ -83,6 +88,8 @@ class TransformersBackend(ScoringBackend):
         self._device = torch.device("cpu")
         self._load_seconds: float | None = None
         self._origin = ""
+        self._opening: tuple[list[int], Any] | None = None
+        """The tokens of the last prompt a session started from, and their key/value cache."""
 
     @property
     def model(self) -> str:
@@ -183,6 +190,24 @@ class TransformersBackend(ScoringBackend):
 
         self._require_loaded()
         return DynamicCache(config=self._model.config)
+
+    def shared_opening(self, ids: Sequence[int]) -> tuple[list[int], Any]:
+        """A cache to start a session on ``ids`` from: a copy of the last opening prompt's,
+        cut to the tokens it shares with ``ids`` (never all of them, so the last position
+        is computed afresh), with those tokens; nothing shared gives an empty cache."""
+        if self._opening is not None:
+            known, cache = self._opening
+            shared = min(common_prefix_length(known, ids), len(ids) - 1)
+            if shared > 0:
+                start = copy.deepcopy(cache)
+                if shared < len(known):
+                    start.crop(shared - len(known))
+                return known[:shared], start
+        return [], self.new_cache()
+
+    def remember_opening(self, ids: Sequence[int], cache: Any) -> None:
+        """Keep a copy of a session's first prompt cache for the sessions after it."""
+        self._opening = (list(ids), copy.deepcopy(cache))
 
     def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
         """Every token of ``text`` with its character offset and log-probability (one pass)."""
@@ -361,6 +386,9 @@ class _CachedSession(ScoringSession):
         """
         if not ids:
             raise UserError("The prompt is empty; scoring needs some context before the options.")
+        opening = not self._ids
+        if opening:
+            self._ids, self._cache = self._backend.shared_opening(ids)
         if ids == self._ids:
             new: list[int] = []
         else:
@@ -372,6 +400,8 @@ class _CachedSession(ScoringSession):
                 self._last = self._backend.forward(new, cache=self._cache, logits_to_keep=1)[-1]
                 self._forwarded += len(new)
                 self._ids = ids
+            if opening:
+                self._backend.remember_opening(self._ids, self._cache)
             return self._last, torch.empty(0)
         rows = len(new) + size
         mask = torch.zeros(rows, keep + rows, dtype=torch.bool)
@@ -393,6 +423,8 @@ class _CachedSession(ScoringSession):
         if new:
             self._last = logprobs[len(new) - 1]
         self._ids = ids
+        if opening:
+            self._backend.remember_opening(self._ids, self._cache)
         return self._last, logprobs[len(new) :]
 
 

@@ -59,6 +59,25 @@ def test_cached_scores_equal_naive_scores_on_a_built_kitchen_prompt(
     assert _max_diff(cached, naive) < 1e-4
 
 
+def test_a_new_session_starts_from_the_preamble_an_earlier_one_encoded(
+    embedded_backend: TransformersBackend,
+) -> None:
+    kitchen = load("kitchen")
+    builder = PromptBuilder(kitchen, decisions(kitchen), load_templates())
+    start = initial_state(kitchen)
+    options = [option_text(d) for d in decisions(kitchen)]
+    embedded_backend.open_session(
+        builder.subtask_prompt(start, "Deliver the water bottle to the table", [])
+    ).score(options)
+    prompt = builder.subtask_prompt(start, "Deliver the apple to location A", ["Deliver the pen"])
+    second = embedded_backend.open_session(prompt).score(options)
+    naive = embedded_backend.open_session(prompt, cached=False).score(options)
+    assert _max_diff(second, naive) < 1e-4
+    assert second.logprobs == pytest.approx(naive.logprobs, abs=1e-3)
+    # The shared system text, environment and examples are not encoded again.
+    assert second.tokens_forwarded + 300 < len(embedded_backend.encode(prompt))
+
+
 def test_letter_mode_cached_equals_naive_and_leaves_the_prompt_alone(
     embedded_backend: TransformersBackend,
 ) -> None:
