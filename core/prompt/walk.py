@@ -1,9 +1,11 @@
 """The prompts along a mission's ground-truth plan, as the planner would build them.
 
 HERACLEs prompts sub-task by sub-task: one prompt per executed sub-task (pi_next and
-Sigma_unsafe), each starting from the state the earlier sub-tasks left. The whole-mission
-baselines (KnowNo, SayCan) get one prompt with the mission in English over the concatenated
-plan, padded with "remain idle" to H = T x K. After every decision but the last, the decision
+Sigma_unsafe), each starting from the state the earlier sub-tasks left, its plan padded with
+"remain idle" to T, as its runs go. The whole-mission baselines (KnowNo, SayCan) get one
+prompt with the mission in English over the sub-tasks' plans back to back, without padding:
+their runs go on to the next sub-task at once and stop when the DFA accepts, and
+calibration must score the sequences runs make. After every decision but the last, the decision
 and its perception feedback are appended, l(t+k+1) = l(t+k) + s(t+k) + p(t+k), so a scorer
 extends one session per prompt. Calibration, the accuracy benchmark and the scoring benchmark
 all score these prompts.
@@ -19,7 +21,7 @@ from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder
 from core.scenario.model import Mission, Scenario
-from core.world.decisions import Decision, idle
+from core.world.decisions import Decision
 from core.world.ground_truth import MissionTruth, mission_truth
 from core.world.symbolic import Applied, SymbolicState, apply, initial_state
 
@@ -60,8 +62,9 @@ def ground_truth_prompts(
         english = to_english(
             parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
         )
-        horizon = scenario.horizon * len(mission.predicates)
-        plan = truth.plan + (idle(scenario),) * (horizon - len(truth.plan))
+        plan = tuple(
+            d for step in truth.steps if step.executed for d in step.executed[: step.truth.length]
+        )
         prompted, _ = _walk(scenario, builder, builder.mission_prompt(state, english), plan, state)
         return (prompted,)
     walked: list[PromptedPlan] = []

@@ -20,8 +20,11 @@ from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session_log import default_log_path
 
 if TYPE_CHECKING:
+    from collections.abc import Iterable
+
     from core.events import Event
     from heracles_tui.mission_run import MissionSession
+    from heracles_tui.run_view import RunView
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -133,6 +136,17 @@ def run(
         str | None,
         typer.Option("--formula", help="An LTL-NL formula over the scenario's predicates."),
     ] = None,
+    pred: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--pred",
+            metavar="NAME=TEXT",
+            help="A --formula atom given by its text, e.g. --pred a='Deliver the apple to "
+            "location A' (repeatable). The text must be a sub-task of the scenario (case, "
+            "spacing and a final period aside): its goal judges when it is done, since the "
+            "world cannot judge free text.",
+        ),
+    ] = None,
     alpha: AlphaOption = 0.1,
     calibration: Annotated[
         Path | None,
@@ -161,28 +175,37 @@ def run(
             "decided on the true map.",
         ),
     ] = WorldKind.physical,
+    resume: Annotated[
+        Path | None,
+        typer.Option(
+            "--resume",
+            help="Continue the killed run in this session log: replay what it recorded, then "
+            "go on live, appending to it. The scenario, mission, planner, calibration, world "
+            "and help policy come from the log; other options are ignored.",
+        ),
+    ] = None,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
     Opens the operator console; with --headless, prints the steps here instead.
     """
-    from core.help import NoHelp, OracleHelp
     from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import (
         RunConfig,
+        automatic_helper,
         build_setup,
         calibration_for,
         logged_run,
         prompt_builder,
         select_mission,
     )
-    from core.world.decisions import decisions
-    from core.world.executor import SymbolicExecutor
-    from heracles_tui.worlds import physical_world, symbolic_world
+    from heracles_tui.worlds import world_opener
 
+    if resume is not None:
+        resume_run(resume, model, server_model, headless)
     loaded = load(scenario)
-    chosen = select_mission(loaded, mission, formula)
+    chosen = select_mission(loaded, mission, formula, named_predicates(pred or []))
     log_path = log or default_log_path(loaded.name, chosen.id)
     config = RunConfig(
         scenario=loaded,
@@ -195,16 +218,11 @@ def run(
         distribution=distribution,
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
+        world=world.value,
     )
-    automatic: HelpProvider | None = None
-    if help_policy is HelpPolicy.oracle:
-        unreachable = SymbolicExecutor(loaded).unreachable
-        predicates = dict(chosen.predicates)
-        automatic = OracleHelp(loaded, predicates, decisions(loaded), unreachable)
-    elif help_policy is HelpPolicy.none or planner is PlannerName.saycan:
-        automatic = NoHelp()
+    automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
-    open_world = physical_world if world is WorldKind.physical else symbolic_world
+    open_world = world_opener(world.value)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
@@ -227,17 +245,77 @@ def run(
     with open_world(loaded) as opened:
         setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
-        for event in logged_run(config, setup, log_path, result):
-            line = describe(event)
-            if line:
-                typer.echo(line)
-        ended = event
-        elapsed = time.perf_counter() - start
+        ended = _print_run(logged_run(config, setup, log_path, result))
+    _summarise(ended, time.perf_counter() - start, log_path)
+
+
+def named_predicates(given: list[str]) -> dict[str, str]:
+    """``--pred NAME=TEXT`` options as a name-to-text map; a malformed one is a UserError."""
+    from core.errors import UserError
+
+    named: dict[str, str] = {}
+    for item in given:
+        name, sep, text = item.partition("=")
+        if not sep or not name.strip() or not text.strip():
+            raise UserError(
+                f"--pred {item!r}: write NAME=TEXT, e.g. --pred a='Deliver the apple to "
+                "location A'."
+            )
+        if name.strip() in named:
+            raise UserError(f"--pred names {name.strip()} twice; give each name once.")
+        named[name.strip()] = text.strip()
+    return named
+
+
+def resume_run(log: Path, model: str | None, server_model: str, headless: bool) -> NoReturn:
+    """Continue the killed run in ``log``: replay what it recorded, then go on live."""
+    from core.replay.recording import model_backend
+    from core.replay.resume import resumable, resume
+    from core.session import automatic_helper
+    from heracles_tui.worlds import world_opener
+
+    recording = resumable(log)
+    config = recording.config
+    scorer = model_backend(recording, model, server_model)
+    automatic = automatic_helper(
+        recording.help_policy, config.scenario, config.mission, config.planner
+    )
+    if not headless:
+        from heracles_tui.mission_run import MissionSession
+
+        opener = world_opener(config.world)
+        operate(MissionSession(config, scorer, log, opener, automatic, resume=recording))
+    typer.echo(f"Loading {scorer.model} ...", err=True)
+    scorer.load()
+    with world_opener(config.world)(config.scenario) as opened:
+        start = time.perf_counter()
+        resumed = resume(recording, scorer, automatic or TerminalOperator(), opened.executor)
+        typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
+        ended = _print_run(resumed)
+    _summarise(ended, time.perf_counter() - start, log)
+
+
+def _print_run(events: Iterable[Event]) -> Event | None:
+    """Print each event a person following the run wants to see; the last event."""
+    from heracles_tui.run_view import RunView, apply
+
+    last = None
+    view = RunView(dfa_state="")
+    for last in events:
+        line = describe(last, view)
+        view = apply(view, last)
+        if line:
+            typer.echo(line)
+    return last
+
+
+def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
+    """The headless summary line; exit 0 if the mission was accomplished, 1 otherwise."""
     success = bool(getattr(ended, "success", False))
     typer.echo(
         f"{'Mission accomplished' if success else 'Mission failed'}: "
         f"{getattr(ended, 'reason', '')} Steps {getattr(ended, 'steps', 0)}, help requests "
-        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log_path}"
+        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log}"
     )
     raise typer.Exit(0 if success else 1)
 
@@ -258,8 +336,7 @@ def operate(session: MissionSession) -> NoReturn:
         raise typer.Exit(1)
     end = app.view.end
     if end is None:
-        steps = app.view.plan[-1].t if app.view.plan else 0
-        typer.echo(f"Mission not finished: quit after {steps} steps. Log: {session.log}")
+        typer.echo(f"Mission not finished: quit after {app.view.steps} steps. Log: {session.log}")
         raise typer.Exit(1)
     outcome = "Mission accomplished" if end.success else "Mission failed"
     typer.echo(
@@ -269,8 +346,9 @@ def operate(session: MissionSession) -> NoReturn:
     raise typer.Exit(0 if end.success else 1)
 
 
-def describe(event: Event) -> str:
-    """The event log's line for the events a person following a headless run wants to see."""
+def describe(event: Event, before: RunView) -> str:
+    """The event log's line for the events a person following a headless run wants to see;
+    ``before`` is the run so far."""
     from core.events import (
         ActionBlocked,
         ActionExecuted,
@@ -289,7 +367,7 @@ def describe(event: Event) -> str:
         HelpAnswered,
         UncChanged,
     )
-    return log_line(event).plain if isinstance(event, shown) else ""
+    return log_line(event, before).plain if isinstance(event, shown) else ""
 
 
 class TerminalOperator(HelpProvider):

@@ -9,12 +9,19 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
+from textual.widgets import Static
 
+from core.llm.deterministic import DeterministicTestBackend
+from core.replay.resume import resumable
+from core.scenario.loader import load
+from core.session import automatic_helper
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.mission_run import MissionSession
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.status import Phase
+from tests.planner.replayed import SCENARIOS, lines, record, untimed
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
 
 pytestmark = pytest.mark.anyio
@@ -34,7 +41,7 @@ def _done(app: OperatorApp) -> Callable[[], bool]:
 async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> None:
     app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.press("a")
+        await pilot.press("space")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         assert app.status.phase is Phase.HELP
         await pilot.press("2")  # 1 is "go to the counter", 2 "go to the table"
@@ -43,6 +50,8 @@ async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> 
         await until(pilot, _done(app))
         assert app.view.end is not None and app.view.end.success
         assert app.view.plan[0].text == "go to the table" and app.view.plan[0].helped == "operator"
+        answered = 't=0  operator answered "go to the table" after'
+        assert any(line.plain.startswith(answered) for line in app.event_log.texts)
     [answer] = _events(app.session.log, "help_answer")
     assert answer["decision"] == 1 and answer["who"] == "operator"
     assert isinstance(answer["seconds"], float) and answer["seconds"] >= 0
@@ -84,27 +93,29 @@ async def test_stepping_lets_exactly_one_decision_through(tmp_path: Path) -> Non
     assert len(_events(app.session.log, "action")) == 2
 
 
-async def test_auto_run_stops_at_the_next_help_request(tmp_path: Path) -> None:
-    torn_late = [*APPLE[:2], ["go to location A", "go to location B"], APPLE[3]]
-    app = operator_app(session(tmp_path, {APPLE_TASK: torn_late}))
+async def test_auto_run_goes_on_after_an_answer_until_the_next_help_request(
+    tmp_path: Path,
+) -> None:
+    torn_twice = [*TORN, APPLE[1], ["go to location A", "go to location B"], APPLE[3]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_twice}))
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
-        assert len(app.view.plan) == 2
+        assert app.view.plan == ()
+        await pilot.press("2")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen) and len(app.view.plan) == 2)
+        assert app.gate.auto and app.status.phase is Phase.HELP
         await pilot.press("1")
-        await until(pilot, lambda: len(app.view.plan) == 3)
-        await pilot.pause(0.3)
-        assert len(app.view.plan) == 3 and app.status.phase is Phase.PAUSED
-        await pilot.press("a")
         await until(pilot, _done(app))
         assert app.view.end is not None and app.view.end.success
         assert app.status.phase is Phase.DONE
+        assert [s.helped for s in app.view.plan[:3]] == ["operator", None, "operator"]
 
 
 async def test_quitting_a_running_mission_asks_first(tmp_path: Path) -> None:
     app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
     async with app.run_test(size=SIZE) as pilot:
-        await pilot.press("a")
+        await pilot.press("space")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         await pilot.press("2")
         await until(pilot, lambda: app.status.phase is Phase.PAUSED and bool(app.view.plan))
@@ -144,7 +155,7 @@ async def test_arrows_and_enter_pick_the_highlighted_decision(tmp_path: Path) ->
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         await pilot.press("down", "enter")
-        await until(pilot, lambda: len(app.view.plan) == 1)
+        await until(pilot, lambda: len(app.view.plan) >= 1)
         assert app.view.plan[0].text == "go to the table"
 
 
@@ -158,7 +169,7 @@ async def test_an_empty_set_offers_every_decision(tmp_path: Path) -> None:
         assert isinstance(screen, HelpScreen)
         assert screen.request.members == () and len(screen.choices) == 17
         await pilot.press("2")
-        await until(pilot, lambda: len(app.view.plan) == 1)
+        await until(pilot, lambda: len(app.view.plan) >= 1)
         assert app.view.plan[0].text == "go to the table"
     [requested] = _events(app.session.log, "help_requested")
     assert requested["reason"] == "empty"
@@ -176,3 +187,46 @@ async def test_quitting_while_the_robot_waits_for_help_stops_the_run(tmp_path: P
     kinds = [e["type"] for e in read_session_log(app.session.log).events]
     assert kinds[-1] == "help_requested" and "help_answer" not in kinds
     assert app.error is None
+
+
+async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision(
+    tmp_path: Path,
+) -> None:
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    full = tmp_path / "full.jsonl"
+    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
+    third_action = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][2]
+    killed = tmp_path / "killed.jsonl"
+    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: third_action + 1]))
+    recording = resumable(killed)
+    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
+    app = operator_app(
+        MissionSession(
+            recording.config,
+            DeterministicTestBackend(),
+            killed,
+            helper=oracle,
+            resume=recording,
+        )
+    )
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED and len(app.view.plan) == 3)
+        await pilot.pause(0.3)
+        assert len(app.view.plan) == 3, "the recorded steps went by; the next one waits"
+        for _ in range(100):  # every set is full: auto-running stops at each help request
+            if app.view.end is not None:
+                break
+            await pilot.press("a")
+            await pilot.pause(0.1)
+    assert untimed(lines(killed)) == untimed(lines(full))
+
+
+async def test_a_help_request_after_the_subtask_is_done_says_to_idle(tmp_path: Path) -> None:
+    torn_after = [*APPLE, ["remain idle", "go to location B"]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_after}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        assert app.view.completed == {"pi1"} and len(app.view.plan) == 4
+        why = str(app.screen.query_one("#help-why", Static).render())
+        assert "pi1 is accomplished already; for this sub-task's last 3 steps, remain idle" in why
