@@ -1,7 +1,7 @@
 """A session log read back for replay: its mission, its events and the view after each.
 
 :func:`read_recording` checks the whole log up front (a damaged line is a :class:`UserError`
-naming the file and line), rebuilds the events with :func:`event_from_record`, and folds them
+naming the file and line), rebuilds the events with :func:`recorded_events`, and folds them
 with :func:`~heracles_tui.run_view.apply`, so that moving to any position is a look-up. Nothing
 here loads a model or opens a world.
 """
@@ -15,16 +15,10 @@ from typing import Any
 from pydantic import ValidationError
 
 from core.errors import UserError
-from core.events import (
-    ActionBlocked,
-    ActionExecuted,
-    Event,
-    HelpRequested,
-    MissionEnded,
-    event_from_record,
-)
+from core.events import ActionBlocked, ActionExecuted, Event, HelpRequested, MissionEnded
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
+from core.replay.recording import recorded_events
 from core.scenario.model import Mission
 from core.session_log import SessionLog, read_session_log
 from heracles_tui.run_view import RunView, apply
@@ -72,24 +66,13 @@ def read_recording(path: Path) -> Recording:
     """Read, check and fold the session log at ``path``."""
     log = read_session_log(path)
     mission = _mission(log)
-    events = []
-    for line, record in enumerate(log.events, start=2):
-        try:
-            events.append(event_from_record(record))
-        except UserError as error:
-            message = f"{path}, line {line}: {error.message} The log is damaged there."
-            raise UserError(message) from None
-        except (TypeError, ValueError) as error:
-            raise UserError(
-                f"{path}, line {line}: a {record['type']!r} event holds a value of the wrong "
-                f"kind ({error}). The log is damaged there."
-            ) from None
+    events = recorded_events(log)
     view = RunView(dfa_state=build_dfa(parse(mission.formula)).initial)
     views = [view]
     for event in events:
         view = apply(view, event)
         views.append(view)
-    return Recording(log, mission, tuple(events), tuple(views))
+    return Recording(log, mission, events, tuple(views))
 
 
 def _mission(log: SessionLog) -> Mission:

@@ -121,7 +121,7 @@ def recording_of(log: SessionLog) -> Recording:
         mode=str(header["mode"]),
         help_policy=_choice(log.path, header, "help", HelpPolicy),
         records=log.events,
-        events=tuple(_events(log)),
+        events=recorded_events(log),
         truncated_tail=log.truncated_tail,
     )
 
@@ -181,7 +181,9 @@ def _choice(path: Path, header: Record, key: str, kind: Any) -> Any:
     return header[key]
 
 
-def _events(log: SessionLog) -> list[Event]:
+def recorded_events(log: SessionLog) -> tuple[Event, ...]:
+    """The log's events rebuilt from their records; a damaged record is a UserError naming
+    its line. Needs nothing else from the header, so a replay that only shows a log uses it."""
     events = []
     for index, record in enumerate(log.events):
         try:
@@ -195,4 +197,4 @@ def _events(log: SessionLog) -> list[Event]:
                 f"{log.path}, line {index + FIRST_EVENT_LINE}: a {record['type']!r} event has a "
                 f"field of the wrong kind ({error})."
             ) from None
-    return events
+    return tuple(events)
