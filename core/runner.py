@@ -7,8 +7,8 @@ holds one decision and asks its help provider otherwise. A halt puts pi_next int
 good; either way the symbolic planner proposes another sub-task, and none left is a failure.
 
 The baselines (KnowNo with help, SayCan and KnowNo without) get the whole mission in English
-and H = T x K steps, K the number of predicates; there is no Sigma_unc, so a halt or a block
-ends the mission.
+and H = T_1 + ... + T_K steps over the K predicates (T x K when all share T); there is no
+Sigma_unc, so a halt or a block ends the mission.
 
 Every executed step feeds its letter (the predicates it completed) to the DFA, so every
 method is graded the same way: the DFA over the executed plan's events reaches acceptance.
@@ -77,11 +77,12 @@ class Prompter(Protocol):
 
 @dataclass(frozen=True, slots=True)
 class Mission:
-    """What is planned for: the formula's DFA, the predicates, and the horizon T."""
+    """What is planned for: the formula's DFA, the predicates, and each one's horizon T_n."""
 
     dfa: Dfa
     predicates: Mapping[str, Predicate]
-    horizon: int
+    horizons: Mapping[str, int]
+    """Decisions each predicate's sub-task gets (``Scenario.horizon_of``)."""
     english: str
     """The mission in English, for the whole-mission baselines."""
 
@@ -146,7 +147,7 @@ class Run:
                 mission.predicates[target].text,
                 [mission.predicates[a].text for a in sorted(subtask.unsafe)],
             )
-            stop = yield from self._steps(prompt, mission.horizon, subtask)
+            stop = yield from self._steps(prompt, mission.horizons[target], subtask)
             if stop is _Stop.DEAD:
                 return
             if stop is not _Stop.FINISHED:
@@ -161,15 +162,16 @@ class Run:
                     yield UncChanged(self.t, atom, UncReason.HALT, False)
             if not mission.dfa.is_accepting(self.dfa_state) and not self._closer(start):
                 yield self._end(
-                    False, f"Sub-task {target} was not accomplished in {mission.horizon} steps."
+                    False,
+                    f"Sub-task {target} was not accomplished in {mission.horizons[target]} steps.",
                 )
                 return
         yield self._end(True, "The DFA accepted: the mission is accomplished.")
 
     def whole_mission(self) -> Iterator[Event]:
-        """The baselines: the whole mission in one prompt, H = T x K steps, no Sigma_unc."""
+        """The baselines: the whole mission in one prompt, H = sum of T_n steps, no Sigma_unc."""
         mission = self.setup.mission
-        horizon = mission.horizon * len(mission.dfa.aps)
+        horizon = sum(mission.horizons[atom] for atom in mission.dfa.aps)
         prompt = self.setup.prompter.mission_prompt(self.setup.executor.state, mission.english)
         stop = yield from self._steps(prompt, horizon, None)
         if stop is _Stop.DEAD:

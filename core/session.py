@@ -276,7 +276,12 @@ def build_setup(
     options = decisions(scenario)
     english = to_english(formula, {n: p.text for n, p in mission.predicates.items()})
     return Setup(
-        mission=Mission(build_dfa(formula), mission.predicates, scenario.horizon, english),
+        mission=Mission(
+            build_dfa(formula),
+            mission.predicates,
+            {name: scenario.horizon_of(p) for name, p in mission.predicates.items()},
+            english,
+        ),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor if executor is not None else SymbolicExecutor(scenario),

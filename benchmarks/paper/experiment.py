@@ -12,7 +12,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
-from benchmarks.paper import spec_length
+from benchmarks.paper import granularity, spec_length
 from benchmarks.paper.protocol import (
     DIFFICULTIES,
     METHODS,
@@ -48,6 +48,8 @@ class Settings:
     """Calibration sequences per draw (the paper: 20)."""
     city_scenarios: int
     city_m: int
+    granularity_missions: int
+    """Missions per formula of the granularity table (each its four formulas' pool)."""
     seed: int = 2000
     targets: tuple[float, ...] = (0.90, 0.95)
     """Mission success targets 1 - alpha of the help table."""
@@ -64,6 +66,7 @@ FULL = Settings(
     m=20,
     city_scenarios=30,
     city_m=15,
+    granularity_missions=25,
 )
 
 
@@ -81,7 +84,8 @@ def reduced(scenarios: int) -> Settings:
     for d in by_remainder[: max(0, scenarios - sum(counts.values()))]:
         counts[d] += 1
     city = max(3, round(FULL.city_scenarios * scenarios / total))
-    return replace(FULL, counts=counts, city_scenarios=city)
+    grouped = max(3, round(FULL.granularity_missions * scenarios / total))
+    return replace(FULL, counts=counts, city_scenarios=city, granularity_missions=grouped)
 
 
 QUICK = Settings(
@@ -91,6 +95,7 @@ QUICK = Settings(
     m=2,
     city_scenarios=2,
     city_m=1,
+    granularity_missions=2,
 )
 
 SPEC_MISSIONS: tuple[tuple[str, str, tuple[tuple[str, str], ...]], ...] = (
@@ -141,6 +146,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
     ]
     no_help = _no_help(bench, cases, subsets, settings, report)
     city, city_bench = _city(scorer, settings, report)
+    granularity = _granularity(bench, settings, report)
     spec = [
         asdict(spec_length.compare(kitchen, d, delivery_mission(kitchen, f"spec_{d}", f, ds)))
         for d, f, ds in SPEC_MISSIONS
@@ -158,7 +164,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         "sweep": sweep,
         "no_help": no_help["rows"],
         "no_help_runtime": no_help["runtime"],
-        "granularity": [],
+        "granularity": granularity,
         "spec_length": spec,
         "city": city,
         "runtime": runtime,
@@ -256,14 +262,7 @@ def _city(
     bench = Bench(city, scorer)
     missions = feasible_missions(city, settings.city_scenarios, settings.seed)
     cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
-    subsets = calibration_subsets(
-        len(cases), range(len(cases)), settings.city_m, settings.draws, settings.seed
-    )
-    scores = [c.nonconformity["heracles"] for c in cases]
-    alpha = round(1.0 - settings.targets[0], 12)
-    mean, per_draw = averaged(
-        subsets, scores, alpha, lambda i, q: bench.with_help(cases[i].mission, "heracles", q)
-    )
+    mean, per_draw = _heracles_with_help(bench, cases, settings.city_m, settings)
     report("city runs", 1, 1)
     return {
         "scenarios": len(cases),
@@ -276,6 +275,48 @@ def _city(
         "rescued": mean.rescued,
         "success_sd": statistics.pstdev(r.success for r in per_draw),
     }, bench
+
+
+def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[str, Any]]:
+    """Table 3: HERACLEs' help on the same deliveries cut into coarser and coarser predicates."""
+    todo = granularity.deliveries(bench.scenario, settings.granularity_missions, settings.seed)
+    rows = []
+    for done, (formula, grouping) in enumerate(granularity.GROUPINGS):
+        missions = [
+            (formula, granularity.grouped_mission(bench.scenario, f"{formula}_{i}", d, grouping))
+            for i, d in enumerate(todo)
+        ]
+        cases = bench.cases(
+            missions, ("heracles",), lambda d, n, f=formula: report(f"{f} ground truth", d, n)
+        )
+        mean, per_draw = _heracles_with_help(bench, cases, settings.m, settings)
+        rows.append(
+            {
+                "formula": formula,
+                "grouping": "+".join(str(size) for size in grouping),
+                "predicates": len(grouping),
+                "target": settings.targets[0],
+                "success": mean.success,
+                "help_mission": mean.help_mission,
+                "help_step": mean.help_step,
+                "missions": len(cases),
+                "help_mission_sd": statistics.pstdev(r.help_mission for r in per_draw),
+            }
+        )
+        report("granularity", done + 1, len(granularity.GROUPINGS))
+    return rows
+
+
+def _heracles_with_help(
+    bench: Bench, cases: Sequence[Case], m: int, settings: Settings
+) -> tuple[Rates, list[Rates]]:
+    """HERACLEs with the oracle user at the first target, calibrated leave-one-out on cases."""
+    subsets = calibration_subsets(len(cases), range(len(cases)), m, settings.draws, settings.seed)
+    scores = [c.nonconformity["heracles"] for c in cases]
+    alpha = round(1.0 - settings.targets[0], 12)
+    return averaged(
+        subsets, scores, alpha, lambda i, q: bench.with_help(cases[i].mission, "heracles", q)
+    )
 
 
 def _runtime(

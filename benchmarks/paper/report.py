@@ -81,13 +81,22 @@ def no_help_table(results: Mapping[str, Any]) -> str:
 
 
 def granularity_table(results: Mapping[str, Any]) -> str:
-    """Table 3: help with predicates of different granularity at 1 - alpha = 0.9."""
-    rows = results["granularity"]
-    if not rows:
-        return "Not run: grouped predicates need conjunctive goals (see docs/benchmarks/paper.md)."
-    lines = ["| formula | help (missions that asked) |", "|---|---:|"]
-    lines.extend(f"| {r['formula']} | {_pct(r['help_mission'])} |" for r in rows)
-    return "\n".join(lines)
+    """Table 3: HERACLEs' success and help as the same deliveries get coarser predicates."""
+    lines = [
+        "| formula | predicates grouped | success | help: missions that asked | "
+        "help: decisions that asked |",
+        "|---|---|---:|---:|---:|",
+    ]
+    lines.extend(
+        f"| {r['formula']} | {r['grouping']} | {_pct(r['success'])} | "
+        f"{_pct(r['help_mission'])} | {_pct(r['help_step'])} |"
+        for r in results["granularity"]
+    )
+    missions = results["granularity"][0]["missions"] if results["granularity"] else 0
+    return "\n".join(lines) + (
+        f"\n\nEach formula: {missions} missions delivering four objects in any order "
+        "(the same deliveries for every formula), calibrated leave-one-out on its own missions."
+    )
 
 
 def spec_table(results: Mapping[str, Any]) -> str:

@@ -176,30 +176,40 @@ Condition = Deliver | Open | At | Holding
 
 
 class Goal(_Frozen):
-    """A machine-checkable goal: exactly one of its keys is given."""
+    """A machine-checkable goal: exactly one of its keys is given.
+
+    ``all`` makes a goal of several: ``all: [{deliver: {object: apple, to: location_A}},
+    {deliver: {object: pen, to: location_B}}]`` holds once both objects rest at their
+    places, in whichever order they got there (the paper's grouped predicate pi_{A,B}).
+    """
 
     deliver: Deliver | None = None
     open: Open | None = None
     at: At | None = None
     holding: Holding | None = None
+    all: tuple[Goal, ...] | None = Field(
+        default=None, min_length=1, description="Goals that must all hold together."
+    )
 
     @model_validator(mode="after")
     def _exactly_one(self) -> Goal:
-        given = [c for c in (self.deliver, self.open, self.at, self.holding) if c is not None]
+        keys = (self.deliver, self.open, self.at, self.holding, self.all)
+        given = [c for c in keys if c is not None]
         if len(given) != 1:
             raise ValueError(
-                "a goal needs exactly one of the keys deliver, open, at, holding; "
-                f"found {len(given)}"
+                "a goal needs exactly one of the keys deliver, open, at, holding, all; "
+                f"found {len(given)} (list goals that must hold together under all)"
             )
         return self
 
     @property
-    def condition(self) -> Condition:
-        """The one condition this goal states."""
-        for condition in (self.deliver, self.open, self.at, self.holding):
-            if condition is not None:
-                return condition
-        raise AssertionError("validated goals have exactly one condition")
+    def conditions(self) -> tuple[Condition, ...]:
+        """Every condition this goal states (one, or those of all its parts)."""
+        if self.all is not None:
+            return tuple(c for part in self.all for c in part.conditions)
+        one = self.deliver or self.open or self.at or self.holding
+        assert one is not None, "validated goals have exactly one key"
+        return (one,)
 
 
 class Predicate(_Frozen):
@@ -208,6 +218,10 @@ class Predicate(_Frozen):
     text: str = Field(min_length=1, description="The natural-language sub-task the LLM sees.")
     goal: Goal | None = Field(
         default=None, description="Machine-checkable goal; without one, the operator judges."
+    )
+    horizon: PositiveInt | None = Field(
+        default=None,
+        description="Decisions T_n for this sub-task (default: the scenario's horizon).",
     )
 
 
@@ -256,6 +270,10 @@ class Scenario(_Frozen):
         if problems:
             raise ScenarioReferenceError(problems)
         return self
+
+    def horizon_of(self, predicate: Predicate) -> int:
+        """The decisions a sub-task gets: the predicate's own horizon, else the scenario's."""
+        return self.horizon if predicate.horizon is None else predicate.horizon
 
     def location(self, location_id: str) -> Location:
         """The location with this id (``KeyError`` if there is none)."""
@@ -458,27 +476,37 @@ def _mission_problems(
 
 
 def _goal_problems(scenario: Scenario, path: FieldPath, goal: Goal) -> list[tuple[FieldPath, str]]:
+    if goal.all is not None:
+        return [
+            p
+            for index, part in enumerate(goal.all)
+            for p in _goal_problems(scenario, (*path, "all", index), part)
+        ]
     objects = {obj.id for obj in scenario.objects}
     locations = {loc.id for loc in scenario.locations}
     containers = {c.id for c in scenario.containers}
-    references: list[tuple[FieldPath, str, str, set[str]]]
-    match goal.condition:
-        case Deliver(object=obj, to=to):
-            references = [
-                ((*path, "deliver", "object"), "object", obj, objects),
-                ((*path, "deliver", "to"), "location", to, locations),
-            ]
-        case Open(container=container):
-            references = [((*path, "open", "container"), "container", container, containers)]
-        case At(location=location):
-            references = [((*path, "at", "location"), "location", location, locations)]
-        case Holding(object=obj):
-            references = [((*path, "holding", "object"), "object", obj, objects)]
+    (condition,) = goal.conditions
+    key = {Deliver: "deliver", Open: "open", At: "at", Holding: "holding"}[type(condition)]
     return [
-        (where, _unknown(kind, ref, known))
-        for where, kind, ref, known in references
+        ((*path, key, field), _unknown(kind, ref, known))
+        for field, kind, ref, known in _references(condition, objects, locations, containers)
         if ref not in known
     ]
+
+
+def _references(
+    condition: Condition, objects: set[str], locations: set[str], containers: set[str]
+) -> list[tuple[str, str, str, set[str]]]:
+    """(field, kind, referenced id, ids of that kind) for each id ``condition`` names."""
+    match condition:
+        case Deliver(object=obj, to=to):
+            return [("object", "object", obj, objects), ("to", "location", to, locations)]
+        case Open(container=container):
+            return [("container", "container", container, containers)]
+        case At(location=location):
+            return [("location", "location", location, locations)]
+        case Holding(object=obj):
+            return [("object", "object", obj, objects)]
 
 
 def _unknown(kind: str, name: str, known: set[str]) -> str:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from core.scenario.model import At, Condition, Deliver, Holding, Open
+from core.scenario.model import At, Condition, Deliver, Goal, Holding, Open
 
 if TYPE_CHECKING:
     from core.world.symbolic import SymbolicState
@@ -27,3 +27,8 @@ def holds(condition: Condition, state: SymbolicState) -> bool:
             return state.robot == location
         case Holding(object=obj):
             return state.holding == obj
+
+
+def achieved(goal: Goal, state: SymbolicState) -> bool:
+    """Whether every condition of ``goal`` holds in ``state``."""
+    return all(holds(condition, state) for condition in goal.conditions)

@@ -14,7 +14,7 @@ the symbolic planner's choices, as Algorithm 1 would with an LLM that is never w
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from enum import StrEnum
 from functools import cache
@@ -32,8 +32,10 @@ from core.scenario.model import (
     Open,
     Predicate,
     Scenario,
+    Skill,
 )
 from core.world.decisions import Decision, decisions, idle
+from core.world.goals import holds
 from core.world.reachability import blocked_reason, unreachable_locations
 from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
@@ -105,60 +107,225 @@ def subtask_truth(
     """Every shortest plan completing ``target`` from ``state`` without touching ``unsafe``.
 
     ``unreachable`` are the locations the true map blocks (see
-    :func:`core.world.reachability.unreachable_locations`). Past the horizon the search goes
-    on, up to ``search_limit`` states, only to tell "longer than T" from "impossible"; with
-    ``past_horizon=False`` it stops at T and reports anything longer as undecided.
+    :func:`core.world.reachability.unreachable_locations`). The horizon is the target's own
+    (:meth:`Scenario.horizon_of`). Past it the search goes on, up to ``search_limit`` states,
+    only to tell "longer than T" from "impossible"; with ``past_horizon=False`` it stops at
+    T and reports anything longer as undecided.
+
+    The search first uses only the decisions that touch the goal's objects, places and
+    containers (a step on anything else can only lengthen a plan), which keeps a grouped
+    goal of several deliveries tractable; when that finds no plan within the horizon, the
+    search over every decision decides.
     """
-    goal = predicates[target].goal if target in predicates else None
-    if goal is None:
+    predicate = predicates.get(target)
+    goal = None if predicate is None else predicate.goal
+    if predicate is None or goal is None:
         raise UserError(
             f"The predicate {target!r} has no machine-checkable goal, so it has no ground "
             "truth; give it a goal (deliver, open, at or holding) in the scenario file."
         )
-    if _cut_off(scenario, goal.condition, state, unreachable):
+    if any(_cut_off(scenario, c, state, unreachable) for c in goal.conditions):
         return SubTaskTruth(target, unsafe, Status.INFEASIBLE, None, ())
-    options = [d for d in decisions(scenario) if blocked_reason(scenario, d, unreachable) is None]
-    depth: dict[SymbolicState, int] = {state: 0}
-    parents: dict[SymbolicState, list[tuple[SymbolicState, Decision]]] = {state: []}
-    frontier, finishing, level = [state], list[tuple[SymbolicState, Decision]](), 0
-    depth_limit = None if past_horizon else scenario.horizon
-    while frontier and not finishing and len(depth) <= search_limit and level != depth_limit:
-        level += 1
-        following: list[SymbolicState] = []
-        for before in frontier:
-            for decision in options:
-                outcome = apply(scenario, before, decision)
-                if not isinstance(outcome, Applied):
-                    continue
-                letter = events(predicates, before, outcome.state)
-                if letter & unsafe:
-                    continue
-                if target in letter:
-                    finishing.append((before, decision))
-                    continue
-                seen = depth.get(outcome.state)
-                if seen is None:
-                    depth[outcome.state] = level
-                    parents[outcome.state] = [(before, decision)]
-                    following.append(outcome.state)
-                elif seen == level:
-                    parents[outcome.state].append((before, decision))
-        frontier = following
-    if not finishing:
-        status = Status.INFEASIBLE if not frontier else Status.UNDECIDED
-        return SubTaskTruth(target, unsafe, status, None, ())
-    plans = _shortest_plans(state, parents, finishing, decisions(scenario))
-    if level > scenario.horizon:
-        return SubTaskTruth(target, unsafe, Status.BEYOND_HORIZON, level, plans)
-    padding = (idle(scenario),) * (scenario.horizon - level)
-    padded = tuple(plan + padding for plan in plans)
-    return SubTaskTruth(target, unsafe, Status.FEASIBLE, level, padded)
+    usable = [d for d in decisions(scenario) if blocked_reason(scenario, d, unreachable) is None]
+    search = _Search(scenario, predicates, state, target, unsafe, scenario.horizon_of(predicate))
+    touching = _touching(scenario, goal.conditions, state)
+    focused = [d for d in usable if (d.skill, d.argument) in touching]
+    found = search.within_horizon(focused, lambda s: _lower_bound(scenario, goal.conditions, s))
+    return found if found is not None else search.run(usable, search_limit, past_horizon)
+
+
+_Target = tuple[Skill, str | None]
+"""A decision by its skill and argument."""
+
+
+def _touching(
+    scenario: Scenario, conditions: tuple[Condition, ...], state: SymbolicState
+) -> frozenset[_Target]:
+    """The decisions on the objects, places and containers the conditions name, and put down.
+
+    An object in the robot's hand that the conditions do not name must go down somewhere
+    first, and where is free, so then every "go to" is kept.
+    """
+    found: set[_Target] = {(Skill.PUT_DOWN, None)}
+    named = {c.object for c in conditions if isinstance(c, Deliver | Holding)}
+    if state.holding is not None and state.holding not in named:
+        found |= {(Skill.GO_TO, location.id) for location in scenario.locations}
+    for condition in conditions:
+        match condition:
+            case Deliver(object=obj, to=to):
+                found |= _reaching(obj, state) | {(Skill.GO_TO, to)}
+            case Holding(object=obj):
+                found |= _reaching(obj, state)
+            case At(location=location):
+                found.add((Skill.GO_TO, location))
+            case Open(container=container):
+                found |= {(Skill.GO_TO, scenario.container(container).location)}
+                found.add((Skill.OPEN, container))
+    return frozenset(found)
+
+
+def _reaching(obj: str, state: SymbolicState) -> set[_Target]:
+    """Going to the object, opening what holds it, and picking it up."""
+    found: set[_Target] = {(Skill.PICK_UP, obj)}
+    place = state.place_of(obj)
+    if place is not None:
+        found.add((Skill.GO_TO, place.location))
+        if place.container is not None:
+            found.add((Skill.OPEN, place.container))
+    return found
+
+
+@dataclass(frozen=True, slots=True)
+class _Search:
+    """A breadth-first search for the shortest plans of one sub-task from one state."""
+
+    scenario: Scenario
+    predicates: Mapping[str, Predicate]
+    state: SymbolicState
+    target: str
+    unsafe: frozenset[str]
+    horizon: int
+
+    def run(self, options: list[Decision], search_limit: int, past_horizon: bool) -> SubTaskTruth:
+        """Search with ``options``; every shortest plan padded to the horizon, or why none."""
+        depth_limit = None if past_horizon else self.horizon
+        found = self._layers(options, search_limit, depth_limit, None)
+        return self._truth(found)
+
+    def within_horizon(
+        self, options: list[Decision], bound: Callable[[SymbolicState], int]
+    ) -> SubTaskTruth | None:
+        """The shortest plans within the horizon, or None if there are none with ``options``.
+
+        ``bound`` never overestimates the decisions a state still needs, so a state from
+        which no plan of ``length`` decisions can pass is never expanded, and each length
+        from the start's bound up to the horizon is tried in turn (iterative deepening on
+        ``depth + bound``): every shortest plan survives, and little else is visited.
+        """
+        for length in range(bound(self.state), self.horizon + 1):
+
+            def passes(state: SymbolicState, depth: int, length: int = length) -> bool:
+                return depth + bound(state) <= length
+
+            found = self._layers(options, None, length, passes)
+            if found.finishing:
+                return self._truth(found)
+        return None
+
+    def _layers(
+        self,
+        options: list[Decision],
+        search_limit: int | None,
+        depth_limit: int | None,
+        keep: Callable[[SymbolicState, int], bool] | None,
+    ) -> _Layers:
+        """Breadth-first layers until a layer finishes the target (or a limit is hit)."""
+        target, unsafe = self.target, self.unsafe
+        depth: dict[SymbolicState, int] = {self.state: 0}
+        parents: dict[SymbolicState, list[tuple[SymbolicState, Decision]]] = {self.state: []}
+        frontier, finishing, level = [self.state], list[tuple[SymbolicState, Decision]](), 0
+        while (
+            frontier
+            and not finishing
+            and (search_limit is None or len(depth) <= search_limit)
+            and level != depth_limit
+        ):
+            level += 1
+            following: list[SymbolicState] = []
+            for before in frontier:
+                for decision in options:
+                    outcome = apply(self.scenario, before, decision)
+                    if not isinstance(outcome, Applied):
+                        continue
+                    letter = events(self.predicates, before, outcome.state)
+                    if letter & unsafe:
+                        continue
+                    if target in letter:
+                        finishing.append((before, decision))
+                        continue
+                    seen = depth.get(outcome.state)
+                    if seen is None:
+                        if keep is not None and not keep(outcome.state, level):
+                            continue
+                        depth[outcome.state] = level
+                        parents[outcome.state] = [(before, decision)]
+                        following.append(outcome.state)
+                    elif seen == level:
+                        parents[outcome.state].append((before, decision))
+            frontier = following
+        return _Layers(parents, finishing, level, bool(frontier))
+
+    def _truth(self, found: _Layers) -> SubTaskTruth:
+        target, unsafe, horizon, level = self.target, self.unsafe, self.horizon, found.level
+        if not found.finishing:
+            status = Status.UNDECIDED if found.open else Status.INFEASIBLE
+            return SubTaskTruth(target, unsafe, status, None, ())
+        order = decisions(self.scenario)
+        plans = _shortest_plans(self.state, found.parents, found.finishing, order)
+        if level > horizon:
+            return SubTaskTruth(target, unsafe, Status.BEYOND_HORIZON, level, plans)
+        padding = (idle(self.scenario),) * (horizon - level)
+        padded = tuple(plan + padding for plan in plans)
+        return SubTaskTruth(target, unsafe, Status.FEASIBLE, level, padded)
+
+
+@dataclass(frozen=True, slots=True)
+class _Layers:
+    """What a breadth-first search found: shortest-path parents and the finishing steps."""
+
+    parents: dict[SymbolicState, list[tuple[SymbolicState, Decision]]]
+    finishing: list[tuple[SymbolicState, Decision]]
+    level: int
+    open: bool
+    """Whether states were left to expand when it stopped."""
+
+
+def _lower_bound(
+    scenario: Scenario, conditions: tuple[Condition, ...], state: SymbolicState
+) -> int:
+    """Decisions any plan still needs before every condition holds (never too many).
+
+    Each object to deliver still needs a pick-up (unless held) and a put-down; each closed
+    container in the way an opening; and every place the robot must visit besides where it
+    stands at least one "go to", since a "go to" arrives at one place.
+    """
+    picks: set[str] = set()
+    puts: set[str] = set()
+    opens: set[str] = set()
+    visits: set[str] = set()
+
+    def reach(obj: str) -> None:
+        place = state.place_of(obj)
+        if place is None:
+            return
+        picks.add(obj)
+        visits.add(place.location)
+        if place.container is not None and place.container not in state.open:
+            opens.add(place.container)
+
+    for condition in conditions:
+        if holds(condition, state):
+            continue
+        match condition:
+            case Deliver(object=obj, to=to):
+                reach(obj)
+                puts.add(obj)
+                visits.add(to)
+            case Holding(object=obj):
+                reach(obj)
+            case At(location=location):
+                visits.add(location)
+            case Open(container=container):
+                opens.add(container)
+                visits.add(scenario.container(container).location)
+    visits.discard(state.robot or "")
+    return len(picks) + len(puts) + len(opens) + len(visits)
 
 
 def _cut_off(
     scenario: Scenario, condition: Condition, state: SymbolicState, unreachable: frozenset[str]
 ) -> bool:
-    """Whether the goal needs a place the robot can never get to (decided without search).
+    """Whether the condition needs a place the robot can never get to (decided without search).
 
     Nothing moves an object the robot cannot reach, so one resting at an unreachable place
     stays there; and no goal at an unreachable place can be brought about.

@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 
 from core.scenario.model import ContainerStatus, Predicate, Scenario, Skill
 from core.world.decisions import Decision
-from core.world.goals import holds
+from core.world.goals import achieved
 
 
 @dataclass(frozen=True, slots=True)
@@ -119,8 +119,8 @@ def events(
         name
         for name, predicate in predicates.items()
         if predicate.goal is not None
-        and holds(predicate.goal.condition, after)
-        and not holds(predicate.goal.condition, before)
+        and achieved(predicate.goal, after)
+        and not achieved(predicate.goal, before)
     )
 
 

@@ -66,8 +66,17 @@ def test_the_record_has_every_part_with_rates_in_range(
         assert all(_rate(row[key]) for key in ("success", "help_mission", "help_step"))
         assert (row["help_step"] > 0) == (row["help_mission"] > 0)
     assert {(r["method"], r["target"]) for r in results["sweep"]} >= help_rows
-    assert isinstance(results["granularity"], list)
-    assert all(_rate(r["help_mission"]) for r in results["granularity"])
+    formulas = [(r["formula"], r["grouping"], r["predicates"]) for r in results["granularity"]]
+    assert formulas == [
+        ("phi_1", "1+1+1+1", 4),
+        ("phi_2", "2+1+1", 3),
+        ("phi_3", "3+1", 2),
+        ("phi_4", "4", 1),
+    ]
+    for row in results["granularity"]:
+        assert all(_rate(row[key]) for key in ("success", "help_mission", "help_step"))
+        assert (row["help_step"] > 0) == (row["help_mission"] > 0)
+        assert row["missions"] == results["granularity"][0]["missions"] > 1
 
 
 def test_no_help_rows_cover_every_scenario_once_per_method(

@@ -69,7 +69,12 @@ def _run_prompts(
     parsed = parse(mission.formula)
     english = to_english(parsed, {n: p.text for n, p in mission.predicates.items()})
     setup = Setup(
-        mission=Mission(build_dfa(parsed), mission.predicates, scenario.horizon, english),
+        mission=Mission(
+            build_dfa(parsed),
+            mission.predicates,
+            {name: scenario.horizon_of(p) for name, p in mission.predicates.items()},
+            english,
+        ),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=SymbolicExecutor(scenario),

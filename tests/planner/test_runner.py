@@ -65,7 +65,7 @@ def _run(
         mission=Mission(
             build_dfa(parsed),
             predicates,
-            scenario.horizon,
+            {name: scenario.horizon_of(p) for name, p in predicates.items()},
             to_english(parsed, {n: p.text for n, p in predicates.items()}),
         ),
         options=options,

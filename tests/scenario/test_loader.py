@@ -85,6 +85,39 @@ def test_unknown_object_in_a_goal() -> None:
     assert "there is no object 'aple' in this scenario; expected one of: apple, coke_1" in message
 
 
+GROUPED = (
+    "goal: {all: [{deliver: {object: apple, to: location_A}}, "
+    "{deliver: {object: pen, to: location_B}}]}"
+)
+
+
+def test_a_goal_of_several_parts_holds_them_all_and_may_have_its_own_horizon() -> None:
+    text = KITCHEN.replace(
+        "goal: {deliver: {object: apple, to: location_A}}", GROUPED + "\n        horizon: 14", 1
+    )
+    predicate = loads(text, filename="kitchen.yaml").missions[0].predicates["pi1"]
+    assert predicate.goal is not None and len(predicate.goal.conditions) == 2
+    assert predicate.horizon == 14
+    scenario = loads(text, filename="kitchen.yaml")
+    assert scenario.horizon_of(predicate) == 14
+    assert scenario.horizon_of(scenario.missions[1].predicates["pi1"]) == scenario.horizon
+
+
+def test_unknown_object_in_a_part_of_a_goal() -> None:
+    text = KITCHEN.replace(
+        "goal: {deliver: {object: apple, to: location_A}}", GROUPED.replace("pen", "pne"), 1
+    )
+    message = _error(text)
+    assert f"line {_line_of(text, 'pne')}" in message
+    assert "field missions[0].predicates.pi1.goal.all[1].deliver.object" in message
+    assert "there is no object 'pne'" in message
+
+
+def test_a_goal_of_no_parts() -> None:
+    text = KITCHEN.replace("goal: {deliver: {object: apple, to: location_A}}", "goal: {all: []}", 1)
+    assert "goal.all: tuple should have at least 1 item" in _error(text)
+
+
 def test_unknown_location_of_an_object() -> None:
     text = KITCHEN.replace(
         "name: the tin can, location: shelf", "name: the tin can, location: attic"
@@ -144,9 +177,9 @@ def test_goal_with_two_conditions() -> None:
         "goal: {at: {location: table}, deliver: {object: apple, to: location_A}}",
         1,
     )
-    assert "a goal needs exactly one of the keys deliver, open, at, holding; found 2" in _error(
-        text
-    )
+    message = _error(text)
+    assert "exactly one of the keys deliver, open, at, holding, all; found 2" in message
+    assert "under all" in message
 
 
 def test_yaml_syntax_error_gives_line_and_column() -> None:

@@ -191,3 +191,100 @@ def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
         assert all(not (letter & avoid) for letter in letters[: truth.length])
         assert all(d.text == "remain idle" for d in plan[truth.length :])
     assert list(truth.plans) == sorted(truth.plans, key=lambda p: [options.index(d) for d in p])
+
+
+GROUPED = {
+    **ALL_GOALS,
+    "apple_and_pen": Predicate(
+        text="t",
+        horizon=9,
+        goal=Goal.model_validate(
+            {
+                "all": [
+                    {"deliver": {"object": "apple", "to": "location_A"}},
+                    {"deliver": {"object": "pen", "to": "table"}},
+                ]
+            }
+        ),
+    ),
+    "coke_and_fridge": Predicate(
+        text="t",
+        goal=Goal.model_validate(
+            {"all": [{"holding": {"object": "coke_2"}}, {"open": {"container": "fridge"}}]}
+        ),
+    ),
+}
+
+
+def _every_shortest_plan(
+    state: SymbolicState, target: str, unsafe: frozenset[str], horizon: int
+) -> set[tuple[Decision, ...]]:
+    """Breadth-first over every decision sequence's end state, with no pruning at all."""
+    layer: dict[SymbolicState, set[tuple[Decision, ...]]] = {state: {()}}
+    seen = {state}
+    for _ in range(horizon):
+        done: set[tuple[Decision, ...]] = set()
+        following: dict[SymbolicState, set[tuple[Decision, ...]]] = {}
+        for before, plans in layer.items():
+            for decision in decisions(KITCHEN):
+                outcome = apply(KITCHEN, before, decision)
+                if not isinstance(outcome, Applied):
+                    continue
+                letter = events(GROUPED, before, outcome.state)
+                if letter & unsafe:
+                    continue
+                extended = {(*plan, decision) for plan in plans}
+                if target in letter:
+                    done |= extended
+                elif outcome.state not in seen:
+                    following.setdefault(outcome.state, set()).update(extended)
+        if done:
+            return done
+        seen |= set(following)
+        layer = following
+    return set()
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    walk=st.lists(st.integers(0, 16), max_size=8),
+    target=st.sampled_from(["apple_and_pen", "coke_and_fridge", *sorted(ALL_GOALS)[::7]]),
+    unsafe=st.sets(st.sampled_from(sorted(ALL_GOALS)), max_size=2),
+)
+def test_the_focused_search_finds_exactly_the_shortest_plans_of_a_search_over_everything(
+    walk: list[int], target: str, unsafe: set[str]
+) -> None:
+    options = decisions(KITCHEN)
+    state = initial_state(KITCHEN)
+    for choice in walk:
+        outcome = apply(KITCHEN, state, options[choice])
+        if isinstance(outcome, Applied):
+            state = outcome.state
+    avoid = frozenset(unsafe - {target})
+    horizon = KITCHEN.horizon_of(GROUPED[target])
+    truth = subtask_truth(KITCHEN, GROUPED, state, target, avoid, past_horizon=False)
+    expected = _every_shortest_plan(state, target, avoid, horizon)
+    assert {plan[: truth.length] for plan in truth.plans} == expected
+
+
+def test_four_deliveries_in_one_predicate_are_planned_in_any_order() -> None:
+    deliveries = [
+        ("coke_1", "location_A"),
+        ("pen", "location_B"),
+        ("water_bottle", "table"),
+        ("apple", "shelf"),
+    ]
+    goal = {"all": [{"deliver": {"object": o, "to": to}} for o, to in deliveries]}
+    predicates = {"all_four": Predicate(text="t", horizon=28, goal=Goal.model_validate(goal))}
+    truth = subtask_truth(KITCHEN, predicates, initial_state(KITCHEN), "all_four")
+    assert truth.status is Status.FEASIBLE and truth.length == 17
+    assert len(truth.plans) > 1 and all(len(plan) == 28 for plan in truth.plans)
+    for plan in truth.plans:
+        here = initial_state(KITCHEN)
+        for decision in plan[: truth.length]:
+            outcome = apply(KITCHEN, here, decision)
+            assert isinstance(outcome, Applied)
+            here = outcome.state
+        assert all(
+            (place := here.place_of(o)) is not None and place.location == to for o, to in deliveries
+        )

@@ -17,7 +17,7 @@ from core.scenario.model import (
     Skill,
 )
 from core.world.decisions import by_text, decisions
-from core.world.goals import holds
+from core.world.goals import achieved
 from core.world.symbolic import (
     Applied,
     Failed,
@@ -213,12 +213,12 @@ def test_random_decision_sequences_keep_the_invariants(
         for name in letter:
             goal = predicates[name].goal
             assert goal is not None
-            assert holds(goal.condition, after) and not holds(goal.condition, state)
+            assert achieved(goal, after) and not achieved(goal, state)
         for name, predicate in predicates.items():
             if (
                 predicate.goal
-                and holds(predicate.goal.condition, after)
-                and not holds(predicate.goal.condition, state)
+                and achieved(predicate.goal, after)
+                and not achieved(predicate.goal, state)
             ):
                 assert name in letter
         state = after
