@@ -31,25 +31,31 @@ def _figure() -> Figure:
     return figure
 
 
-def _title(results: Mapping[str, Any], text: str) -> str:
+def _title(results: Mapping[str, Any], text: str, scenarios: str | None = None) -> str:
     quick = "QUICK run, a pipeline test, not a result: " if results["quick"] else ""
     model = results["model"].split()[0]
-    return f"{text}\n{quick}{results['validation_scenarios']} scenarios, {model}"
+    counted = scenarios or f"{results['validation_scenarios']} scenarios"
+    return f"{text}\n{quick}{counted}, {model}"
 
 
 def success_plot(results: Mapping[str, Any], path: Path) -> Path:
-    """Empirical mission success against the target 1 - alpha, with the diagonal."""
+    """Empirical mission success against the target 1 - alpha, with the diagonal.
+
+    KnowNo is drawn first with large markers and HERACLEs over it with small ones, each
+    nudged sideways, so that both stay visible where their success coincides.
+    """
     figure = _figure()
     axes = figure.add_subplot()
     levels = sorted({row["target"] for row in results["sweep"]})
     axes.plot([levels[0], 1.0], [levels[0], 1.0], ":", color="grey", label="target (diagonal)")
-    for method in ("heracles", "knowno"):
+    for method, size, nudge in (("knowno", 9, 0.003), ("heracles", 5, -0.003)):
         rows = sorted((r for r in results["sweep"] if r["method"] == method), key=_target)
         axes.errorbar(
-            [r["target"] for r in rows],
+            [r["target"] + nudge for r in rows],
             [r["success"] for r in rows],
             yerr=[r["success_sd"] for r in rows],
             marker="o",
+            markersize=size,
             capsize=3,
             color=COLOURS[method],
             label=LABELS[method],
@@ -122,12 +128,38 @@ def accuracy_plot(results: Mapping[str, Any], path: Path) -> Path:
     return path
 
 
+def granularity_plot(results: Mapping[str, Any], path: Path) -> Path:
+    """HERACLEs' two help rates for each way of cutting the same mission into predicates."""
+    figure = _figure()
+    axes = figure.add_subplot()
+    rows = results["granularity"]
+    rates = (
+        ("help_mission", "missions that asked", None),
+        ("help_step", "decisions that asked", "//"),
+    )
+    for k, (key, name, hatch) in enumerate(rates):
+        xs = [i + (k - 0.5) * 0.4 for i in range(len(rows))]
+        values = [r[key] for r in rows]
+        bars = axes.bar(xs, values, 0.4, color=COLOURS["heracles"], hatch=hatch, label=name)
+        axes.bar_label(bars, labels=[f"{v:.0%}" for v in values], fontsize="small")
+    axes.set_xticks(range(len(rows)), [f"{r['formula']}\n({r['grouping']})" for r in rows])
+    axes.set_ylabel(f"help rate at 1 - alpha = {rows[0]['target']:.2f}" if rows else "help rate")
+    axes.set_ylim(0.0, 1.1)
+    axes.grid(alpha=0.3, axis="y")
+    axes.legend(loc="upper left", fontsize="small")
+    missions = f"{rows[0]['missions'] if rows else 0} missions per formula"
+    axes.set_title(_title(results, "Help as predicates group more deliveries", missions))
+    figure.savefig(path)
+    return path
+
+
 def draw_all(results: Mapping[str, Any], out: Path) -> list[Path]:
     """Every figure into ``out``."""
     return [
         success_plot(results, out / "success_vs_target.png"),
         help_plot(results, out / "help_vs_target.png"),
         accuracy_plot(results, out / "accuracy_no_help.png"),
+        granularity_plot(results, out / "granularity.png"),
     ]
 
 

@@ -168,6 +168,29 @@ class TransformersBackend(ScoringBackend):
         ids: list[int] = self._tokenizer(text)["input_ids"]
         return ids
 
+    def continuation_tokens(
+        self, context: str, continuations: Sequence[str]
+    ) -> tuple[list[int], list[list[int] | None]]:
+        """Token ids of ``context``, and for each continuation the ids ``context + c`` has
+        after the context's, or None when the two texts' tokens part within the context.
+
+        The context is encoded once; the continuations are encoded after the context's last
+        line only, in one batch. That is exact when the last line encodes alone as it does
+        within the context (checked; the tokenizer splits words at a line break); otherwise
+        the whole texts are encoded.
+        """
+        self._require_loaded()
+        context_ids = self.encode(context)
+        cut = context.rstrip().rfind("\n")
+        tail = context[cut:] if cut > 0 else context
+        start = self.encode(tail)
+        if cut <= 0 or len(start) >= len(context_ids) or context_ids[-len(start) :] != start:
+            tail, start = context, context_ids
+        batch: list[list[int]] = self._tokenizer([tail + c for c in continuations])["input_ids"]
+        return context_ids, [
+            ids[len(start) :] if ids[: len(start)] == start else None for ids in batch
+        ]
+
     def forward(self, ids: Sequence[int], **kwargs: Any) -> torch.Tensor:
         """Log-softmax over the vocabulary at each position of one forward pass over ``ids``.
 
@@ -355,12 +378,7 @@ class _CachedSession(ScoringSession):
         self._ids = self._ids[:length]
 
     def _score(self, context: str, continuations: Sequence[str]) -> tuple[tuple[float, ...], ...]:
-        context_ids = self._backend.encode(context)
-        suffixes: list[list[int] | None] = []
-        for continuation in continuations:
-            ids = self._backend.encode(context + continuation)
-            aligned = common_prefix_length(context_ids, ids) == len(context_ids)
-            suffixes.append(ids[len(context_ids) :] if aligned else None)
+        context_ids, suffixes = self._backend.continuation_tokens(context, continuations)
         trie = _Trie([s for s in suffixes if s is not None])
         last, node_logprobs = self._sync(context_ids, trie)
         naive = _NaiveSession(self._backend, context)
@@ -383,6 +401,8 @@ class _CachedSession(ScoringSession):
 
         Returns the log-probabilities after the last of ``ids`` and at every trie node. Rows
         for new prompt tokens are causal; trie rows see the whole prompt and their ancestors.
+        Only those rows go through the output layer (a 49k-word softmax for SmolLM2): the
+        other new prompt tokens need their keys and values, not their next-token scores.
         """
         if not ids:
             raise UserError("The prompt is empty; scoring needs some context before the options.")
@@ -416,16 +436,17 @@ class _CachedSession(ScoringSession):
                 cache=self._cache,
                 attention_mask=mask[None, None],
                 position_ids=torch.tensor([positions], dtype=torch.long),
+                logits_to_keep=size + (1 if new else 0),
             )
         finally:
             self._cache.crop(-size)
             self._forwarded += rows
         if new:
-            self._last = logprobs[len(new) - 1]
+            self._last = logprobs[0]
         self._ids = ids
         if opening:
             self._backend.remember_opening(self._ids, self._cache)
-        return self._last, logprobs[len(new) :]
+        return self._last, logprobs[1:] if new else logprobs
 
 
 class _Trie:

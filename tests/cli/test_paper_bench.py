@@ -20,7 +20,12 @@ from heracles_tui.cli import app
 pytestmark = pytest.mark.slow
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-FIGURES = ("success_vs_target.png", "help_vs_target.png", "accuracy_no_help.png")
+FIGURES = (
+    "success_vs_target.png",
+    "help_vs_target.png",
+    "accuracy_no_help.png",
+    "granularity.png",
+)
 
 
 def _quick(out: Path, cache: Path) -> dict[str, Any]:

@@ -140,3 +140,28 @@ def test_common_prefix_length() -> None:
     assert common_prefix_length([1, 2, 3], [1, 2, 4]) == 2
     assert common_prefix_length([], [1]) == 0
     assert common_prefix_length([1, 2], [1, 2, 3]) == 2
+
+
+@pytest.mark.parametrize(
+    "context",
+    [
+        PROMPTS[0],
+        PROMPTS[0] + STEPS[0],
+        "no line break at all, so the whole text is encoded",
+        "a first line\nand a last one ending in spaces   ",
+        "ends with a line break\n\n",
+        "a word cut in the mid\ndle",
+    ],
+)
+def test_continuation_tokens_are_the_tokens_the_whole_text_has_after_the_context(
+    embedded_backend: TransformersBackend, context: str
+) -> None:
+    continuations = [*OPTIONS, "dle of a word", "", "\n\nStep"]
+    context_ids, found = embedded_backend.continuation_tokens(context, continuations)
+    assert context_ids == embedded_backend.encode(context)
+    for continuation, suffix in zip(continuations, found, strict=True):
+        whole = embedded_backend.encode(context + continuation)
+        if whole[: len(context_ids)] == context_ids:
+            assert suffix == whole[len(context_ids) :]
+        else:
+            assert suffix is None
