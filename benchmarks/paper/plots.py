@@ -144,9 +144,9 @@ def granularity_plot(results: Mapping[str, Any], path: Path) -> Path:
         axes.bar_label(bars, labels=[f"{v:.0%}" for v in values], fontsize="small")
     axes.set_xticks(range(len(rows)), [f"{r['formula']}\n({r['grouping']})" for r in rows])
     axes.set_ylabel(f"help rate at 1 - alpha = {rows[0]['target']:.2f}" if rows else "help rate")
-    axes.set_ylim(0.0, 1.1)
+    axes.set_ylim(0.0, 1.25)
     axes.grid(alpha=0.3, axis="y")
-    axes.legend(loc="upper left", fontsize="small")
+    axes.legend(loc="upper center", ncols=2, fontsize="small")
     missions = f"{rows[0]['missions'] if rows else 0} missions per formula"
     axes.set_title(_title(results, "Help as predicates group more deliveries", missions))
     figure.savefig(path)
