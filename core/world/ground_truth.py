@@ -113,9 +113,10 @@ def subtask_truth(
     T and reports anything longer as undecided.
 
     The search first uses only the decisions that touch the goal's objects, places and
-    containers (a step on anything else can only lengthen a plan), which keeps a grouped
-    goal of several deliveries tractable; when that finds no plan within the horizon, the
-    search over every decision decides.
+    containers (a step on anything else can only lengthen a plan), deepening on a lower
+    bound of the decisions left, which keeps a grouped goal of several deliveries
+    tractable; when that finds no plan within the horizon, the search over every decision
+    decides. A property test checks the two against an unpruned search.
     """
     predicate = predicates.get(target)
     goal = None if predicate is None else predicate.goal

@@ -41,6 +41,17 @@ def _after(scenario: Scenario, texts: list[str]) -> SymbolicState:
     return state
 
 
+def _walked(walk: list[int]) -> SymbolicState:
+    """The state after trying the decisions at ``walk``'s indices (inapplicable ones skipped)."""
+    options = decisions(KITCHEN)
+    state = initial_state(KITCHEN)
+    for choice in walk:
+        outcome = apply(KITCHEN, state, options[choice])
+        if isinstance(outcome, Applied):
+            state = outcome.state
+    return state
+
+
 def _texts(plan: tuple[Decision, ...]) -> list[str]:
     return [d.text for d in plan]
 
@@ -169,11 +180,7 @@ def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
     walk: list[int], target: str, unsafe: set[str]
 ) -> None:
     options = decisions(KITCHEN)
-    state = initial_state(KITCHEN)
-    for choice in walk:
-        outcome = apply(KITCHEN, state, options[choice])
-        if isinstance(outcome, Applied):
-            state = outcome.state
+    state = _walked(walk)
     avoid = frozenset(unsafe - {target})
     truth = subtask_truth(KITCHEN, ALL_GOALS, state, target, avoid, past_horizon=False)
     assert (truth.status is Status.FEASIBLE) == bool(truth.plans)
@@ -254,12 +261,7 @@ def _every_shortest_plan(
 def test_the_focused_search_finds_exactly_the_shortest_plans_of_a_search_over_everything(
     walk: list[int], target: str, unsafe: set[str]
 ) -> None:
-    options = decisions(KITCHEN)
-    state = initial_state(KITCHEN)
-    for choice in walk:
-        outcome = apply(KITCHEN, state, options[choice])
-        if isinstance(outcome, Applied):
-            state = outcome.state
+    state = _walked(walk)
     avoid = frozenset(unsafe - {target})
     horizon = KITCHEN.horizon_of(GROUPED[target])
     truth = subtask_truth(KITCHEN, GROUPED, state, target, avoid, past_horizon=False)
