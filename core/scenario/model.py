@@ -207,9 +207,8 @@ class Goal(_Frozen):
         """Every condition this goal states (one, or those of all its parts)."""
         if self.all is not None:
             return tuple(c for part in self.all for c in part.conditions)
-        one = self.deliver or self.open or self.at or self.holding
-        assert one is not None, "validated goals have exactly one key"
-        return (one,)
+        keys = (self.deliver, self.open, self.at, self.holding)
+        return tuple(condition for condition in keys if condition is not None)
 
 
 class Predicate(_Frozen):
