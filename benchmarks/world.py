@@ -22,6 +22,7 @@ import statistics
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
+from functools import partial
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
@@ -62,9 +63,9 @@ def _scan_rows(scenario: Scenario, scans: int) -> list[Row]:
         captured = [world.depth_scan(yaw) for yaw in yaws]
         frame = OccupancyGrid.filled(scenario.floor.size, world.config.resolution_for(scenario))
         vmap = VoxelMap.empty(frame, world.config.band)
-        depth = [_time(lambda yaw=yaw: world.depth_scan(yaw)) for yaw in yaws]
-        fused = [_time(lambda scan=scan: integrate(vmap, scan)) for scan in captured]
-        both = [_time(lambda yaw=yaw: world.scan(yaw)) for yaw in yaws]
+        depth = [_time(partial(world.depth_scan, yaw)) for yaw in yaws]
+        fused = [_time(partial(integrate, vmap, scan)) for scan in captured]
+        both = [_time(partial(world.scan, yaw)) for yaw in yaws]
     name = scenario.name
     return [
         _row(name, "depth scan (128x96)", depth),

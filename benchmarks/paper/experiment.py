@@ -10,6 +10,7 @@ import statistics
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
+from functools import partial
 from typing import Any
 
 from benchmarks.paper import granularity, spec_length
@@ -21,12 +22,13 @@ from benchmarks.paper.protocol import (
     feasible_missions,
     kitchen_missions,
 )
-from benchmarks.paper.rates import Rates, averaged, calibration_subsets, rates
+from benchmarks.paper.rates import Outcome, Rates, averaged, calibration_subsets, rates
 from core.conformal import calibrate
 from core.llm.score_cache import CachedBackend
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
+from core.prompt.walk import Method
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.session import Planner
@@ -205,7 +207,7 @@ def _sweep(
                 subsets,
                 scores,
                 round(1.0 - level, 12),
-                lambda i, q, m=method: bench.with_help(cases[i].mission, m, q),
+                _with_help(bench, cases, method),
             )
             rows.append(_rates_row(method, level, mean, per_draw))
             report("runs with help", len(rows), total)
@@ -286,9 +288,7 @@ def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[
             (formula, granularity.grouped_mission(bench.scenario, f"{formula}_{i}", d, grouping))
             for i, d in enumerate(todo)
         ]
-        cases = bench.cases(
-            missions, ("heracles",), lambda d, n, f=formula: report(f"{f} ground truth", d, n)
-        )
+        cases = bench.cases(missions, ("heracles",), partial(report, f"{formula} ground truth"))
         mean, per_draw = _heracles_with_help(bench, cases, settings.m, settings)
         rows.append(
             {
@@ -314,9 +314,14 @@ def _heracles_with_help(
     subsets = calibration_subsets(len(cases), range(len(cases)), m, settings.draws, settings.seed)
     scores = [c.nonconformity["heracles"] for c in cases]
     alpha = round(1.0 - settings.targets[0], 12)
-    return averaged(
-        subsets, scores, alpha, lambda i, q: bench.with_help(cases[i].mission, "heracles", q)
-    )
+    return averaged(subsets, scores, alpha, _with_help(bench, cases, "heracles"))
+
+
+def _with_help(
+    bench: Bench, cases: Sequence[Case], method: Method
+) -> Callable[[int, float], Outcome]:
+    """Case ``i``'s run with the oracle user at threshold ``q``, as :func:`averaged` wants."""
+    return lambda i, q: bench.with_help(cases[i].mission, method, q)
 
 
 def _runtime(

@@ -19,13 +19,14 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from benchmarks.paper.rates import Outcome
-from core.calibration import Method, ground_truth_scores
+from core.calibration import ground_truth_scores
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import PromptBuilder, load_templates
+from core.prompt.walk import Method
 from core.runner import Run, Setup
 from core.scenario.distributions import draw
 from core.scenario.model import Mission, Scenario

@@ -94,11 +94,12 @@ def state_atoms(scenario: Scenario, plan: tuple[Decision, ...]) -> list[str]:
 
 def in_order(names: list[str]) -> Formula:
     """``a1 & F(a2 & ... F an)``: the atoms become true in this order, starting now."""
-    return reduce(
-        lambda inner, name: Binary(BinaryOp.AND, Atom(name), Unary(UnaryOp.FINALLY, inner)),
-        reversed(names[:-1]),
-        Atom(names[-1]),
-    )
+    last: Formula = Atom(names[-1])
+
+    def before(inner: Formula, name: str) -> Formula:
+        return Binary(BinaryOp.AND, Atom(name), Unary(UnaryOp.FINALLY, inner))
+
+    return reduce(before, reversed(names[:-1]), last)
 
 
 def expand(formula: Formula, expansions: Mapping[str, Formula]) -> Formula:
