@@ -263,6 +263,20 @@ def _cache_path(config: RunConfig, expected: Provenance) -> Path:
     return cache_root() / "calibrations" / f"{hashlib.sha256(key).hexdigest()[:20]}.json"
 
 
+def runner_mission(
+    scenario: Scenario, formula: str, predicates: Mapping[str, Predicate]
+) -> Mission:
+    """What the runner plans for: the formula's DFA, the predicates, each one's horizon T_n
+    in ``scenario``, and the mission in English for the whole-mission baselines."""
+    parsed = parse(formula)
+    return Mission(
+        build_dfa(parsed),
+        predicates,
+        {name: scenario.horizon_of(p) for name, p in predicates.items()},
+        to_english(parsed, {n: p.text for n, p in predicates.items()}),
+    )
+
+
 def build_setup(
     config: RunConfig,
     scorer: ScoringBackend,
@@ -272,16 +286,9 @@ def build_setup(
 ) -> Setup:
     """The runner's inputs for this configuration."""
     scenario, mission = config.scenario, config.mission
-    formula = parse(mission.formula)
     options = decisions(scenario)
-    english = to_english(formula, {n: p.text for n, p in mission.predicates.items()})
     return Setup(
-        mission=Mission(
-            build_dfa(formula),
-            mission.predicates,
-            {name: scenario.horizon_of(p) for name, p in mission.predicates.items()},
-            english,
-        ),
+        mission=runner_mission(scenario, mission.formula, mission.predicates),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor if executor is not None else SymbolicExecutor(scenario),

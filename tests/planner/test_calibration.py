@@ -16,14 +16,14 @@ from core.calibration import (
 )
 from core.errors import UserError
 from core.help import NoHelp
-from core.ltl.dfa import build_dfa
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
-from core.runner import Mission, Run, Setup
+from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Scenario
+from core.session import runner_mission
 from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from core.world.ground_truth import mission_truth
@@ -66,15 +66,8 @@ def _run_prompts(
 ) -> bool:
     """Run the mission without help on ``backend``; whether it succeeded."""
     options = decisions(scenario)
-    parsed = parse(mission.formula)
-    english = to_english(parsed, {n: p.text for n, p in mission.predicates.items()})
     setup = Setup(
-        mission=Mission(
-            build_dfa(parsed),
-            mission.predicates,
-            {name: scenario.horizon_of(p) for name, p in mission.predicates.items()},
-            english,
-        ),
+        mission=runner_mission(scenario, mission.formula, mission.predicates),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=SymbolicExecutor(scenario),

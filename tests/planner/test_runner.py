@@ -22,13 +22,13 @@ from core.events import (
     UncReason,
 )
 from core.help import HelpProvider, NoHelp, OracleHelp
-from core.ltl.dfa import build_dfa
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
-from core.runner import Mission, Run, Setup
+from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Predicate, Scenario
+from core.session import runner_mission
 from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from tests.planner.scripted import Script, ScriptedBackend
@@ -60,14 +60,8 @@ def _run(
 ) -> list[Event]:
     options = decisions(scenario)
     executor = SymbolicExecutor(scenario)
-    parsed = parse(formula)
     setup = Setup(
-        mission=Mission(
-            build_dfa(parsed),
-            predicates,
-            {name: scenario.horizon_of(p) for name, p in predicates.items()},
-            to_english(parsed, {n: p.text for n, p in predicates.items()}),
-        ),
+        mission=runner_mission(scenario, formula, predicates),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor,
