@@ -181,11 +181,12 @@ class TransformersBackend(ScoringBackend):
         """
         self._require_loaded()
         context_ids = self.encode(context)
+        tail, start = context, context_ids
         cut = context.rstrip().rfind("\n")
-        tail = context[cut:] if cut > 0 else context
-        start = self.encode(tail)
-        if cut <= 0 or len(start) >= len(context_ids) or context_ids[-len(start) :] != start:
-            tail, start = context, context_ids
+        if cut > 0:
+            line = self.encode(context[cut:])
+            if len(line) < len(context_ids) and context_ids[-len(line) :] == line:
+                tail, start = context[cut:], line
         batch: list[list[int]] = self._tokenizer([tail + c for c in continuations])["input_ids"]
         return context_ids, [
             ids[len(start) :] if ids[: len(start)] == start else None for ids in batch
