@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: install run test check format clean
+.PHONY: install run test check format clean adapter
 
 install: $(STAMP)
 
@@ -39,6 +39,13 @@ check: install
 
 test: check
 	$(BIN)/python -m pytest $(PYTEST_ARGS)
+
+# Trains the default model's adapter (about 40 minutes on two CPU cores; docs/finetune.md)
+# and ships it: the package's adapter is replaced by the new one.
+ADAPTER_OUT := out/adapter
+adapter: install
+	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1100 --rooms 150 --minutes 55 --threads 1
+	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
 
 format: install
 	$(BIN)/ruff check --fix .

@@ -78,8 +78,19 @@ class MissionSample:
     mission: Mission
 
 
-def sample(scenario: Scenario, distribution: str, seed: int, index: int) -> MissionSample:
-    """Draw sample ``index`` of ``distribution`` over ``scenario`` with ``seed``."""
+def sample(
+    scenario: Scenario,
+    distribution: str,
+    seed: int,
+    index: int,
+    *,
+    phrasings: Sequence[str] = PHRASINGS,
+) -> MissionSample:
+    """Draw sample ``index`` of ``distribution`` over ``scenario`` with ``seed``.
+
+    ``phrasings`` are the delivery texts to choose from, with ``{object}``, ``{place}`` and
+    optionally ``{source}`` (where the object starts: its container, else its location).
+    """
     weights = _weights(distribution)
     rng = random.Random(_seed(scenario.name, distribution, seed, index))
     categories = [category for category, _ in weights]
@@ -95,7 +106,8 @@ def sample(scenario: Scenario, distribution: str, seed: int, index: int) -> Miss
     atoms = tuple(f"pi{i}" for i in range(1, size + 1))
     chosen = rng.sample(objects, size)
     predicates = {
-        atom: _delivery(scenario, rng, obj) for atom, obj in zip(atoms, chosen, strict=True)
+        atom: _delivery(scenario, rng, obj, phrasings)
+        for atom, obj in zip(atoms, chosen, strict=True)
     }
     mission = Mission(
         id=f"{distribution}_{seed}_{index}",
@@ -177,10 +189,17 @@ def _partial(rng: random.Random, p: Sequence[str]) -> Formula:
     return _and(*(_eventually(a) for a in p), *orderings)
 
 
-def _delivery(scenario: Scenario, rng: random.Random, obj: str) -> Predicate:
+def _delivery(
+    scenario: Scenario, rng: random.Random, obj: str, phrasings: Sequence[str]
+) -> Predicate:
     spec = scenario.object(obj)
     place = rng.choice([loc for loc in scenario.locations if loc.id != spec.location])
-    text = rng.choice(PHRASINGS).format(object=spec.name, place=place.name)
+    source = (
+        scenario.container(spec.inside).name
+        if spec.inside is not None
+        else scenario.location(spec.location).name
+    )
+    text = rng.choice(phrasings).format(object=spec.name, place=place.name, source=source)
     return Predicate(
         text=text[:1].upper() + text[1:],
         goal=Goal(deliver=Deliver(object=obj, to=place.id)),
@@ -223,6 +242,7 @@ def draw(
     *,
     unique_only: bool = False,
     max_tries: int | None = None,
+    phrasings: Sequence[str] = PHRASINGS,
 ) -> tuple[Draw, ...]:
     """Samples ``0, 1, ...`` with their sequence counts; only unique ones if asked.
 
@@ -238,7 +258,7 @@ def draw(
     for index in range(tries):
         if len(kept) == n:
             break
-        drawn = sample(scenario, distribution, seed, index)
+        drawn = sample(scenario, distribution, seed, index, phrasings=phrasings)
         sequences = count_sequences(scenario, drawn.mission, unreachable=unreachable)
         if sequences.unique or not unique_only:
             kept.append(Draw(drawn, sequences))

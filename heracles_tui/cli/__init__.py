@@ -16,6 +16,7 @@ from core import __version__
 from core.errors import UserError
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
+from heracles_tui.cli.finetune import finetune
 from heracles_tui.cli.ltl import ltl_app
 from heracles_tui.cli.replay import replay
 from heracles_tui.cli.run import calibrate, run
@@ -56,6 +57,7 @@ app.command("serve")(serve)
 app.command("calibrate")(calibrate)
 app.command("run")(run)
 app.command("replay")(replay)
+app.command("finetune")(finetune)
 
 
 def main() -> None:

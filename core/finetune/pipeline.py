@@ -1,0 +1,154 @@
+"""``heracles finetune``: make the data, train, write the adapter and its manifest, check it.
+
+The adapter directory gets the tensors, the config, the templates it was trained with and a
+manifest: the base model's fingerprint, the data recipe and seeds, the templates' digest,
+the settings, steps, final loss, the held-out accuracy, the wall time and the command line.
+The held-out accuracy is the per-step top-1 of the adapted model, loaded from the written
+directory exactly as a run loads it, on rooms and phrasings that never enter training.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import shutil
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from core.calibration import GroundTruthStep, ground_truth_steps
+from core.errors import UserError
+from core.finetune import rooms, train
+from core.finetune.data import Recipe, training_walks
+from core.finetune.manifest import Manifest
+from core.finetune.vocabulary import DELIVERY_PHRASINGS
+from core.llm import adapter
+from core.llm.transformers_backend import TransformersBackend
+from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
+from core.scenario.distributions import draw
+from core.seeds import ACCURACY
+from core.world.decisions import decisions
+
+
+@dataclass(frozen=True, slots=True)
+class Job:
+    """One ``heracles finetune`` run."""
+
+    out: Path
+    recipe: Recipe
+    settings: train.Settings
+    templates: Path
+    """The templates to train with (copied into the adapter)."""
+    resume: bool = False
+    held_out_rooms: int = 6
+    """Held-out rooms checked after training, one mission of each difficulty each."""
+    command: str = ""
+
+
+Report = Callable[[str], None]
+
+
+def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: Report) -> Manifest:
+    """Run ``job``; the manifest it wrote."""
+    began = time.monotonic()
+    templates = load_templates(job.templates)
+    job.out.mkdir(parents=True, exist_ok=True)
+    base = TransformersBackend(None)
+    say("Loading the base model ...")
+    base.load()
+    model, tokenizer = base.loaded()
+    say(f"Making {job.recipe.walks} training walks over {job.recipe.rooms} rooms ...")
+    walks = training_walks(job.recipe, templates)
+    encoded = [train.encode(tokenizer, w) for w in walks]
+    sequences = [s for s in encoded if s is not None]
+    tokens = sum(len(s.ids) for s in sequences)
+    say(f"{len(sequences)} walks, {tokens} tokens; training ...")
+    peft_model, result = train.train(
+        model, sequences, job.settings, job.out, resume=job.resume, progress=progress
+    )
+    write_adapter(job.out, peft_model, base, job.settings, job.templates)
+    say("Checking the written adapter on held-out rooms and phrasings ...")
+    held_out = held_out_accuracy(TransformersBackend(None, adapter=job.out), job.held_out_rooms)
+    manifest = Manifest(
+        model=adapter.model_name(base.base_model, job.out),
+        base_model=base.base_model,
+        base_fingerprint=base.base_fingerprint(),
+        recipe=job.recipe.as_json(),
+        templates_digest=templates.digest,
+        settings=asdict(job.settings) | {"targets": list(train.TARGET_MODULES)},
+        bf16_autocast=train.native_bf16(),
+        walks=len(sequences),
+        walks_skipped=len(encoded) - len(sequences),
+        tokens=tokens,
+        steps=result.steps,
+        steps_planned=result.total,
+        final_loss=result.final_loss,
+        train_seconds=round(result.seconds, 1),
+        wall_seconds=round(time.monotonic() - began, 1),
+        held_out=held_out,
+        command=job.command,
+        machine=f"{platform.machine()}, {os.cpu_count() or 1} cores",
+    )
+    manifest.write(job.out)
+    return manifest
+
+
+def write_adapter(
+    out: Path,
+    peft_model: Any,
+    base: TransformersBackend,
+    settings: train.Settings,
+    templates: Path,
+) -> None:
+    """The LoRA tensors (keyed by module path), the config and a copy of the templates."""
+    from peft import get_peft_model_state_dict
+    from safetensors.torch import save_file
+
+    state = get_peft_model_state_dict(peft_model)
+    prefix = "base_model.model."
+    tensors = {
+        key.removeprefix(prefix): value.detach().float().contiguous()
+        for key, value in state.items()
+    }
+    save_file(tensors, str(out / adapter.TENSORS))
+    adapter.write_config(
+        out,
+        adapter.AdapterConfig(
+            rank=settings.rank,
+            alpha=settings.lora_alpha,
+            base=base.base_model,
+            base_fingerprint=base.base_fingerprint(),
+        ),
+    )
+    target = out / adapter.TEMPLATES
+    if target.resolve() != templates.resolve():
+        shutil.rmtree(target, ignore_errors=True)
+        shutil.copytree(templates, target)
+
+
+def held_out_accuracy(scorer: TransformersBackend, count: int) -> dict[str, float | int]:
+    """Per-step top-1 with sub-task prompts on ``count`` held-out rooms (one mission of each
+    difficulty each, drawn with the held-out phrasings), as the adapted model scores them."""
+    scorer.load()
+    steps: list[GroundTruthStep] = []
+    templates: PromptTemplates = load_templates(scorer.templates)
+    for index in range(count):
+        room = rooms.room(ACCURACY.default + index, held_out=True)
+        builder = PromptBuilder(room, decisions(room), templates)
+        for difficulty in ("easy", "medium", "hard"):
+            try:
+                (drawn,) = draw(
+                    room,
+                    difficulty,
+                    ACCURACY.default,
+                    1,
+                    unique_only=True,
+                    phrasings=DELIVERY_PHRASINGS.held_out,
+                )
+            except UserError:
+                continue
+            steps.extend(ground_truth_steps(room, drawn.sample.mission, scorer, builder))
+    top1 = sum(s.top1 for s in steps) / len(steps) if steps else float("nan")
+    return {"rooms": count, "steps": len(steps), "top1": round(top1, 4)}

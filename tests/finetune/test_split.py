@@ -1,0 +1,97 @@
+"""Training data never holds a mission that an evaluation draw scores."""
+
+from __future__ import annotations
+
+import pytest
+
+from benchmarks.paper.experiment import FULL
+from benchmarks.paper.protocol import feasible_missions, kitchen_missions
+from core import seeds
+from core.errors import UserError
+from core.finetune import rooms, split
+from core.finetune.data import Recipe, Walk, training_walks
+from core.finetune.vocabulary import DELIVERY_PHRASINGS
+from core.llm import adapter
+from core.prompt.builder import load_templates
+from core.scenario.distributions import DISTRIBUTIONS, draw
+from core.scenario.loader import load
+from core.scenario.model import Mission, Scenario
+
+
+def test_the_seed_ranges_are_disjoint_and_hold_their_defaults() -> None:
+    assert seeds.disjoint()
+    assert all(r.default in r for r in seeds.ALL)
+    assert not seeds.disjoint((seeds.CALIBRATION, seeds.SeedRange("x", 999, 1001, 1000)))
+
+
+def _evaluated() -> list[tuple[str, Mission]]:
+    """The missions the project's commands really score, at their largest default sizes."""
+    kitchen, city = load("kitchen"), load("city")
+    found: list[tuple[str, Mission]] = []
+    for scenario in (kitchen, city):
+        found += [(scenario.name, m) for m in scenario.missions]
+        for distribution in DISTRIBUTIONS:
+            try:
+                drawn = draw(
+                    scenario, distribution, seeds.CALIBRATION.default, 20, unique_only=True
+                )
+            except UserError:
+                continue
+            found += [(scenario.name, d.sample.mission) for d in drawn]
+    for difficulty in ("easy", "medium", "hard"):
+        for seed, n in ((seeds.ACCURACY.default, 50), (seeds.TUNING.default, 3)):
+            drawn = draw(kitchen, difficulty, seed, n, unique_only=True)
+            found += [("kitchen", d.sample.mission) for d in drawn]
+    found += [("kitchen", m) for _, m in kitchen_missions(kitchen, FULL.counts, FULL.seed)]
+    found += [("city", m) for _, m in feasible_missions(city, FULL.city_scenarios, FULL.seed)]
+    return found
+
+
+@pytest.fixture(scope="module")
+def walks() -> tuple[Walk, ...]:
+    templates = load_templates(adapter.shipped() / adapter.TEMPLATES)
+    return training_walks(Recipe(walks=150, rooms=8, shipped_share=0.6), templates)
+
+
+def test_every_evaluated_draw_lies_inside_the_excluded_draws() -> None:
+    excluded = split.evaluation_keys()
+    for name, mission in _evaluated():
+        assert split.mission_key(name, mission) in excluded, (name, mission.id)
+
+
+def test_no_evaluated_mission_occurs_in_the_training_data(walks: tuple[Walk, ...]) -> None:
+    evaluated = {split.mission_key(name, m) for name, m in _evaluated()}
+    trained = {w.mission for w in walks}
+    assert any(key[0] in ("kitchen", "city") for key in trained), "the shipped rooms train too"
+    assert not trained & evaluated
+
+
+def _texts(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
+    """Every delivery text ``phrasings`` can make in ``scenario``, as the sampler writes it."""
+    texts = set()
+    for obj in scenario.objects:
+        source = scenario.container(obj.inside).name if obj.inside else None
+        source = source or scenario.location(obj.location).name
+        for place in scenario.locations:
+            for phrasing in phrasings:
+                text = phrasing.format(object=obj.name, place=place.name, source=source)
+                texts.add(text[:1].upper() + text[1:])
+    return texts
+
+
+def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> None:
+    scenarios = {"kitchen": load("kitchen"), "city": load("city")}
+    for walk in walks:
+        name = walk.mission[0]
+        if name not in scenarios:
+            scenarios[name] = rooms.room(int(name.removeprefix("room_")))
+        scenario = scenarios[name]
+        allowed = _texts(scenario, DELIVERY_PHRASINGS.training)
+        for _, text in walk.mission[2]:
+            assert text in allowed, text
+            assert text not in _texts(scenario, DELIVERY_PHRASINGS.held_out) - allowed
+
+
+def test_a_training_seed_outside_its_range_is_refused() -> None:
+    with pytest.raises(UserError, match="training range"):
+        Recipe(seed=seeds.CALIBRATION.default)
