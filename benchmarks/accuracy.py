@@ -1,35 +1,44 @@
 """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty.
 
-For missions drawn from the kitchen's easy, medium and hard distributions (unique-plan
-samples, a seed of their own, so they are not the calibration draws), the prompts are built
-along each ground-truth plan and the LLM's top-scored decision is compared with the ground
-truth at every step: with HERACLEs' sub-task prompts, and with the whole mission in English
-as the KnowNo and SayCan baselines see it. This is issue 4's accuracy figure. Besides top-1,
-each row has the mean negative log-likelihood of the ground truth, -ln g(truth | l(t)), which
-moves with every change of the scores and not only when the top decision flips, so it is the
-finer measure for comparing prompt templates and scoring modes on a tuning draw.
+The prompts are built along each mission's ground-truth plan and the LLM's top-scored
+decision is compared with the ground truth at every step: with HERACLEs' sub-task prompts,
+and with the whole mission in English as the KnowNo and SayCan baselines see it. Besides
+top-1, each row has the mean negative log-likelihood of the ground truth, -ln g(truth | l(t)),
+which moves with every change of the scores and not only when the top decision flips, so it
+is the finer measure for comparing prompt templates, scoring modes and models.
 
-Run as ``heracles bench accuracy [--missions N] [--seed S] [--model M] [--templates DIR]
-[--prompts both|subtask|mission] [--mode MODE]``.
+Two sources of missions: ``distribution`` draws unique-plan samples of each difficulty over
+the scenario (a seed of their own, :data:`core.seeds.ACCURACY`, so they are not the
+calibration draws); ``file`` scores the scenario file's own missions with their own texts
+(one row, difficulty ``file``), which is how scenario files that training never saw, such as
+``benchmarks/heldout/``, judge an adapted model.
+
+Run as ``heracles bench accuracy [--scenario FILE|NAME] [--source distribution|file]
+[--missions N] [--seed S] [--model M] [--templates DIR] [--prompts both|subtask|mission]
+[--mode MODE] [--json]``.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from typing import Literal
 
-from core.calibration import ground_truth_steps
+from core.calibration import GroundTruthStep, ground_truth_steps
+from core.errors import UserError
 from core.llm.score import ScoringMode
 from core.llm.scorer import DEFAULT_MODE, ScoringBackend
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.prompt.walk import Method
 from core.scenario.distributions import draw
-from core.scenario.loader import load
+from core.scenario.model import Mission, Scenario
 from core.world.decisions import decisions
+from core.world.ground_truth import mission_truth
 
 DIFFICULTIES = ("easy", "medium", "hard")
 METHODS: tuple[Method, ...] = ("heracles", "knowno")
+Source = Literal["distribution", "file"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,45 +53,74 @@ class Row:
     nll: float
 
 
+def missions_of(
+    scenario: Scenario, source: Source, missions: int, seed: int
+) -> list[tuple[str, list[Mission]]]:
+    """The missions to score, by difficulty (``file``: the file's own, those that its world
+    can complete)."""
+    if source == "file":
+        own = [m for m in scenario.missions if mission_truth(scenario, m).accepted]
+        if not own:
+            raise UserError(
+                f"Scenario {scenario.name!r} has no mission whose ground truth completes it; "
+                "add missions to the file, or use --source distribution."
+            )
+        return [("file", own)]
+    return [
+        (d, [x.sample.mission for x in draw(scenario, d, seed, missions, unique_only=True)])
+        for d in DIFFICULTIES
+    ]
+
+
 def measure(
     scorer: ScoringBackend,
-    missions: int,
-    seed: int,
+    scenario: Scenario,
+    groups: Sequence[tuple[str, Sequence[Mission]]],
     *,
     templates: PromptTemplates | None = None,
     methods: Sequence[Method] = METHODS,
     mode: ScoringMode = DEFAULT_MODE,
 ) -> list[Row]:
-    """Score the ground-truth plans of ``missions`` samples per difficulty in each method.
+    """Score the ground-truth plans of every group of missions in each method.
 
-    ``templates`` defaults to the shipped ones; ``mode`` is how options are scored.
+    ``templates`` defaults to the ones the model wants; ``mode`` is how options are scored.
     """
-    kitchen = load("kitchen")
-    chosen = load_templates() if templates is None else templates
-    builder = PromptBuilder(kitchen, decisions(kitchen), chosen)
+    chosen = load_templates(scorer.templates) if templates is None else templates
+    builder = PromptBuilder(scenario, decisions(scenario), chosen)
     rows = []
-    for difficulty in DIFFICULTIES:
-        drawn = [
-            d.sample.mission for d in draw(kitchen, difficulty, seed, missions, unique_only=True)
-        ]
+    for difficulty, group in groups:
         for method in methods:
             steps = [
                 step
-                for mission in drawn
+                for mission in group
                 for step in ground_truth_steps(
-                    kitchen, mission, scorer, builder, method=method, mode=mode
+                    scenario, mission, scorer, builder, method=method, mode=mode
                 )
             ]
-            top1 = sum(s.top1 for s in steps) / len(steps)
-            nll = math.fsum(-math.log(max(s.score, 1e-300)) for s in steps) / len(steps)
-            rows.append(Row(difficulty, method, len(drawn), len(steps), top1, nll))
+            rows.append(_row(difficulty, method, len(group), steps))
     return rows
 
 
-def table(rows: list[Row], model: str) -> str:
+def _row(difficulty: str, method: Method, missions: int, steps: Sequence[GroundTruthStep]) -> Row:
+    top1 = sum(s.top1 for s in steps) / len(steps)
+    nll = math.fsum(-math.log(max(s.score, 1e-300)) for s in steps) / len(steps)
+    return Row(difficulty, method, missions, len(steps), top1, nll)
+
+
+def to_json(rows: Sequence[Row], model: str, scenario: str, source: Source) -> dict[str, object]:
+    """The ``--json`` document."""
+    return {
+        "model": model,
+        "scenario": scenario,
+        "source": source,
+        "rows": [asdict(row) for row in rows],
+    }
+
+
+def table(rows: Sequence[Row], model: str, scenario: str) -> str:
     """The rows as a Markdown table."""
     lines = [
-        f"Per-step top-1 accuracy along ground-truth plans, kitchen, model {model}.",
+        f"Per-step top-1 accuracy along ground-truth plans, {scenario}, model {model}.",
         "",
         "| difficulty | prompt | missions | steps | top-1 | mean -ln g(truth) |",
         "|---|---|---:|---:|---:|---:|",

@@ -15,6 +15,7 @@ from __future__ import annotations
 import statistics
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from core.llm.score import Score, ScoringMode
@@ -79,11 +80,14 @@ def _path_json(figures: PathFigures) -> dict[str, Any]:
     return {"median_decision_s": figures.median, "tokens_forwarded": figures.tokens_forwarded}
 
 
-def kitchen_decisions() -> tuple[tuple[str, ...], tuple[PromptedPlan, ...]]:
-    """The 17 option texts and the built prompts of ``MISSION``'s sub-tasks."""
+def kitchen_decisions(
+    templates: Path | None = None,
+) -> tuple[tuple[str, ...], tuple[PromptedPlan, ...]]:
+    """The 17 option texts and the built prompts of ``MISSION``'s sub-tasks (on the
+    templates in ``templates``, by default the shipped ones)."""
     kitchen = load("kitchen")
     options = decisions(kitchen)
-    builder = PromptBuilder(kitchen, options, load_templates())
+    builder = PromptBuilder(kitchen, options, load_templates(templates))
     prompted = ground_truth_prompts(kitchen, kitchen.mission(MISSION), builder)
     return tuple(option_text(d) for d in options), prompted
 
@@ -92,7 +96,7 @@ def run(
     backend: ScoringBackend, mode: ScoringMode, max_decisions: int | None = None
 ) -> ScoringBench:
     """Score every decision both ways on a loaded ``backend``; at most ``max_decisions``."""
-    options, subtasks = kitchen_decisions()
+    options, subtasks = kitchen_decisions(backend.templates)
     backend.score("Warm-up:", options[:2], mode)
     naive_times: list[float] = []
     cached_times: list[float] = []

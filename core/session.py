@@ -292,7 +292,7 @@ def build_setup(
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor if executor is not None else SymbolicExecutor(scenario),
-        prompter=prompt_builder(config),
+        prompter=prompt_builder(config, scorer),
         scorer=scorer,
         helper=helper,
         calibration=(
@@ -303,10 +303,10 @@ def build_setup(
     )
 
 
-def prompt_builder(config: RunConfig) -> PromptBuilder:
-    """The prompt builder of the configured scenario, on the shipped templates."""
+def prompt_builder(config: RunConfig, scorer: ScoringBackend) -> PromptBuilder:
+    """The prompt builder of the configured scenario, on the templates the model wants."""
     scenario = config.scenario
-    return PromptBuilder(scenario, decisions(scenario), load_templates())
+    return PromptBuilder(scenario, decisions(scenario), load_templates(scorer.templates))
 
 
 def _calibration_source(
@@ -359,7 +359,7 @@ def session_header(
         **_calibration_source(config, calibration),
         "model": setup.scorer.model,
         "mode": DEFAULT_MODE.name,
-        "templates": prompt_builder(config).digest,
+        "templates": prompt_builder(config, setup.scorer).digest,
         "world": config.world,
         "help": setup.helper.name,
         "seed": config.seed,

@@ -63,7 +63,7 @@ def drive(
                 raise RunCancelledError
             post(StageChanged("Calibrating", done, count))
 
-        calibration = calibration_for(config, scorer, prompt_builder(config), progress)
+        calibration = calibration_for(config, scorer, prompt_builder(config, scorer), progress)
     post(StageChanged("Opening the world"))
     with session.open_world(config.scenario) as opened:
         if opened.picture is not None:

@@ -128,7 +128,7 @@ class Bench:
         self.scorer = scorer
         self.options = decisions(scenario)
         self.unreachable = unreachable_locations(scenario)
-        self.builder = PromptBuilder(scenario, self.options, load_templates())
+        self.builder = PromptBuilder(scenario, self.options, load_templates(scorer.templates))
         self._setups: dict[tuple[str, Planner], Setup] = {}
         self._oracles: dict[str, _MemoOracle] = {}
         self._runs: dict[tuple[str, Planner, float], Outcome] = {}

@@ -145,6 +145,11 @@ class CachedBackend(ScoringBackend):
         """How long the inner back end took to load; None while no miss has loaded it."""
         return self.inner.load_seconds
 
+    @property
+    def templates(self) -> Path | None:
+        """The inner back end's templates."""
+        return self.inner.templates
+
     def load(self) -> None:
         """Nothing: the inner back end loads at the first miss."""
 

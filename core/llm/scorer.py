@@ -20,6 +20,7 @@ from __future__ import annotations
 import time
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from pathlib import Path
 
 from core.llm.option_likelihood import OptionLikelihood
 from core.llm.score import Score, ScoringMode
@@ -111,6 +112,16 @@ class ScoringBackend(ABC):
     @abstractmethod
     def load_seconds(self) -> float | None:
         """Wall-clock seconds the last :meth:`load` took, or ``None`` before loading."""
+
+    @property
+    def templates(self) -> Path | None:
+        """The prompt-template directory this model is meant to be prompted with.
+
+        None means the shipped templates; a model trained with templates of its own (an
+        adapted model, :mod:`core.llm.adapter`) names them, and runs, calibration and
+        benchmarks build its prompts from them.
+        """
+        return None
 
     @abstractmethod
     def load(self) -> None:

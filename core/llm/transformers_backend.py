@@ -1,9 +1,11 @@
 """Back end 1: a local causal language model run by transformers on torch.
 
-The default is the embedded SmolLM2 GGUF file (:mod:`core.llm.embedded`); ``model_path`` may be
-any local Hugging Face model directory or GGUF file. Nothing is fetched from the hub: the
-process runs with ``HF_HUB_OFFLINE=1`` and every load is ``local_files_only``. It runs on CUDA
-when torch sees a GPU and on the CPU otherwise.
+The default is the embedded SmolLM2 GGUF file (:mod:`core.llm.embedded`); ``model_path`` may
+be any local Hugging Face model directory or GGUF file. An ``adapter`` (:mod:`core.llm.adapter`)
+is merged into the weights after loading; the model's name then carries the adapter's digest
+and :attr:`TransformersBackend.templates` names the templates it was trained with. Nothing is
+fetched from the hub: the process runs with ``HF_HUB_OFFLINE=1`` and every load is
+``local_files_only``. It runs on CUDA when torch sees a GPU and on the CPU otherwise.
 
 Cached sessions keep the key/value cache of the prompt so far. Scoring a decision forwards
 the options' tokens once, in a single packed pass over a token trie: options that share a
@@ -36,6 +38,7 @@ from typing import Any
 import torch
 
 from core.errors import UserError
+from core.llm import adapter as lora
 from core.llm import embedded, weights_cache
 from core.llm.scorer import ScoringBackend, ScoringSession
 
@@ -72,14 +75,18 @@ class TransformersBackend(ScoringBackend):
         device: str | None = None,
         threads: int | None = None,
         cache_root: Path | None = None,
+        adapter: Path | None = None,
     ) -> None:
         """Remember what to load; nothing is read until :meth:`load`.
 
         ``model_path`` is ``None`` for the embedded model. ``device`` defaults to ``"cuda"``
         when available, else ``"cpu"``; ``threads`` sets torch's CPU threads; ``cache_root``
-        overrides where dequantised GGUF weights are kept.
+        overrides where dequantised GGUF weights are kept; ``adapter`` is a LoRA adapter
+        directory to merge into the weights.
         """
         self._path = model_path
+        self._adapter = adapter
+        self._name: str | None = None
         self._device_name = device
         self._threads = threads
         self._cache_root = cache_root
@@ -92,9 +99,31 @@ class TransformersBackend(ScoringBackend):
         """The tokens of the last prompt a session started from, and their key/value cache."""
 
     @property
-    def model(self) -> str:
-        """The embedded model's name or the given path."""
+    def base_model(self) -> str:
+        """The embedded model's name or the given path, without the adapter."""
         return embedded.NAME if self._path is None else str(self._path)
+
+    @property
+    def model(self) -> str:
+        """The base model's name, and the adapter's digest when there is one."""
+        if self._adapter is None:
+            return self.base_model
+        if self._name is None:
+            self._name = lora.model_name(self.base_model, self._adapter)
+        return self._name
+
+    @property
+    def templates(self) -> Path | None:
+        """The adapter's templates; without an adapter, the shipped ones (None)."""
+        return None if self._adapter is None else self._adapter / lora.TEMPLATES
+
+    def base_fingerprint(self) -> str:
+        """A digest of the base model's weights file (size, head and tail)."""
+        path = embedded.embedded_model_path() if self._path is None else self._path
+        if path.is_dir():
+            files = sorted(path.glob("*.safetensors")) or sorted(path.glob("*.bin"))
+            return "+".join(weights_cache.gguf_fingerprint(f) for f in files) or "no-weights"
+        return weights_cache.gguf_fingerprint(path)
 
     @property
     def load_seconds(self) -> float | None:
@@ -140,6 +169,8 @@ class TransformersBackend(ScoringBackend):
                 "with a local Hugging Face model directory (config.json and weights) or a "
                 ".gguf file."
             )
+        if self._adapter is not None:
+            lora.merge(model, self._adapter, self.base_fingerprint())
         model.eval()
         self._model, self._tokenizer = model, tokenizer
         self._load_seconds = time.perf_counter() - start
@@ -161,6 +192,11 @@ class TransformersBackend(ScoringBackend):
         if cached:
             return _CachedSession(self, prompt)
         return _NaiveSession(self, prompt)
+
+    def loaded(self) -> tuple[Any, Any]:
+        """The loaded transformers model and tokenizer, for training on them."""
+        self._require_loaded()
+        return self._model, self._tokenizer
 
     def encode(self, text: str) -> list[int]:
         """Token ids of ``text`` as the model sees it (with its special tokens, if any)."""

@@ -19,6 +19,7 @@ from core.conformal import Calibration
 from core.errors import UserError
 from core.events import Event, HelpAnswered, MissionEnded, event_from_record
 from core.help import HelpAnswer
+from core.llm import adapter
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
 from core.scenario.model import Mission, Scenario
@@ -55,6 +56,8 @@ class Recording:
     """The conformal calibration the run used; None: no prediction sets."""
     model: str
     mode: str
+    templates: Path | None
+    """The template directory whose digest the log records (None: the shipped templates)."""
     help_policy: HelpPolicy
     records: tuple[Record, ...]
     """The event records as logged, for field-by-field comparison."""
@@ -96,12 +99,13 @@ def recording_of(log: SessionLog) -> Recording:
         raise UserError(
             f"{log.path}, line 1: the recorded mission is not valid ({error})."
         ) from None
-    templates = load_templates().digest
-    if header["templates"] != templates:
+    known = {load_templates(d).digest: d for d in (None, adapter.shipped() / adapter.TEMPLATES)}
+    if header["templates"] not in known:
         raise UserError(
             f"{log.path}, line 1: the log was made with other prompt templates (digest "
-            f"{str(header['templates'])[:12]}, this heracles has {templates[:12]}), so its "
-            "prompts cannot be rebuilt; replay it with the heracles version that wrote it "
+            f"{str(header['templates'])[:12]}, this heracles has "
+            f"{' and '.join(d[:12] for d in known)}), so its prompts cannot be rebuilt; replay "
+            "it with the heracles version that wrote it "
             f"({header.get('program_version', 'unknown')})."
         )
     config = RunConfig(
@@ -119,6 +123,7 @@ def recording_of(log: SessionLog) -> Recording:
         calibration=_calibration(header),
         model=str(header["model"]),
         mode=str(header["mode"]),
+        templates=known[str(header["templates"])],
         help_policy=_choice(log.path, header, "help", HelpPolicy),
         records=log.events,
         events=recorded_events(log),
@@ -129,20 +134,24 @@ def recording_of(log: SessionLog) -> Recording:
 def model_backend(recording: Recording, model: str | None, server_model: str) -> ScoringBackend:
     """The back end to re-score a recording with: ``model``, or else the recorded one.
 
-    Without ``model`` the embedded model is meant; a log scored by another model is refused,
-    since its scores would not be repeated. (Imported here: a model back end pulls in torch,
-    which a replay on the recorded scores does without.)
+    Without ``model`` the embedded model is meant, adapted or pre-trained as the log says; a
+    log scored by another model is refused, since its scores would not be repeated.
+    (Imported here: a model back end pulls in torch, which a replay on the recorded scores
+    does without.)
     """
-    from core.llm.choice import backend_for
+    from core.llm.choice import EMBEDDED, EMBEDDED_BASE, backend_for
 
-    scorer = backend_for(model, server_model=server_model)
-    if model is None and scorer.model != recording.model:
-        raise UserError(
-            f"{recording.path}: the log was scored by {recording.model}, not the embedded "
-            f"{scorer.model}; pass --model with that model's path or server URL (or use "
-            "--recorded, which needs no model)."
-        )
-    return scorer
+    if model is not None:
+        return backend_for(model, server_model=server_model)
+    embedded = [backend_for(name) for name in (EMBEDDED, EMBEDDED_BASE)]
+    for scorer in embedded:
+        if scorer.model == recording.model:
+            return scorer
+    raise UserError(
+        f"{recording.path}: the log was scored by {recording.model}, not by the embedded "
+        f"model ({' or '.join(s.model for s in embedded)}); pass --model with that model's "
+        "path or server URL (or use --recorded, which needs no model)."
+    )
 
 
 def embedded_scenario(path: Path, header: Record) -> Scenario:

@@ -13,6 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
+from core.errors import UserError
 from core.llm.score import ScoringMode
 
 bench_app = typer.Typer(
@@ -138,15 +139,32 @@ class Prompts(StrEnum):
     mission = "mission"
 
 
+class Source(StrEnum):
+    """Where the accuracy benchmark's missions come from."""
+
+    distribution = "distribution"
+    file = "file"
+
+
 @bench_app.command("accuracy")
 def accuracy_bench_command(
+    scenario: str = typer.Option(
+        "kitchen", "--scenario", help="Scenario file or shipped name (kitchen, city)."
+    ),
+    source: Annotated[
+        Source,
+        typer.Option("--source", help="Draws from the distributions, or the file's missions."),
+    ] = Source.distribution,
     missions: int = typer.Option(10, "--missions", min=1, help="Missions per difficulty."),
     seed: int = typer.Option(1000, "--seed", help="Seed of the evaluation draw."),
-    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
+    model: str | None = typer.Option(
+        None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
+    ),
     templates: Annotated[
         Path | None,
-        typer.Option("--templates", help="Prompt template directory (default: the shipped one)."),
+        typer.Option("--templates", help="Prompt template directory (default: the model's)."),
     ] = None,
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
     prompts: Annotated[
         Prompts,
         typer.Option("--prompts", help="Sub-task prompts, whole-mission prompts, or both."),
@@ -157,19 +175,32 @@ def accuracy_bench_command(
     from benchmarks import accuracy
     from core.llm.choice import backend_for
     from core.prompt.builder import load_templates
+    from core.scenario.loader import load
+    from core.seeds import ACCURACY
 
+    if seed not in ACCURACY:
+        raise UserError(
+            f"--seed {seed} is not an accuracy seed; the accuracy benchmark draws with seeds in "
+            f"[{ACCURACY.start}, {ACCURACY.stop}) (core/seeds.py), apart from calibration, "
+            "validation, tuning and training."
+        )
     methods = {
         Prompts.both: accuracy.METHODS,
         Prompts.subtask: ("heracles",),
         Prompts.mission: ("knowno",),
     }[prompts]
-    chosen = load_templates(templates)
+    world = load(scenario)
+    groups = accuracy.missions_of(world, source.value, missions, seed)
     scorer = backend_for(model)
+    chosen = load_templates(templates if templates is not None else scorer.templates)
     scorer.load()
     rows = accuracy.measure(
-        scorer, missions, seed, templates=chosen, methods=methods, mode=_scoring_mode(mode)
+        scorer, world, groups, templates=chosen, methods=methods, mode=_scoring_mode(mode)
     )
-    typer.echo(accuracy.table(rows, scorer.model))
+    if json_output:
+        typer.echo(json.dumps(accuracy.to_json(rows, scorer.model, world.name, source.value)))
+        return
+    typer.echo(accuracy.table(rows, scorer.model, world.name))
 
 
 @bench_app.command("scoring")
@@ -189,9 +220,11 @@ def scoring(
     import torch
 
     from benchmarks import scoring as bench
+    from core.llm import adapter
     from core.llm.transformers_backend import TransformersBackend
 
-    backend = TransformersBackend(model, threads=threads)
+    shipped = adapter.shipped() if model is None else None
+    backend = TransformersBackend(model, threads=threads, adapter=shipped)
     backend.load()
     result = bench.run(backend, _scoring_mode(mode), decisions)
     if json_output:
@@ -209,7 +242,9 @@ def paper_bench_command(
     quick: bool = typer.Option(
         False, "--quick", help="A few scenarios and draws: a pipeline test (labelled QUICK)."
     ),
-    model: str | None = typer.Option(None, "--model", help="Model (default: embedded)."),
+    model: str | None = typer.Option(
+        None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
+    ),
     out: Annotated[
         Path, typer.Option("--out", help="Directory for the tables, figures and results.json.")
     ] = Path("paper-results"),

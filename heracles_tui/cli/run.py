@@ -60,8 +60,9 @@ ModelOption = Annotated[
     str | None,
     typer.Option(
         "--model",
-        help="Local model directory or .gguf file, or an OpenAI-compatible server URL "
-        "ending in /v1 (default: the embedded SmolLM2-135M-Instruct).",
+        help="embedded (the default: SmolLM2-135M-Instruct with the adapter trained for this "
+        "job), embedded-base (pre-trained, as in the paper), an adapter directory, a local "
+        "model directory or .gguf file, or an OpenAI-compatible server URL ending in /v1.",
     ),
 ]
 ServerModelOption = Annotated[
@@ -114,7 +115,7 @@ def calibrate(
         result = calibration_for(
             config,
             scorer,
-            prompt_builder(config),
+            prompt_builder(config, scorer),
             progress=lambda done, total: progress.update(task, completed=done),
             cache=False,
         )
@@ -234,7 +235,7 @@ def run(
     result = None
     if config.use_conformal:
         err(f"Calibrating on {m} missions (or reading the calibration file) ...", err=True)
-        result = calibration_for(config, scorer, prompt_builder(config))
+        result = calibration_for(config, scorer, prompt_builder(config, scorer))
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
             f"{result.calibration.threshold:.4f}.",

@@ -6,16 +6,25 @@ from pathlib import Path
 
 import pytest
 
-from benchmarks.accuracy import DIFFICULTIES, measure, table
+from benchmarks.accuracy import DIFFICULTIES, Row, measure, missions_of, table, to_json
 from core.llm.letter_mcqa import LetterMcqa
+from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
+from core.scenario.loader import load
 from tests.planner.scripted import ScriptedBackend
 
-SHIPPED = Path(__file__).parents[2] / "core" / "prompt" / "templates"
+ROOT = Path(__file__).parents[2]
+SHIPPED = ROOT / "core" / "prompt" / "templates"
+KITCHEN = load("kitchen")
+
+
+def _drawn(backend: ScoringBackend, **options: object) -> list[Row]:
+    groups = missions_of(KITCHEN, "distribution", 1, 5)
+    return measure(backend, KITCHEN, groups, **options)  # type: ignore[arg-type]
 
 
 def test_every_difficulty_and_prompt_style_is_measured_over_whole_plans() -> None:
-    rows = measure(ScriptedBackend({}), missions=1, seed=5)
+    rows = _drawn(ScriptedBackend({}))
     assert [(r.difficulty, r.method) for r in rows] == [
         (d, m) for d in DIFFICULTIES for m in ("heracles", "knowno")
     ]
@@ -27,7 +36,7 @@ def test_every_difficulty_and_prompt_style_is_measured_over_whole_plans() -> Non
             assert row.steps % 7 == 0 and 0.0 < row.top1 < 1.0
         else:
             assert row.top1 == 0.0
-    assert "| hard | whole mission (KnowNo/SayCan) | 1 |" in table(rows, "scripted")
+    assert "| hard | whole mission (KnowNo/SayCan) | 1 |" in table(rows, "scripted", "kitchen")
 
 
 def test_the_mean_negative_log_likelihood_is_that_of_the_ground_truth() -> None:
@@ -35,7 +44,7 @@ def test_the_mean_negative_log_likelihood_is_that_of_the_ground_truth() -> None:
     # scores 1 / (1 + 16 e^-6) on padding steps and e^-6 / (1 + 16 e^-6) elsewhere.
     right = math.log(1 + 16 * math.exp(-6))
     wrong = 6 + right
-    for row in measure(ScriptedBackend({}), missions=1, seed=5):
+    for row in _drawn(ScriptedBackend({})):
         expected = row.top1 * right + (1 - row.top1) * wrong
         assert row.nll == pytest.approx(expected, rel=1e-9)
 
@@ -46,15 +55,29 @@ def test_the_templates_prompt_styles_and_mode_are_the_ones_asked_for(tmp_path: P
     system = copy / "system.txt"
     system.write_text("A marked system part.\n" + system.read_text())
     backend = ScriptedBackend({})
-    rows = measure(
-        backend,
-        missions=1,
-        seed=5,
-        templates=load_templates(copy),
-        methods=("heracles",),
-        mode=LetterMcqa(),
-    )
+    rows = _drawn(backend, templates=load_templates(copy), methods=("heracles",), mode=LetterMcqa())
     assert [r.method for r in rows] == ["heracles"] * len(DIFFICULTIES)
     assert backend.scored_prompts
     assert all(p.startswith("A marked system part.\n") for p in backend.scored_prompts)
     assert all(p.endswith("\nAnswer:") for p in backend.scored_prompts)
+
+
+def test_a_scenario_file_outside_scenarios_is_scored_on_its_own_missions(tmp_path: Path) -> None:
+    copy = tmp_path / "workshop.yaml"
+    shutil.copy(ROOT / "benchmarks" / "heldout" / "workshop.yaml", copy)
+    workshop = load(str(copy))
+    groups = missions_of(workshop, "file", 1, 1000)
+    assert [(d, [m.id for m in ms]) for d, ms in groups] == [
+        ("file", [m.id for m in workshop.missions])
+    ]
+    rows = measure(ScriptedBackend({}), workshop, groups)
+    document = to_json(rows, "scripted", workshop.name, "file")
+    assert document["model"] == "scripted" and document["scenario"] == "workshop"
+    assert document["source"] == "file"
+    assert [(r["difficulty"], r["method"]) for r in document["rows"]] == [  # type: ignore[attr-defined]
+        ("file", "heracles"),
+        ("file", "knowno"),
+    ]
+    for row in document["rows"]:  # type: ignore[attr-defined]
+        assert set(row) == {"difficulty", "method", "missions", "steps", "top1", "nll"}
+        assert row["missions"] == len(workshop.missions) and row["steps"] > 0

@@ -42,18 +42,18 @@ def test_a_calibration_draw_is_cached_and_serves_any_alpha(
         calibration_out=tmp_path / "out.json",
     )
     first_scorer = ScriptedBackend({})
-    first = calibration_for(config, first_scorer, prompt_builder(config))
+    first = calibration_for(config, first_scorer, prompt_builder(config, first_scorer))
     assert first_scorer.sessions and (tmp_path / "out.json").is_file()
     again_scorer = ScriptedBackend({})
     stricter = replace(config, alpha=0.4, calibration_out=None)
-    again = calibration_for(stricter, again_scorer, prompt_builder(stricter))
+    again = calibration_for(stricter, again_scorer, prompt_builder(stricter, again_scorer))
     assert again_scorer.sessions == []
     assert again.scores == first.scores and again.calibration.alpha == 0.4
     other_draw = replace(stricter, seed=7)
-    calibration_for(other_draw, again_scorer, prompt_builder(other_draw))
+    calibration_for(other_draw, again_scorer, prompt_builder(other_draw, again_scorer))
     assert again_scorer.sessions
     fresh = ScriptedBackend({})
-    calibration_for(stricter, fresh, prompt_builder(stricter), cache=False)
+    calibration_for(stricter, fresh, prompt_builder(stricter, fresh), cache=False)
     assert fresh.sessions  # heracles calibrate always scores anew
 
 

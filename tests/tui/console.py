@@ -59,7 +59,7 @@ def session(
     calibration = folder / "calibration.json"
     CalibrationFile(
         calibration=CALIBRATED,
-        provenance=provenance(config, scorer, prompt_builder(config).digest),
+        provenance=provenance(config, scorer, prompt_builder(config, scorer).digest),
         distribution="paper",
         seed=0,
         missions=(),
