@@ -14,6 +14,7 @@ import json
 import time
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field, replace
+from importlib import resources
 from pathlib import Path
 from typing import Literal
 
@@ -196,7 +197,9 @@ def calibration_for(
 
     A computed draw is kept in the user's cache and reused by later runs with the same
     model, templates, scenario and draw, so only the first run pays for it; ``cache=False``
-    neither reads nor writes that cache.
+    neither reads nor writes that cache. Calibrations of the default model on the shipped
+    scenarios ship with the package (:func:`shipped_calibration`) and serve as a first
+    cache entry, checked like any calibration file.
     """
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
@@ -210,13 +213,9 @@ def calibration_for(
             )
         return loaded
     cached = _cache_path(config, expected)
-    if cache and cached.is_file():
-        try:
-            earlier = CalibrationFile.read(cached)
-            earlier.check(expected, cached)
-        except UserError:
-            earlier = None
-        if earlier is not None and len(earlier.scores) == config.calibration_m:
+    for path in [*([cached] if cache else []), *_shipped_files()]:
+        earlier = _reusable(path, config, expected)
+        if earlier is not None:
             nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
             result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
             if config.calibration_out is not None:
@@ -249,6 +248,33 @@ def calibration_for(
     if config.calibration_out is not None:
         result.save(config.calibration_out)
     return result
+
+
+def shipped_calibration(config: RunConfig, expected: Provenance) -> Path | None:
+    """The shipped calibration file that serves this run's draw, if there is one.
+
+    ``scenarios/calibrations/`` holds the default model's calibration draws on the shipped
+    scenarios (made by ``make calibrations``), so ``make run`` starts without calibrating.
+    """
+    return next((p for p in _shipped_files() if _reusable(p, config, expected)), None)
+
+
+def _shipped_files() -> list[Path]:
+    folder = Path(str(resources.files("scenarios") / "calibrations"))
+    return sorted(folder.glob("*.json")) if folder.is_dir() else []
+
+
+def _reusable(path: Path, config: RunConfig, expected: Provenance) -> CalibrationFile | None:
+    """The calibration in ``path`` if it was made for this set-up and draw, else None."""
+    if not path.is_file():
+        return None
+    try:
+        earlier = CalibrationFile.read(path)
+        earlier.check(expected, path)
+    except UserError:
+        return None
+    same_draw = (earlier.distribution, earlier.seed) == (config.distribution, config.seed)
+    return earlier if same_draw and len(earlier.scores) == config.calibration_m else None
 
 
 def _cache_path(config: RunConfig, expected: Provenance) -> Path:

@@ -69,6 +69,7 @@ def finetune(
     from core.finetune.data import Recipe
     from core.finetune.pipeline import Job
     from core.finetune.pipeline import finetune as run_job
+    from core.finetune.train import Progress as Step
     from core.finetune.train import Settings
     from core.llm import adapter
 
@@ -103,13 +104,14 @@ def finetune(
     with Progress(*columns, transient=False) as bar:
         task = bar.add_task("train", total=walks, loss="-")
 
-        def update(progress: object) -> None:
-            from core.finetune.train import Progress as Step
-
-            assert isinstance(progress, Step)
-            bar.update(
-                task, completed=progress.step, total=progress.total, loss=f"{progress.loss:.3f}"
-            )
+        def update(progress: Step) -> None:
+            loss = f"{progress.loss:.3f}"
+            bar.update(task, completed=progress.step, total=progress.total, loss=loss)
+            if not bar.console.is_terminal and progress.step % 50 == 0:
+                bar.console.print(
+                    f"step {progress.step}/{progress.total}, loss {loss}, "
+                    f"{progress.elapsed / 60:.1f} min"
+                )
 
         manifest = run_job(job, update, bar.console.print)
     held = manifest.held_out

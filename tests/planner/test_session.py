@@ -82,3 +82,24 @@ def test_pred_that_the_world_cannot_judge_is_refused(
     kitchen = load(SCENARIOS / "kitchen.yaml")
     with pytest.raises(UserError, match=message):
         select_mission(kitchen, None, formula, named)
+
+
+@pytest.mark.parametrize("padded", [False, True])
+def test_the_default_model_reads_the_shipped_calibration_without_scoring(
+    padded: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from core.llm.choice import backend_for
+    from core.session import RunConfig, calibration_for, prompt_builder, provenance
+    from core.session import shipped_calibration
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    scorer = backend_for(None)  # not loaded: computing a calibration would fail
+    for name in ("kitchen", "city"):
+        scenario = load(SCENARIOS / f"{name}.yaml")
+        config = RunConfig(scenario=scenario, mission=scenario.missions[0], padded=padded)
+        builder = prompt_builder(config, scorer)
+        shipped = shipped_calibration(config, provenance(config, scorer, builder.digest))
+        assert shipped is not None and shipped.parent.name == "calibrations"
+        result = calibration_for(config, scorer, builder, cache=False)
+        assert len(result.scores) == config.calibration_m
+        assert result.provenance.model == scorer.model and result.provenance.padded is padded
