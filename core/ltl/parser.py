@@ -31,9 +31,18 @@ the same tree:
 * where an operator is expected only operators are read, so ``a Ub`` is ``a U b``, while
   ``aUb`` is the single atom ``aUb`` (Spot reads both the same way).
 
+Identifiers are ASCII, as in Spot and as scenario files name predicates: ``café`` must be
+quoted (``"café"``); quoted atoms may hold any printable text.
+
 Deliberate differences from Spot are all rejections of input Spot accepts: ``xor`` is not an
 atom; identifiers have no dots (``a.b``; quote it); a quoted atom may not be empty or blank,
-since an LTL-NL atom names a sub-task; and operators may nest at most ``MAX_NESTING`` deep.
+since an LTL-NL atom names a sub-task; a formula may not hold control characters or
+bidirectional overrides (:mod:`core.terminal_text`), and an atom not even a line break or a
+tab, since atoms are shown on an operator's terminal; and the tree may be at most
+``MAX_NESTING`` deep. A chain of one of ``&``, ``|``, ``xor`` (``a & b & c``) groups to the
+left as written up to ``CHAIN_RUN`` operands; a longer one is grouped into runs of that many
+(``(a1 & ... & a32) & ((a33 & ... & a64) & ...)``), the same formula as a shallow tree, so
+that a flat conjunction of thousands of terms parses.
 
 Errors are :class:`LtlSyntaxError` with the formula, a caret under the problem and, in words,
 what could have come there.
@@ -51,6 +60,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
 from core.errors import UserError
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
+from core.terminal_text import ELLIPSIS, describe, first_unsafe, printable
 
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
 
@@ -103,8 +113,16 @@ _OPERAND_TERMINALS = frozenset({"IDENTIFIER", "QUOTED", "LPAR", "TRUE", "FALSE",
 _EXAMPLE = '`F deliver_coke` or `F "deliver the coke to the kitchen"`'
 
 MAX_NESTING = 200
-"""How deeply operators may nest in a formula (``a & b & c`` nests 2 deep), so that the
+"""How deep the parsed tree may be (``a & b & c`` is 2 deep, ``!!a`` too), so that the
 recursive functions over formulas stay far from Python's recursion limit."""
+
+CHAIN_RUN = 32
+"""Operands of a chain (``a & b & c``) kept in one left-grouped run; longer chains are split."""
+
+SHOWN_COLUMNS = 72
+"""Characters of a formula's line shown in an error; a longer line is cut around the problem."""
+
+_WHITESPACE = " \t\n\r"
 
 
 class LtlSyntaxError(UserError):
@@ -130,6 +148,16 @@ class LtlSyntaxError(UserError):
 
 def parse(text: str) -> Formula:
     """Parse ``text`` into a formula; raise :class:`LtlSyntaxError` if it is not one."""
+    unsafe = first_unsafe(text, allowed=_WHITESPACE)
+    if unsafe is not None:
+        raise LtlSyntaxError(
+            text,
+            unsafe,
+            (),
+            f"the formula holds {describe(text[unsafe])}, a character that would not show as"
+            " itself on a terminal (a control character or a bidirectional override);"
+            " remove it.",
+        )
     if not text.strip():
         raise LtlSyntaxError(
             text,
@@ -172,6 +200,14 @@ class _ToAst(Transformer[Token, _Node]):
 
     def quoted(self, token: Token) -> _Node:
         name = _unescape(token[1:-1])
+        unsafe = first_unsafe(name)
+        if unsafe is not None:
+            raise _RejectedError(
+                _start(token),
+                ("an atom",),
+                f"this quoted atom holds {describe(name[unsafe])}; an atom is one line of"
+                " text, without tabs, line breaks or other control characters.",
+            )
         if not name.strip():
             raise _RejectedError(
                 _start(token),
@@ -188,24 +224,59 @@ class _ToAst(Transformer[Token, _Node]):
         return FALSE, 0
 
     def unary(self, op: Token, operand: _Node) -> _Node:
-        return Unary(_UNARY[op.type], operand[0]), _deeper(op, operand[1])
+        _check_depth(op, operand[1])
+        return Unary(_UNARY[op.type], operand[0]), operand[1] + 1
 
     def binary(self, left: _Node, op: Token, right: _Node) -> _Node:
-        formula = Binary(_BINARY[op.type], left[0], right[0])
-        return formula, _deeper(op, max(left[1], right[1]))
+        return _joined(op, left, right)
+
+    def chain(self, *children: _Node | Token) -> _Node:
+        """Operands and operators, alternating; lark passes a lone operand here too."""
+        operands = cast(tuple[_Node, ...], children[0::2])
+        if len(operands) == 1:
+            return operands[0]
+        return _grouped(cast(Token, children[1]), operands)
 
 
-def _deeper(op: Token, depth: int) -> int:
-    """One more level of nesting under ``op``; beyond ``MAX_NESTING`` the formula is refused."""
+def _grouped(op: Token, operands: tuple[_Node, ...]) -> _Node:
+    """A chain ``a & b & c ...`` as a tree: left-grouped runs of ``CHAIN_RUN`` operands, each
+    run joined to the (grouped) rest on its right, so the tree stays shallow however long the
+    chain; the printer writes it back with the rest in parentheses, which reads back as the
+    same tree. Built from the last run backwards, so a very long chain is refused as soon as
+    it gets too deep."""
+    *starts, last = range(0, len(operands), CHAIN_RUN)
+    node = _left_grouped(op, operands[last:])
+    for start in reversed(starts):
+        node = _joined(op, _left_grouped(op, operands[start : start + CHAIN_RUN]), node)
+    return node
+
+
+def _left_grouped(op: Token, operands: tuple[_Node, ...]) -> _Node:
+    """``((a op b) op c) ...``: a chain grouped to the left, as written."""
+    node = operands[0]
+    for operand in operands[1:]:
+        node = _joined(op, node, operand)
+    return node
+
+
+def _joined(op: Token, left: _Node, right: _Node) -> _Node:
+    """``left op right``, one level deeper than the deeper side."""
+    depth = max(left[1], right[1])
+    _check_depth(op, depth)
+    return Binary(_BINARY[op.type], left[0], right[0]), depth + 1
+
+
+def _check_depth(op: Token, depth: int) -> None:
+    """Refuse to put ``op`` over a subformula already ``MAX_NESTING`` deep."""
     if depth >= MAX_NESTING:
         raise _RejectedError(
             _start(op),
             (),
             f"operators nest more than {MAX_NESTING} deep here. Missions this deep are not"
-            " supported (the planner works recursively on formulas); split long chains with"
-            " parentheses, as in `(a & b) & (c & d)`.",
+            " supported (the planner works recursively on formulas); write fewer nested"
+            " operators. (A chain of one operator, `a & b & c & ...`, may have a few thousand"
+            " operands.)",
         )
-    return depth + 1
 
 
 @cache
@@ -303,13 +374,19 @@ def _character_error(text: str, error: UnexpectedCharacters) -> LtlSyntaxError:
             ' write `\\"` for a quote and `\\\\` for a backslash).',
         )
     expected = _words(_accepted(text, position))
+    hint = (
+        f" Identifiers are ASCII letters, digits and `_`; put an atom with `{error.char}` in"
+        ' double quotes, as in `F "café"`.'
+        if error.char.isalnum() and not error.char.isascii()
+        else f" Atoms are identifiers (ASCII letters, digits and `_`) or double-quoted text,"
+        f" as in {_EXAMPLE}."
+    )
     return LtlSyntaxError(
         text,
         position,
         expected,
         f"`{error.char}` is not part of the formula syntax here; {_either(expected)} was"
-        " expected. Atoms are identifiers (letters, digits and `_`) or double-quoted text,"
-        f" as in {_EXAMPLE}.",
+        f" expected.{hint}",
     )
 
 
@@ -322,14 +399,22 @@ def _describe(token: Token) -> str:
 def _pointer(text: str, position: int) -> str:
     """The line of ``text`` that holds ``position``, with a caret under that character.
 
-    The padding repeats tabs and counts East Asian wide characters as two cells and combining
-    marks as none, so the caret lines up in a terminal.
+    Tabs are shown as spaces and unprintable characters as escapes; a line longer than
+    ``SHOWN_COLUMNS`` is cut to a window around ``position``, marked with ``…``. The padding
+    counts East Asian wide characters as two cells and combining marks as none, so the caret
+    lines up in a terminal.
     """
     start = text.rfind("\n", 0, position) + 1
     end = text.find("\n", position)
-    line = text[start : len(text) if end < 0 else end]
-    pad = "".join("\t" if char == "\t" else " " * _cells(char) for char in text[start:position])
-    return f"    {line}\n    {pad}^"
+    line = text[start : len(text) if end < 0 else end].replace("\t", " ")
+    before, after = line[: position - start], line[position - start :]
+    if len(line) > SHOWN_COLUMNS:
+        keep = SHOWN_COLUMNS // 2
+        before = before if len(before) <= keep else ELLIPSIS + before[-keep:]
+        after = after if len(after) <= keep else after[:keep] + ELLIPSIS
+    shown = printable(before)
+    pad = "".join(" " * _cells(char) for char in shown)
+    return f"    {shown}{printable(after)}\n    {pad}^"
 
 
 def _cells(char: str) -> int:

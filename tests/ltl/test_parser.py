@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 import unicodedata
 
 import pytest
@@ -298,11 +299,86 @@ def test_an_error_in_a_multi_line_formula_shows_its_own_line() -> None:
 
 
 def test_nesting_up_to_the_limit_parses_and_beyond_it_is_refused() -> None:
-    chain = " & ".join(f"a{i}" for i in range(MAX_NESTING + 1))
-    formula = parse(chain)
-    assert parse(to_string(formula)) == formula
+    deepest = "!" * MAX_NESTING + "a"
+    assert parse(deepest) == _nots(a, MAX_NESTING)
     with pytest.raises(LtlSyntaxError, match=f"nest more than {MAX_NESTING} deep") as raised:
-        parse(f"{chain} & b")
-    assert raised.value.position == len(chain) + 1
+        parse("!" + deepest)
+    assert raised.value.position == 0
     with pytest.raises(LtlSyntaxError, match="nest more than"):
-        parse("!" * (MAX_NESTING + 1) + "a")
+        parse("a U " * (MAX_NESTING + 1) + "a")
+
+
+def _depth(formula: Formula) -> int:
+    match formula:
+        case Unary(_, operand):
+            return 1 + _depth(operand)
+        case Binary(_, left, right):
+            return 1 + max(_depth(left), _depth(right))
+    return 0
+
+
+def _leaves(formula: Formula, op: BinaryOp) -> list[Formula]:
+    if isinstance(formula, Binary) and formula.op is op:
+        return _leaves(formula.left, op) + _leaves(formula.right, op)
+    return [formula]
+
+
+@pytest.mark.parametrize(
+    ("spelling", "op"), [("&", BinaryOp.AND), ("|", BinaryOp.OR), ("xor", BinaryOp.XOR)]
+)
+def test_a_flat_chain_of_2000_terms_parses_into_a_shallow_tree(spelling: str, op: BinaryOp) -> None:
+    names = [f"a{i}" for i in range(2000)]
+    formula = parse(f" {spelling} ".join(names))
+    assert _leaves(formula, op) == [Atom(name) for name in names]
+    assert _depth(formula) < MAX_NESTING
+    assert parse(to_string(formula)) == formula
+
+
+def test_a_short_chain_still_groups_to_the_left_as_written() -> None:
+    assert parse("a & b & c") == Binary(BinaryOp.AND, Binary(BinaryOp.AND, a, b), c)
+    assert to_string(parse("a & b & c & (a | b | c)")) == "a & b & c & (a | b | c)"
+
+
+def test_a_long_formula_is_cut_around_the_problem_in_the_message() -> None:
+    many = " & ".join(f"a{i}" for i in range(500))
+    text = f"{many} & & {many}"
+    with pytest.raises(LtlSyntaxError) as raised:
+        parse(text)
+    shown, caret = raised.value.message.splitlines()[-2:]
+    assert len(raised.value.message) < 400
+    assert shown.startswith("    …") and shown.endswith("…")
+    assert shown[caret.index("^")] == "&"
+
+
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [
+        ("F a\x1b[2J", "U+001B (ESC)"),
+        ('F "deliver \x1b]0;owned\x07 the coke"', "U+001B (ESC)"),
+        ('F "\u202edeliver the coke"', "U+202E (RIGHT-TO-LEFT OVERRIDE)"),
+        ("F a & \x9b31m b", "U+009B (CSI)"),
+        ("F a\x00", "U+0000 (NUL)"),
+    ],
+)
+def test_control_characters_and_bidi_overrides_are_refused(text: str, named: str) -> None:
+    with pytest.raises(LtlSyntaxError, match=re.escape(named)) as raised:
+        parse(text)
+    assert raised.value.position == next(i for i, ch in enumerate(text) if not ch.isprintable())
+    assert all(ch.isprintable() for ch in raised.value.message.replace("\n", ""))
+
+
+@pytest.mark.parametrize("text", ['F "a\tb"', 'F "line\nbreak"', 'F "a\\\x1bb"'])
+def test_a_quoted_atom_is_one_line_of_printable_text(text: str) -> None:
+    with pytest.raises(LtlSyntaxError, match=r"atom is one line of text|holds U\+001B"):
+        parse(text)
+
+
+def test_tabs_and_line_breaks_between_tokens_are_whitespace() -> None:
+    assert parse("F\ta &\r\n  b") == Binary(BinaryOp.AND, Unary(UnaryOp.FINALLY, a), b)
+
+
+def test_identifiers_are_ascii_and_other_letters_are_quoted() -> None:
+    with pytest.raises(LtlSyntaxError, match='`é` in double quotes, as in `F "café"`'):
+        parse("F café")
+    assert parse('F "café"') == Unary(UnaryOp.FINALLY, Atom("café"))
+    assert to_string(Atom("café")) == '"café"'
