@@ -5,6 +5,11 @@ the field, and saying what was expected. PyYAML's composed node tree keeps the l
 key and value; pydantic's error locations (``missions[0].predicates.pi1.goal``) are walked
 down that tree to find the line. Duplicate keys, which plain YAML loading silently drops,
 are errors too.
+
+A file is read as hostile input: at most ``MAX_FILE_BYTES``, UTF-8, nested at most
+``MAX_DEPTH`` deep, and at most ``MAX_NODES`` values once aliases are expanded, so that a few
+hundred bytes of nested anchors and aliases (a "billion laughs" file), an alias that
+contains itself or a binary file end in an error rather than a hang or a crash.
 """
 
 from __future__ import annotations
@@ -17,11 +22,21 @@ from typing import Any
 
 import yaml
 from pydantic import BaseModel, ValidationError
-from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
+from yaml.nodes import CollectionNode, MappingNode, Node, ScalarNode, SequenceNode
 
 import scenarios
 from core.errors import UserError
 from core.scenario.model import FieldPath, Scenario, ScenarioReferenceError
+from core.terminal_text import clip, describe
+
+MAX_FILE_BYTES = 1_000_000
+"""The largest scenario file read; the shipped ones are about 5 kB."""
+
+MAX_NODES = 100_000
+"""The most YAML values (scalars, lists, mappings) a file may hold with aliases expanded."""
+
+MAX_DEPTH = 50
+"""How deeply lists and mappings may nest, aliases expanded; the shipped files nest 8 deep."""
 
 
 class OperatorJudgedWarning(UserWarning):
@@ -32,17 +47,51 @@ def load(source: str | Path) -> Scenario:
     """Load a scenario from a file path, or by the name of a shipped one (``kitchen``)."""
     path = Path(source)
     if path.is_file():
-        return loads(path.read_text(encoding="utf-8"), filename=str(path))
+        return loads(_read(path), filename=str(path))
     if str(source) in scenarios.names():
         return loads(scenarios.text(str(source)), filename=f"{source}.yaml (shipped)")
+    if path.is_dir():
+        raise UserError(
+            f"{clip(str(path))} is a directory, not a scenario file; give the path of a YAML "
+            "file (or the name of a shipped scenario: " + ", ".join(scenarios.names()) + ")."
+        )
     raise UserError(
         f"There is no scenario file {str(source)!r}; give the path of a YAML file or the name "
         f"of a shipped scenario ({', '.join(scenarios.names())})."
     )
 
 
+def _read(path: Path) -> str:
+    """The text of the file at ``path``: at most ``MAX_FILE_BYTES`` of UTF-8."""
+    shown = clip(str(path))
+    try:
+        with path.open("rb") as stream:
+            data = stream.read(MAX_FILE_BYTES + 1)
+    except OSError as error:
+        raise UserError(f"{shown}: cannot read the scenario file ({error.strerror}).") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise UserError(
+            f"{shown} is larger than {MAX_FILE_BYTES:,} bytes; a scenario file is a few "
+            "kilobytes of YAML. Check that this is the file you meant."
+        )
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        line = data.count(b"\n", 0, error.start) + 1
+        raise UserError(
+            f"{shown}, line {line}: this is not UTF-8 text (byte {error.start + 1} is "
+            f"0x{data[error.start]:02x}); a scenario file is YAML text. Check that this is the "
+            "file you meant, or save it as UTF-8."
+        ) from None
+
+
 def loads(text: str, *, filename: str = "<scenario>") -> Scenario:
     """Validate scenario YAML ``text``; ``filename`` is only used in messages."""
+    if len(text) > MAX_FILE_BYTES:
+        raise UserError(
+            f"{filename} is longer than {MAX_FILE_BYTES:,} characters; a scenario file is a "
+            "few kilobytes of YAML."
+        )
     root, data = _parse_yaml(text, filename)
     try:
         scenario = Scenario.model_validate(data)
@@ -58,12 +107,52 @@ def loads(text: str, *, filename: str = "<scenario>") -> Scenario:
     return scenario
 
 
+class _BoundedLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing lists and mappings nested more than ``MAX_DEPTH`` deep
+    as it composes them (its composer recurses once per level), and reporting a value it
+    cannot construct (``2024-13-01`` read as a date, ``!!int x``) at the value's line."""
+
+    def __init__(self, text: str, filename: str) -> None:
+        super().__init__(text)
+        self._filename = filename
+        self._depth = 0
+
+    def compose_node(self, parent: Node | None, index: int) -> Node | None:
+        """Compose one node, counting how deep it is."""
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                mark = self.peek_event().start_mark  # type: ignore[no-untyped-call]
+                raise UserError(_too_deep(self._filename, mark.line))
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_object(self, node: Node, deep: bool = False) -> Any:
+        """Construct one value; PyYAML lets a bad date or number escape as a ValueError."""
+        try:
+            return super().construct_object(node, deep)
+        except (ValueError, TypeError, OverflowError) as error:
+            raise yaml.constructor.ConstructorError(
+                problem=f"a value that cannot be read: {error}", problem_mark=node.start_mark
+            ) from None
+
+
 def _parse_yaml(text: str, filename: str) -> tuple[Node, Any]:
-    loader = yaml.SafeLoader(text)
+    try:
+        loader = _BoundedLoader(text, filename)
+    except yaml.reader.ReaderError as error:  # raised on a str before anything is parsed
+        line = text.count("\n", 0, error.position) + 1
+        column = error.position - text.rfind("\n", 0, error.position)
+        raise UserError(
+            f"{filename}, line {line}, column {column}: the character "
+            f"{describe(text[error.position])} is not allowed in a YAML file; remove it."
+        ) from None
     try:
         root = loader.get_single_node()
         if root is None:
             raise UserError(f"{filename} is empty; a scenario file is a YAML mapping.")
+        _check_expansion(root, filename)
         _reject_duplicate_keys(root, filename)
         return root, loader.construct_document(root)
     except yaml.MarkedYAMLError as error:
@@ -75,6 +164,65 @@ def _parse_yaml(text: str, filename: str) -> tuple[Node, Any]:
         ) from None
     finally:
         loader.dispose()
+
+
+def _check_expansion(root: Node, filename: str) -> None:
+    """Refuse a node graph that refers to itself, or that expanded (every alias written out
+    in full) would hold more than ``MAX_NODES`` values or nest more than ``MAX_DEPTH`` deep.
+
+    Aliases make the composed tree a graph whose expansion can be exponentially larger than
+    the file, so sizes and depths are computed once per distinct node, without recursion.
+    """
+    size: dict[int, int] = {}
+    depth: dict[int, int] = {}
+    stack: list[tuple[Node, bool]] = [(root, False)]
+    open_nodes: set[int] = set()
+    while stack:
+        node, children_done = stack.pop()
+        key = id(node)
+        children = _children(node)
+        if children_done:
+            open_nodes.discard(key)
+            size[key] = 1 + sum(size[id(child)] for child in children)
+            depth[key] = 1 + max((depth[id(child)] for child in children), default=0)
+            if size[key] > MAX_NODES:
+                raise UserError(
+                    f"{filename}, line {node.start_mark.line + 1}: with its aliases (`*name`) "
+                    f"written out, this holds more than {MAX_NODES:,} values; a scenario file "
+                    "needs far fewer. Use fewer aliases, or aliases of smaller parts."
+                )
+            if depth[key] > MAX_DEPTH:
+                raise UserError(_too_deep(filename, node.start_mark.line))
+            continue
+        if key in size:
+            continue
+        open_nodes.add(key)
+        stack.append((node, True))
+        for child in children:
+            if id(child) in open_nodes:
+                raise UserError(
+                    f"{filename}, line {child.start_mark.line + 1}: an alias (`*name`) here "
+                    "refers to a list or mapping that contains it, which has no end; refer "
+                    "only to values defined before and outside of it."
+                )
+            if id(child) not in size:
+                stack.append((child, False))
+
+
+def _children(node: Node) -> list[Node]:
+    if isinstance(node, MappingNode):
+        return [part for pair in node.value for part in pair]
+    if isinstance(node, CollectionNode):
+        return list(node.value)
+    return []
+
+
+def _too_deep(filename: str, line: int) -> str:
+    return (
+        f"{filename}, line {line + 1}: lists and mappings nest more than {MAX_DEPTH} deep here "
+        "(aliases written out); a scenario file nests far less. Check the brackets and the "
+        "indentation."
+    )
 
 
 def _reject_duplicate_keys(node: Node, filename: str) -> None:

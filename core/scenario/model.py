@@ -18,6 +18,7 @@ from enum import StrEnum
 from typing import Annotated, Literal, TypeVar
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Field,
@@ -31,6 +32,35 @@ from core.errors import UserError
 from core.ltl.ast import atoms
 from core.ltl.cosafe import check_cosafe
 from core.ltl.parser import parse
+from core.terminal_text import unsafe_reason
+
+
+def _one_line(text: str) -> str:
+    reason = unsafe_reason(text)
+    if reason is not None:
+        raise ValueError(
+            f"this text {reason}; names, labels and sub-task texts are one line of printable "
+            "text, shown on the operator's terminal"
+        )
+    return text
+
+
+def _prose(text: str) -> str:
+    reason = unsafe_reason(text, allowed="\n\t")
+    if reason is not None:
+        raise ValueError(
+            f"this text {reason}; a description may have line breaks and tabs, but no other "
+            "control characters"
+        )
+    return text
+
+
+Line = Annotated[str, AfterValidator(_one_line)]
+"""A name or text shown on one line: no control characters or bidi overrides (checked on
+load, so that a scenario file or a session log cannot write escape sequences to a terminal)."""
+
+Prose = Annotated[str, AfterValidator(_prose)]
+"""A description: like :data:`Line`, but line breaks and tabs are allowed."""
 
 Identifier = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 """An id as written in files and formulas: a letter or underscore, then letters, digits, ``_``."""
@@ -82,15 +112,15 @@ class Location(Region):
     """A named place the robot can go to; objects sit at locations."""
 
     id: Identifier
-    name: str = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
+    name: Line = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
 
 
 class SemanticObject(_Frozen):
     """An object whose label and location the robot knows in advance."""
 
     id: Identifier
-    label: str = Field(min_length=1, description='Semantic class, e.g. "Coke can".')
-    name: str = Field(min_length=1, description='Unique noun phrase, e.g. "Coke can 1".')
+    label: Line = Field(min_length=1, description='Semantic class, e.g. "Coke can".')
+    name: Line = Field(min_length=1, description='Unique noun phrase, e.g. "Coke can 1".')
     location: Identifier = Field(description="Id of the location the object sits at.")
     inside: Identifier | None = Field(
         default=None, description="Id of the container holding it; at the container's location."
@@ -108,7 +138,7 @@ class Container(Region):
     """A fridge or drawer: its footprint, the location it is used from, and its true status."""
 
     id: Identifier
-    name: str = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
+    name: Line = Field(min_length=1, description='Noun phrase used in texts, e.g. "the fridge".')
     location: Identifier = Field(description="Id of the location the robot uses it from.")
     opening: Literal["door", "drawer"] = Field(description="How it opens: hinged door or slide.")
     status: ContainerStatus = Field(description="True status; the robot's belief starts unknown.")
@@ -119,7 +149,7 @@ class Solid(Region):
     """A wall or piece of furniture: a footprint the robot cannot drive through."""
 
     id: Identifier
-    label: str = Field(min_length=1)
+    label: Line = Field(min_length=1)
     height: PositiveFloat = 1.0
 
 
@@ -214,7 +244,7 @@ class Goal(_Frozen):
 class Predicate(_Frozen):
     """An atomic proposition of an LTL-NL mission: its text, and its goal when checkable."""
 
-    text: str = Field(min_length=1, description="The natural-language sub-task the LLM sees.")
+    text: Line = Field(min_length=1, description="The natural-language sub-task the LLM sees.")
     goal: Goal | None = Field(
         default=None, description="Machine-checkable goal; without one, the operator judges."
     )
@@ -230,7 +260,7 @@ class Mission(_Frozen):
     id: Identifier
     formula: str = Field(min_length=1, description='Co-safe LTL, e.g. "F pi1 & (!pi1 U pi2)".')
     predicates: dict[Identifier, Predicate]
-    description: str = ""
+    description: Prose = ""
 
     @property
     def operator_judged(self) -> tuple[str, ...]:
@@ -250,7 +280,7 @@ class Scenario(_Frozen):
     """A mission environment: floor, places, objects, containers, solids, robot and missions."""
 
     name: Identifier
-    description: str = ""
+    description: Prose = ""
     floor: Floor
     locations: tuple[Location, ...] = Field(min_length=1)
     objects: tuple[SemanticObject, ...] = ()

@@ -1,6 +1,7 @@
 """Scenario files load, and every kind of mistake is reported with file, line and field."""
 
 import warnings
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -8,7 +9,7 @@ from hypothesis import strategies as st
 
 import scenarios
 from core.errors import UserError
-from core.scenario.loader import OperatorJudgedWarning, load, loads
+from core.scenario.loader import MAX_FILE_BYTES, OperatorJudgedWarning, load, loads
 from core.scenario.model import Scenario
 
 KITCHEN = scenarios.text("kitchen")
@@ -277,3 +278,108 @@ def test_any_damaged_file_loads_or_raises_a_user_error(
             loads("".join(text), filename="kitchen.yaml")
         except UserError as error:
             assert error.message.startswith("kitchen.yaml")
+
+
+def _laughs(levels: int) -> str:
+    """A "billion laughs" file: each level is a list of nine aliases of the one before."""
+    lines = ["l0: &l0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]"]
+    for level in range(1, levels):
+        lines.append(f"l{level}: &l{level} [{', '.join([f'*l{level - 1}'] * 9)}]")
+    return "\n".join(lines) + "\n"
+
+
+def test_a_billion_laughs_file_is_refused_quickly() -> None:
+    text = _laughs(10)
+    assert len(text) < 1000
+    message = _error(text)
+    assert "more than 100,000 values" in message and "aliases" in message
+
+
+def _load_text(text: str) -> Scenario:
+    return loads(text, filename="kitchen.yaml")
+
+
+def test_a_few_aliases_still_work() -> None:
+    text = KITCHEN.replace("size: [8.0, 6.0]", "size: &floor_size [8.0, 6.0]", 1)
+    assert _load_text(text).floor.size == (8.0, 6.0)
+
+
+def test_an_alias_inside_its_own_anchor_is_refused() -> None:
+    assert "refers to a list or mapping that contains it" in _error("a: &a [1, *a]\n")
+
+
+def test_deep_nesting_is_refused_not_a_crash() -> None:
+    assert "nest more than" in _error("[" * 5000 + "]" * 5000 + "\n")
+    assert "nest more than" in _error("a: " + "{b: " * 300 + "1" + "}" * 300 + "\n")
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("name: 2020-99-99\n", "month must be in 1..12"),
+        ('name: !!int "x"\n', "invalid literal for int()"),
+        ("name: kit\x00chen\n", "line 1, column 10: the character U+0000 (NUL)"),
+    ],
+)
+def test_values_yaml_cannot_read_are_user_errors(text: str, words: str) -> None:
+    message = _error(text)
+    assert message.startswith("kitchen.yaml, line 1")
+    assert words in message
+
+
+def test_a_binary_file_is_named_as_not_utf8(tmp_path: Path) -> None:
+    path = tmp_path / "garbage.yaml"
+    path.write_bytes(bytes(range(256)) * 4)
+    with pytest.raises(UserError, match=r"garbage\.yaml, line 2: this is not UTF-8 text"):
+        load(path)
+
+
+def test_a_file_over_the_size_cap_is_refused_unread(tmp_path: Path) -> None:
+    path = tmp_path / "huge.yaml"
+    path.write_text("# " + "x" * MAX_FILE_BYTES + "\n", encoding="utf-8")
+    with pytest.raises(UserError, match=r"huge\.yaml is larger than 1,000,000 bytes"):
+        load(path)
+    with pytest.raises(UserError, match="longer than 1,000,000 characters"):
+        loads(path.read_text(encoding="utf-8"))
+
+
+def test_a_directory_is_called_a_directory(tmp_path: Path) -> None:
+    with pytest.raises(UserError, match="is a directory, not a scenario file"):
+        load(tmp_path)
+
+
+def test_a_shipped_name_wins_over_a_directory_of_that_name(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / "kitchen").mkdir()
+    monkeypatch.chdir(tmp_path)
+    assert load("kitchen").name == "kitchen"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field"),
+    [
+        (
+            "text: Deliver the apple to location A",
+            'text: "\\e[2JDeliver the apple to location A"',
+            "missions[0].predicates.pi1.text",
+        ),
+        ("name: the fridge, centre", 'name: "the \\u202efridge", centre', "locations[3].name"),
+        ("label: Coke can, name: Coke can 1", 'label: "Coke\\x9bcan", name: x', "objects[0].label"),
+        ("description: A kitchen with", 'description: "\\x07" # A kitchen with', "description"),
+        ("formula: F pi1\n", 'formula: "F pi1\\e[0m"\n', "missions[0].formula"),
+    ],
+)
+def test_control_characters_in_texts_are_refused_at_their_line(
+    old: str, new: str, field: str
+) -> None:
+    assert old in KITCHEN
+    message = _error(KITCHEN.replace(old, new, 1))
+    assert f"line {_line_of(KITCHEN, old.strip())}, field {field}:" in message
+    assert "U+" in message
+    assert all(char.isprintable() for char in message.replace("\n", ""))
+
+
+def test_a_description_may_span_lines() -> None:
+    text = KITCHEN.replace("description: A kitchen", "description: |\n  Two\n  lines. A kitchen", 1)
+    assert "\n" in _load_text(text).description
