@@ -9,6 +9,7 @@ written as sorted lists).
 from __future__ import annotations
 
 import dataclasses
+import types
 import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -16,6 +17,7 @@ from enum import StrEnum
 from typing import Any, ClassVar
 
 from core.errors import UserError
+from core.terminal_text import clip
 
 
 class UncReason(StrEnum):
@@ -199,28 +201,68 @@ EVENT_TYPES: dict[str, type[Event]] = {
 def event_from_record(record: Mapping[str, Any]) -> Event:
     """The event a log record (from :meth:`Event.to_record`) describes.
 
-    Raises :class:`UserError` for an unknown type or missing fields, so a damaged log is
-    reported, not crashed on.
+    Raises :class:`UserError` for an unknown type, a missing field or a field of the wrong
+    JSON type (a decision written as the string ``"1"``), so a damaged log is reported, not
+    crashed on or misread.
     """
     kind = EVENT_TYPES.get(str(record.get("type")))
     if kind is None:
-        raise UserError(f"Unknown event type {record.get('type')!r} in the session log.")
+        raise UserError(f"Unknown event type {clip(str(record.get('type')))!r} in the session log.")
     hints = typing.get_type_hints(kind)
     values = {}
     for field in dataclasses.fields(kind):
         if field.name not in record:
             raise UserError(f"A {kind.type!r} event in the session log lacks {field.name!r}.")
-        values[field.name] = _typed(hints[field.name], record[field.name])
+        value = record[field.name]
+        try:
+            values[field.name] = _typed(hints[field.name], value)
+        except _MistypedError as error:
+            raise UserError(
+                f"A {kind.type!r} event's {field.name!r} is {clip(repr(value), 40)}, where "
+                f"{error.expected} is expected; the log was edited or damaged there."
+            ) from None
     return kind(**values)
 
 
+class _MistypedError(Exception):
+    """A JSON value of the wrong type for its field; ``expected`` says what fits, in words."""
+
+    def __init__(self, expected: str) -> None:
+        super().__init__(expected)
+        self.expected = expected
+
+
+_SCALARS: dict[type, tuple[tuple[type, ...], str]] = {
+    bool: ((bool,), "true or false"),
+    int: ((int,), "a whole number"),
+    float: ((int, float), "a number"),
+    str: ((str,), "a string"),
+}
+
+
 def _typed(hint: Any, value: Any) -> Any:
-    """A JSON value back in the field's type (sets, tuples and enums were written as JSON)."""
+    """A JSON value back in the field's type (sets, tuples and enums were written as JSON),
+    checked to be of that type: a bool is not a number, a string not a decision index."""
     origin = typing.get_origin(hint)
-    if origin is frozenset:
-        return frozenset(value)
-    if origin is tuple:
-        return tuple(value)
+    args = typing.get_args(hint)
+    if origin in (typing.Union, types.UnionType):
+        if value is None and type(None) in args:
+            return None
+        (inner,) = (arg for arg in args if arg is not type(None))
+        try:
+            return _typed(inner, value)
+        except _MistypedError as error:
+            raise _MistypedError(f"{error.expected} or null") from None
+    if origin in (frozenset, tuple):
+        if not isinstance(value, list):
+            raise _MistypedError("a list")
+        items = [_typed(args[0], item) for item in value]
+        return frozenset(items) if origin is frozenset else tuple(items)
     if isinstance(hint, type) and issubclass(hint, StrEnum):
+        if value not in {member.value for member in hint}:
+            raise _MistypedError("one of " + ", ".join(repr(m.value) for m in hint))
         return hint(value)
+    accepted, words = _SCALARS[hint]
+    if not isinstance(value, accepted) or (hint is not bool and isinstance(value, bool)):
+        raise _MistypedError(words)
     return value

@@ -39,6 +39,7 @@ from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_log import SessionLogWriter
+from core.terminal_text import clip, unsafe_reason
 from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
 
@@ -90,6 +91,15 @@ def select_mission(
             raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
         return scenario.missions[0]
     named = dict(named or {})
+    for name, text in named.items():
+        for part, value in (("name", name), ("text", text)):
+            reason = unsafe_reason(value)
+            if reason is not None:
+                raise UserError(
+                    f"--pred {clip(name, 20)}=...: the {part} {reason}; names and sub-task "
+                    "texts are plain text, without control characters or bidirectional "
+                    "overrides."
+                )
     known: dict[str, Predicate] = {}
     clashing: set[str] = set()
     for mission in scenario.missions:
@@ -100,8 +110,8 @@ def select_mission(
     unused = sorted(set(named) - set(used))
     if unused:
         raise UserError(
-            f"--pred names {', '.join(unused)}, which the formula {formula!r} does not use; "
-            "name only the formula's atoms."
+            f"--pred names {', '.join(unused)}, which the formula {clip(formula)!r} does not "
+            "use; name only the formula's atoms."
         )
     given = {name: predicate_by_text(scenario, text) for name, text in named.items()}
     ambiguous = [a for a in used if a in clashing and a not in given]

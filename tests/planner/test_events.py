@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import typing
 from enum import StrEnum
 
@@ -11,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.errors import UserError
-from core.events import EVENT_TYPES, Event, event_from_record
+from core.events import EVENT_TYPES, Event, HelpAnswered, event_from_record
 
 texts = st.text(max_size=8)
 atom_sets = st.frozensets(st.sampled_from(["pi1", "pi2", "pi3"]))
@@ -42,7 +43,8 @@ def _events() -> st.SearchStrategy[Event]:
                         "seconds": st.floats(0, 9),
                         "members": st.lists(st.integers(0, 16), max_size=3).map(tuple),
                         "threshold": st.floats(0, 1),
-                        "decision": st.none() | st.integers(0, 16),
+                        "decision": st.integers(0, 16)
+                        | (st.none() if kind is HelpAnswered else st.nothing()),
                         "who": texts,
                         "perception": texts,
                         "completed": atom_sets,
@@ -84,3 +86,34 @@ def test_damaged_records_are_user_errors() -> None:
         event_from_record({"type": "nope"})
     with pytest.raises(UserError, match="lacks 'success'"):
         event_from_record({"type": "mission_end", "t": 1})
+
+
+_ANSWER = {"type": "help_answer", "t": 3, "k": 1, "decision": 1, "who": "operator", "seconds": 2}
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "expected"),
+    [
+        ("decision", "1", "'decision' is '1', where a whole number or null is expected"),
+        ("decision", True, "'decision' is True, where a whole number or null is expected"),
+        ("decision", 1.5, "where a whole number or null is expected"),
+        ("seconds", "2", "'seconds' is '2', where a number is expected"),
+        ("who", 7, "where a string is expected"),
+    ],
+)
+def test_a_field_of_the_wrong_json_type_is_named_with_what_fits(
+    field: str, value: object, expected: str
+) -> None:
+    with pytest.raises(UserError, match=re.escape(expected)):
+        event_from_record({**_ANSWER, field: value})
+
+
+def test_lists_and_enums_are_checked_too() -> None:
+    base = {"type": "prediction_set", "t": 0, "k": 0, "threshold": 0.5}
+    with pytest.raises(UserError, match="'members' is '12', where a list is expected"):
+        event_from_record({**base, "members": "12"})
+    with pytest.raises(UserError, match="where a whole number is expected"):
+        event_from_record({**base, "members": ["1"]})
+    unc = {"type": "unc", "t": 0, "atom": "a", "added": True}
+    with pytest.raises(UserError, match="where one of 'halt', 'blocked' is expected"):
+        event_from_record({**unc, "reason": "later"})

@@ -202,7 +202,7 @@ def test_a_header_from_before_replay_says_so(example_1_log: Path, tmp_path: Path
 def test_a_damaged_event_names_its_line(example_1_log: Path, tmp_path: Path) -> None:
     line = _line_of(example_1_log, "unc")
     damaged = _rewrite(example_1_log, tmp_path / "damaged.jsonl", line, reason="bored")
-    with pytest.raises(UserError, match=rf"line {line}: a 'unc' event has a field of the wrong"):
+    with pytest.raises(UserError, match=rf"line {line}: A 'unc' event's 'reason' is 'bored'"):
         _recording(damaged)
 
 

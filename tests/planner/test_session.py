@@ -74,6 +74,9 @@ def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
         (None, {"a": "Open the fridge"}, "pass --formula as well"),
         ("F a", {}, "which no mission of scenario 'kitchen' defines.*--pred a=TEXT"),
         ("F pi1", {}, "define differently; say which you mean with --pred pi1=TEXT"),
+        ("F a", {"a": "Open the \x1b[8mfridge"}, r"--pred a=\.\.\.: the text holds the control"),
+        ("F a", {"a": "Open the \u202efridge"}, r"the text holds the bidirectional .* U\+202E"),
+        ("F a", {"a\x9b": "Open the fridge"}, r"--pred a\\x9b=\.\.\.: the name holds"),
     ],
 )
 def test_pred_that_the_world_cannot_judge_is_refused(
