@@ -17,7 +17,7 @@ from enum import StrEnum
 from typing import Any, ClassVar
 
 from core.errors import UserError
-from core.terminal_text import clip
+from core.terminal_text import clip, first_unsafe
 
 
 class UncReason(StrEnum):
@@ -242,7 +242,8 @@ _SCALARS: dict[type, tuple[tuple[type, ...], str]] = {
 
 def _typed(hint: Any, value: Any) -> Any:
     """A JSON value back in the field's type (sets, tuples and enums were written as JSON),
-    checked to be of that type: a bool is not a number, a string not a decision index."""
+    checked to be of that type: a bool is not a number, a string not a decision index, and a
+    text may not hold what would act on a terminal (only line breaks and tabs)."""
     origin = typing.get_origin(hint)
     args = typing.get_args(hint)
     if origin in (typing.Union, types.UnionType):
@@ -265,4 +266,6 @@ def _typed(hint: Any, value: Any) -> Any:
     accepted, words = _SCALARS[hint]
     if not isinstance(value, accepted) or (hint is not bool and isinstance(value, bool)):
         raise _MistypedError(words)
+    if isinstance(value, str) and first_unsafe(value, allowed="\n\t") is not None:
+        raise _MistypedError("text without control characters or bidirectional overrides")
     return value

@@ -1,7 +1,8 @@
 """One line of the event log pane for each event of a run.
 
 A line is read in the context of the run so far (the :class:`RunView` before the event), so
-that a help answer names the decision picked, not only its index.
+that a help answer names the decision picked, not only its index. A line holding anything
+that would act on a terminal (a log can be edited) is shown escaped and unstyled instead.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from core.events import (
     SubtaskAssigned,
     UncChanged,
 )
+from core.terminal_text import first_unsafe, printable
 from heracles_tui.run_view import RunView
 
 
@@ -67,7 +69,7 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
             line.append(event.reason)
         case _:
             line.append(event.type)
-    return line
+    return line if first_unsafe(line.plain) is None else Text(printable(line.plain))
 
 
 def _decision_text(index: int, before: RunView | None) -> str:

@@ -14,6 +14,7 @@ import typer
 
 from core import __version__
 from core.errors import UserError
+from core.terminal_text import printable
 from heracles_tui.cli.bench import bench_app
 from heracles_tui.cli.demo import demo
 from heracles_tui.cli.ltl import ltl_app
@@ -63,7 +64,7 @@ def main() -> None:
     try:
         app()
     except UserError as error:
-        print(f"heracles: {error.message}", file=sys.stderr)
+        print(f"heracles: {_shown(error.message)}", file=sys.stderr)
         sys.exit(2)
     except KeyboardInterrupt:
         print("heracles: interrupted.", file=sys.stderr)
@@ -72,9 +73,15 @@ def main() -> None:
         if os.environ.get("HERACLES_DEBUG"):
             raise
         print(
-            f"heracles: internal error ({type(error).__name__}: {error}). This is a bug in "
-            "heracles, not in your input; run again with HERACLES_DEBUG=1 to see where it "
-            "happened, and report it.",
+            f"heracles: internal error ({type(error).__name__}: {_shown(str(error))}). This is "
+            "a bug in heracles, not in your input; run again with HERACLES_DEBUG=1 to see "
+            "where it happened, and report it.",
             file=sys.stderr,
         )
         sys.exit(70)
+
+
+def _shown(message: str) -> str:
+    """A message as printed: line by line, with anything that would act on a terminal (an
+    echoed escape sequence, a lone surrogate that cannot even be encoded) escaped."""
+    return "\n".join(printable(line) for line in message.split("\n"))

@@ -1,19 +1,30 @@
-"""Rich renderings of a DFA and of the planner's answers, for ``heracles ltl`` and the demo."""
+"""Rich renderings of a DFA and of the planner's answers, for ``heracles ltl`` and the demo.
+
+Formulas and atoms go into the tables as :class:`rich.text.Text` of their printable form, so
+that neither rich markup (``[/x]`` in an atom) nor a terminal escape in them takes effect.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
 from rich.table import Table
+from rich.text import Text
 
 from core.ltl.dfa import Dfa
 from core.ltl.planner import SubTask
 from core.ltl.printer import atom_to_string, to_string
+from core.terminal_text import printable
+
+
+def shown(text: str) -> Text:
+    """``text`` as a table cell or title: literal, with unprintable characters escaped."""
+    return Text(printable(text))
 
 
 def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
     """One row per transition, grouped by source state, with each state's residual formula."""
-    table = Table(title=title, title_justify="left")
+    table = Table(title=shown(title), title_justify="left")
     table.add_column("state", justify="right", no_wrap=True)
     table.add_column("still to satisfy (residual)")
     table.add_column("on", style="cyan")
@@ -26,8 +37,8 @@ def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
             first = i == 0
             table.add_row(
                 marks if first else "",
-                dfa.graph.nodes[state]["formula"] if first else "",
-                to_string(guard),
+                shown(dfa.graph.nodes[state]["formula"] if first else ""),
+                shown(to_string(guard)),
                 target,
                 end_section=i == len(edges) - 1,
             )
@@ -44,16 +55,16 @@ def subtask_table(
         text = atom_to_string(name)
         return f"{text} ({meaning[name]})" if meaning and name in meaning else text
 
-    def atoms(names: tuple[str, ...] | frozenset[str]) -> str:
+    def atoms(names: tuple[str, ...] | frozenset[str]) -> Text:
         ordered = [name for name in dfa.aps if name in names]
-        return "\n".join(atom(name) for name in ordered) or "none"
+        return Text("\n").join(shown(atom(name)) for name in ordered) or Text("none")
 
     table = Table(show_header=False, box=None, padding=(0, 2))
     table.add_column(style="bold")
     table.add_column()
-    table.add_row("DFA state", f"{state}: {dfa.graph.nodes[state]['formula']}")
+    table.add_row("DFA state", shown(f"{state}: {dfa.graph.nodes[state]['formula']}"))
     table.add_row("accepting", "yes" if dfa.is_accepting(state) else "no")
-    table.add_row("pi_next", atom(task.next) if task.next else "none")
+    table.add_row("pi_next", shown(atom(task.next)) if task.next else "none")
     table.add_row("candidates", atoms(task.candidates))
     table.add_row("Sigma_unsafe", atoms(task.unsafe))
     distance = "unreachable" if task.distance is None else str(task.distance)

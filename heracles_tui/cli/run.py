@@ -18,6 +18,7 @@ import typer
 
 from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session_log import default_log_path
+from core.terminal_text import printable
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -389,7 +390,7 @@ class TerminalOperator(HelpProvider):
         for number, index in enumerate(shown, start=1):
             marker = "" if index in request.members else "  (outside the set)"
             probability = request.probabilities[index]
-            print(f"  {number}. {request.options[index]}  {probability:.3f}{marker}")
+            print(f"  {number}. {printable(request.options[index])}  {probability:.3f}{marker}")
         while True:
             print("Choose a number, or h to halt: ", end="", flush=True)
             line = sys.stdin.readline()

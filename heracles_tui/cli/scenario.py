@@ -12,6 +12,7 @@ from core.scenario.distributions import DISTRIBUTIONS, Draw, draw
 from core.scenario.loader import OperatorJudgedWarning, load
 from core.scenario.model import Scenario
 from core.scenario.schema import schema_text
+from core.terminal_text import printable
 from core.world.decisions import decisions as decision_set
 from core.world.ground_truth import MissionTruth, Status, mission_truth
 from core.world.reachability import unreachable_locations
@@ -31,7 +32,7 @@ def _load(source: str) -> Scenario:
         warnings.simplefilter("always", OperatorJudgedWarning)
         scenario = load(source)
     for warning in caught:
-        print(f"heracles: warning: {warning.message}", file=sys.stderr)
+        print(f"heracles: warning: {printable(str(warning.message))}", file=sys.stderr)
     return scenario
 
 
@@ -66,7 +67,7 @@ def decisions(file: str = FILE, as_json: bool = JSON) -> None:
         typer.echo(json.dumps(rows, indent=2))
         return
     for index, decision in enumerate(found):
-        typer.echo(f"{index:3d}  {decision.text}")
+        typer.echo(f"{index:3d}  {printable(decision.text)}")
 
 
 @scenario_app.command()
@@ -99,10 +100,11 @@ def missions(
         verdict = {0: "infeasible", 1: "unique" if count.unique else "1 sequence, tied plans"}
         typer.echo(
             f"{sample.index:4d}  {sample.category.value}/{sample.template}  "
-            f"{verdict.get(count.count, f'{count.count}+ sequences')}  {sample.mission.formula}"
+            f"{verdict.get(count.count, f'{count.count}+ sequences')}  "
+            f"{printable(sample.mission.formula)}"
         )
         for name, predicate in sample.mission.predicates.items():
-            typer.echo(f"        {name}: {predicate.text}")
+            typer.echo(f"        {name}: {printable(predicate.text)}")
 
 
 def _draw_json(item: Draw) -> dict[str, object]:
@@ -142,7 +144,7 @@ def ground_truth(
         typer.echo(f"{head} (unsafe: {unsafe}): {sub.describe()}")
         if sub.status is Status.FEASIBLE:
             for number, decision in enumerate(sub.canonical, 1):
-                typer.echo(f"    {number}. {decision.text}")
+                typer.echo(f"    {number}. {printable(decision.text)}")
 
 
 def _truth_json(truth: MissionTruth) -> dict[str, object]:

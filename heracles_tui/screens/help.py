@@ -19,6 +19,7 @@ from textual.widgets.option_list import Option
 
 from core.events import HelpReason
 from core.help import HelpRequest
+from core.terminal_text import printable
 from heracles_tui.widgets.decisions import score_bar
 
 
@@ -66,14 +67,14 @@ class HelpScreen(ModalScreen[int | None]):
             yield Static(
                 Text.assemble(
                     ("Sub-task ", "dim"),
-                    (request.subtask, "bold green"),
-                    f" {request.subtask_text}",
+                    (printable(request.subtask), "bold green"),
+                    f" {printable(request.subtask_text)}",
                     ("  step ", "dim"),
                     str(request.k + 1),
                 ),
                 id="help-task",
             )
-            yield Static(why_help(request), id="help-why")
+            yield Static(Text(printable(why_help(request))), id="help-why")
             yield Static(
                 "1-9 or ↑↓ Enter: pick   h: halt (the sub-task goes to Σ_unc and the planner "
                 "proposes another)",
@@ -90,7 +91,7 @@ class HelpScreen(ModalScreen[int | None]):
                 (f"{number if number < 10 else ' '} ", "bold"),
                 (f"{score:.3f} ", "bold"),
                 (score_bar(score), "green" if index in request.members else "dim"),
-                f" {request.options[index]}",
+                f" {printable(request.options[index])}",
             )
             if index not in request.members:
                 label.append("  (outside C)", style="yellow")
@@ -102,9 +103,8 @@ class HelpScreen(ModalScreen[int | None]):
             )
             for index in outside:
                 score = request.probabilities[index]
-                label = Text(
-                    f"  {score:.3f} {score_bar(score)} {request.options[index]}  (outside C)"
-                )
+                text = printable(request.options[index])
+                label = Text(f"  {score:.3f} {score_bar(score)} {text}  (outside C)")
                 options.append(Option(label, id=f"out-{index}", disabled=True))
         return options
 

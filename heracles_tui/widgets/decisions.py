@@ -8,6 +8,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.terminal_text import printable
 from heracles_tui.run_view import Decisions
 
 BAR = 10
@@ -69,7 +70,7 @@ class DecisionsPanel(Widget):
                 Text(("▶" if top else " ") + ("●" if marked else " "), style="green"),
                 Text(f"{score:.3f}", style=style),
                 Text(score_bar(score, bar), style="green" if marked else "dim"),
-                Text(decisions.options[index], style=style),
+                Text(printable(decisions.options[index]), style=style),
             )
             shown += 1
         return table

@@ -11,6 +11,7 @@ from textual.widget import Widget
 from core.events import UncReason
 from core.ltl.dfa import Dfa
 from core.ltl.planner import SymbolicPlanner
+from core.terminal_text import printable
 from heracles_tui.run_view import RunView
 
 
@@ -57,7 +58,7 @@ class DfaPanel(Widget):
             table.add_row(
                 Text(mark, style=style),
                 Text(distance_label(distance), style=style),
-                Text(self.dfa.graph.nodes[state]["formula"], style=style or "dim"),
+                Text(printable(self.dfa.graph.nodes[state]["formula"]), style=style or "dim"),
             )
         path = Text("taken ", style="dim")
         if view.transitions:

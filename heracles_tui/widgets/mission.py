@@ -10,6 +10,8 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.terminal_text import printable
+
 
 @dataclass(frozen=True, slots=True)
 class MissionInfo:
@@ -39,9 +41,9 @@ class MissionPanel(Widget):
         table = Table.grid(padding=(0, 1), expand=True)
         table.add_column(style="bold cyan", no_wrap=True)
         table.add_column(ratio=1)
-        table.add_row("φ", Text(info.formula, style="bold"))
+        table.add_row("φ", Text(printable(info.formula), style="bold"))
         for name, text in info.predicates:
-            table.add_row(name, _line(text))
+            table.add_row(Text(printable(name)), _line(printable(text)))
         if not info.calibrated:
             threshold = "calibrating ..."
         elif info.threshold is None:
@@ -50,7 +52,9 @@ class MissionPanel(Widget):
             threshold = f"{info.threshold:.3f}"
         settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
         table.add_row("alpha", _line(settings))
-        table.add_row("LLM", _line(Text.assemble(info.model, ("   planner ", "dim"), info.planner)))
+        table.add_row(
+            "LLM", _line(Text.assemble(printable(info.model), ("   planner ", "dim"), info.planner))
+        )
         return table
 
 

@@ -8,6 +8,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.terminal_text import printable
 from heracles_tui.run_view import PlanStep
 
 
@@ -37,13 +38,15 @@ class PlanPanel(Widget):
 def _row(step: PlanStep) -> tuple[Text, Text]:
     """The decision (marked when blocked or picked by a helper) and what followed it."""
     if step.blocked is not None:
-        what = Text(f"✗ {step.text}", style="bold red")
-        note = Text(f"blocked: {step.blocked}", style="red")
+        what = Text(f"✗ {printable(step.text)}", style="bold red")
+        note = Text(f"blocked: {printable(step.blocked)}", style="red")
     else:
-        what = Text(step.text)
-        note = Text(step.perception, style="italic")
+        what = Text(printable(step.text))
+        note = Text(printable(step.perception), style="italic")
         if step.completed:
-            note = Text.assemble((f"✓ {', '.join(sorted(step.completed))} ", "bold green"), note)
+            note = Text.assemble(
+                (printable(f"✓ {', '.join(sorted(step.completed))} "), "bold green"), note
+            )
     if step.helped is not None:
         what.append(f" [{step.helped}]", style="yellow")
     return what, note

@@ -11,6 +11,7 @@ from textual.reactive import reactive
 from textual.widget import Widget
 
 from core.events import UncReason
+from core.terminal_text import printable
 from heracles_tui.run_view import RunView
 
 _WHY = {
@@ -40,17 +41,24 @@ class SubtaskPanel(Widget):
         if subtask is None:
             table.add_row("π_next", Text("none yet", style="dim"))
         else:
-            table.add_row("π_next", Text.assemble((subtask.next, "bold green"), " ", subtask.text))
+            table.add_row(
+                "π_next",
+                Text.assemble(
+                    (printable(subtask.next), "bold green"), " ", printable(subtask.text)
+                ),
+            )
         unsafe = sorted(subtask.unsafe) if subtask is not None else []
         if not unsafe:
             table.add_row("Σ_unsafe", Text("none", style="dim"))
         for i, atom in enumerate(unsafe):
-            line = Text.assemble((atom, "bold red"), " ", self.predicates.get(atom, ""))
+            line = Text.assemble(
+                (printable(atom), "bold red"), " ", printable(self.predicates.get(atom, ""))
+            )
             table.add_row("Σ_unsafe" if i == 0 else "", line)
         unc = view.unc if view is not None else ()
         if not unc:
             table.add_row("Σ_unc", Text("none", style="dim"))
         for i, (atom, why) in enumerate(unc):
-            line = Text.assemble((atom, "bold yellow"), " ", (_WHY[why], "dim"))
+            line = Text.assemble((printable(atom), "bold yellow"), " ", (_WHY[why], "dim"))
             table.add_row("Σ_unc" if i == 0 else "", line)
         return table

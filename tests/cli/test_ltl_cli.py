@@ -151,3 +151,24 @@ def test_the_console_script_prints_the_contract_json() -> None:
     command = [HERACLES, "ltl", "next", EXAMPLE_1, "--trace", "pi1", "--json"]
     result = subprocess.run(command, capture_output=True, text=True, check=True)
     assert json.loads(result.stdout)["next"] == "pi4"
+
+
+def test_atoms_that_look_like_rich_markup_are_printed_as_written() -> None:
+    table = runner.invoke(app, ["ltl", "dfa", 'F "[/x]" & F "[red]y"'])
+    assert table.exit_code == 0, table.output
+    assert '"[/x]"' in table.stdout and '"[red]y"' in table.stdout
+    answer = runner.invoke(app, ["ltl", "next", 'F "[/b]"'])
+    assert answer.exit_code == 0, answer.output
+    assert '"[/b]"' in answer.stdout
+
+
+@pytest.mark.parametrize(
+    "formula", ['F "a\x1b[2Jb"', "F a\x9b31m", 'F "\u202eevil"', 'F "\x1b]0;title\x07"']
+)
+def test_the_console_script_never_echoes_a_control_character(formula: str) -> None:
+    result = subprocess.run(
+        [HERACLES, "ltl", "dfa", formula], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 2
+    assert "is a bug" not in result.stderr
+    assert all(char.isprintable() or char == "\n" for char in result.stderr)

@@ -13,8 +13,10 @@ from hypothesis import strategies as st
 
 from core.errors import UserError
 from core.events import EVENT_TYPES, Event, HelpAnswered, event_from_record
+from core.terminal_text import first_unsafe
 
-texts = st.text(max_size=8)
+# What the runner writes: no text holds anything that would act on a terminal.
+texts = st.text(max_size=8).filter(lambda text: first_unsafe(text) is None)
 atom_sets = st.frozensets(st.sampled_from(["pi1", "pi2", "pi3"]))
 
 
@@ -117,3 +119,10 @@ def test_lists_and_enums_are_checked_too() -> None:
     unc = {"type": "unc", "t": 0, "atom": "a", "added": True}
     with pytest.raises(UserError, match="where one of 'halt', 'blocked' is expected"):
         event_from_record({**unc, "reason": "later"})
+
+
+def test_texts_with_terminal_escapes_are_refused() -> None:
+    with pytest.raises(UserError, match=r"'who' is 'op\\x1b\[2J', where text without control"):
+        event_from_record({**_ANSWER, "who": "op\x1b[2J"})
+    prompt = {"type": "prompt", "t": 0, "k": 0, "prompt": "line one\n\tline two"}
+    assert event_from_record(prompt) == event_from_record(dict(prompt))

@@ -189,7 +189,9 @@ def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
 def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
     with pytest.raises(UserError, match=r"damaged.jsonl, line 7: Unknown event type 'gossip'"):
         read_recording(_damaged(tmp_path, 7, {"type": "gossip"}))
-    with pytest.raises(UserError, match=r"line 14: a 'unc' event has a field of the wrong"):
+    with pytest.raises(
+        UserError, match=r"line 14: A 'unc' event's 'reason' is 'boredom', where one"
+    ):
         read_recording(_damaged(tmp_path, 14, {"reason": "boredom"}))
     with pytest.raises(UserError, match=r"line 1: the header does not record a valid mission"):
         read_recording(_damaged(tmp_path, 1, {"mission": "none"}))
