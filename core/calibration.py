@@ -158,7 +158,7 @@ class CalibrationFile:
             record = json.loads(path.read_text(encoding="utf-8"))
         except FileNotFoundError:
             raise UserError(f"{path}: no such calibration file.") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as error:
             raise UserError(f"{path}: not a calibration file ({error}).") from None
         if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
             raise UserError(
@@ -180,7 +180,7 @@ class CalibrationFile:
                 missions=tuple(str(m) for m in record["missions"]),
                 scores=tuple(tuple(float(g) for g in s) for s in record["scores"]),
             )
-        except (KeyError, TypeError, ValueError) as error:
+        except (KeyError, TypeError, ValueError, OverflowError) as error:
             raise UserError(f"{path}: the calibration file is incomplete ({error}).") from None
 
 

@@ -104,19 +104,26 @@ def recording_of(log: SessionLog) -> Recording:
             "prompts cannot be rebuilt; replay it with the heracles version that wrote it "
             f"({header.get('program_version', 'unknown')})."
         )
-    config = RunConfig(
-        scenario=scenario,
-        mission=mission,
-        planner=_choice(log.path, header, "planner", Planner),
-        alpha=float(header["alpha"]),
-        seed=int(header["seed"]),
-        use_conformal=header["q_bar"] is not None,
-        world=_choice(log.path, header, "world", WorldKind),
-    )
+    try:
+        config = RunConfig(
+            scenario=scenario,
+            mission=mission,
+            planner=_choice(log.path, header, "planner", Planner),
+            alpha=float(header["alpha"]),
+            seed=int(header["seed"]),
+            use_conformal=header["q_bar"] is not None,
+            world=_choice(log.path, header, "world", WorldKind),
+        )
+        calibration = _calibration(header)
+    except (TypeError, ValueError, OverflowError) as error:
+        raise UserError(
+            f"{log.path}, line 1: a header field holds the wrong kind of value ({error}); the "
+            "log was edited or damaged."
+        ) from None
     return Recording(
         path=log.path,
         config=config,
-        calibration=_calibration(header),
+        calibration=calibration,
         model=str(header["model"]),
         mode=str(header["mode"]),
         help_policy=_choice(log.path, header, "help", HelpPolicy),

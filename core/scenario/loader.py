@@ -129,10 +129,18 @@ class _BoundedLoader(yaml.SafeLoader):
             self._depth -= 1
 
     def construct_object(self, node: Node, deep: bool = False) -> Any:
-        """Construct one value; PyYAML lets a bad date or number escape as a ValueError."""
+        """Construct one value; PyYAML lets a bad date or number (``!!timestamp x``, an empty
+        ``!!int``) escape as whichever Python error its converter happens to raise."""
         try:
             return super().construct_object(node, deep)
-        except (ValueError, TypeError, OverflowError) as error:
+        except (
+            ValueError,
+            TypeError,
+            OverflowError,
+            AttributeError,
+            IndexError,
+            KeyError,
+        ) as error:
             raise yaml.constructor.ConstructorError(
                 problem=f"a value that cannot be read: {error}", problem_mark=node.start_mark
             ) from None

@@ -318,6 +318,8 @@ def test_deep_nesting_is_refused_not_a_crash() -> None:
     [
         ("name: 2020-99-99\n", "month must be in 1..12"),
         ('name: !!int "x"\n', "invalid literal for int()"),
+        ("name: !!int\n", "a value that cannot be read"),
+        ("name: !!timestamp\n", "a value that cannot be read"),
         ("name: kit\x00chen\n", "line 1, column 10: the character U+0000 (NUL)"),
     ],
 )
