@@ -53,7 +53,7 @@ from __future__ import annotations
 import unicodedata
 from functools import cache
 from pathlib import Path
-from typing import cast
+from typing import NamedTuple, cast
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedToken
@@ -167,7 +167,7 @@ def parse(text: str) -> Formula:
         )
     try:
         # The embedded transformer makes parse() return its result, not a Tree.
-        formula, _depth = cast(_Node, _parser().parse(text))
+        formula = cast(_Node, _parser().parse(text)).formula
     except UnexpectedToken as error:
         raise _token_error(text, error) from None
     except UnexpectedCharacters as error:
@@ -187,8 +187,14 @@ class _RejectedError(Exception):
         self.explanation = explanation
 
 
-# A parsed subformula and how deeply its operators nest (an atom is 0).
-_Node = tuple[Formula, int]
+class _Node(NamedTuple):
+    """A parsed subformula, how deep its tree is (an atom is 0) and, for a chain the parser
+    grouped, its operator and the operands along its left spine (``a``, ``b``, ``c`` of
+    ``(a & b) & c``), which is what the printer writes back as one flat chain."""
+
+    formula: Formula
+    depth: int
+    chain: tuple[BinaryOp, tuple[_Node, ...]] | None = None
 
 
 @v_args(inline=True)
@@ -196,7 +202,7 @@ class _ToAst(Transformer[Token, _Node]):
     """Builds AST nodes while the LALR parser reduces (no parse tree is kept)."""
 
     def identifier(self, token: Token) -> _Node:
-        return Atom(str(token)), 0
+        return _Node(Atom(str(token)), 0)
 
     def quoted(self, token: Token) -> _Node:
         name = _unescape(token[1:-1])
@@ -215,17 +221,17 @@ class _ToAst(Transformer[Token, _Node]):
                 "this quoted atom is empty. Write the sub-task between the quotes, as in"
                 ' `F "deliver the coke"`.',
             )
-        return Atom(name), 0
+        return _Node(Atom(name), 0)
 
     def true(self, _token: Token) -> _Node:
-        return TRUE, 0
+        return _Node(TRUE, 0)
 
     def false(self, _token: Token) -> _Node:
-        return FALSE, 0
+        return _Node(FALSE, 0)
 
     def unary(self, op: Token, operand: _Node) -> _Node:
-        _check_depth(op, operand[1])
-        return Unary(_UNARY[op.type], operand[0]), operand[1] + 1
+        _check_depth(op, operand.depth)
+        return _Node(Unary(_UNARY[op.type], operand.formula), operand.depth + 1)
 
     def binary(self, left: _Node, op: Token, right: _Node) -> _Node:
         return _joined(op, left, right)
@@ -241,29 +247,45 @@ class _ToAst(Transformer[Token, _Node]):
 def _grouped(op: Token, operands: tuple[_Node, ...]) -> _Node:
     """A chain ``a & b & c ...`` as a tree: left-grouped runs of ``CHAIN_RUN`` operands, each
     run joined to the (grouped) rest on its right, so the tree stays shallow however long the
-    chain; the printer writes it back with the rest in parentheses, which reads back as the
-    same tree. Built from the last run backwards, so a very long chain is refused as soon as
-    it gets too deep."""
-    *starts, last = range(0, len(operands), CHAIN_RUN)
-    node = _left_grouped(op, operands[last:])
-    for start in reversed(starts):
-        node = _joined(op, _left_grouped(op, operands[start : start + CHAIN_RUN]), node)
+    chain.
+
+    The printer writes a run's left spine as one flat chain, so a parenthesised chain of the
+    same operator at the head of a run, ``(a & b) & c``, prints as ``a & b & c``; its spine is
+    therefore spliced into the run before counting, so that whatever the printer writes reads
+    back as the same tree.
+    """
+    kind = _BINARY[op.type]
+    pending = list(operands)
+    runs: list[list[_Node]] = []
+    while True:
+        head = pending[0].chain
+        if head is not None and head[0] is kind:
+            pending[:1] = head[1]
+        if len(pending) <= CHAIN_RUN:
+            runs.append(pending)
+            break
+        runs.append(pending[:CHAIN_RUN])
+        pending = pending[CHAIN_RUN:]
+    node = _left_grouped(op, runs[-1])
+    for run in reversed(runs[:-1]):
+        joined = _joined(op, _left_grouped(op, run), node)
+        node = joined._replace(chain=(kind, (*run, node)))
     return node
 
 
-def _left_grouped(op: Token, operands: tuple[_Node, ...]) -> _Node:
+def _left_grouped(op: Token, operands: list[_Node]) -> _Node:
     """``((a op b) op c) ...``: a chain grouped to the left, as written."""
     node = operands[0]
     for operand in operands[1:]:
         node = _joined(op, node, operand)
-    return node
+    return node._replace(chain=(_BINARY[op.type], tuple(operands)))
 
 
 def _joined(op: Token, left: _Node, right: _Node) -> _Node:
     """``left op right``, one level deeper than the deeper side."""
-    depth = max(left[1], right[1])
+    depth = max(left.depth, right.depth)
     _check_depth(op, depth)
-    return Binary(_BINARY[op.type], left[0], right[0]), depth + 1
+    return _Node(Binary(_BINARY[op.type], left.formula, right.formula), depth + 1)
 
 
 def _check_depth(op: Token, depth: int) -> None:

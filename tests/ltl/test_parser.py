@@ -334,6 +334,18 @@ def test_a_flat_chain_of_2000_terms_parses_into_a_shallow_tree(spelling: str, op
     assert parse(to_string(formula)) == formula
 
 
+_chain_operands = st.one_of(
+    st.sampled_from(["a", "b", "(c | d)", "F e"]),
+    st.integers(2, 70).map(lambda n: "(" + " & ".join(f"g{i}" for i in range(n)) + ")"),
+)
+
+
+@given(st.lists(_chain_operands, min_size=1, max_size=120).map(" & ".join))
+def test_a_long_chain_with_groups_prints_back_to_the_same_tree(text: str) -> None:
+    formula = parse(text)
+    assert parse(to_string(formula)) == formula
+
+
 def test_a_short_chain_still_groups_to_the_left_as_written() -> None:
     assert parse("a & b & c") == Binary(BinaryOp.AND, Binary(BinaryOp.AND, a, b), c)
     assert to_string(parse("a & b & c & (a | b | c)")) == "a & b & c & (a | b | c)"

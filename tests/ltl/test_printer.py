@@ -10,13 +10,15 @@ from hypothesis import strategies as st
 from core.ltl.ast import Atom, Formula
 from core.ltl.parser import parse
 from core.ltl.printer import atom_to_string, to_string
+from core.terminal_text import first_unsafe
 from tests.ltl.spot_convert import to_spot
 from tests.ltl.strategies import formulas
 
 _QUOTED_ATOMS = ("a", "F1", "U", "V", "xor", "true", "deliver the coke", 'say "hi"', "a\\b")
+# Atom names the parser accepts: printable, so no controls and no bidi formatting characters.
 _NAMES = st.text(
     st.characters(blacklist_categories=("Cc", "Cs", "Zl", "Zp")), min_size=1, max_size=12
-).filter(str.strip)
+).filter(lambda name: name.strip() and first_unsafe(name) is None)
 
 
 @given(formulas(max_depth=5))
