@@ -12,12 +12,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import ClassVar
 
+from rich.text import Text
 from textual import work
 from textual.binding import Binding, BindingType
 from textual.reactive import reactive
 from textual.worker import get_current_worker
 
 from core.errors import UserError
+from core.terminal_text import printable
 from core.world.snapshot import WorldPicture
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import in_event_log, log_line
@@ -88,7 +90,8 @@ class ReplayApp(ConsoleApp):
         """Why the map is missing, or how far its rebuilding has come."""
 
     def begin(self) -> None:
-        self.query_one("#log").border_title = f"Events: {self.recording.log.path.name}"
+        name = printable(self.recording.log.path.name)
+        self.query_one("#log").border_title = Text(f"Events: {name}")  # literal, not markup
         if self.recording.header.get("world") == "physical":
             self.map_note = "Rebuilding the map from the log ..."
             self.rebuild_map()

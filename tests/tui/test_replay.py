@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from textual.content import Content
 
 from core.errors import UserError
 from core.events import UncReason
@@ -173,6 +174,16 @@ async def test_a_cut_last_line_is_reported_in_the_status_line(tmp_path: Path) ->
         assert app.status.message.startswith(f"Event 1 of {END - 1} (log cut short): ")
         await pilot.press("end")
         assert "final line was cut off" in app.status.message
+
+
+@pytest.mark.anyio
+async def test_a_log_whose_name_looks_like_markup_is_shown_by_its_name(tmp_path: Path) -> None:
+    odd = tmp_path / "[b]odd\x1b[2J.jsonl"
+    odd.write_text(FIXTURE.read_text())
+    app = replay_app(odd)
+    async with app.run_test(size=SIZE):
+        title = app.query_one("#log").border_title
+        assert Content.from_markup(str(title)).plain == "Events: [b]odd\\x1b[2J.jsonl"
 
 
 def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
