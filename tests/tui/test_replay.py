@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from textual.content import Content
 
 from core.errors import UserError
 from core.events import UncReason
@@ -175,6 +176,16 @@ async def test_a_cut_last_line_is_reported_in_the_status_line(tmp_path: Path) ->
         assert "final line was cut off" in app.status.message
 
 
+@pytest.mark.anyio
+async def test_a_log_whose_name_looks_like_markup_is_shown_by_its_name(tmp_path: Path) -> None:
+    odd = tmp_path / "[b]odd\x1b[2J.jsonl"
+    odd.write_text(FIXTURE.read_text())
+    app = replay_app(odd)
+    async with app.run_test(size=SIZE):
+        title = app.query_one("#log").border_title
+        assert Content.from_markup(str(title)).plain == "Events: [b]odd\\x1b[2J.jsonl"
+
+
 def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
     """The fixture with the record on ``line`` (1-based) changed."""
     lines = FIXTURE.read_text().splitlines()
@@ -189,7 +200,9 @@ def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
 def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
     with pytest.raises(UserError, match=r"damaged.jsonl, line 7: Unknown event type 'gossip'"):
         read_recording(_damaged(tmp_path, 7, {"type": "gossip"}))
-    with pytest.raises(UserError, match=r"line 14: a 'unc' event has a field of the wrong"):
+    with pytest.raises(
+        UserError, match=r"line 14: A 'unc' event's 'reason' is 'boredom', where one"
+    ):
         read_recording(_damaged(tmp_path, 14, {"reason": "boredom"}))
     with pytest.raises(UserError, match=r"line 1: the header does not record a valid mission"):
         read_recording(_damaged(tmp_path, 1, {"mission": "none"}))
