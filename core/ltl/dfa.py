@@ -3,13 +3,14 @@
 A finite word ``u`` is a *good prefix* of ``f`` when every infinite continuation of ``u``
 satisfies ``f``; the DFA accepts exactly those. Its letters are sets of atoms true at one step.
 
+Transition functions are symbolic throughout: each state's is a shared decision diagram
+(:mod:`core.ltl.diagrams`) over the atoms in the formula's order, so no step enumerates the
+``2^|AP|`` letters, and states whose functions agree on part of the alphabet share that part.
 Construction, in four steps:
 
 1. *Progression.* States are residual formulas in the normal form of
-   :mod:`core.ltl.progression`, explored breadth-first from the input. The transitions of one
-   state are a reduced ordered decision tree (:mod:`core.ltl.decisions`) obtained by Shannon
-   expansion of its present form, one atom at a time in the formula's atom order, so only the
-   atoms the residual reads now are branched on, never all ``2^|AP|`` letters.
+   :mod:`core.ltl.progression`, explored breadth-first from the input; the diagram of a
+   residual is combined from those of its elements (:mod:`core.ltl.residuals`).
 2. *Acceptance.* A state is good when its residual holds on every infinite word. Syntactic
    ``true`` is not enough (``X a | X !a`` is valid, and so is any residual all of whose
    successors are valid), but for co-safe formulas a word satisfies a residual exactly when some
@@ -17,43 +18,44 @@ Construction, in four steps:
    the ``true`` state: the least fixpoint "``true``, or every successor is good". Good states
    only lead to good states.
 3. *Dead states.* States from which no good state is reachable accept nothing.
-4. *Minimisation.* Moore partition refinement, starting from {good, dead, the rest} and
-   splitting blocks by their transition trees relabelled with block numbers (reduced trees
-   are canonical, so equal trees mean equal transition functions). The good block becomes one
-   accepting sink, the dead block (if any) one rejecting sink.
+4. *Minimisation.* The coarsest partition of the states by language. When the only cycles
+   are self-loops (``F a & F b & ...``, most missions), one pass from the sinks up decides
+   each state against the classes already found: a new class unless its transitions, with
+   itself (or a class it moves to) read as "stay", equal those of a known class, tried only
+   for classes whose sets of successor classes fit. Otherwise Moore partition refinement,
+   from {good, dead, the rest}, splitting blocks by their diagrams relabelled with block
+   numbers (shared reduced diagrams are canonical, so equal numbers mean equal functions).
+   The good block becomes one accepting sink, the dead block (if any) one rejecting sink.
 
 States are named ``"0"``, ``"1"``, ... in breadth-first order from the initial state. The graph
 keeps, as the node attribute ``formula``, the text of the first residual reached in each state
 (``true`` for the accepting sink, ``false`` for the dead one when a residual is that constant),
-and ``accepting``; each edge carries a ``guard``, a propositional formula over the atoms.
+and ``accepting``; each edge carries a ``guard``, a propositional formula over the atoms. The
+graph, and the decision trees of ``transitions``, are built from the diagrams when first asked
+for; stepping and running words use the diagrams directly.
 """
 
 from __future__ import annotations
 
-from collections import deque
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable
 from dataclasses import dataclass
-
-import networkx as nx
+from functools import cached_property
+from typing import TYPE_CHECKING
 
 from core.errors import UserError
 from core.ltl.ast import Atom, Binary, Const, Formula, Unary
 from core.ltl.cosafe import check_cosafe, to_nnf
-from core.ltl.decisions import Decision, branch, evaluate, paths, relabel
+from core.ltl.decisions import Decision
+from core.ltl.diagrams import Diagrams
 from core.ltl.guards import guards
 from core.ltl.printer import to_string
-from core.ltl.progression import (
-    Term,
-    canonical,
-    cofactor,
-    from_formula,
-    present_atoms,
-    strip,
-    to_formula,
-    unfold,
-)
+from core.ltl.progression import Term, canonical, from_formula, to_formula
+from core.ltl.residuals import FALSE, TRUE, Residuals
 
-DEFAULT_MAX_STATES = 2000
+if TYPE_CHECKING:
+    import networkx as nx
+
+DEFAULT_MAX_STATES = 5000
 """Progression states explored before giving up; the minimal DFA is never larger."""
 
 DEFAULT_MAX_APS = 12
@@ -68,36 +70,68 @@ class AutomatonTooLargeError(UserError):
 class Dfa:
     """A complete, minimal DFA over letters ``frozenset[str]`` of atoms true at one step.
 
-    ``graph`` holds one edge per (source, target) pair with its ``guard``; ``transitions``
-    holds the same function as one decision tree per state, for fast stepping. Atoms outside
-    ``aps`` in a letter are ignored.
+    State ``i`` (named ``str(i)``) moves by the diagram ``roots[i]`` of ``store``, whose
+    leaves are state numbers, and stands for the residual ``residuals[i]``. ``graph`` holds
+    one edge per (source, target) pair with its ``guard``; ``transitions`` holds the same
+    function as one decision tree per state. Atoms outside ``aps`` in a letter are ignored.
     """
 
     aps: tuple[str, ...]
     initial: str
     accepting: frozenset[str]
-    graph: nx.DiGraph
-    transitions: Mapping[str, Decision[str]]
+    store: Diagrams
+    roots: tuple[int, ...]
+    residuals: tuple[Term, ...]
 
-    @property
+    @cached_property
     def states(self) -> tuple[str, ...]:
         """All states, in breadth-first order from the initial state."""
-        return tuple(self.transitions)
+        return tuple(str(i) for i in range(len(self.roots)))
+
+    @cached_property
+    def _numbers(self) -> dict[str, int]:
+        return {name: i for i, name in enumerate(self.states)}
 
     def step(self, state: str, letter: frozenset[str]) -> str:
         """The state reached from ``state`` by reading ``letter``."""
-        return evaluate(self.transitions[state], letter)
+        return self.states[self.store.evaluate(self.roots[self._numbers[state]], letter)]
 
     def run(self, trace: Iterable[frozenset[str]], start: str | None = None) -> str:
         """The state reached by reading ``trace`` from ``start`` (default: the initial state)."""
-        state = self.initial if start is None else start
+        number = self._numbers[self.initial if start is None else start]
+        evaluate, roots = self.store.evaluate, self.roots
         for letter in trace:
-            state = evaluate(self.transitions[state], letter)
-        return state
+            number = evaluate(roots[number], letter)
+        return self.states[number]
 
     def is_accepting(self, state: str) -> bool:
         """Whether ``state`` is the accepting sink: every continuation satisfies the formula."""
         return state in self.accepting
+
+    @cached_property
+    def transitions(self) -> dict[str, Decision[str]]:
+        """Each state's transition function as a reduced ordered decision tree."""
+        memo: dict[int, Decision[str]] = {}
+        name = self.states.__getitem__
+        return {
+            state: self.store.tree(root, name, memo)
+            for state, root in zip(self.states, self.roots, strict=True)
+        }
+
+    @cached_property
+    def graph(self) -> nx.DiGraph:
+        """States with their ``formula`` and ``accepting``, edges with their ``guard``."""
+        import networkx as nx
+
+        graph = nx.DiGraph()
+        for name, residual in zip(self.states, self.residuals, strict=True):
+            graph.add_node(
+                name, formula=to_string(to_formula(residual)), accepting=name in self.accepting
+            )
+        for name, tree in self.transitions.items():
+            for target, formula in guards(tree, self.aps).items():
+                graph.add_edge(name, target, guard=formula)
+        return graph
 
 
 def build_dfa(
@@ -116,10 +150,16 @@ def build_dfa(
             "split the mission into smaller formulas or raise the limit (max_aps, "
             "--max-aps on the command line)."
         )
-    explored = _explore(canonical(from_formula(to_nnf(formula))), aps, max_states)
-    good = _good(explored)
-    blocks = _refine(explored, good, _reaching(explored, good))
-    return _quotient(explored, blocks, good, aps)
+    residuals = Residuals(Diagrams(aps))
+    start = residuals.number(canonical(from_formula(to_nnf(formula))))
+    explored = _explore(residuals, start, max_states)
+    order = _sinks_first(explored.successors)
+    if order is None:
+        good = _good(explored)
+        blocks = _refine(explored, good, _reaching(explored, good))
+    else:
+        good, blocks = _merge(explored, order)
+    return _quotient(explored, blocks, good, residuals)
 
 
 def atom_order(formula: Formula) -> tuple[str, ...]:
@@ -141,61 +181,154 @@ def atom_order(formula: Formula) -> tuple[str, ...]:
 
 @dataclass(frozen=True, slots=True)
 class _Explored:
-    """The progression automaton: residual ``i`` is ``terms[i]``, its transitions
-    ``trees[i]`` (leaves are residual numbers); residual 0 is the start."""
+    """The progression automaton: state ``i`` is the residual numbered ``residuals[i]``, its
+    transitions the diagram ``roots[i]`` (leaves are state numbers), its successors
+    ``successors[i]``; state 0 is the start."""
 
-    terms: list[Term]
-    trees: list[Decision[int]]
+    store: Diagrams
+    residuals: list[int]
+    roots: list[int]
+    successors: list[frozenset[int]]
 
-    def successors(self, state: int) -> set[int]:
-        return {target for _, target in paths(self.trees[state])}
 
+def _explore(residuals: Residuals, start: int, max_states: int) -> _Explored:
+    """Every residual reachable from ``start``, numbered in breadth-first order (successors
+    of one state in the order of their first path)."""
+    index: dict[int, int] = {start: 0}
+    order = [start]
 
-def _explore(start: Term, aps: tuple[str, ...], max_states: int) -> _Explored:
-    """Every residual reachable from ``start``, numbered in breadth-first order."""
-    rank = {atom: i for i, atom in enumerate(aps)}
-    number: dict[Term, int] = {start: 0}
-    explored = _Explored([start], [])
-
-    def intern(term: Term) -> int:
-        if term not in number:
-            if len(number) >= max_states:
+    def intern(residual: int) -> int:
+        found = index.get(residual)
+        if found is None:
+            if len(index) >= max_states:
                 raise AutomatonTooLargeError(
                     f"The automaton of this formula needs more than {max_states} states "
                     "(max_states); simplify the formula or raise the bound (max_states, "
                     "--max-states on the command line)."
                 )
-            number[term] = len(explored.terms)
-            explored.terms.append(term)
-        return number[term]
+            found = index[residual] = len(order)
+            order.append(residual)
+        return found
 
-    while len(explored.trees) < len(explored.terms):
-        present = unfold(explored.terms[len(explored.trees)])
-        explored.trees.append(_expand(present, rank, intern))
-    return explored
+    store = residuals.store
+    roots: list[int] = []
+    memo: dict[int, int] = {}
+    while len(roots) < len(order):
+        roots.append(store.relabel(residuals.transitions(order[len(roots)]), intern, memo))
+    found: dict[int, frozenset[int]] = {}
+    return _Explored(store, order, roots, [store.leaves(root, found) for root in roots])
 
 
-def _expand(present: Term, rank: Mapping[str, int], intern: Callable[[Term], int]) -> Decision[int]:
-    """Shannon expansion of a present form into a reduced ordered tree of residual numbers."""
-    reading = present_atoms(present)
-    if not reading:
-        return intern(strip(present))
-    atom = min(reading, key=rank.__getitem__)
-    return branch(
-        atom,
-        _expand(cofactor(present, atom, False), rank, intern),
-        _expand(cofactor(present, atom, True), rank, intern),
-    )
+def _sinks_first(successors: list[frozenset[int]]) -> list[int] | None:
+    """The states, each after all its other successors; ``None`` if some cycle is longer
+    than a self-loop."""
+    waiting = [len(after) - (state in after) for state, after in enumerate(successors)]
+    predecessors: list[list[int]] = [[] for _ in successors]
+    for state, after in enumerate(successors):
+        for target in after:
+            if target != state:
+                predecessors[target].append(state)
+    order = [state for state, count in enumerate(waiting) if count == 0]
+    for state in order:
+        for before in predecessors[state]:
+            waiting[before] -= 1
+            if not waiting[before]:
+                order.append(before)
+    return order if len(order) == len(successors) else None
+
+
+_STAY = 0
+"""The class number that stands for "this state's own class" in :func:`_merge`."""
+
+
+def _merge(explored: _Explored, order: list[int]) -> tuple[set[int], list[int]]:
+    """Good states and language classes of an automaton whose only cycles are self-loops,
+    deciding the states in ``order`` (each after its successors).
+
+    State ``q`` joins class ``c`` iff its diagram, with ``q`` and ``c`` read as :data:`_STAY`,
+    equals that of ``c`` with ``c`` read so (then "equal or both in ``c``" is a bisimulation).
+    Candidates are found by the set of successor classes, the same with ``c`` as
+    :data:`_STAY`: exactly, or for ``c`` among ``q``'s successors by an XOR hash of the set
+    (one lookup per successor).
+    """
+    store, successors = explored.store, explored.successors
+    classes = [-1] * len(successors)
+    good: set[int] = set()
+    member: list[int] = [-1]
+    keys: list[frozenset[int]] = [frozenset()]
+    exact: dict[tuple[bool, frozenset[int]], list[int]] = {}
+    hashed: dict[tuple[bool, int], list[int]] = {}
+    sizes: set[tuple[bool, int]] = set()
+
+    def same(state: int, number: int, also: int) -> bool:
+        def mine(target: int) -> int:
+            return _STAY if target == state or classes[target] == also else classes[target]
+
+        def theirs(target: int) -> int:
+            return _STAY if classes[target] == number else classes[target]
+
+        return store.relabel(explored.roots[state], mine, {}) == store.relabel(
+            explored.roots[member[number]], theirs, {}
+        )
+
+    for state in order:
+        after = successors[state]
+        loops = state in after
+        accepting = explored.residuals[state] == TRUE or (
+            not loops and all(target in good for target in after)
+        )
+        targets = {classes[target] for target in after if target != state}
+        key = frozenset(targets | {_STAY}) if loops else frozenset(targets)
+        found = next((c for c in exact.get((accepting, key), ()) if same(state, c, -1)), None)
+        fingerprint: int | None = None
+        if found is None and (accepting, len(key) - loops) in sizes:
+            fingerprint = _xor(key)
+            for target in targets:
+                wanted = fingerprint ^ _code(target) ^ (0 if loops else _code(_STAY))
+                if target in hashed.get((accepting, wanted), ()) and same(state, target, target):
+                    found = target
+                    break
+        if found is None:
+            found = len(member)
+            member.append(state)
+            keys.append(key)
+            exact.setdefault((accepting, key), []).append(found)
+            if loops:
+                fingerprint = _xor(key) if fingerprint is None else fingerprint
+                hashed.setdefault((accepting, fingerprint), []).append(found)
+                sizes.add((accepting, len(key)))
+        classes[state] = found
+        if accepting:
+            good.add(state)
+    return good, classes
+
+
+def _xor(numbers: Iterable[int]) -> int:
+    """The XOR of the :func:`_code` of ``numbers``: a set's hash, updated in O(1) per change."""
+    result = 0
+    for number in numbers:
+        result ^= _code(number)
+    return result
+
+
+def _code(number: int) -> int:
+    """A 64-bit mix of ``number`` (splitmix64), so that XORs of codes rarely collide."""
+    mixed = (number + 0x9E3779B97F4A7C15) & _MASK
+    mixed = ((mixed ^ (mixed >> 30)) * 0xBF58476D1CE4E5B9) & _MASK
+    mixed = ((mixed ^ (mixed >> 27)) * 0x94D049BB133111EB) & _MASK
+    return mixed ^ (mixed >> 31)
+
+
+_MASK = (1 << 64) - 1
 
 
 def _good(explored: _Explored) -> set[int]:
     """States from which every infinite path reaches ``true`` (least fixpoint)."""
-    successors = [explored.successors(state) for state in range(len(explored.terms))]
-    good = {state for state, term in enumerate(explored.terms) if term is True}
+    good = {state for state, residual in enumerate(explored.residuals) if residual == TRUE}
     changed = True
     while changed:
         changed = False
-        for state, after in enumerate(successors):
+        for state, after in enumerate(explored.successors):
             if state not in good and after <= good:
                 good.add(state)
                 changed = True
@@ -204,9 +337,9 @@ def _good(explored: _Explored) -> set[int]:
 
 def _reaching(explored: _Explored, targets: set[int]) -> set[int]:
     """States from which some path reaches ``targets``."""
-    predecessors: list[set[int]] = [set() for _ in explored.terms]
-    for state in range(len(explored.terms)):
-        for target in explored.successors(state):
+    predecessors: list[set[int]] = [set() for _ in explored.successors]
+    for state, after in enumerate(explored.successors):
+        for target in after:
             predecessors[target].add(state)
     reached = set(targets)
     frontier = list(targets)
@@ -222,23 +355,25 @@ def _refine(explored: _Explored, good: set[int], live: set[int]) -> list[int]:
     """Moore refinement: the block number of every state of the minimal automaton."""
     blocks = [
         0 if state in good else 1 if state not in live else 2
-        for state in range(len(explored.terms))
+        for state in range(len(explored.roots))
     ]
     count = len(set(blocks))
     while True:
-        signatures: dict[tuple[int, Decision[int]], int] = {}
+        signatures: dict[tuple[int, int], int] = {}
+        memo: dict[int, int] = {}
         refined = [
             signatures.setdefault(
-                (blocks[state], relabel(tree, blocks.__getitem__)), len(signatures)
+                (blocks[state], explored.store.relabel(root, blocks.__getitem__, memo)),
+                len(signatures),
             )
-            for state, tree in enumerate(explored.trees)
+            for state, root in enumerate(explored.roots)
         ]
         if len(signatures) == count:
             return refined
         blocks, count = refined, len(signatures)
 
 
-def _quotient(explored: _Explored, blocks: list[int], good: set[int], aps: tuple[str, ...]) -> Dfa:
+def _quotient(explored: _Explored, blocks: list[int], good: set[int], residuals: Residuals) -> Dfa:
     """The automaton of the blocks, named in breadth-first order from the initial block.
 
     Each block is shown by its first residual in breadth-first order, by ``true``
@@ -246,27 +381,27 @@ def _quotient(explored: _Explored, blocks: list[int], good: set[int], aps: tuple
     """
     representative: dict[int, int] = {}
     constants_first = sorted(
-        range(len(explored.terms)), key=lambda state: not isinstance(explored.terms[state], bool)
+        range(len(explored.roots)), key=lambda state: explored.residuals[state] not in (TRUE, FALSE)
     )
     for state in constants_first:
         representative.setdefault(blocks[state], state)
-    names: dict[int, str] = {blocks[0]: "0"}
-    order = deque([blocks[0]])
-    transitions: dict[str, Decision[str]] = {}
-    while order:
-        block = order.popleft()
-        between = relabel(explored.trees[representative[block]], blocks.__getitem__)
-        for _, successor in paths(between):
-            if successor not in names:
-                names[successor] = str(len(names))
-                order.append(successor)
-        transitions[names[block]] = relabel(between, names.__getitem__)
-    accepting = frozenset(names[blocks[state]] for state in good)
-    graph = nx.DiGraph()
-    for block, name in names.items():
-        residual = to_string(to_formula(explored.terms[representative[block]]))
-        graph.add_node(name, formula=residual, accepting=name in accepting)
-    for name, tree in transitions.items():
-        for target, formula in guards(tree, aps).items():
-            graph.add_edge(name, target, guard=formula)
-    return Dfa(aps, "0", accepting, graph, transitions)
+    names: dict[int, int] = {blocks[0]: 0}
+    order = [blocks[0]]
+
+    def name(block: int) -> int:
+        found = names.get(block)
+        if found is None:
+            found = names[block] = len(order)
+            order.append(block)
+        return found
+
+    store = explored.store
+    by_block: dict[int, int] = {}
+    by_name: dict[int, int] = {}
+    roots: list[int] = []
+    for block in order:
+        between = store.relabel(explored.roots[representative[block]], blocks.__getitem__, by_block)
+        roots.append(store.relabel(between, name, by_name))
+    accepting = frozenset(str(names[blocks[state]]) for state in good)
+    terms = tuple(residuals.term(explored.residuals[representative[block]]) for block in order)
+    return Dfa(store.atoms, "0", accepting, store, tuple(roots), terms)
