@@ -7,8 +7,10 @@ cube still ends in the target (a walk of that part of the tree, stopping at the 
 leaf); then implicants covered by the others are dropped, a cube containment test decided by
 Shannon-splitting tautology checking. Nothing is enumerated letter by letter, and a guard
 costs about its tree paths times the atoms, so wide guards such as ``p1 | ... | p12`` and
-states with hundreds of successors stay cheap. This is the expand and irredundant
-step of Espresso, which is minimal on the guards of the small automata met in practice.
+states with hundreds of successors stay cheap. This is the expand and irredundant step of
+Espresso, which is minimal on the guards of the small automata met in practice. A leaf
+reached by one path alone has that path as its guard (no literal can be dropped: the other
+side of each test leads elsewhere), built along the walk so that paths share their prefixes.
 Literals shared by all products are factored out (``!a & (b | c)``). The result is an AST
 (``true`` for the universal guard) that the printer turns into formula syntax, atoms in the
 formula's order.
@@ -17,11 +19,11 @@ formula's order.
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from functools import reduce
 
 from core.ltl.ast import TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.ltl.decisions import Branch, Decision, Leaf, paths
+from core.ltl.decisions import Branch, Cube, Decision, Leaf
 
 Literals = Mapping[str, bool]
 
@@ -29,10 +31,45 @@ Literals = Mapping[str, bool]
 def guards(tree: Decision[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
     """The guard of every leaf of ``tree``: the letters that reach it, as a simplified
     formula testing atoms in ``order``; leaves in the order their first path is found."""
-    cubes: dict[Leaf, list[dict[str, bool]]] = {}
-    for cube, leaf in paths(tree):
-        cubes.setdefault(leaf, []).append(dict(cube))
-    return {leaf: _guard(tree, leaf, on, order) for leaf, on in cubes.items()}
+    cubes: dict[Leaf, list[tuple[Cube, Formula | None]]] = {}
+    for cube, leaf, product in _paths(tree, {atom: i for i, atom in enumerate(order)}):
+        cubes.setdefault(leaf, []).append((cube, product))
+    result: dict[Leaf, Formula] = {}
+    for leaf, on in cubes.items():
+        if len(on) == 1:
+            cube, product = on[0]
+            result[leaf] = _product(dict(cube), order) if product is None else product
+        else:
+            result[leaf] = _guard(tree, leaf, [dict(cube) for cube, _ in on], order)
+    return result
+
+
+def _paths(
+    tree: Decision[Leaf], rank: Mapping[str, int]
+) -> Iterator[tuple[Cube, Leaf, Formula | None]]:
+    """:func:`~core.ltl.decisions.paths`, each with its product of literals built along the
+    way (shared by the paths through one node), or ``None`` where the tree's tests are out
+    of ``rank`` order."""
+    literals: dict[tuple[str, bool], Formula] = {}
+
+    def walk(
+        node: Decision[Leaf], cube: Cube, product: Formula | None, top: int
+    ) -> Iterator[tuple[Cube, Leaf, Formula | None]]:
+        if not isinstance(node, Branch):
+            yield cube, node, product
+            return
+        level = rank[node.atom]
+        for value, child in ((False, node.low), (True, node.high)):
+            literal = literals.get((node.atom, value))
+            if literal is None:
+                atom = Atom(node.atom)
+                literal = literals[node.atom, value] = atom if value else Unary(UnaryOp.NOT, atom)
+            longer: Formula | None = None
+            if product is not None and level > top:
+                longer = literal if not cube else Binary(BinaryOp.AND, product, literal)
+            yield from walk(child, (*cube, (node.atom, value)), longer, level)
+
+    return walk(tree, (), TRUE, -1)
 
 
 def _guard(

@@ -85,3 +85,12 @@ def _products(formula: Formula) -> list[list[Formula]]:
 
 def _letters(product: list[Formula]) -> set[frozenset[str]]:
     return {x for x in ALL if all(guard_holds(literal, x) for literal in product)}
+
+
+def test_a_single_path_guard_lists_its_literals_in_the_given_order() -> None:
+    """The product built along a path is only used when the tree tests atoms in ``order``."""
+    tree = branch("b", "x", branch("a", "x", "y"))
+    assert {leaf: to_string(g) for leaf, g in guards(tree, ("a", "b")).items()} == {
+        "x": "!a | !b",
+        "y": "a & b",
+    }
