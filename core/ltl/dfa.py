@@ -72,8 +72,9 @@ class Dfa:
 
     State ``i`` (named ``str(i)``) moves by the diagram ``roots[i]`` of ``store``, whose
     leaves are state numbers, and stands for the residual ``residuals[i]``. ``graph`` holds
-    one edge per (source, target) pair with its ``guard``; ``transitions`` holds the same
-    function as one decision tree per state. Atoms outside ``aps`` in a letter are ignored.
+    one edge per (source, target) pair with its ``guard`` (also given by :meth:`edges`);
+    ``transitions`` holds the same function as one decision tree per state. Atoms outside
+    ``aps`` in a letter are ignored.
     """
 
     aps: tuple[str, ...]
@@ -118,18 +119,33 @@ class Dfa:
             for state, root in zip(self.states, self.roots, strict=True)
         }
 
+    def edges(self, state: str) -> dict[str, Formula]:
+        """The guard of each edge out of ``state``, by target, in the order of the targets'
+        first paths: what ``graph`` holds, without building the graph (or importing
+        networkx)."""
+        found = self._edges.get(state)
+        if found is None:
+            found = self._edges[state] = guards(self.transitions[state], self.aps)
+        return found
+
+    def residual(self, state: str) -> str:
+        """The text of the residual formula that ``state`` stands for."""
+        return to_string(to_formula(self.residuals[self._numbers[state]]))
+
+    @cached_property
+    def _edges(self) -> dict[str, dict[str, Formula]]:
+        return {}
+
     @cached_property
     def graph(self) -> nx.DiGraph:
         """States with their ``formula`` and ``accepting``, edges with their ``guard``."""
         import networkx as nx
 
         graph = nx.DiGraph()
-        for name, residual in zip(self.states, self.residuals, strict=True):
-            graph.add_node(
-                name, formula=to_string(to_formula(residual)), accepting=name in self.accepting
-            )
-        for name, tree in self.transitions.items():
-            for target, formula in guards(tree, self.aps).items():
+        for name in self.states:
+            graph.add_node(name, formula=self.residual(name), accepting=name in self.accepting)
+        for name in self.states:
+            for target, formula in self.edges(name).items():
                 graph.add_edge(name, target, guard=formula)
         return graph
 

@@ -13,8 +13,6 @@ from rich.console import Console
 
 from core.errors import UserError
 from core.ltl.dfa import DEFAULT_MAX_APS, DEFAULT_MAX_STATES, Dfa, build_dfa
-from core.ltl.parser import parse
-from core.ltl.planner import SymbolicPlanner
 from core.ltl.printer import atom_to_string, to_string
 from heracles_tui.cli.ltl_render import dfa_table, subtask_table
 
@@ -35,6 +33,8 @@ _MAX_APS = typer.Option(
 
 
 def _build(text: str, max_states: int, max_aps: int) -> tuple[str, Dfa]:
+    from core.ltl.parser import parse
+
     formula = parse(text)
     return to_string(formula), build_dfa(formula, max_states=max_states, max_aps=max_aps)
 
@@ -52,7 +52,8 @@ def dfa_command(
     if as_json:
         transitions = [
             {"source": source, "target": target, "guard": to_string(guard)}
-            for source, target, guard in dfa.graph.edges(data="guard")
+            for source in dfa.states
+            for target, guard in dfa.edges(source).items()
         ]
         document = {
             "formula": text,
@@ -84,6 +85,8 @@ def next_command(
     max_aps: int = _MAX_APS,
 ) -> None:
     """Run the DFA of FORMULA over the trace and print the planner's next sub-task."""
+    from core.ltl.planner import SymbolicPlanner
+
     _, dfa = _build(formula, max_states, max_aps)
     letters = [_letter(dfa, step, index) for index, step in enumerate(trace, start=1)]
     uncertain = frozenset(_known(dfa, name.strip(), "--unc") for name in unc)

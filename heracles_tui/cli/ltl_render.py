@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from rich.table import Table
 
 from core.ltl.dfa import Dfa
-from core.ltl.planner import SubTask
 from core.ltl.printer import atom_to_string, to_string
+
+if TYPE_CHECKING:
+    from core.ltl.planner import SubTask
 
 
 def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
@@ -21,12 +24,12 @@ def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
     for state in dfa.states:
         marks = ("→ " if state == dfa.initial else "") + state
         marks += " ✓" if dfa.is_accepting(state) else ""
-        edges = list(dfa.graph.out_edges(state, data="guard"))
-        for i, (_, target, guard) in enumerate(edges):
+        edges = dfa.edges(state)
+        for i, (target, guard) in enumerate(edges.items()):
             first = i == 0
             table.add_row(
                 marks if first else "",
-                dfa.graph.nodes[state]["formula"] if first else "",
+                dfa.residual(state) if first else "",
                 to_string(guard),
                 target,
                 end_section=i == len(edges) - 1,
@@ -51,7 +54,7 @@ def subtask_table(
     table = Table(show_header=False, box=None, padding=(0, 2))
     table.add_column(style="bold")
     table.add_column()
-    table.add_row("DFA state", f"{state}: {dfa.graph.nodes[state]['formula']}")
+    table.add_row("DFA state", f"{state}: {dfa.residual(state)}")
     table.add_row("accepting", "yes" if dfa.is_accepting(state) else "no")
     table.add_row("pi_next", atom(task.next) if task.next else "none")
     table.add_row("candidates", atoms(task.candidates))
