@@ -1,30 +1,119 @@
 """The ``heracles`` command: a thin shell over ``core`` (and the TUI for interactive runs).
 
-Each subcommand group lives in its own module and is registered here. Every
-:class:`core.errors.UserError` becomes a one-paragraph message on stderr and exit status 2;
-no traceback reaches a user.
+Each subcommand (or group) lives in its own module, listed in :data:`COMMANDS` and imported
+only when that command is run or asked for its own help: the modules pull in the model, the
+physics, the scenario schema and the plotting stack, and ``heracles --help`` or ``heracles
+ltl dfa`` should start at once. Every :class:`core.errors.UserError` becomes a one-paragraph
+message on stderr and exit status 2; no traceback reaches a user.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import typer
+from typer.core import TyperCommand, TyperGroup
 
 from core import __version__
 from core.errors import UserError
-from heracles_tui.cli.bench import bench_app
-from heracles_tui.cli.demo import demo
-from heracles_tui.cli.ltl import ltl_app
-from heracles_tui.cli.replay import replay
-from heracles_tui.cli.run import calibrate, run
-from heracles_tui.cli.scenario import scenario_app
-from heracles_tui.cli.serve import serve
-from heracles_tui.cli.world import world
+
+if TYPE_CHECKING:
+    from typer._click import Command as ClickCommand
+    from typer._click import HelpFormatter
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """Where a subcommand lives (``module:attribute``, a function or a ``typer.Typer``)
+    and the one line ``heracles --help`` shows for it without importing the module."""
+
+    target: str
+    summary: str
+
+
+COMMANDS: dict[str, Command] = {
+    "demo": Command(
+        "heracles_tui.cli.demo:demo",
+        "Walk through the paper's Example 1 with the DFA and the symbolic planner.",
+    ),
+    "world": Command(
+        "heracles_tui.cli.world:world",
+        "Simulate a scenario headless and draw locations, objects, obstacles, robot and map.",
+    ),
+    "serve": Command(
+        "heracles_tui.cli.serve:serve",
+        "Serve /v1/completions with echo and logprobs for consoles on other machines.",
+    ),
+    "calibrate": Command(
+        "heracles_tui.cli.run:calibrate",
+        "Score M sample missions along their ground truth and save q_bar and the scores.",
+    ),
+    "run": Command(
+        "heracles_tui.cli.run:run",
+        "Run a mission: plan with the LLM, ask for help when the prediction set says so.",
+    ),
+    "replay": Command(
+        "heracles_tui.cli.replay:replay",
+        "Step through a session log on the operator screen (→ ← one event, n p one "
+        "decision); with --verify or --recorded, re-run it and check that every event "
+        "matches.",
+    ),
+    "scenario": Command(
+        "heracles_tui.cli.scenario:scenario_app",
+        "Check scenario files, list their decisions, sample missions, compute ground truth.",
+    ),
+    "ltl": Command(
+        "heracles_tui.cli.ltl:ltl_app",
+        "Translate co-safe LTL missions into automata and ask the symbolic planner.",
+    ),
+    "bench": Command("heracles_tui.cli.bench:bench_app", "Benchmarks (medians over repeats)."),
+}
+"""Every subcommand, in the order ``heracles --help`` lists them."""
+
+
+def load_command(name: str) -> ClickCommand:
+    """The click command of subcommand ``name``, importing its module."""
+    module, attribute = COMMANDS[name].target.split(":")
+    found = getattr(importlib.import_module(module), attribute)
+    if not isinstance(found, typer.Typer):
+        found = typer.Typer(add_completion=False)
+        found.command(name)(getattr(importlib.import_module(module), attribute))
+    return typer.main.get_command(found)
+
+
+class _LazyGroup(TyperGroup):
+    """The root group: each subcommand stands in as a placeholder with its
+    :attr:`Command.summary` (for the listing in ``--help`` and "did you mean") until used."""
+
+    def __init__(self, **attrs: Any) -> None:
+        super().__init__(**attrs)
+        for name, command in COMMANDS.items():
+            self.commands.setdefault(name, TyperCommand(name, help=command.summary))
+        self._listing = False
+        self._loaded: dict[str, ClickCommand] = {}
+
+    def get_command(self, ctx: typer.Context, cmd_name: str) -> ClickCommand | None:
+        if self._listing or cmd_name not in COMMANDS:
+            return super().get_command(ctx, cmd_name)
+        if cmd_name not in self._loaded:
+            self._loaded[cmd_name] = load_command(cmd_name)
+        return self._loaded[cmd_name]
+
+    def format_help(self, ctx: typer.Context, formatter: HelpFormatter) -> None:
+        self._listing = True
+        try:
+            super().format_help(ctx, formatter)
+        finally:
+            self._listing = False
+
 
 app = typer.Typer(
     name="heracles",
+    cls=_LazyGroup,
     help="HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop.",
     no_args_is_help=True,
     add_completion=False,
@@ -45,17 +134,6 @@ def _root(
     ),
 ) -> None:
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
-
-
-app.add_typer(scenario_app)
-app.add_typer(ltl_app)
-app.add_typer(bench_app)
-app.command("demo")(demo)
-app.command()(world)
-app.command("serve")(serve)
-app.command("calibrate")(calibrate)
-app.command("run")(run)
-app.command("replay")(replay)
 
 
 def main() -> None:

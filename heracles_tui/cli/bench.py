@@ -6,14 +6,15 @@ import dataclasses
 import json
 from enum import StrEnum
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
-from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, spot_module
-from core.llm.score import ScoringMode
+if TYPE_CHECKING:
+    from benchmarks.ltl import BuildFigures
+    from core.llm.score import ScoringMode
 
 bench_app = typer.Typer(
     name="bench", help="Benchmarks (medians over repeats).", no_args_is_help=True
@@ -25,9 +26,23 @@ def ltl_bench(
     as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
     repeats: int = typer.Option(20, "--repeats", min=1, help="Runs per median."),
     queries: int = typer.Option(2000, "--queries", min=1, help="Planner queries per run."),
+    widths: list[int] = typer.Option(  # noqa: B008
+        [6, 8, 10],
+        "--wide",
+        min=1,
+        help="Also build F a0 & ... & F a(N-1) for this N; repeatable.",
+    ),
+    wide_repeats: int = typer.Option(
+        3, "--wide-repeats", min=1, help="Runs per median of each wide conjunction."
+    ),
 ) -> None:
     """DFA build and planner query times for the paper's formula shapes, next to Spot's."""
+    from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, measure_builds, spot_module, wide
+    from core.ltl.examples import SHAPES
+
     figures = measure(repeats=repeats, queries=queries)
+    builds = measure_builds([shape.formula for shape in SHAPES], repeats)
+    builds += measure_builds([wide(width) for width in widths], wide_repeats)
     if as_json:
         document = {
             "repeats": repeats,
@@ -35,6 +50,7 @@ def ltl_bench(
             "paper_query_seconds": PAPER_QUERY_SECONDS,
             "spot": spot_module() is not None,
             "formulas": [dataclasses.asdict(row) for row in figures],
+            "rows": [dataclasses.asdict(row) for row in builds],
         }
         typer.echo(json.dumps(document))
         return
@@ -67,6 +83,60 @@ def ltl_bench(
         console.print(
             f"[bold]{row.name}[/bold] ({row.difficulty}, {row.atoms} atoms): {row.formula}"
         )
+    console.print(_builds_table(builds[len(SHAPES) :], wide_repeats))
+    console.print(
+        "ours, Spot (s): parse and build the minimal automaton, ours and Spot's alternating "
+        "in each run; guards (s): then every edge's guard as a formula, as `heracles ltl dfa` "
+        "prints them."
+    )
+
+
+def _builds_table(rows: list[BuildFigures], repeats: int) -> Table:
+    table = Table(
+        title=f"Wide conjunctions F a0 & ... & F a(n-1), medians over {repeats} runs",
+        title_justify="left",
+    )
+    for column in ("atoms", "states", "ours s", "Spot s", "÷Spot", "guards s"):
+        table.add_column(column, justify="right", no_wrap=True)
+    for row in rows:
+        table.add_row(
+            str(row.atoms),
+            str(row.states),
+            f"{row.ours_s:.3f}",
+            "n/a" if row.spot_s is None else f"{row.spot_s:.3f}",
+            "n/a" if row.spot_s is None else f"{row.ours_s / row.spot_s:.2f}",
+            f"{row.guards_s:.3f}",
+        )
+    return table
+
+
+@bench_app.command("startup")
+def startup_bench(
+    as_json: bool = typer.Option(False, "--json", help="Print JSON instead of a table."),
+    repeats: int = typer.Option(5, "--repeats", min=1, help="Runs per median."),
+) -> None:
+    """Start-up time of each command that loads no model, each in a fresh interpreter."""
+    from benchmarks import startup
+
+    rows = startup.measure(repeats)
+    if as_json:
+        typer.echo(json.dumps({"repeats": repeats, "rows": [dataclasses.asdict(r) for r in rows]}))
+        return
+    table = Table(title=f"Start-up, medians over {repeats} runs", title_justify="left")
+    table.add_column("command", no_wrap=True)
+    for column in ("wall s", "CPU s", "heavy imports"):
+        table.add_column(column, justify="right", no_wrap=True)
+    for row in rows:
+        table.add_row(
+            row.command, f"{row.wall_s:.3f}", f"{row.cpu_s:.3f}", ", ".join(row.heavy) or "-"
+        )
+    console = Console()
+    console.print(table)
+    console.print(
+        "wall: until the command exits; CPU: user + system time of the command's process, "
+        "which a busy machine does not inflate. heavy imports: which of "
+        f"{', '.join(startup.HEAVY)} the command loaded (python -X importtime)."
+    )
 
 
 @bench_app.command("ground-truth")

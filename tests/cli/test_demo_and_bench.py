@@ -36,3 +36,18 @@ def test_the_ltl_benchmark_table() -> None:
     assert result.exit_code == 0, result.output
     assert "sequence of 6" in result.stdout
     assert "÷paper" in result.stdout
+
+
+def test_the_ltl_benchmark_builds_wide_conjunctions_next_to_spot() -> None:
+    """Issue 15: ``rows`` holds ours and Spot's build times, shapes then F a0 & ... & F a5."""
+    arguments = ["bench", "ltl", "--json", "--repeats", "1", "--queries", "5", "--wide", "6"]
+    result = runner.invoke(app, [*arguments, "--wide-repeats", "1"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)["rows"]
+    assert [row["formula"] for row in rows[:-1]] == [shape.formula for shape in SHAPES]
+    widest = rows[-1]
+    assert widest["formula"] == " & ".join(f"F a{i}" for i in range(6))
+    assert (widest["atoms"], widest["states"], widest["spot_states"]) == (6, 64, 64)
+    for row in rows:
+        assert {"formula", "atoms", "states", "ours_s", "spot_s"} <= set(row)
+        assert row["ours_s"] > 0 and row["spot_s"] > 0

@@ -1,0 +1,83 @@
+"""Start-up (issue 15): commands that load no model import no model, physics or plotting stack.
+
+Each command runs in a fresh interpreter, as a user starts it, under ``python -X importtime``,
+which lists every module imported; no timing is asserted (``heracles bench startup`` prints
+the times).
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+import subprocess
+import sys
+
+import pytest
+from typer.testing import CliRunner
+
+from heracles_tui.cli import COMMANDS, app, load_command
+
+HEAVY = ("torch", "transformers", "pybullet", "open3d", "matplotlib")
+"""Needed only by the commands that load a model, run the physics or draw."""
+
+FAST = ("numpy", "networkx")
+"""Not needed to print help or a DFA either; each costs a good part of the 0.3 s budget."""
+
+runner = CliRunner()
+ENTRY = "from heracles_tui.cli import main; main()"
+
+
+def _imported(*arguments: str) -> set[str]:
+    result = subprocess.run(
+        [sys.executable, "-X", "importtime", "-c", ENTRY, *arguments],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    return {
+        line.rsplit("|", 1)[1].strip().split(".")[0]
+        for line in result.stderr.splitlines()
+        if line.startswith("import time:")
+    }
+
+
+@pytest.mark.parametrize(
+    "arguments",
+    [("--help",), ("ltl", "dfa", "F a"), ("ltl", "dfa", "F a & F b", "--json")],
+)
+def test_help_and_a_dfa_import_nothing_heavy(arguments: tuple[str, ...]) -> None:
+    imported = _imported(*arguments)
+    assert "core" in imported
+    assert not imported & set(HEAVY + FAST), f"heracles {' '.join(arguments)}"
+
+
+def test_the_help_listing_summarises_each_command_as_its_own_help_does() -> None:
+    for name, command in COMMANDS.items():
+        real = load_command(name)
+        text = inspect.cleandoc(real.short_help or real.help or "").split("\n\n")[0]
+        assert command.summary == text.replace("\n", " "), name
+
+
+def test_every_command_is_listed_and_runs() -> None:
+    result = runner.invoke(app, ["--help"])
+    assert result.exit_code == 0, result.output
+    for name in COMMANDS:
+        assert name in result.stdout
+    assert runner.invoke(app, ["ltl", "dfa", "F a"]).exit_code == 0
+
+
+def test_a_mistyped_command_gets_a_suggestion() -> None:
+    result = runner.invoke(app, ["lt"])
+    assert result.exit_code == 2
+    assert "Did you mean 'ltl'?" in result.output
+
+
+def test_the_startup_benchmark_reports_each_command() -> None:
+    result = runner.invoke(app, ["bench", "startup", "--json", "--repeats", "1"])
+    assert result.exit_code == 0, result.output
+    rows = json.loads(result.stdout)["rows"]
+    by_command = {row["command"]: row for row in rows}
+    assert {"heracles --help", "heracles ltl dfa 'F a'"} <= set(by_command)
+    assert all(row["wall_s"] > 0 and row["cpu_s"] >= 0 for row in rows)
+    assert by_command["heracles --help"]["heavy"] == []
