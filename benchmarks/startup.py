@@ -46,9 +46,11 @@ class StartupFigures:
     heavy: tuple[str, ...]
 
 
-def measure(repeats: int = 5) -> list[StartupFigures]:
-    """The figures of every command line in :data:`COMMANDS`."""
-    return [_measure(arguments, repeats) for arguments in COMMANDS]
+def measure(
+    repeats: int = 5, commands: tuple[tuple[str, ...], ...] = COMMANDS
+) -> list[StartupFigures]:
+    """The figures of every command line in ``commands``."""
+    return [_measure(arguments, repeats) for arguments in commands]
 
 
 def imported(arguments: tuple[str, ...]) -> frozenset[str]:

@@ -9,12 +9,10 @@ import csv
 import json
 
 import typer
-from rich.console import Console
 
 from core.errors import UserError
 from core.ltl.dfa import DEFAULT_MAX_APS, DEFAULT_MAX_STATES, Dfa, build_dfa
 from core.ltl.printer import atom_to_string, to_string
-from heracles_tui.cli.ltl_render import dfa_table, subtask_table
 
 ltl_app = typer.Typer(
     name="ltl",
@@ -65,6 +63,10 @@ def dfa_command(
         }
         typer.echo(json.dumps(document, ensure_ascii=False))
     else:
+        from rich.console import Console
+
+        from heracles_tui.cli.ltl_render import dfa_table
+
         Console().print(dfa_table(dfa, title=f"DFA of {text}"))
 
 
@@ -103,6 +105,10 @@ def next_command(
         }
         typer.echo(json.dumps(document, ensure_ascii=False))
     else:
+        from rich.console import Console
+
+        from heracles_tui.cli.ltl_render import subtask_table
+
         Console().print(subtask_table(dfa, state, task))
 
 

@@ -8,13 +8,13 @@ the times).
 from __future__ import annotations
 
 import inspect
-import json
 import subprocess
 import sys
 
 import pytest
 from typer.testing import CliRunner
 
+from benchmarks import startup
 from heracles_tui.cli import COMMANDS, app, load_command
 
 HEAVY = ("torch", "transformers", "pybullet", "open3d", "matplotlib")
@@ -73,11 +73,9 @@ def test_a_mistyped_command_gets_a_suggestion() -> None:
     assert "Did you mean 'ltl'?" in result.output
 
 
-def test_the_startup_benchmark_reports_each_command() -> None:
-    result = runner.invoke(app, ["bench", "startup", "--json", "--repeats", "1"])
-    assert result.exit_code == 0, result.output
-    rows = json.loads(result.stdout)["rows"]
-    by_command = {row["command"]: row for row in rows}
-    assert {"heracles --help", "heracles ltl dfa 'F a'"} <= set(by_command)
-    assert all(row["wall_s"] > 0 and row["cpu_s"] >= 0 for row in rows)
-    assert by_command["heracles --help"]["heavy"] == []
+def test_the_startup_benchmark_times_each_command_and_names_its_heavy_imports() -> None:
+    rows = startup.measure(1, (("--help",), ("scenario", "--help")))
+    assert [row.command for row in rows] == ["heracles --help", "heracles scenario --help"]
+    assert all(row.wall_s > 0 and row.cpu_s >= 0 for row in rows)
+    assert rows[0].heavy == ()
+    assert "numpy" in rows[1].heavy
