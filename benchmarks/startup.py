@@ -3,7 +3,8 @@
 For each command line in :data:`COMMANDS` it reports the median wall-clock and CPU time
 (user + system of the child process) over ``repeats`` runs, and which of the heavy
 libraries (:data:`HEAVY`) the command imported, read from ``python -X importtime``. The
-commands load no model; the CPU time is the figure that a busy machine does not inflate.
+commands load no model. On a busy machine the wall time is mostly waiting for a core; the
+CPU time is inflated less.
 """
 
 from __future__ import annotations

@@ -134,7 +134,7 @@ def startup_bench(
     console.print(table)
     console.print(
         "wall: until the command exits; CPU: user + system time of the command's process, "
-        "which a busy machine does not inflate. heavy imports: which of "
+        "which a busy machine inflates less. heavy imports: which of "
         f"{', '.join(startup.HEAVY)} the command loaded (python -X importtime)."
     )
 
