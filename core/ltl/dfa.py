@@ -271,7 +271,6 @@ def _merge(explored: _Explored, order: list[int]) -> tuple[set[int], list[int]]:
     classes = [-1] * len(successors)
     good: set[int] = set()
     member: list[int] = [-1]
-    keys: list[frozenset[int]] = [frozenset()]
     exact: dict[tuple[bool, frozenset[int]], list[int]] = {}
     hashed: dict[tuple[bool, int], list[int]] = {}
     sizes: set[tuple[bool, int]] = set()
@@ -307,7 +306,6 @@ def _merge(explored: _Explored, order: list[int]) -> tuple[set[int], list[int]]:
         if found is None:
             found = len(member)
             member.append(state)
-            keys.append(key)
             exact.setdefault((accepting, key), []).append(found)
             if loops:
                 fingerprint = _xor(key) if fingerprint is None else fingerprint
