@@ -7,12 +7,12 @@ that neither rich markup (``[/x]`` in an atom) nor a terminal escape in them tak
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from rich.table import Table
 from rich.text import Text
 
 from core.ltl.dfa import Dfa
-from core.ltl.planner import SubTask
 from core.ltl.printer import atom_to_string, to_string
 from core.terminal_text import printable
 
@@ -20,6 +20,9 @@ from core.terminal_text import printable
 def shown(text: str) -> Text:
     """``text`` as a table cell or title: literal, with unprintable characters escaped."""
     return Text(printable(text))
+
+if TYPE_CHECKING:
+    from core.ltl.planner import SubTask
 
 
 def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
@@ -32,12 +35,12 @@ def dfa_table(dfa: Dfa, title: str = "DFA") -> Table:
     for state in dfa.states:
         marks = ("→ " if state == dfa.initial else "") + state
         marks += " ✓" if dfa.is_accepting(state) else ""
-        edges = list(dfa.graph.out_edges(state, data="guard"))
-        for i, (_, target, guard) in enumerate(edges):
+        edges = dfa.edges(state)
+        for i, (target, guard) in enumerate(edges.items()):
             first = i == 0
             table.add_row(
                 marks if first else "",
-                shown(dfa.graph.nodes[state]["formula"] if first else ""),
+                shown(dfa.residual(state) if first else ""),
                 shown(to_string(guard)),
                 target,
                 end_section=i == len(edges) - 1,
@@ -62,7 +65,7 @@ def subtask_table(
     table = Table(show_header=False, box=None, padding=(0, 2))
     table.add_column(style="bold")
     table.add_column()
-    table.add_row("DFA state", shown(f"{state}: {dfa.graph.nodes[state]['formula']}"))
+    table.add_row("DFA state", shown(f"{state}: {dfa.residual(state)}"))
     table.add_row("accepting", "yes" if dfa.is_accepting(state) else "no")
     table.add_row("pi_next", shown(atom(task.next)) if task.next else "none")
     table.add_row("candidates", atoms(task.candidates))
