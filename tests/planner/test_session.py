@@ -92,8 +92,13 @@ def test_the_default_model_reads_the_shipped_calibration_without_scoring(
     padded: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     from core.llm.choice import backend_for
-    from core.session import RunConfig, calibration_for, prompt_builder, provenance
-    from core.session import shipped_calibration
+    from core.session import (
+        RunConfig,
+        calibration_for,
+        prompt_builder,
+        provenance,
+        shipped_calibration,
+    )
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
     scorer = backend_for(None)  # not loaded: computing a calibration would fail
