@@ -2,7 +2,8 @@
 
 HERACLEs prompts sub-task by sub-task: one prompt per executed sub-task (pi_next and
 Sigma_unsafe), each starting from the state the earlier sub-tasks left, its plan padded with
-"remain idle" to T, as its runs go. The whole-mission baselines (KnowNo, SayCan) get one
+"remain idle" to T as the paper's runs go, or (``padded=False``) cut at its goal as runs that
+finish at the goal go. The whole-mission baselines (KnowNo, SayCan) get one
 prompt with the mission in English over the sub-tasks' plans back to back, without padding:
 their runs go on to the next sub-task at once and stop when the DFA accepts, and
 calibration must score the sequences runs make. After every decision but the last, the decision
@@ -49,8 +50,13 @@ def ground_truth_prompts(
     *,
     method: Method = "heracles",
     truth: MissionTruth | None = None,
+    padded: bool = True,
 ) -> tuple[PromptedPlan, ...]:
-    """The prompts of the mission's ground-truth plan: one per sub-task, or one in all."""
+    """The prompts of the mission's ground-truth plan: one per sub-task, or one in all.
+
+    ``padded`` keeps each HERACLEs sub-task's plan padded to T; without it the plan ends
+    with the decision that completes the sub-task. The whole-mission plan is never padded.
+    """
     truth = mission_truth(scenario, mission) if truth is None else truth
     if not truth.accepted:
         raise UserError(
@@ -73,7 +79,8 @@ def ground_truth_prompts(
             texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
             task = mission.predicates[step.truth.target].text
             prompt = builder.subtask_prompt(state, task, texts)
-            prompted, state = _walk(scenario, builder, prompt, step.executed, state)
+            plan = step.executed if padded else step.executed[: step.truth.length]
+            prompted, state = _walk(scenario, builder, prompt, plan, state)
             walked.append(prompted)
     return tuple(walked)
 
