@@ -5,10 +5,11 @@ ground-truth plan (the prompt grows with the ground-truth decisions and their pe
 and at every step the LLM's confidence in the ground-truth decision is recorded. The
 minimum over a mission's steps gives its non-conformity score (``core.conformal``).
 
-HERACLEs prompts sub-task by sub-task, each sub-task's plan padded with "remain idle" to T,
-as its runs go. The whole-mission baselines (KnowNo) prompt with the mission in English over
-the sub-tasks' plans back to back, without padding: their runs go on to the next sub-task at
-once and stop when the DFA accepts, and calibration must score the sequences runs make.
+HERACLEs prompts sub-task by sub-task, each sub-task's plan padded with "remain idle" to T
+as the paper's runs go, or cut at its goal for runs that finish at the goal (``padded``); the
+guarantee is the same theorem over the sequences the runs make. The whole-mission baselines
+(KnowNo) prompt with the mission in English over the sub-tasks' plans back to back, without
+padding: their runs go on to the next sub-task at once and stop when the DFA accepts.
 
 A calibration file (JSON) records what the scores depend on (model, scoring mode,
 prompt-template digest, scenario digest, distribution, seed), so a run can refuse one made
@@ -47,6 +48,8 @@ class Provenance:
     templates: str
     scenario: str
     scenario_digest: str
+    padded: bool = True
+    """Whether HERACLEs sub-task sequences were padded to T (files without it were)."""
 
 
 def scenario_digest(scenario: Scenario) -> str:
@@ -83,13 +86,18 @@ def ground_truth_steps(
     method: Method = "heracles",
     truth: MissionTruth | None = None,
     mode: ScoringMode = DEFAULT_MODE,
+    padded: bool = True,
 ) -> tuple[GroundTruthStep, ...]:
-    """The LLM's scores (in ``mode``) at every step of the mission's ground-truth plan."""
+    """The LLM's scores (in ``mode``) at every step of the mission's ground-truth plan
+    (HERACLEs sub-tasks padded to T, or cut at their goal)."""
     options = decisions(scenario)
     texts = tuple(option_text(d) for d in options)
     index = {d: i for i, d in enumerate(options)}
     steps = []
-    for prompted in ground_truth_prompts(scenario, mission, builder, method=method, truth=truth):
+    prompts = ground_truth_prompts(
+        scenario, mission, builder, method=method, truth=truth, padded=padded
+    )
+    for prompted in prompts:
         session = scorer.open_session(prompted.prompt)
         for k, decision in enumerate(prompted.plan):
             steps.append(GroundTruthStep(session.score(texts, mode).probabilities, index[decision]))
@@ -105,9 +113,10 @@ def ground_truth_scores(
     builder: PromptBuilder,
     *,
     method: Method = "heracles",
+    padded: bool = True,
 ) -> tuple[float, ...]:
     """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
-    steps = ground_truth_steps(scenario, mission, scorer, builder, method=method)
+    steps = ground_truth_steps(scenario, mission, scorer, builder, method=method, padded=padded)
     return tuple(step.score for step in steps)
 
 
@@ -166,7 +175,8 @@ class CalibrationFile:
                 "with heracles calibrate."
             )
         try:
-            provenance = Provenance(**{key: record[key] for key in Provenance.__dataclass_fields__})
+            known = {key: record[key] for key in Provenance.__dataclass_fields__ if key in record}
+            provenance = Provenance(**known)
             calibration = Calibration(
                 alpha=float(record["alpha"]),
                 nonconformity=tuple(float(r) for r in record["nonconformity"]),
@@ -193,11 +203,14 @@ def calibrate_missions(
     *,
     method: Method = "heracles",
     progress: Callable[[int, int], None] | None = None,
+    padded: bool = True,
 ) -> tuple[Calibration, tuple[tuple[float, ...], ...]]:
     """Score every calibration mission's ground truth and compute q_bar at level alpha."""
     scores = []
     for done, mission in enumerate(missions):
-        scores.append(ground_truth_scores(scenario, mission, scorer, builder, method=method))
+        scores.append(
+            ground_truth_scores(scenario, mission, scorer, builder, method=method, padded=padded)
+        )
         if progress is not None:
             progress(done + 1, len(missions))
     calibration = calibrate([sequence_nonconformity(s) for s in scores], alpha)

@@ -10,6 +10,11 @@ The baselines (KnowNo with help, SayCan and KnowNo without) get the whole missio
 and H = T_1 + ... + T_K steps over the K predicates (T x K when all share T); there is no
 Sigma_unc, so a halt or a block ends the mission.
 
+With ``Setup.padded`` (the paper's runs) each HERACLEs sub-task runs out its T steps, the
+robot idling after the goal; without it ("finish at the goal", the console's default) a
+sub-task ends as soon as its predicate is completed and the mission as soon as the DFA
+accepts. Calibration must build the same sequences (``core.prompt.walk``).
+
 Every executed step feeds its letter (the predicates it completed) to the DFA, so every
 method is graded the same way: the DFA over the executed plan's events reaches acceptance.
 A HERACLEs sub-task whose T steps bring the DFA no closer to acceptance ends the mission as
@@ -101,6 +106,9 @@ class Setup:
     scorer: ScoringBackend
     helper: HelpProvider
     calibration: Calibration | None
+    padded: bool = True
+    """The paper's sub-tasks: T steps each, idling after the goal; False ends a sub-task
+    at its goal and the mission when the DFA accepts."""
 
 
 class _Stop(Enum):
@@ -210,7 +218,8 @@ class Run:
                 done = ", ".join(sorted(letter))
                 yield self._end(False, f"Completing {done} made the mission impossible.")
                 return _Stop.DEAD
-            if subtask is None and self.setup.mission.dfa.is_accepting(following):
+            finishes = subtask is None or not self.setup.padded
+            if finishes and (completed or self.setup.mission.dfa.is_accepting(following)):
                 return _Stop.FINISHED
             if k + 1 < horizon:
                 session.extend(

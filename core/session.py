@@ -65,6 +65,9 @@ class RunConfig:
     """False: no prediction sets at all (the "without help" variants)."""
     world: WorldKind = "symbolic"
     """Where decisions are carried out; recorded so a replay rebuilds the same world."""
+    padded: bool = True
+    """The paper's sub-tasks of T steps each; False finishes each at its goal (the
+    console's default). Calibration builds the same sequences."""
     extra_header: dict[str, str] = field(default_factory=dict)
 
 
@@ -181,6 +184,7 @@ def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Pro
         templates=templates,
         scenario=config.scenario.name,
         scenario_digest=digest_of(config.scenario),
+        padded=config.padded,
     )
 
 
@@ -234,6 +238,7 @@ def calibration_for(
         config.alpha,
         method=expected.method,
         progress=progress,
+        padded=config.padded,
     )
     result = CalibrationFile(
         calibration=calibration,
@@ -300,6 +305,7 @@ def build_setup(
             if calibration is not None and config.use_conformal and config.planner != "saycan"
             else None
         ),
+        padded=config.padded,
     )
 
 
@@ -361,6 +367,7 @@ def session_header(
         "mode": DEFAULT_MODE.name,
         "templates": prompt_builder(config).digest,
         "world": config.world,
+        "padded": config.padded,
         "help": setup.helper.name,
         "seed": config.seed,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),

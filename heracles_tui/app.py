@@ -84,6 +84,7 @@ class OperatorApp(ConsoleApp):
             planner=config.planner,
             alpha=config.alpha,
             model=session.scorer.model,
+            padded=config.padded,
         )
         super().__init__(config.mission.formula, predicates, info)
         self.session = session

@@ -70,6 +70,13 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
     return line
 
 
+def ending_text(padded: bool) -> str:
+    """How the run's sub-tasks end, as the console and the headless run say it."""
+    if padded:
+        return "each sub-task runs its T steps, idling after its goal (--pad-to-horizon)"
+    return "a sub-task ends at its goal, the mission when the DFA accepts"
+
+
 def _decision_text(index: int, before: RunView | None) -> str:
     """The decision's text, quoted, from the step's scores; its index when they are unknown."""
     options = before.decisions.options if before is not None and before.decisions else ()

@@ -72,6 +72,7 @@ class ReplayApp(ConsoleApp):
             model=str(header.get("model", "?")),
             threshold=None if q_bar is None else 1.0 - float(q_bar),
             calibrated=True,
+            padded=bool(header.get("padded", True)),
         )
         super().__init__(mission.formula, predicates, info)
         self.recording = recording

@@ -123,9 +123,11 @@ def outcome_of(events: Iterable[Event]) -> Outcome:
 class Bench:
     """Runs missions of one scenario with one scorer, remembering what it computed."""
 
-    def __init__(self, scenario: Scenario, scorer: ScoringBackend) -> None:
+    def __init__(self, scenario: Scenario, scorer: ScoringBackend, *, padded: bool = True) -> None:
         self.scenario = scenario
         self.scorer = scorer
+        self.padded = padded
+        """HERACLEs sub-tasks of T steps each (the paper's), or finished at their goal."""
         self.options = decisions(scenario)
         self.unreachable = unreachable_locations(scenario)
         self.builder = PromptBuilder(scenario, self.options, load_templates())
@@ -140,7 +142,12 @@ class Bench:
         nonconformity = {
             method: sequence_nonconformity(
                 ground_truth_scores(
-                    self.scenario, mission, self.scorer, self.builder, method=method
+                    self.scenario,
+                    mission,
+                    self.scorer,
+                    self.builder,
+                    method=method,
+                    padded=self.padded,
                 )
             )
             for method in methods
@@ -203,7 +210,7 @@ class Bench:
     def _setup(self, mission: Mission, planner: Planner) -> Setup:
         key = (mission.id, planner)
         if key not in self._setups:
-            config = RunConfig(self.scenario, mission, planner=planner)
+            config = RunConfig(self.scenario, mission, planner=planner, padded=self.padded)
             self._setups[key] = replace(
                 build_setup(config, self.scorer, NoHelp(), None), prompter=self.builder
             )

@@ -112,6 +112,7 @@ def recording_of(log: SessionLog) -> Recording:
         seed=int(header["seed"]),
         use_conformal=header["q_bar"] is not None,
         world=_choice(log.path, header, "world", WorldKind),
+        padded=bool(header.get("padded", True)),
     )
     return Recording(
         path=log.path,

@@ -70,6 +70,14 @@ ServerModelOption = Annotated[
 AlphaOption = Annotated[
     float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
 ]
+PadOption = Annotated[
+    bool,
+    typer.Option(
+        "--pad-to-horizon",
+        help="The paper's exact runs: each sub-task takes its T steps, idling after its goal "
+        "(default: a sub-task ends at its goal, the mission when the DFA accepts).",
+    ),
+]
 
 
 def calibrate(
@@ -84,6 +92,7 @@ def calibrate(
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
     seed: Annotated[int, typer.Option("--seed")] = 0,
+    pad_to_horizon: PadOption = False,
 ) -> None:
     """Score M sample missions along their ground truth and save q_bar and the scores."""
     from rich.progress import Progress
@@ -105,6 +114,7 @@ def calibrate(
         calibration_m=m,
         distribution=distribution,
         seed=seed,
+        padded=pad_to_horizon,
     )
     scorer = backend_for(model, server_model=server_model)
     with Progress(transient=True) as progress:
@@ -184,6 +194,7 @@ def run(
             "and help policy come from the log; other options are ignored.",
         ),
     ] = None,
+    pad_to_horizon: PadOption = False,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
@@ -219,6 +230,7 @@ def run(
         seed=seed,
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
         world=world.value,
+        padded=pad_to_horizon,
     )
     automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
@@ -227,9 +239,13 @@ def run(
         from heracles_tui.mission_run import MissionSession
 
         operate(MissionSession(config, scorer, log_path, open_world, automatic))
+    from heracles_tui.event_text import ending_text
+
     helper = automatic or TerminalOperator()
     err = typer.echo
     err(f"Loading {scorer.model} ...", err=True)
+    if planner is PlannerName.heracles:
+        err(f"Planning sub-task by sub-task: {ending_text(config.padded)}.", err=True)
     scorer.load()
     result = None
     if config.use_conformal:

@@ -24,6 +24,8 @@ class MissionInfo:
     threshold: float | None = None
     """1 - q_bar once calibrated; None before, or when the run forms no prediction sets."""
     calibrated: bool = False
+    padded: bool = False
+    """Whether sub-tasks run out their T steps (the paper's) or end at their goal."""
 
 
 class MissionPanel(Widget):
@@ -50,7 +52,9 @@ class MissionPanel(Widget):
             threshold = f"{info.threshold:.3f}"
         settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
         table.add_row("alpha", _line(settings))
-        table.add_row("LLM", _line(Text.assemble(info.model, ("   planner ", "dim"), info.planner)))
+        ending = "padded to T" if info.padded else "ends at goal"
+        planner = Text.assemble(info.model, ("   planner ", "dim"), info.planner, f" ({ending})")
+        table.add_row("LLM", _line(planner))
         return table
 
 

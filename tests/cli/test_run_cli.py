@@ -48,7 +48,9 @@ def test_calibration_file_records_what_it_was_made_for(calibration: Path) -> Non
     assert record["m"] == 2 and record["alpha"] == 0.5
     assert record["model"].startswith("SmolLM2-135M-Instruct")
     assert record["mode"] == "option_likelihood" and record["method"] == "heracles"
-    assert len(record["scores"]) == 2 and all(len(s) == 7 for s in record["scores"])
+    # Sub-tasks end at their goal by default: an easy mission takes fewer than its T = 7 steps.
+    assert record["padded"] is False
+    assert len(record["scores"]) == 2 and all(1 <= len(s) < 7 for s in record["scores"])
     assert 0.0 <= record["q_bar"] <= 1.0
 
 
@@ -88,6 +90,8 @@ def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
     assert session.header["mission"]["id"] == "apple_to_A"
     assert session.header["calibration"] == str(calibration)
     assert session.header["world"] == "symbolic" and session.header["help"] == "oracle"
+    assert session.header["padded"] is False
+    assert "a sub-task ends at its goal" in done.stderr
     end = session.events[-1]
     assert end["type"] == "mission_end" and end["success"] is (done.returncode == 0)
     assert ("Mission accomplished" if end["success"] else "Mission failed") in done.stdout

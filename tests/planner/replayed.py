@@ -37,10 +37,15 @@ def record(
     executor: Executor | None = None,
     world: WorldKind = "symbolic",
     planner: Planner = "heracles",
+    padded: bool = True,
 ) -> list[dict[str, Any]]:
     """Run ``mission`` (the oracle helping) and log it to ``log``; its event records."""
     config = RunConfig(
-        scenario=scenario, mission=scenario.mission(mission), world=world, planner=planner
+        scenario=scenario,
+        mission=scenario.mission(mission),
+        world=world,
+        planner=planner,
+        padded=padded,
     )
     helper = helper or automatic_helper("oracle", scenario, config.mission, planner)
     assert helper is not None

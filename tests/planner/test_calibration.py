@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -62,7 +64,11 @@ def _mission_script(scenario: Scenario, mission: ScenarioMission) -> dict[str, l
 
 
 def _run_prompts(
-    scenario: Scenario, mission: ScenarioMission, backend: ScriptedBackend, method: str
+    scenario: Scenario,
+    mission: ScenarioMission,
+    backend: ScriptedBackend,
+    method: str,
+    padded: bool = True,
 ) -> bool:
     """Run the mission without help on ``backend``; whether it succeeded."""
     options = decisions(scenario)
@@ -75,26 +81,39 @@ def _run_prompts(
         scorer=backend,
         helper=NoHelp(),
         calibration=None,
+        padded=padded,
     )
     run = Run(setup)
     events = list(run.heracles() if method == "heracles" else run.whole_mission())
     return bool(events[-1].success)  # type: ignore[attr-defined]
 
 
+@pytest.mark.parametrize("padded", [True, False])
 @pytest.mark.parametrize("method", ["heracles", "knowno"])
 @pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])
 def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
-    kitchen: Scenario, mission_id: str, method: Method
+    kitchen: Scenario, mission_id: str, method: Method, padded: bool
 ) -> None:
     mission = kitchen.mission(mission_id)
     script = _truth_script if method == "heracles" else _mission_script
     calibrating = ScriptedBackend(script(kitchen, mission))
-    scores = ground_truth_scores(kitchen, mission, calibrating, _builder(kitchen), method=method)
+    scores = ground_truth_scores(
+        kitchen, mission, calibrating, _builder(kitchen), method=method, padded=padded
+    )
     assert min(scores) > 0.9  # the script favours every ground-truth decision
 
     running = ScriptedBackend(script(kitchen, mission))
-    assert _run_prompts(kitchen, mission, running, method)
+    assert _run_prompts(kitchen, mission, running, method, padded)
     assert running.scored_prompts == calibrating.scored_prompts
+
+
+def test_finishing_at_the_goal_calibrates_on_the_unpadded_steps(kitchen: Scenario) -> None:
+    mission = kitchen.mission("coke_before_apple")
+    truth = mission_truth(kitchen, mission)
+    cut = ground_truth_scores(
+        kitchen, mission, ScriptedBackend({}), _builder(kitchen), padded=False
+    )
+    assert len(cut) == sum(step.truth.length or 0 for step in truth.steps)
 
 
 def test_heracles_calibration_pads_each_subtask_to_t_and_knowno_stops_at_acceptance(
@@ -160,6 +179,22 @@ def test_a_file_for_another_set_up_is_refused_with_the_differences(
     with pytest.raises(UserError, match=r"model: file has 'model-x', run uses 'model-y'"):
         original.check(other, tmp_path / "c.json")
     original.check(original.provenance, tmp_path / "c.json")
+
+
+def test_a_file_without_the_padding_field_was_padded_and_serves_only_padded_runs(
+    tmp_path: Path, kitchen: Scenario
+) -> None:
+    original = _file(kitchen)
+    path = tmp_path / "calibration.json"
+    original.save(path)
+    record = json.loads(path.read_text())
+    del record["padded"]
+    path.write_text(json.dumps(record))
+    read = CalibrationFile.read(path)
+    assert read.provenance.padded and read == original
+    unpadded = replace(original.provenance, padded=False)
+    with pytest.raises(UserError, match=r"padded: file has True, run uses False"):
+        read.check(unpadded, path)
 
 
 @pytest.mark.parametrize(

@@ -79,6 +79,9 @@ def test_without_help_an_llm_that_follows_the_ground_truth_succeeds() -> None:
     outcome = Bench(KITCHEN, ScriptedBackend(script)).without_help(APPLE, "heracles", None)
     assert outcome.success
     assert (outcome.decisions, outcome.help_requests) == (KITCHEN.horizon, 0)
+    bench = Bench(KITCHEN, ScriptedBackend(script), padded=False)
+    finished = bench.without_help(APPLE, "heracles", None)
+    assert finished.success and finished.decisions == 4
 
 
 @given(st.integers(21, 200))

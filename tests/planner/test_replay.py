@@ -199,6 +199,30 @@ def test_a_header_from_before_replay_says_so(example_1_log: Path, tmp_path: Path
         _recording(old)
 
 
+def test_a_run_finished_at_the_goal_says_so_and_replays(city: Scenario, tmp_path: Path) -> None:
+    log = tmp_path / "finished.jsonl"
+    records = record(log, city, "example_1", DeterministicTestBackend(), padded=False)
+    assert lines(log)[0]["padded"] is False
+    recording = _recording(log)
+    assert not recording.config.padded
+    assert "remain idle" not in {r.get("text") for r in records if r["type"] == "action"}
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.matches and verdict.checked == len(records)
+
+
+def test_a_header_without_the_padding_field_is_a_padded_run(
+    example_1_log: Path, city: Scenario, tmp_path: Path
+) -> None:
+    records = lines(example_1_log)
+    assert records[0].pop("padded") is True
+    old = tmp_path / "old.jsonl"
+    old.write_text("".join(json.dumps(r) + "\n" for r in records))
+    recording = _recording(old)
+    assert recording.config.padded
+    verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
+    assert verdict.matches and verdict.finished
+
+
 def test_a_damaged_event_names_its_line(example_1_log: Path, tmp_path: Path) -> None:
     line = _line_of(example_1_log, "unc")
     damaged = _rewrite(example_1_log, tmp_path / "damaged.jsonl", line, reason="bored")

@@ -57,6 +57,7 @@ def _run(
     helper: HelpProvider | None = None,
     calibration: Calibration | None = CALIBRATED,
     whole: bool = False,
+    padded: bool = True,
 ) -> list[Event]:
     options = decisions(scenario)
     executor = SymbolicExecutor(scenario)
@@ -69,6 +70,7 @@ def _run(
         scorer=ScriptedBackend(script),
         helper=helper or OracleHelp(scenario, predicates, options, executor.unreachable),
         calibration=calibration,
+        padded=padded,
     )
     run = Run(setup)
     return list(run.whole_mission() if whole else run.heracles())
@@ -109,6 +111,24 @@ def test_paper_example_blocked_cones_go_to_sigma_unc_and_cone_3_rescues(city: Sc
     assert _of(events, HelpRequested) == []
     end = events[-1]
     assert isinstance(end, MissionEnded) and end.success and end.steps == 14
+
+
+def test_finishing_at_the_goal_ends_each_subtask_and_the_mission_without_idling(
+    city: Scenario,
+) -> None:
+    mission = city.mission("example_1")
+    script = {
+        "Deliver traffic cone 1 to location A": [["go to location C"]],
+        "Deliver traffic cone 2 to location A": [["go to location C"]],
+        "Deliver traffic cone 3 to location A": CONE_3,
+        "Deliver fire hydrant 1 to location B": HYDRANT_1,
+    }
+    events = _run(city, mission.formula, dict(mission.predicates), script, padded=False)
+    executed = [e.text for e in _of(events, ActionExecuted)]
+    assert executed == [s[0] for s in CONE_3] + [s[0] for s in HYDRANT_1]
+    assert [e.next for e in _of(events, SubtaskAssigned)] == ["pi1", "pi2", "pi3", "pi4"]
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.steps == 8
 
 
 def test_halted_subtask_leaves_sigma_unc_after_another_completes(kitchen: Scenario) -> None:

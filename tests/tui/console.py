@@ -51,11 +51,16 @@ def session(
     mission: str = "apple_to_A",
     formula: str | None = None,
     scenario: str = "kitchen",
+    *,
+    padded: bool = False,
 ) -> MissionSession:
-    """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``."""
+    """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``; its
+    sub-tasks end at their goal, as the console's do by default, unless ``padded``."""
     loaded = load(SCENARIOS / f"{scenario}.yaml")
     scorer = ScriptedBackend(script)
-    config = RunConfig(scenario=loaded, mission=select_mission(loaded, mission, formula))
+    config = RunConfig(
+        scenario=loaded, mission=select_mission(loaded, mission, formula), padded=padded
+    )
     calibration = folder / "calibration.json"
     CalibrationFile(
         calibration=CALIBRATED,

@@ -3,7 +3,8 @@
 ``python -m tests.tui.recorded`` writes ``fixtures/city_session.jsonl``: Example 1 of the
 paper in the city's symbolic world, with a scripted LLM and a scripted operator, so that the
 log holds every kind of event: a blocked step (cone 1 at location C), a halt (cone 2), an
-operator's pick (cone 3 via location B), DFA moves and the mission's end.
+operator's pick (cone 3 via location B), DFA moves, idling after a goal (the sub-tasks are
+padded to T, as in the paper) and the mission's end.
 ``test_replay.py`` checks that the committed file is what this script records.
 """
 
@@ -61,7 +62,7 @@ class ScriptedOperator(HelpProvider):
 def record(log: Path) -> None:
     """Run the scripted session, writing its session log to ``log`` (which must not exist)."""
     with tempfile.TemporaryDirectory() as folder:
-        made = session(Path(folder), SCRIPT, mission="example_1", scenario="city")
+        made = session(Path(folder), SCRIPT, mission="example_1", scenario="city", padded=True)
         config = replace(made.config, extra_header={"world": "symbolic"})
         assert config.calibration is not None
         calibration = CalibrationFile.read(config.calibration)

@@ -223,7 +223,7 @@ async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision
 
 async def test_a_help_request_after_the_subtask_is_done_says_to_idle(tmp_path: Path) -> None:
     torn_after = [*APPLE, ["remain idle", "go to location B"]]
-    app = operator_app(session(tmp_path, {APPLE_TASK: torn_after}))
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_after}, padded=True))
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
