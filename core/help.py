@@ -42,6 +42,9 @@ class HelpRequest:
     remaining_steps: int
     completed: bool
     """Whether the sub-task's predicate already became true in this sub-task's steps."""
+    halt_ends_mission: bool = False
+    """Whether a halt would leave no sub-task to try (or the planner has no Sigma_unc), so
+    that halting fails the mission; an operator should be asked to confirm it."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -280,15 +280,21 @@ class Run:
                 state=setup.executor.state,
                 remaining_steps=remaining,
                 completed=completed,
+                halt_ends_mission=subtask is None or self._halt_ends_mission(target),
             )
         )
         yield HelpAnswered(self.t, k, answer.decision, answer.who, answer.seconds)
         return answer.decision
 
-    def _plan(self, state: str) -> SubTask:
-        """The planner's answer avoiding Sigma_unc now, and blocked sub-tasks for good."""
+    def _plan(self, state: str, halted: frozenset[str] = frozenset()) -> SubTask:
+        """The planner's answer avoiding Sigma_unc (and ``halted``) now, and blocked
+        sub-tasks for good."""
         blocked = frozenset(a for a, why in self.unc.items() if why is UncReason.BLOCKED)
-        return self.planner.plan(state, frozenset(self.unc), impossible=blocked)
+        return self.planner.plan(state, frozenset(self.unc) | halted, impossible=blocked)
+
+    def _halt_ends_mission(self, target: str) -> bool:
+        """Whether halting ``target`` now would leave the planner no sub-task to propose."""
+        return self._plan(self.dfa_state, frozenset({target})).next is None
 
     def _closer(self, before: str) -> bool:
         """Whether the DFA is now strictly nearer acceptance than at ``before``."""

@@ -52,6 +52,25 @@ furniture:
   - {id: shelf_unit, label: shelf, centre: [6.8, 5.5], size: [1.4, 0.6], height: 1.2}
 
 missions:
+  - id: a_can_then_the_apple
+    description: >-
+      Medium; the paper's Example 1 in the kitchen: one of three objects to location B, then
+      the apple to location A. Halting one leaves the others to try, so this is the default.
+    formula: F pi4 & (!pi4 U (pi1 | pi2 | pi3))
+    predicates:
+      pi1:
+        text: Deliver Coke can 1 to location B
+        goal: {deliver: {object: coke_1, to: location_B}}
+      pi2:
+        text: Deliver the tin can to location B
+        goal: {deliver: {object: tin_can, to: location_B}}
+      pi3:
+        text: Deliver the pen to location B
+        goal: {deliver: {object: pen, to: location_B}}
+      pi4:
+        text: Deliver the apple to location A
+        goal: {deliver: {to: location_A, object: apple}}
+
   - id: apple_to_A
     description: Easy; the paper's "Move object e to location x".
     formula: F pi1

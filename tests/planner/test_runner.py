@@ -21,7 +21,7 @@ from core.events import (
     UncChanged,
     UncReason,
 )
-from core.help import HelpProvider, NoHelp, OracleHelp
+from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
@@ -149,6 +149,39 @@ def test_halted_subtask_leaves_sigma_unc_after_another_completes(kitchen: Scenar
     ]
     end = events[-1]
     assert isinstance(end, MissionEnded) and end.success and end.help_requests == 1
+
+
+class _Halting(HelpProvider):
+    """Halts every request, keeping the requests."""
+
+    name = "operator"
+
+    def __init__(self) -> None:
+        self.requests: list[HelpRequest] = []
+
+    def answer(self, request: HelpRequest) -> HelpAnswer:
+        self.requests.append(request)
+        return HelpAnswer(None, self.name, 0.0)
+
+
+def test_a_request_says_whether_a_halt_leaves_another_subtask(kitchen: Scenario) -> None:
+    predicates = dict(kitchen.mission("coke_before_apple").predicates)
+    torn = [["go to the shelf", "go to the counter"]]
+    script = {"Deliver the apple to location A": torn, "Deliver Coke can 2 to location A": torn}
+    either = _Halting()
+    _run(kitchen, "F pi1 & F pi2", predicates, script, helper=either)
+    # Halting pi1 leaves pi2; with both halted, halting pi2 leaves nothing.
+    assert [(r.subtask, r.halt_ends_mission) for r in either.requests] == [
+        ("pi1", False),
+        ("pi2", True),
+    ]
+    ordered = _Halting()
+    _run(kitchen, "F pi1 & (!pi1 U pi2)", predicates, script, helper=ordered)
+    assert [(r.subtask, r.halt_ends_mission) for r in ordered.requests] == [("pi2", True)]
+    formula, predicates, english = _knowno_mission(kitchen)
+    whole = _Halting()
+    _run(kitchen, formula, predicates, {english: torn}, helper=whole, whole=True)
+    assert [r.halt_ends_mission for r in whole.requests] == [True]
 
 
 def test_oracle_help_picks_the_ground_truth_from_a_torn_set(kitchen: Scenario) -> None:

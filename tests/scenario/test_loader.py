@@ -66,7 +66,7 @@ def test_unknown_key_lists_the_expected_keys() -> None:
 def test_unknown_key_inside_a_goal() -> None:
     text = KITCHEN.replace("{object: apple, to: location_A}", "{objekt: apple, to: location_A}", 1)
     message = _error(text)
-    assert "field missions[0].predicates.pi1.goal.deliver.objekt: unknown key" in message
+    assert "field missions[1].predicates.pi1.goal.deliver.objekt: unknown key" in message
     assert "expected one of: object, to" in message
     assert f"line {_line_of(text, 'objekt')}" in message
 
@@ -81,7 +81,7 @@ def test_unknown_object_in_a_goal() -> None:
     text = KITCHEN.replace("{object: apple, to: location_A}", "{object: aple, to: location_A}", 1)
     message = _error(text)
     assert f"line {_line_of(text, 'aple,')}" in message
-    assert "field missions[0].predicates.pi1.goal.deliver.object" in message
+    assert "field missions[1].predicates.pi1.goal.deliver.object" in message
     assert "there is no object 'aple' in this scenario; expected one of: apple, coke_1" in message
 
 
@@ -95,12 +95,12 @@ def test_a_goal_of_several_parts_holds_them_all_and_may_have_its_own_horizon() -
     text = KITCHEN.replace(
         "goal: {deliver: {object: apple, to: location_A}}", GROUPED + "\n        horizon: 14", 1
     )
-    predicate = loads(text, filename="kitchen.yaml").missions[0].predicates["pi1"]
+    predicate = loads(text, filename="kitchen.yaml").missions[1].predicates["pi1"]
     assert predicate.goal is not None and len(predicate.goal.conditions) == 2
     assert predicate.horizon == 14
     scenario = loads(text, filename="kitchen.yaml")
     assert scenario.horizon_of(predicate) == 14
-    assert scenario.horizon_of(scenario.missions[1].predicates["pi1"]) == scenario.horizon
+    assert scenario.horizon_of(scenario.missions[2].predicates["pi1"]) == scenario.horizon
 
 
 def test_unknown_object_in_a_part_of_a_goal() -> None:
@@ -109,7 +109,7 @@ def test_unknown_object_in_a_part_of_a_goal() -> None:
     )
     message = _error(text)
     assert f"line {_line_of(text, 'pne')}" in message
-    assert "field missions[0].predicates.pi1.goal.all[1].deliver.object" in message
+    assert "field missions[1].predicates.pi1.goal.all[1].deliver.object" in message
     assert "there is no object 'pne'" in message
 
 
@@ -213,26 +213,28 @@ def test_predicates_without_goal_are_flagged() -> None:
 
 
 def test_unknown_mission_id_lists_the_known_ones() -> None:
-    with pytest.raises(UserError, match="no mission 'nope'; its missions are: apple_to_A"):
+    with pytest.raises(
+        UserError, match="no mission 'nope'; its missions are: a_can_then_the_apple, apple_to_A"
+    ):
         load("kitchen").mission("nope")
 
 
 def test_formula_syntax_error_points_at_the_column() -> None:
     text = KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: F pi1 & (!pi1 U")
     message = _error(text)
-    assert f"line {_line_of(text, '(!pi1 U')}, field missions[2].formula: Syntax error" in message
+    assert f"line {_line_of(text, '(!pi1 U')}, field missions[3].formula: Syntax error" in message
     assert message.endswith("^")
 
 
 def test_formula_must_be_cosafe() -> None:
     message = _error(KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: G pi1 & F pi2"))
-    assert "field missions[2].formula: The mission is not co-safe" in message
+    assert "field missions[3].formula: The mission is not co-safe" in message
 
 
 def test_formula_atoms_must_be_the_predicates() -> None:
     message = _error(KITCHEN.replace("formula: F pi1 & (!pi1 U pi2)", "formula: F pi1 & F pi3"))
-    assert "field missions[2].formula: the formula uses 'pi3', which is not one of" in message
-    assert "field missions[2].predicates.pi2: the predicate 'pi2' does not occur" in message
+    assert "field missions[3].formula: the formula uses 'pi3', which is not one of" in message
+    assert "field missions[3].predicates.pi2: the predicate 'pi2' does not occur" in message
 
 
 def test_ids_must_be_identifiers() -> None:
