@@ -17,6 +17,7 @@ from typing import ClassVar
 from rich.text import Text
 from textual import work
 from textual.binding import Binding, BindingType
+from textual.geometry import Region
 from textual.worker import Worker, WorkerState
 
 from core.errors import UserError
@@ -28,8 +29,9 @@ from core.events import (
     MissionEnded,
     PromptBuilt,
 )
+from core.world.decisions import decisions
 from heracles_tui.console_app import ConsoleApp
-from heracles_tui.event_text import in_event_log, log_line
+from heracles_tui.event_text import in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import (
     HelpNeeded,
@@ -39,6 +41,7 @@ from heracles_tui.messages import (
     StageChanged,
 )
 from heracles_tui.mission_run import MissionSession, drive
+from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
 from heracles_tui.run_view import apply
 from heracles_tui.screens.help import HelpScreen
@@ -64,13 +67,17 @@ class OperatorApp(ConsoleApp):
         ("space, s", "step: let one decision through, then pause"),
         ("a", "auto-run until the robot next asks for help"),
         ("p", "pause before the next decision"),
+        ("v", "on a small terminal: show the DFA, the map or the event log"),
+        ("l", "copy the session log's path"),
         ("q", "quit (asks first while a mission runs)"),
-        ("?", "show this list (Escape closes it)"),
+        ("?", "show this list (?, q or Escape closes it)"),
     )
     HELP_KEYS = (
         ("1-9", "pick the decision with that number"),
+        ("10 Enter", "from 10 on, type the number; Enter ends it when more digits could follow"),
         ("↑ ↓ Enter", "pick the highlighted decision"),
         ("h", "halt: the sub-task goes to Σ_unc, the planner proposes another"),
+        ("", "when no other sub-task is left, halting ends the mission: y confirms, n goes back"),
     )
 
     def __init__(
@@ -85,6 +92,7 @@ class OperatorApp(ConsoleApp):
             alpha=config.alpha,
             model=session.scorer.model,
             padded=config.padded,
+            log=str(session.log),
         )
         super().__init__(config.mission.formula, predicates, info)
         self.session = session
@@ -135,7 +143,7 @@ class OperatorApp(ConsoleApp):
                 done = f"Mission accomplished in {_counted(event.steps, 'step')}, {asked}."
                 return Status(Phase.DONE, f"{done} q quits.", timings=timings)
             case MissionEnded():
-                return Status(Phase.FAILED, f"Mission failed. {event.reason}", timings=timings)
+                return Status(Phase.FAILED, outcome_text(event), timings=timings)
             case HelpRequested():
                 return Status(Phase.HELP, "The robot asks for help.", timings=timings)
             case ActionBlocked():
@@ -182,7 +190,17 @@ class OperatorApp(ConsoleApp):
         self.status = Status(
             Phase.HELP, "The robot asks for help: pick or halt.", timings=self._timings()
         )
-        self.push_screen(HelpScreen(message.request), self.operator.give)
+        config = self.session.config
+        offer = rows(
+            message.request, config.scenario, config.mission.predicates, decisions(config.scenario)
+        )
+        threshold = self.view.decisions.threshold if self.view.decisions is not None else None
+        screen = HelpScreen(message.request, offer, self._help_region, threshold)
+        self.push_screen(screen, self.operator.give)
+
+    def _help_region(self) -> Region:
+        """Where the help box goes: over the prediction-set pane, which it replaces."""
+        return self.query_one("#decisions").region
 
     def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
         if event.state is not WorkerState.ERROR:
@@ -198,7 +216,7 @@ class OperatorApp(ConsoleApp):
         """Whether a mission is under way (so quitting needs a confirmation)."""
         return self.view.end is None and self.status.phase is not Phase.FAILED
 
-    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+    def allows(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """Stepping, auto-running and pausing show dimmed once the mission is over."""
         if action in ("step", "auto", "pause") and not self.mission_running:
             return None

@@ -12,8 +12,10 @@ from collections.abc import Mapping
 from typing import ClassVar
 
 from textual.app import App, ComposeResult
+from textual.binding import Binding, BindingType
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.reactive import reactive
+from textual.screen import ModalScreen
 from textual.widgets import Footer
 
 from core.ltl.dfa import build_dfa
@@ -39,13 +41,27 @@ TITLES = {
     "log": "Events",
     "map": "Map (the robot's, as it grows)",
 }
+SIDE_PANES = ("dfa", "map", "log")
+"""The panes a small terminal shows one at a time (``v`` cycles), so that the mission, the
+sub-task with Sigma_unsafe and Sigma_unc, and the prediction set keep their room."""
+PASS_THROUGH = frozenset({"quit_console"})
+"""App actions a modal screen may still trigger (through its own ``app.`` bindings)."""
 
 
 class ConsoleApp(App[None]):
-    """One screen over a mission: mission, sub-task, DFA and map left; C, plan, log right."""
+    """One screen over a mission: mission, sub-task, DFA and map left; C, plan, log right.
+
+    Below 120 x 40 cells the DFA, the map and the event log share one place, one at a time.
+    """
 
     CSS_PATH = "operator.tcss"
     ENABLE_COMMAND_PALETTE = False
+    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (120, "-wide")]  # noqa: RUF012 (as App types it)
+    VERTICAL_BREAKPOINTS = [(0, "-short"), (40, "-tall")]  # noqa: RUF012
+    BINDINGS: ClassVar[list[BindingType]] = [
+        Binding("v", "next_side", "DFA/map/events", key_display="v"),
+        Binding("l", "copy_log", "copy log path", show=False),
+    ]
     KEYS: ClassVar[Keys] = ()
     """What the keys of this screen do, for the ``?`` list."""
     HELP_KEYS: ClassVar[Keys] = ()
@@ -59,6 +75,8 @@ class ConsoleApp(App[None]):
     """What the run is doing now (which keys are of use depends on it)."""
     info: reactive[MissionInfo | None] = reactive(None, init=False)
     """The mission and its conformal settings."""
+    side: reactive[str] = reactive("dfa", init=False)
+    """Which of :data:`SIDE_PANES` a small terminal shows."""
 
     def __init__(self, formula: str, predicates: Mapping[str, str], info: MissionInfo) -> None:
         super().__init__()
@@ -86,6 +104,7 @@ class ConsoleApp(App[None]):
         for widget_id, title in TITLES.items():
             self.query_one(f"#{widget_id}").border_title = title
         self.query_one(MissionPanel).info = self.info
+        self.watch_side(self.side)
         self._show_view(self.view)
         self.query_one(StatusLine).status = self.status
         self.begin()
@@ -102,6 +121,43 @@ class ConsoleApp(App[None]):
 
     def watch_info(self, info: MissionInfo | None) -> None:
         self.query_one(MissionPanel).info = info
+
+    def watch_side(self, side: str) -> None:
+        for pane in SIDE_PANES:
+            self.query_one(f"#{pane}").set_class(pane == side, "-chosen")
+
+    @property
+    def compact(self) -> bool:
+        """Whether the terminal is too small to show every pane at once."""
+        main = self.screen_stack[0] if self.screen_stack else None
+        return main is not None and (main.has_class("-narrow") or main.has_class("-short"))
+
+    def action_next_side(self) -> None:
+        """Show the next of the DFA, the map (when there is one) and the event log."""
+        panes = [
+            p for p in SIDE_PANES if p != "map" or not self.query_one("#map").has_class("-empty")
+        ]
+        at = panes.index(self.side) if self.side in panes else -1
+        self.side = panes[(at + 1) % len(panes)]
+
+    def action_copy_log(self) -> None:
+        """Copy the session log's path to the clipboard (where the terminal allows it)."""
+        if self.info is not None and self.info.log:
+            self.copy_to_clipboard(self.info.log)
+            self.notify(f"Copied the session log's path: {self.info.log}", timeout=4)
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """A modal screen owns the keys: nothing moves underneath it. ``v`` matters only on
+        a small terminal; the rest is the screen's own (:meth:`allows`)."""
+        if isinstance(self.screen, ModalScreen) and action not in PASS_THROUGH:
+            return False
+        if action == "next_side":
+            return True if self.compact else None
+        return self.allows(action, parameters)
+
+    def allows(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        """Whether ``action`` may run now (None: shown dimmed); every action by default."""
+        return True
 
     def _show_view(self, view: RunView) -> None:
         self.query_one(DfaPanel).view = view

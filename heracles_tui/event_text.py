@@ -63,11 +63,25 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
             line.append(f"{event.atom} {verb} Σ_unc ({event.reason.value})", "yellow")
         case MissionEnded():
             style = "bold green" if event.success else "bold red"
-            line.append(f"mission {'accomplished' if event.success else 'failed'}: ", style)
-            line.append(event.reason)
+            verdict, _, why = outcome_text(event).partition(": ")
+            line.append(f"{verdict.lower()}: ", style)
+            line.append(why)
         case _:
             line.append(event.type)
     return line
+
+
+def outcome_text(end: MissionEnded) -> str:
+    """How the mission ended, in one sentence: accomplished (the DFA accepted), or failed
+    and why."""
+    if end.success:
+        return "Mission accomplished: the DFA accepted."
+    return f"Mission failed: {on_screen(end.reason)}"
+
+
+def on_screen(text: str) -> str:
+    """A core sentence as the screen spells it: the sets with Σ, as the panes name them."""
+    return text.replace("Sigma_unsafe", "Σ_unsafe").replace("Sigma_unc", "Σ_unc")
 
 
 def ending_text(padded: bool) -> str:

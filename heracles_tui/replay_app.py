@@ -52,8 +52,10 @@ class ReplayApp(ConsoleApp):
         ("n, space", "to just after the next decision, help request or the end"),
         ("p", "back to just after the previous one"),
         ("Home End", "to the start, to the end"),
+        ("v", "on a small terminal: show the DFA, the map or the event log"),
+        ("l", "copy the session log's path"),
         ("q", "quit"),
-        ("?", "show this list (Escape closes it)"),
+        ("?", "show this list (?, q or Escape closes it)"),
     )
 
     position: reactive[int] = reactive(0, init=False, bindings=True)
@@ -73,6 +75,7 @@ class ReplayApp(ConsoleApp):
             threshold=None if q_bar is None else 1.0 - float(q_bar),
             calibrated=True,
             padded=bool(header.get("padded", True)),
+            log=str(recording.log.path),
         )
         super().__init__(mission.formula, predicates, info)
         self.recording = recording
@@ -160,7 +163,7 @@ class ReplayApp(ConsoleApp):
         panel.picture = self.pictures[step] if step < len(self.pictures) else None
         panel.note = self.map_note if panel.picture is None else ""
 
-    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+    def allows(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """The keys that would not move show dimmed at the start and at the end."""
         if action in ("previous_event", "previous_mark", "start") and self.position == 0:
             return None

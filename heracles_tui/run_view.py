@@ -135,6 +135,7 @@ def apply(view: RunView, event: Event) -> RunView:
             kept = tuple((a, r) for a, r in view.unc if a != event.atom)
             return replace(view, unc=(*kept, (event.atom, event.reason)) if event.added else kept)
         case MissionEnded():
-            return replace(view, end=event, help=None)
+            # The last sub-task, and the Sigma_unsafe it came with, no longer apply.
+            return replace(view, end=event, help=None, subtask=None)
         case _:
             return view

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
@@ -23,6 +25,7 @@ if TYPE_CHECKING:
     from collections.abc import Iterable
 
     from core.events import Event
+    from core.scenario.model import Mission, Scenario
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -200,6 +203,8 @@ def run(
 
     Opens the operator console; with --headless, prints the steps here instead.
     """
+    if not headless:
+        require_terminal()
     from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import (
@@ -241,8 +246,9 @@ def run(
         operate(MissionSession(config, scorer, log_path, open_world, automatic))
     from heracles_tui.event_text import ending_text
 
-    helper = automatic or TerminalOperator()
+    helper = automatic or TerminalOperator(loaded, chosen)
     err = typer.echo
+    err(f"Session log: {log_path}", err=True)
     err(f"Loading {scorer.model} ...", err=True)
     if planner is PlannerName.heracles:
         err(f"Planning sub-task by sub-task: {ending_text(config.padded)}.", err=True)
@@ -258,11 +264,23 @@ def run(
         )
     if world is WorldKind.physical:
         err("Building the pybullet world ...", err=True)
-    with open_world(loaded) as opened:
+    with open_world(loaded) as opened, log_named_on_exit(log_path):
         setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
         ended = _print_run(logged_run(config, setup, log_path, result))
     _summarise(ended, time.perf_counter() - start, log_path)
+
+
+@contextmanager
+def log_named_on_exit(log: Path) -> Iterator[None]:
+    """Name the session log on stderr when the run stops early (Ctrl-C, an error), so that
+    ``--resume`` can be given it; the normal end names it in the summary."""
+    try:
+        yield
+    except (KeyboardInterrupt, Exception):
+        if log.exists():
+            typer.echo(f"Session log: {log} (heracles run --resume {log} continues it)", err=True)
+        raise
 
 
 def named_predicates(given: list[str]) -> dict[str, str]:
@@ -301,11 +319,13 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
 
         opener = world_opener(config.world)
         operate(MissionSession(config, scorer, log, opener, automatic, resume=recording))
+    typer.echo(f"Session log: {log}", err=True)
     typer.echo(f"Loading {scorer.model} ...", err=True)
     scorer.load()
-    with world_opener(config.world)(config.scenario) as opened:
+    helper = automatic or TerminalOperator(config.scenario, config.mission)
+    with world_opener(config.world)(config.scenario) as opened, log_named_on_exit(log):
         start = time.perf_counter()
-        resumed = resume(recording, scorer, automatic or TerminalOperator(), opened.executor)
+        resumed = resume(recording, scorer, helper, opened.executor)
         typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
         ended = _print_run(resumed)
     _summarise(ended, time.perf_counter() - start, log)
@@ -327,13 +347,17 @@ def _print_run(events: Iterable[Event]) -> Event | None:
 
 def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
     """The headless summary line; exit 0 if the mission was accomplished, 1 otherwise."""
-    success = bool(getattr(ended, "success", False))
+    from core.events import MissionEnded
+    from heracles_tui.event_text import outcome_text
+
+    if not isinstance(ended, MissionEnded):
+        typer.echo(f"The run stopped before the mission ended. Log: {log}")
+        raise typer.Exit(1)
     typer.echo(
-        f"{'Mission accomplished' if success else 'Mission failed'}: "
-        f"{getattr(ended, 'reason', '')} Steps {getattr(ended, 'steps', 0)}, help requests "
-        f"{getattr(ended, 'help_requests', 0)}, {elapsed:.1f} s. Log: {log}"
+        f"{outcome_text(ended)} Steps {ended.steps}, help requests {ended.help_requests}, "
+        f"{elapsed:.1f} s. Log: {log}"
     )
-    raise typer.Exit(0 if success else 1)
+    raise typer.Exit(0 if ended.success else 1)
 
 
 def operate(session: MissionSession) -> NoReturn:
@@ -342,8 +366,9 @@ def operate(session: MissionSession) -> NoReturn:
     from core.world.quiet import terminal_reserved
     from heracles_tui.app import operator_app
 
+    require_terminal()
     app = operator_app(session)
-    with terminal_reserved():
+    with terminal_reserved(), log_named_on_exit(session.log):
         app.run()
     if isinstance(app.error, UserError):
         raise app.error
@@ -354,12 +379,29 @@ def operate(session: MissionSession) -> NoReturn:
     if end is None:
         typer.echo(f"Mission not finished: quit after {app.view.steps} steps. Log: {session.log}")
         raise typer.Exit(1)
-    outcome = "Mission accomplished" if end.success else "Mission failed"
+    from heracles_tui.event_text import outcome_text
+
     typer.echo(
-        f"{outcome}: {end.reason} Steps {end.steps}, help requests {end.help_requests}. "
+        f"{outcome_text(end)} Steps {end.steps}, help requests {end.help_requests}. "
         f"Log: {session.log}"
     )
     raise typer.Exit(0 if end.success else 1)
+
+
+def require_terminal() -> None:
+    """Refuse to open the console where it cannot be seen or driven: a piped or redirected
+    standard input or output (Textual would draw at 80x24 over whatever is there)."""
+    from core.errors import UserError
+
+    if sys.stdin.isatty() and sys.stdout.isatty():
+        return
+    piped = "output" if sys.stdin.isatty() else "input"
+    raise UserError(
+        f"The operator console needs a terminal, but standard {piped} is piped or "
+        "redirected. Run with --headless to print the run and answer help requests at a "
+        "plain prompt (e.g. heracles run kitchen --headless | tee run.txt), or run the "
+        "console without the pipe."
+    )
 
 
 def describe(event: Event, before: RunView) -> str:
@@ -389,28 +431,49 @@ def describe(event: Event, before: RunView) -> str:
 class TerminalOperator(HelpProvider):
     """The operator at a plain terminal: picks a decision from the set by number, or halts.
 
-    With an empty set, every decision is offered, best first.
+    With an empty set, every decision is offered, best first. Each row says why it may be
+    wrong, as the console does; a halt that ends the mission is asked about first.
     """
 
     name = "operator"
 
+    def __init__(self, scenario: Scenario, mission: Mission) -> None:
+        from core.world.decisions import decisions
+
+        self._scenario = scenario
+        self._predicates = dict(mission.predicates)
+        self._options = decisions(scenario)
+
     def answer(self, request: HelpRequest) -> HelpAnswer:
         """Show the set with scores and read a choice from standard input."""
+        from heracles_tui.offer import halt_text, rows
+
         start = time.perf_counter()
         why = "no decision is confident enough" if not request.members else "the LLM is unsure"
         print(f"\nHelp needed for {request.subtask_text!r}, step {request.k + 1}: {why}.")
-        shown = request.members or tuple(
-            sorted(range(len(request.options)), key=lambda i: -request.probabilities[i])
-        )
-        for number, index in enumerate(shown, start=1):
-            marker = "" if index in request.members else "  (outside the set)"
-            probability = request.probabilities[index]
-            print(f"  {number}. {request.options[index]}  {probability:.3f}{marker}")
+        offered = [
+            r for r in rows(request, self._scenario, self._predicates, self._options) if r.number
+        ]
+        for row in offered:
+            marker = "" if row.member else "  (outside the set)"
+            doubt = f"  ! {row.caution}" if row.caution else ""
+            print(f"  {row.number}. {row.text}  {row.score:.3f}{marker}{doubt}")
+        print(f"h: {halt_text(request)}")
         while True:
             print("Choose a number, or h to halt: ", end="", flush=True)
             line = sys.stdin.readline()
-            if not line or line.strip().lower() == "h":
+            if not line or (line.strip().lower() == "h" and self._halt_confirmed(request)):
                 return HelpAnswer(None, self.name, time.perf_counter() - start)
-            if line.strip().isdigit() and 1 <= int(line) <= len(shown):
-                return HelpAnswer(shown[int(line) - 1], self.name, time.perf_counter() - start)
-            print(f"Please type a number from 1 to {len(shown)}, or h.")
+            if line.strip().isdigit() and 1 <= int(line) <= len(offered):
+                chosen = offered[int(line) - 1].index
+                return HelpAnswer(chosen, self.name, time.perf_counter() - start)
+            if line.strip().lower() != "h":
+                print(f"Please type a number from 1 to {len(offered)}, or h.")
+
+    def _halt_confirmed(self, request: HelpRequest) -> bool:
+        """Whether to halt: at once, or, when a halt ends the mission, after a yes."""
+        if not request.halt_ends_mission:
+            return True
+        print("Halting ends the mission: no other sub-task is left. Halt? [y/N] ", end="")
+        line = sys.stdin.readline()
+        return not line or line.strip().lower() in ("y", "yes")

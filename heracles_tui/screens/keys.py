@@ -1,4 +1,5 @@
-"""The key bindings, explained: ``?`` opens this list, any of ``?``, Escape or Enter closes it.
+"""The key bindings, explained: ``?`` opens this list, any of ``?``, ``q``, Escape or Enter
+closes it (and nothing underneath moves meanwhile).
 
 Each screen names its own keys (a live run and a replay have different ones).
 """
@@ -31,7 +32,7 @@ class KeysScreen(ModalScreen[None]):
     """What each key does, on the main screen and, if it asks any, in a help request."""
 
     BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("question_mark,escape,enter", "close", "close"),
+        Binding("question_mark,escape,enter,q", "close", "close"),
     ]
 
     def __init__(self, keys: Keys, help_keys: Keys = ()) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Collection, Sequence
+
 from rich.console import RenderableType
 from rich.table import Table
 from rich.text import Text
@@ -14,6 +16,29 @@ BAR = 10
 SHORT_BAR = 6
 WIDE = 44
 """Panels at least this wide draw the full-length bars."""
+
+
+def agreeing_decimals(
+    threshold: float | None, scores: Sequence[float], members: Collection[int], most: int = 8
+) -> int:
+    """The fewest decimals (at least 3) at which every shown score sits on the side of the
+    shown threshold that its membership of C says: a row marked outside C never shows the
+    threshold's own number."""
+    if threshold is None:
+        return 3
+    for places in range(3, most):
+        line = round(threshold, places)
+        if all((round(s, places) >= line) == (i in members) for i, s in enumerate(scores)):
+            return places
+    return most
+
+
+def threshold_text(threshold: float) -> str:
+    """The threshold with 3 decimals, or with 2 significant digits when it is smaller."""
+    places = 3
+    while places < 8 and 0 < threshold < 10 ** (2 - places):
+        places += 1
+    return f"{threshold:.{places}f}"
 
 
 def score_bar(score: float, width: int = BAR) -> str:
@@ -38,21 +63,22 @@ class DecisionsPanel(Widget):
             return Text("This step is not scored yet.", style="dim")
         members = decisions.members or ()
         bar = BAR if self.size.width >= WIDE else SHORT_BAR
-        table = Table.grid(padding=(0, 1), expand=True)
-        table.add_column(no_wrap=True, width=2)
-        table.add_column(justify="right", no_wrap=True, width=5)
-        table.add_column(no_wrap=True, width=bar)
-        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         ranked = decisions.ranked()
         room = max(2, self.size.height)
         line_at = None if decisions.members is None else decisions.threshold
+        places = agreeing_decimals(line_at, decisions.scores, members)
+        table = Table.grid(padding=(0, 1), expand=True)
+        table.add_column(no_wrap=True, width=2)
+        table.add_column(justify="right", no_wrap=True, width=places + 2)
+        table.add_column(no_wrap=True, width=bar)
+        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         shown = 0
         for position, index in enumerate(ranked):
             score = decisions.scores[index]
             if line_at is not None and score < line_at:
                 table.add_row(
                     "",
-                    Text(f"{line_at:.3f}", style="yellow"),
+                    Text(f"{line_at:.{places}f}", style="yellow"),
                     Text("─" * bar, style="yellow"),
                     Text("threshold 1-q̄", style="yellow"),
                 )
@@ -67,7 +93,7 @@ class DecisionsPanel(Widget):
             style = "bold reverse" if top else ("bold" if marked else "dim")
             table.add_row(
                 Text(("▶" if top else " ") + ("●" if marked else " "), style="green"),
-                Text(f"{score:.3f}", style=style),
+                Text(f"{score:.{places}f}", style=style),
                 Text(score_bar(score, bar), style="green" if marked else "dim"),
                 Text(decisions.options[index], style=style),
             )

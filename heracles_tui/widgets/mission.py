@@ -1,4 +1,5 @@
-"""The mission panel: the LTL-NL formula, each predicate's text, alpha, model, threshold."""
+"""The mission panel: the LTL-NL formula, each predicate's text, alpha, model, threshold,
+and the session log's path (``l`` copies it)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ from rich.table import Table
 from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
+
+from heracles_tui.widgets.decisions import threshold_text
 
 
 @dataclass(frozen=True, slots=True)
@@ -26,6 +29,8 @@ class MissionInfo:
     calibrated: bool = False
     padded: bool = False
     """Whether sub-tasks run out their T steps (the paper's) or end at their goal."""
+    log: str = ""
+    """The session log's path (written, or replayed)."""
 
 
 class MissionPanel(Widget):
@@ -49,12 +54,16 @@ class MissionPanel(Widget):
         elif info.threshold is None:
             threshold = "none (no prediction sets)"
         else:
-            threshold = f"{info.threshold:.3f}"
+            threshold = threshold_text(info.threshold)
         settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
         table.add_row("alpha", _line(settings))
         ending = "padded to T" if info.padded else "ends at goal"
         planner = Text.assemble(info.model, ("   planner ", "dim"), info.planner, f" ({ending})")
         table.add_row("LLM", _line(planner))
+        if info.log:
+            room = max(8, self.size.width - len("alpha "))
+            shown = info.log if len(info.log) <= room else "…" + info.log[-(room - 1) :]
+            table.add_row("log", Text(shown, no_wrap=True, overflow="crop"))
         return table
 
 

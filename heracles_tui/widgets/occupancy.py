@@ -16,6 +16,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.scenario.model import Scenario
 from core.world.grid import FREE, OCCUPIED, XY
 from core.world.snapshot import WorldPicture
 
@@ -26,8 +27,6 @@ LEGEND = Text.assemble(
     " robot, heading  ",
     ("*", "bold yellow"),
     " object  ",
-    ("A", "bold cyan"),
-    " place  ",
     ("█", "grey70"),
     " obstacle  ",
     ("·", "grey35"),
@@ -35,6 +34,16 @@ LEGEND = Text.assemble(
     ("•", "green"),
     " path",
 )
+
+
+def legend(scenario: Scenario) -> Text:
+    """The map's symbols, and every place letter with the place it stands for."""
+    text = LEGEND.copy()
+    for location in scenario.locations:
+        text.append("  ")
+        text.append(place_label(location.id), "bold cyan")
+        text.append(f" {location.name}")
+    return text
 
 
 def place_label(place_id: str) -> str:
@@ -105,11 +114,13 @@ class OccupancyPanel(Widget):
         self._update_display()
 
     def _update_display(self) -> None:
-        self.display = self.picture is not None or bool(self.note)
+        self.set_class(self.picture is None and not self.note, "-empty")
         self.set_class(self.picture is None, "note-only")
 
     def render(self) -> RenderableType:
         if self.picture is None:
             return Text(self.note, style="dim")
-        rows = map_rows(self.picture, self.size.width, max(1, self.size.height - 1))
-        return Group(*rows, LEGEND)
+        key = legend(self.picture.scenario)
+        lines = len(key.wrap(self.app.console, max(1, self.size.width)))
+        rows = map_rows(self.picture, self.size.width, max(1, self.size.height - lines))
+        return Group(*rows, key)

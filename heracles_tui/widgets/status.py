@@ -48,14 +48,14 @@ class Status:
 
 
 def timings_text(t: int, scored: float | None = None, elapsed: float | None = None) -> str:
-    """``t=3  scored in 2.9 s  01:05``: the mission's step, the last scoring's duration and
-    the time since the mission started, each when known."""
+    """``t=3  scored in 2.9 s  elapsed 01:05``: the mission's step, the last scoring's
+    duration and the time since the mission started, each when known."""
     parts = [f"t={t}"]
     if scored is not None:
         parts.append(f"scored in {scored:.1f} s")
     if elapsed is not None:
         seconds = int(elapsed)
-        parts.append(f"{seconds // 60:02d}:{seconds % 60:02d}")
+        parts.append(f"elapsed {seconds // 60:02d}:{seconds % 60:02d}")
     return "  ".join(parts)
 
 

@@ -38,7 +38,10 @@ class SubtaskPanel(Widget):
         table.add_column()
         subtask = view.subtask if view is not None else None
         if subtask is None:
-            table.add_row("π_next", Text("none yet", style="dim"))
+            over = view is not None and view.end is not None
+            table.add_row(
+                "π_next", Text("none: the mission is over" if over else "none yet", style="dim")
+            )
         else:
             table.add_row("π_next", Text.assemble((subtask.next, "bold green"), " ", subtask.text))
         unsafe = sorted(subtask.unsafe) if subtask is not None else []

@@ -9,7 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from textual.widgets import Static
+from rich.console import Console
+from textual.widgets import OptionList, Static
 
 from core.llm.deterministic import DeterministicTestBackend
 from core.replay.resume import resumable
@@ -20,6 +21,7 @@ from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.mission_run import MissionSession
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.quit import QuitScreen
+from heracles_tui.widgets.mission import MissionPanel
 from heracles_tui.widgets.status import Phase
 from tests.planner.replayed import SCENARIOS, lines, record, untimed
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
@@ -57,23 +59,57 @@ async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> 
     assert isinstance(answer["seconds"], float) and answer["seconds"] >= 0
 
 
-async def test_halting_puts_the_subtask_in_sigma_unc(tmp_path: Path) -> None:
+async def test_a_halt_that_ends_the_mission_is_confirmed_first(tmp_path: Path) -> None:
     # Coke can 2 must come first; with it halted no sub-task is left, and the end says why.
     script = {"Deliver Coke can 2 to location A": LOST + COKE}
     app = operator_app(session(tmp_path, script, "coke_before_apple"))
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        keys = str(app.screen.query_one("#help-keys", Static).render())
+        assert "h halt, which ends the mission: no other sub-task is left (asks first)" in keys
         await pilot.press("h")
+        keys = str(app.screen.query_one("#help-keys", Static).render())
+        assert "Halting ends the mission" in keys and "y: halt and end it" in keys
+        await pilot.press("1")  # picks nothing while the halt waits for its answer
+        await pilot.press("n")
+        assert isinstance(app.screen, HelpScreen) and not app.screen.confirming
+        await pilot.press("h", "y")
         await until(pilot, _done(app))
         assert [(atom, why.value) for atom, why in app.view.unc] == [("pi2", "halt")]
         assert app.view.end is not None and not app.view.end.success
         assert "Sigma_unc holds pi2 (halt)" in app.view.end.reason
         assert app.status.phase is Phase.FAILED
+        assert "Σ_unc holds pi2" in app.status.message
     log = app.session.log
     assert [a["decision"] for a in _events(log, "help_answer")] == [None]
     [unc] = _events(log, "unc")
     assert (unc["atom"], unc["reason"], unc["added"]) == ("pi2", "halt", True)
+
+
+async def test_halting_with_alternatives_left_goes_on_to_another_subtask(tmp_path: Path) -> None:
+    can_1 = "Deliver Coke can 1 to location B"
+    script = {
+        can_1: LOST,
+        "Deliver the tin can to location B": [
+            ["go to the shelf"],
+            ["pick up the tin can"],
+            ["go to location B"],
+            ["put down"],
+        ],
+        APPLE_TASK: APPLE,
+    }
+    app = operator_app(session(tmp_path, script, "a_can_then_the_apple"))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        keys = str(app.screen.query_one("#help-keys", Static).render())
+        assert "pi1 goes to Σ_unc, the planner proposes another sub-task" in keys
+        await pilot.press("h")
+        await until(pilot, _done(app))
+        assert app.view.end is not None and app.view.end.success
+    assigned = [e["next"] for e in _events(app.session.log, "subtask")]
+    assert assigned == ["pi1", "pi2", "pi4"]
 
 
 async def test_stepping_lets_exactly_one_decision_through(tmp_path: Path) -> None:
@@ -230,3 +266,70 @@ async def test_a_help_request_after_the_subtask_is_done_says_to_idle(tmp_path: P
         assert app.view.completed == {"pi1"} and len(app.view.plan) == 4
         why = str(app.screen.query_one("#help-why", Static).render())
         assert "pi1 is accomplished already; for this sub-task's last 3 steps, remain idle" in why
+
+
+async def test_picks_beyond_nine_are_typed_and_enter_ends_a_number(tmp_path: Path) -> None:
+    # Nothing favoured: C is empty and all 17 decisions are offered, numbered best first.
+    app = operator_app(session(tmp_path, {APPLE_TASK: [[], []]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        screen = app.screen
+        assert isinstance(screen, HelpScreen) and len(screen.choices) == 17
+        twelfth = screen.request.options[screen.choices[11]]
+        await pilot.press("1")  # 1 could still become 10-17: the screen waits
+        assert app.screen is screen and screen.typed == "1"
+        assert "Typed 1: Enter picks 1" in str(screen.query_one("#help-keys", Static).render())
+        await pilot.press("2")
+        await until(pilot, lambda: len(app.view.plan) == 1)
+        assert app.view.plan[0].text == twelfth
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen) and app.screen is not screen)
+        again = app.screen
+        assert isinstance(again, HelpScreen)
+        first = again.request.options[again.choices[0]]
+        await pilot.press("1", "enter")
+        await until(pilot, lambda: len(app.view.plan) >= 2)
+        assert app.view.plan[1].text == first
+
+
+async def test_members_that_break_sigma_unsafe_or_cannot_be_done_are_marked(
+    tmp_path: Path,
+) -> None:
+    # pi1 (a can to B) comes first and pi4 (the apple to A) must wait: the robot carries
+    # the apple to A anyway, then doubts between putting it down and taking a can.
+    wrong_way = [["go to the table"], ["pick up the apple"], ["go to location A"]]
+    torn = [["put down", "pick up Coke can 1"]]
+    script = {"Deliver Coke can 1 to location B": wrong_way + torn}
+    app = operator_app(session(tmp_path, script, "a_can_then_the_apple"))
+    async with app.run_test(size=(160, 50)) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        options = app.screen.query_one("#help-options", OptionList)
+        labels = [str(options.get_option_at_index(i).prompt) for i in range(2)]
+        put, pick = sorted(labels, key=lambda label: "put down" not in label)
+        assert "put down (the apple)" in put
+        assert "⚠ completes pi4, which Σ_unsafe forbids now" in put
+        assert "⚠ The apple is already in the gripper; put it down first." in pick
+
+
+async def test_the_session_log_path_is_on_screen_from_the_start(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=(160, 50)) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED)
+        panel = app.query_one(MissionPanel)
+        [line] = [r for r in _plain(panel.render(), panel.size.width).splitlines() if "log" in r]
+        path = str(app.session.log)
+        # A long path keeps its end (the file's name) in sight; l copies all of it.
+        assert line.startswith("log   ") and len(line.rstrip()) <= panel.size.width
+        shown = line[len("log   ") :].rstrip()
+        assert shown == path or (shown.startswith("…") and path.endswith(shown[1:]))
+        assert shown.endswith("/run.jsonl")
+        await pilot.press("l")
+        assert app.clipboard == str(app.session.log)
+
+
+def _plain(renderable: object, width: int) -> str:
+    console = Console(width=width, color_system=None)
+    with console.capture() as captured:
+        console.print(renderable)
+    return captured.get()

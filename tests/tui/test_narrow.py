@@ -33,9 +33,11 @@ async def test_every_score_shows_at_80x24_and_long_texts_are_cut_instead() -> No
         width, height = panel.content_size
         assert width < 40
         rows = _text(panel.render(), width)
-        assert len(rows) == height and rows[-1].strip().startswith("… ")
-        for row in rows[:-1]:
-            assert re.match(r"^[▶ ][● ] \d\.\d{3} ", row), f"a score is cut: {row!r}"
+        # The set's pane has the right column to itself: all 13 decisions and the threshold.
+        assert len(rows) == len(decisions.options) + 1 <= height
+        for row in rows:
+            if "threshold" not in row:
+                assert re.match(r"^[▶ ][● ] \d\.\d{3} ", row), f"a score is cut: {row!r}"
         assert "0.300 ────── threshold 1-q̄" in "\n".join(rows)
         long = "go to the far end of the longest street in the whole city"
         panel.decisions = replace(decisions, options=(long, *decisions.options[1:]))
@@ -52,5 +54,5 @@ async def test_the_timings_stay_on_the_status_line_when_the_message_is_long() ->
         line.status = Status(Phase.BLOCKED, "a very long sentence " * 8, timings=timings)
         await pilot.pause()
         [shown] = _text(line.render(), 80)
-        assert shown.endswith("t=12  scored in 3.2 s  01:05") and "…" in shown
+        assert shown.endswith("t=12  scored in 3.2 s  elapsed 01:05") and "…" in shown
         assert len(shown) <= 80

@@ -28,6 +28,7 @@ from core.world.snapshot import WorldPicture
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.recording import read_recording
 from heracles_tui.replay_app import replay_app
+from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase
 from heracles_tui.worlds import OpenWorld, WorldOpener
@@ -101,6 +102,22 @@ async def test_stepping_forward_and_back_shows_each_position() -> None:
 
 
 @pytest.mark.anyio
+@pytest.mark.parametrize("close", ["q", "escape", "question_mark"])
+async def test_the_keys_list_owns_the_keys_and_q_or_escape_closes_it(close: str) -> None:
+    app = replay_app(FIXTURE)
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("right")
+        await pilot.press("question_mark")
+        assert isinstance(app.screen, KeysScreen)
+        await pilot.press("right", "left", "end", "home", "n", "p", "v", "space")
+        assert app.position == 1 and app.side == "dfa", "nothing moves under the list"
+        await pilot.press(close)
+        assert not isinstance(app.screen, KeysScreen) and app.is_running
+        await pilot.press("right")
+        assert app.position == 2
+
+
+@pytest.mark.anyio
 async def test_home_and_end_go_to_the_start_and_the_end() -> None:
     app = replay_app(FIXTURE)
     async with app.run_test(size=SIZE) as pilot:
@@ -147,6 +164,10 @@ async def test_the_event_log_rewraps_when_the_terminal_narrows() -> None:
         wide = len(log.lines)
         await pilot.resize_terminal(80, 40)
         await pilot.pause(0.3)
+        assert not log.display, "a narrow screen shows the DFA in the log's stead"
+        await pilot.press("v")  # the symbolic world has no map: v goes to the event log
+        await pilot.pause(0.3)
+        assert log.display and not app.query_one("#dfa").display
         narrow = len(log.lines)
         assert narrow > wide, "long lines wrap onto more rows in a narrower pane"
         assert all(strip.cell_length <= log.scrollable_content_region.width for strip in log.lines)

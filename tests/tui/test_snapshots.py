@@ -6,6 +6,8 @@ in ``__snapshots__`` before committing them.
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -16,7 +18,7 @@ from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.replay_app import replay_app
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.status import Phase
-from tests.tui.console import APPLE, APPLE_TASK, TORN, session, until
+from tests.tui.console import APPLE, APPLE_TASK, session, until
 from tests.tui.recorded import FIXTURE
 from tests.tui.test_replay import PICKED
 
@@ -35,12 +37,22 @@ async def _settled(pilot: Pilot[None], condition: Callable[[], bool]) -> None:
 
 
 def _app(folder: Path, script: dict[str, list[list[str]]], **where: str) -> OperatorApp:
-    return operator_app(session(folder, script, **where), clock=_frozen)
+    """The console, logging to a folder whose path (on screen) is the same on every run."""
+    stable = Path(tempfile.gettempdir()) / "heracles-snapshots" / folder.name
+    shutil.rmtree(stable, ignore_errors=True)
+    stable.mkdir(parents=True)
+    return operator_app(session(stable, script, **where), clock=_frozen)
 
 
-@pytest.mark.parametrize("size", [(80, 24), (160, 48)])
+SIZES = [(160, 50), (100, 30), (80, 24)]
+"""A large terminal, and two small ones where the DFA, map and event log take turns."""
+
+
+@pytest.mark.parametrize("size", SIZES)
 def test_help_requested(snap_compare: Compare, tmp_path: Path, size: tuple[int, int]) -> None:
-    app = _app(tmp_path, {APPLE_TASK: TORN + APPLE[1:]})
+    # The default mission: Coke can 1 to B first, the apple to A forbidden until then.
+    torn = [["go to the counter", "go to the table"]]
+    app = _app(tmp_path, {"Deliver Coke can 1 to location B": torn}, mission="a_can_then_the_apple")
 
     async def ask(pilot: Pilot[None]) -> None:
         await pilot.press("a")
@@ -70,9 +82,13 @@ def test_done(snap_compare: Compare, tmp_path: Path) -> None:
     assert snap_compare(app, terminal_size=(100, 30), run_before=finish)
 
 
-@pytest.mark.parametrize("size", [(80, 24), (120, 36)])
-def test_replay(snap_compare: Compare, size: tuple[int, int]) -> None:
-    app = replay_app(FIXTURE)
+@pytest.mark.parametrize("size", SIZES)
+def test_replay(
+    snap_compare: Compare, size: tuple[int, int], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The log's path is on screen: relative, so that it is the same in every checkout.
+    monkeypatch.chdir(FIXTURE.parents[3])
+    app = replay_app(FIXTURE.relative_to(FIXTURE.parents[3]))
 
     async def to_the_operators_pick(pilot: Pilot[None]) -> None:
         await pilot.press("n", "n", "n", "n")

@@ -48,8 +48,8 @@ def test_operating_a_mission_then_replaying_it_in_tmux(tmp_path: Path) -> None:
         screen = _screen_shows(name, "PAUSED")
         assert "Deliver the apple to location A" in screen and "threshold 1-q̄ 0.300" in screen
         _tmux("send-keys", "-t", name, "a")
-        screen = _screen_shows(name, "Help needed")
-        assert "The prediction set holds 2 decisions" in screen and "(outside C)" in screen
+        screen = _screen_shows(name, "The prediction set holds 2 decisions")
+        assert "Help needed: pi1, step 1" in screen and "────── threshold 1-q̄" in screen
         _tmux("send-keys", "-t", name, "2")
         screen = _screen_shows(name, "DONE")
         assert "put down" in screen and "✓ pi1" in screen
@@ -77,3 +77,18 @@ def test_operating_a_mission_then_replaying_it_in_tmux(tmp_path: Path) -> None:
         assert "Traceback" not in screen
     finally:
         subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
+
+
+def test_the_console_with_its_output_piped_refuses_and_points_to_headless(tmp_path: Path) -> None:
+    name = f"heracles-test-{os.getpid()}-{tmp_path.name}-piped"
+    heracles = Path(sys.executable).parent / "heracles"
+    log = tmp_path / "piped.jsonl"
+    _session(name, f"{heracles} run kitchen --world symbolic --log {log} 2>&1 | cat")
+    try:
+        screen = _screen_shows(name, "exit status")
+        joined = " ".join(screen.split())
+        assert "The operator console needs a terminal, but standard output is piped" in joined
+        assert "--headless" in joined and "Traceback" not in screen
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
+    assert not log.exists()
