@@ -22,6 +22,7 @@ from core.events import (
     SubtaskAssigned,
     UncChanged,
 )
+from heracles_tui.digits import threshold_text
 from heracles_tui.run_view import RunView
 
 
@@ -43,7 +44,8 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
         case Scored():
             line.append(f"scored {len(event.options)} decisions in {event.seconds:.1f} s", "dim")
         case PredictionSetFormed():
-            line.append(f"prediction set of {len(event.members)} (1-q̄ {event.threshold:.3f})")
+            size = len(event.members)
+            line.append(f"prediction set of {size} (1-q̄ {threshold_text(event.threshold)})")
         case HelpRequested():
             line.append(f"help requested: {event.reason.value} set", "bold yellow")
         case HelpAnswered():

@@ -24,9 +24,10 @@ from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
 from core.help import HelpRequest
+from heracles_tui.digits import agreeing_decimals
 from heracles_tui.event_text import on_screen
 from heracles_tui.offer import Row, halt_text, offered, question, rows, typed_pick
-from heracles_tui.widgets.decisions import agreeing_decimals, score_bar
+from heracles_tui.widgets.decisions import score_bar
 
 
 class HelpScreen(ModalScreen[int | None]):

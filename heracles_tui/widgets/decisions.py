@@ -2,43 +2,19 @@
 
 from __future__ import annotations
 
-from collections.abc import Collection, Sequence
-
 from rich.console import RenderableType
 from rich.table import Table
 from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from heracles_tui.digits import agreeing_decimals
 from heracles_tui.run_view import Decisions
 
 BAR = 10
 SHORT_BAR = 6
 WIDE = 44
 """Panels at least this wide draw the full-length bars."""
-
-
-def agreeing_decimals(
-    threshold: float | None, scores: Sequence[float], members: Collection[int], most: int = 8
-) -> int:
-    """The fewest decimals (at least 3) at which every shown score sits on the side of the
-    shown threshold that its membership of C says: a row marked outside C never shows the
-    threshold's own number."""
-    if threshold is None:
-        return 3
-    for places in range(3, most):
-        line = round(threshold, places)
-        if all((round(s, places) >= line) == (i in members) for i, s in enumerate(scores)):
-            return places
-    return most
-
-
-def threshold_text(threshold: float) -> str:
-    """The threshold with 3 decimals, or with 2 significant digits when it is smaller."""
-    places = 3
-    while places < 8 and 0 < threshold < 10 ** (2 - places):
-        places += 1
-    return f"{threshold:.{places}f}"
 
 
 def score_bar(score: float, width: int = BAR) -> str:

@@ -11,7 +11,7 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
-from heracles_tui.widgets.decisions import threshold_text
+from heracles_tui.digits import threshold_text
 
 
 @dataclass(frozen=True, slots=True)

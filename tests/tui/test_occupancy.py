@@ -18,7 +18,13 @@ from core.world.executor import SymbolicExecutor
 from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from core.world.snapshot import WorldPicture
 from heracles_tui.app import operator_app
-from heracles_tui.widgets.occupancy import OccupancyPanel, map_rows, place_label, robot_glyph
+from heracles_tui.widgets.occupancy import (
+    OccupancyPanel,
+    legend,
+    map_rows,
+    place_label,
+    robot_glyph,
+)
 from heracles_tui.worlds import OpenWorld
 from tests.tui.console import APPLE, APPLE_TASK, session, until
 
@@ -67,6 +73,37 @@ def test_labels_and_headings() -> None:
     assert [place_label(p) for p in ("location_A", "by_fridge", "table")] == ["A", "F", "T"]
     assert robot_glyph(math.pi / 2) == "↑" and robot_glyph(-math.pi / 2) == "↓"
     assert robot_glyph(math.pi) == "←" and robot_glyph(2 * math.pi) == "→"
+
+
+def test_the_legend_names_every_place_letter(kitchen: Scenario) -> None:
+    text = legend(kitchen).plain
+    for location in kitchen.locations:
+        assert f"{place_label(location.id)} {location.name}" in text
+    assert "robot, heading" in text and "obstacle" in text and "unknown" in text
+
+
+@pytest.mark.anyio
+async def test_on_a_small_terminal_v_brings_the_map_in_the_dfas_place(
+    kitchen: Scenario, tmp_path: Path
+) -> None:
+    def drawn_world(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
+        return nullcontext(
+            OpenWorld(SymbolicExecutor(scenario), lambda: _picture(kitchen, (1, 1, 0)))
+        )
+
+    made = replace(session(tmp_path, {APPLE_TASK: APPLE}), open_world=drawn_world)
+    app = operator_app(made)
+    async with app.run_test(size=(100, 30)) as pilot:
+        panel = app.query_one(OccupancyPanel)
+        await until(pilot, lambda: panel.picture is not None)
+        await pilot.pause(0.2)
+        assert app.query_one("#dfa").display and not panel.display
+        await pilot.press("v")
+        await pilot.pause(0.2)
+        assert panel.display and not app.query_one("#dfa").display
+        await pilot.press("v")
+        await pilot.pause(0.2)
+        assert app.event_log.display and not panel.display
 
 
 @pytest.mark.anyio
