@@ -31,7 +31,7 @@ from core.events import (
 )
 from core.world.decisions import decisions
 from heracles_tui.console_app import ConsoleApp
-from heracles_tui.event_text import in_event_log, log_line, outcome_text
+from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import (
     HelpNeeded,
@@ -139,8 +139,8 @@ class OperatorApp(ConsoleApp):
         timings = self._timings()
         match event:
             case MissionEnded(success=True):
-                asked = _counted(event.help_requests, "help request")
-                done = f"Mission accomplished in {_counted(event.steps, 'step')}, {asked}."
+                asked = counted(event.help_requests, "help request")
+                done = f"Mission accomplished in {counted(event.steps, 'step')}, {asked}."
                 return Status(Phase.DONE, f"{done} q quits.", timings=timings)
             case MissionEnded():
                 return Status(Phase.FAILED, outcome_text(event), timings=timings)
@@ -250,11 +250,6 @@ class OperatorApp(ConsoleApp):
     def on_unmount(self) -> None:
         self.gate.close()
         self.operator.cancel()
-
-
-def _counted(number: int, noun: str) -> str:
-    """``1 step``, ``7 steps``."""
-    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 def operator_app(

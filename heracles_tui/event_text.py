@@ -73,6 +73,11 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
     return line
 
 
+def counted(number: int, noun: str) -> str:
+    """``1 step``, ``7 steps``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
 def outcome_text(end: MissionEnded) -> str:
     """How the mission ended, in one sentence: accomplished (the DFA accepted), or failed
     and why."""

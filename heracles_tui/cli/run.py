@@ -348,14 +348,14 @@ def _print_run(events: Iterable[Event]) -> Event | None:
 def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
     """The headless summary line; exit 0 if the mission was accomplished, 1 otherwise."""
     from core.events import MissionEnded
-    from heracles_tui.event_text import outcome_text
+    from heracles_tui.event_text import counted, outcome_text
 
     if not isinstance(ended, MissionEnded):
-        typer.echo(f"The run stopped before the mission ended. Log: {log}")
+        typer.echo(f"The run stopped before the mission ended.\nSession log: {log}")
         raise typer.Exit(1)
     typer.echo(
-        f"{outcome_text(ended)} Steps {ended.steps}, help requests {ended.help_requests}, "
-        f"{elapsed:.1f} s. Log: {log}"
+        f"{outcome_text(ended)} {counted(ended.steps, 'step')}, "
+        f"{counted(ended.help_requests, 'help request')}, {elapsed:.1f} s.\nSession log: {log}"
     )
     raise typer.Exit(0 if ended.success else 1)
 
@@ -365,6 +365,7 @@ def operate(session: MissionSession) -> NoReturn:
     from core.errors import UserError
     from core.world.quiet import terminal_reserved
     from heracles_tui.app import operator_app
+    from heracles_tui.event_text import counted, outcome_text
 
     require_terminal()
     app = operator_app(session)
@@ -373,17 +374,18 @@ def operate(session: MissionSession) -> NoReturn:
     if isinstance(app.error, UserError):
         raise app.error
     if app.error is not None:
-        typer.echo(f"heracles: the run stopped: {app.error!r}. Log: {session.log}", err=True)
+        typer.echo(
+            f"heracles: the run stopped: {app.error!r}.\nSession log: {session.log}", err=True
+        )
         raise typer.Exit(1)
     end = app.view.end
     if end is None:
-        typer.echo(f"Mission not finished: quit after {app.view.steps} steps. Log: {session.log}")
+        quit_after = counted(app.view.steps, "step")
+        typer.echo(f"Mission not finished: quit after {quit_after}.\nSession log: {session.log}")
         raise typer.Exit(1)
-    from heracles_tui.event_text import outcome_text
-
     typer.echo(
-        f"{outcome_text(end)} Steps {end.steps}, help requests {end.help_requests}. "
-        f"Log: {session.log}"
+        f"{outcome_text(end)} {counted(end.steps, 'step')}, "
+        f"{counted(end.help_requests, 'help request')}.\nSession log: {session.log}"
     )
     raise typer.Exit(0 if end.success else 1)
 

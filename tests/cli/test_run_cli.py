@@ -193,7 +193,7 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
         "--headless",
         "--log",
         str(log),
-        stdin="h\n" * 20,
+        stdin="h\ny\n" * 20,
     )
     assert done.returncode in (0, 1), done.stderr
     answers = [e for e in read_session_log(log).events if e["type"] == "help_answer"]
@@ -201,6 +201,8 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
     # model's spread-out scores the sets are wide, so the run asks at its first step.
     assert answers
     assert all(a["who"] == "operator" and a["decision"] is None for a in answers)
+    # apple_to_A has one sub-task: a halt ends the mission, so the prompt asks first.
+    assert "Halting ends the mission: no other sub-task is left. Halt? [y/N]" in done.stdout
 
 
 def test_an_internal_error_is_one_sentence_without_a_traceback() -> None:
