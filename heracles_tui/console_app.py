@@ -44,8 +44,6 @@ TITLES = {
 SIDE_PANES = ("dfa", "map", "log")
 """The panes a small terminal shows one at a time (``v`` cycles), so that the mission, the
 sub-task with Sigma_unsafe and Sigma_unc, and the prediction set keep their room."""
-PASS_THROUGH = frozenset({"quit_console"})
-"""App actions a modal screen may still trigger (through its own ``app.`` bindings)."""
 
 
 class ConsoleApp(App[None]):
@@ -147,9 +145,11 @@ class ConsoleApp(App[None]):
             self.notify(f"Copied the session log's path: {self.info.log}", timeout=4)
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        """A modal screen owns the keys: nothing moves underneath it. ``v`` matters only on
-        a small terminal; the rest is the screen's own (:meth:`allows`)."""
-        if isinstance(self.screen, ModalScreen) and action not in PASS_THROUGH:
+        """A modal screen owns the keys: nothing moves underneath it, except the app actions
+        it names in ``APP_ACTIONS`` (and binds itself). ``v`` matters only on a small
+        terminal; the rest is the screen's own (:meth:`allows`)."""
+        modal = self.screen if isinstance(self.screen, ModalScreen) else None
+        if modal is not None and action not in getattr(modal, "APP_ACTIONS", ()):
             return False
         if action == "next_side":
             return True if self.compact else None

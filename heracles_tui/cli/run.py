@@ -379,6 +379,9 @@ def operate(session: MissionSession) -> NoReturn:
         )
         raise typer.Exit(1)
     end = app.view.end
+    if end is None and not session.log.exists():
+        typer.echo("Quit before the mission started; no session log was written.")
+        raise typer.Exit(1)
     if end is None:
         quit_after = counted(app.view.steps, "step")
         typer.echo(f"Mission not finished: quit after {quit_after}.\nSession log: {session.log}")

@@ -43,6 +43,9 @@ class HelpScreen(ModalScreen[int | None]):
         Binding("q", "app.quit_console", "quit"),
     ]
 
+    APP_ACTIONS: ClassVar[frozenset[str]] = frozenset({"quit_console"})
+    """The app's actions this screen's keys still reach (q asks whether to quit)."""
+
     typed: reactive[str] = reactive("")
     """The digits of a number being typed."""
     confirming: reactive[bool] = reactive(False, bindings=True)
