@@ -451,6 +451,7 @@ class TerminalOperator(HelpProvider):
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
         """Show the set with scores and read a choice from standard input."""
+        from heracles_tui.event_text import on_screen
         from heracles_tui.offer import halt_text, rows
 
         start = time.perf_counter()
@@ -461,7 +462,7 @@ class TerminalOperator(HelpProvider):
         ]
         for row in offered:
             marker = "" if row.member else "  (outside the set)"
-            doubt = f"  ! {row.caution}" if row.caution else ""
+            doubt = f"  ! {on_screen(row.caution)}" if row.caution else ""
             print(f"  {row.number}. {row.text}  {row.score:.3f}{marker}{doubt}")
         print(f"h: {halt_text(request)}")
         while True:
