@@ -12,6 +12,7 @@ import pytest
 from rich.console import Console
 from textual.widgets import OptionList, Static
 
+from core.calibration import CalibrationFile
 from core.llm.deterministic import DeterministicTestBackend
 from core.replay.resume import resumable
 from core.scenario.loader import load
@@ -333,3 +334,18 @@ def _plain(renderable: object, width: int) -> str:
     with console.capture() as captured:
         console.print(renderable)
     return captured.get()
+
+
+async def test_the_console_finishes_at_the_goal_as_its_calibration_does(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, _done(app))
+        assert app.view.end is not None and app.view.end.success
+        assert [s.text for s in app.view.plan] == [step[0] for step in APPLE]
+        assert app.view.subtask is None, "the finished sub-task's Sigma_unsafe is gone"
+    header = read_session_log(app.session.log).header
+    assert header["padded"] is False
+    assert app.session.config.calibration is not None
+    calibration = CalibrationFile.read(app.session.config.calibration)
+    assert calibration.provenance.padded is False
