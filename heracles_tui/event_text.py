@@ -24,6 +24,7 @@ from core.events import (
     UncChanged,
 )
 from core.terminal_text import first_unsafe, printable
+from heracles_tui.digits import threshold_text
 from heracles_tui.run_view import RunView
 
 
@@ -45,7 +46,8 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
         case Scored():
             line.append(f"scored {len(event.options)} decisions in {event.seconds:.1f} s", "dim")
         case PredictionSetFormed():
-            line.append(f"prediction set of {len(event.members)} (1-q̄ {event.threshold:.3f})")
+            size = len(event.members)
+            line.append(f"prediction set of {size} (1-q̄ {threshold_text(event.threshold)})")
         case HelpRequested():
             line.append(f"help requested: {event.reason.value} set", "bold yellow")
         case HelpAnswered():
@@ -65,11 +67,37 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
             line.append(f"{event.atom} {verb} Σ_unc ({event.reason.value})", "yellow")
         case MissionEnded():
             style = "bold green" if event.success else "bold red"
-            line.append(f"mission {'accomplished' if event.success else 'failed'}: ", style)
-            line.append(event.reason)
+            verdict, _, why = outcome_text(event).partition(": ")
+            line.append(f"{verdict.lower()}: ", style)
+            line.append(why)
         case _:
             line.append(event.type)
     return line if first_unsafe(line.plain) is None else Text(printable(line.plain))
+
+
+def counted(number: int, noun: str) -> str:
+    """``1 step``, ``7 steps``."""
+    return f"{number} {noun}{'' if number == 1 else 's'}"
+
+
+def outcome_text(end: MissionEnded) -> str:
+    """How the mission ended, in one sentence: accomplished (the DFA accepted), or failed
+    and why."""
+    if end.success:
+        return "Mission accomplished: the DFA accepted."
+    return f"Mission failed: {on_screen(end.reason)}"
+
+
+def on_screen(text: str) -> str:
+    """A core sentence as the screen spells it: the sets with Σ, as the panes name them."""
+    return text.replace("Sigma_unsafe", "Σ_unsafe").replace("Sigma_unc", "Σ_unc")
+
+
+def ending_text(padded: bool) -> str:
+    """How the run's sub-tasks end, as the console and the headless run say it."""
+    if padded:
+        return "each sub-task runs its T steps, idling after its goal (--pad-to-horizon)"
+    return "a sub-task ends at its goal, the mission when the DFA accepts"
 
 
 def _decision_text(index: int, before: RunView | None) -> str:

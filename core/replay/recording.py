@@ -117,6 +117,7 @@ def recording_of(log: SessionLog) -> Recording:
             seed=int(header["seed"]),
             use_conformal=header["q_bar"] is not None,
             world=_choice(log.path, header, "world", WorldKind),
+            padded=bool(header.get("padded", True)),
         )
         calibration = _calibration(header)
     except (TypeError, ValueError, OverflowError) as error:

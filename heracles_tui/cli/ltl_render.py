@@ -21,6 +21,7 @@ def shown(text: str) -> Text:
     """``text`` as a table cell or title: literal, with unprintable characters escaped."""
     return Text(printable(text))
 
+
 if TYPE_CHECKING:
     from core.ltl.planner import SubTask
 

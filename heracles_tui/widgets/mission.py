@@ -1,4 +1,5 @@
-"""The mission panel: the LTL-NL formula, each predicate's text, alpha, model, threshold."""
+"""The mission panel: the LTL-NL formula, each predicate's text, alpha, model, threshold,
+and the session log's path (``l`` copies it)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from textual.reactive import reactive
 from textual.widget import Widget
 
 from core.terminal_text import printable
+from heracles_tui.digits import threshold_text
 
 
 @dataclass(frozen=True, slots=True)
@@ -26,6 +28,10 @@ class MissionInfo:
     threshold: float | None = None
     """1 - q_bar once calibrated; None before, or when the run forms no prediction sets."""
     calibrated: bool = False
+    padded: bool = False
+    """Whether sub-tasks run out their T steps (the paper's) or end at their goal."""
+    log: str = ""
+    """The session log's path (written, or replayed)."""
 
 
 class MissionPanel(Widget):
@@ -49,12 +55,19 @@ class MissionPanel(Widget):
         elif info.threshold is None:
             threshold = "none (no prediction sets)"
         else:
-            threshold = f"{info.threshold:.3f}"
+            threshold = threshold_text(info.threshold)
         settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
         table.add_row("alpha", _line(settings))
-        table.add_row(
-            "LLM", _line(Text.assemble(printable(info.model), ("   planner ", "dim"), info.planner))
+        ending = "padded to T" if info.padded else "ends at goal"
+        planner = Text.assemble(
+            printable(info.model), ("   planner ", "dim"), info.planner, f" ({ending})"
         )
+        table.add_row("LLM", _line(planner))
+        if info.log:
+            room = max(8, self.size.width - len("alpha "))
+            log = printable(info.log)
+            shown = log if len(log) <= room else "…" + log[-(room - 1) :]
+            table.add_row("log", Text(shown, no_wrap=True, overflow="crop"))
         return table
 
 
