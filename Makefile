@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: install run test check format clean adapter
+.PHONY: install run test check format clean adapter calibrations
 
 install: $(STAMP)
 
@@ -46,6 +46,17 @@ ADAPTER_OUT := out/adapter
 adapter: install
 	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1100 --rooms 150 --minutes 55 --threads 1
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
+
+# The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
+# so that make run starts without calibrating; run again after make adapter.
+CALIBRATIONS := scenarios/calibrations
+calibrations: install
+	mkdir -p $(CALIBRATIONS)
+	for s in kitchen city; do \
+		$(BIN)/heracles calibrate $$s --out $(CALIBRATIONS)/$$s-heracles.json || exit 1; \
+		$(BIN)/heracles calibrate $$s --pad-to-horizon --out $(CALIBRATIONS)/$$s-heracles-padded.json || exit 1; \
+		$(BIN)/heracles calibrate $$s --planner knowno --out $(CALIBRATIONS)/$$s-knowno.json || exit 1; \
+	done
 
 format: install
 	$(BIN)/ruff check --fix .
