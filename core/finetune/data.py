@@ -33,7 +33,6 @@ from core.world.decisions import decisions
 from core.world.ground_truth import mission_truth
 from core.world.reachability import unreachable_locations
 
-SHIPPED = ("kitchen", "city")
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
 
 
@@ -134,7 +133,7 @@ class _Room:
 def training_walks(recipe: Recipe, templates: PromptTemplates) -> tuple[Walk, ...]:
     """``recipe.walks`` walks in a shuffled order fixed by the recipe's seed."""
     rng = random.Random(f"heracles-training/{recipe.seed}")
-    shipped = [_Room(load(name), templates) for name in SHIPPED]
+    shipped = [_Room(load(name), templates) for name in split.SHIPPED]
     generated = [_Room(rooms.room(recipe.seed + index), templates) for index in range(recipe.rooms)]
     excluded = split.evaluation_keys()
     walks: list[Walk] = []

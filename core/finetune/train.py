@@ -15,6 +15,7 @@ where it was with ``resume=True``.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -215,8 +216,8 @@ def _step(
 
 
 def _data_fingerprint(sequences: Sequence[TokenWalk], settings: Settings) -> str:
-    import hashlib
-
+    """What a checkpoint must have been made with: the settings (less the time budget) and
+    every sequence."""
     digest = hashlib.sha256(json.dumps(asdict(settings) | {"minutes": None}).encode())
     for sequence in sequences:
         digest.update(json.dumps([sequence.ids, sequence.labels]).encode())
