@@ -103,10 +103,16 @@ def test_a_written_adapter_loads_changes_scores_and_names_itself(
     before = embedded_backend.score(prompt, options).logprobs
     after = adapted.score(prompt, options).logprobs
     assert max(abs(x - y) for x, y in zip(before, after, strict=True)) > 1e-3
-    ids = embedded_backend.encode(prompt)
+    from peft import get_peft_model, get_peft_model_state_dict, set_peft_model_state_dict
+
+    # The trained model's forward runs under training's autocast; compare with a float32
+    # LoRA model holding the same matrices.
+    reference = get_peft_model(_fresh(embedded_backend), train.lora_config(settings, 30))
+    set_peft_model_state_dict(reference, get_peft_model_state_dict(peft_model))
+    ids = torch.tensor([embedded_backend.encode(prompt)])
     with torch.no_grad():
-        merged = adapted.loaded()[0](input_ids=torch.tensor([ids])).logits
-        unmerged = peft_model(input_ids=torch.tensor([ids])).logits
+        merged = adapted.loaded()[0](input_ids=ids).logits
+        unmerged = reference(input_ids=ids).logits
     assert torch.allclose(merged, unmerged, atol=1e-3), "merging matches the LoRA forward"
 
 
