@@ -100,10 +100,11 @@ def recording_of(log: SessionLog) -> Recording:
             f"{log.path}, line 1: the recorded mission is not valid ({error})."
         ) from None
     known = {load_templates(d).digest: d for d in (None, adapter.shipped() / adapter.TEMPLATES)}
-    if header["templates"] not in known:
+    recorded = header["templates"]
+    if not isinstance(recorded, str) or recorded not in known:
         raise UserError(
             f"{log.path}, line 1: the log was made with other prompt templates (digest "
-            f"{str(header['templates'])[:12]}, this heracles has "
+            f"{str(recorded)[:12]}, this heracles has "
             f"{' and '.join(d[:12] for d in known)}), so its prompts cannot be rebuilt; replay "
             "it with the heracles version that wrote it "
             f"({header.get('program_version', 'unknown')})."
@@ -131,7 +132,7 @@ def recording_of(log: SessionLog) -> Recording:
         calibration=calibration,
         model=str(header["model"]),
         mode=str(header["mode"]),
-        templates=known[str(header["templates"])],
+        templates=known[recorded],
         help_policy=_choice(log.path, header, "help", HelpPolicy),
         records=log.events,
         events=recorded_events(log),

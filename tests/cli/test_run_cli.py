@@ -23,9 +23,7 @@ def _heracles(*args: str, stdin: str = "") -> subprocess.CompletedProcess[str]:
     )
 
 
-@pytest.fixture(scope="module")
-def calibration(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("calibration") / "easy.json"
+def _calibrate(out: Path, *model: str) -> Path:
     done = _heracles(
         "calibrate",
         "kitchen",
@@ -37,10 +35,23 @@ def calibration(tmp_path_factory: pytest.TempPathFactory) -> Path:
         "0.5",
         "--out",
         str(out),
+        *model,
     )
     assert done.returncode == 0, done.stderr
     assert "Calibrated on 2 missions from 'easy'" in done.stdout
     return out
+
+
+@pytest.fixture(scope="module")
+def calibration(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _calibrate(tmp_path_factory.mktemp("calibration") / "easy.json")
+
+
+@pytest.fixture(scope="module")
+def base_calibration(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The pre-trained model's: its spread-out scores make wide sets, so runs ask."""
+    out = tmp_path_factory.mktemp("calibration") / "easy-base.json"
+    return _calibrate(out, "--model", "embedded-base")
 
 
 def test_calibration_file_records_what_it_was_made_for(calibration: Path) -> None:
@@ -177,17 +188,19 @@ def test_a_calibration_for_another_alpha_is_refused(calibration: Path, tmp_path:
     assert "calibrated for alpha = 0.5" in done.stderr and "Traceback" not in done.stderr
 
 
-def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path) -> None:
+def test_the_operator_answers_at_the_terminal(base_calibration: Path, tmp_path: Path) -> None:
     log = tmp_path / "operator.jsonl"
     done = _heracles(
         "run",
         "kitchen",
         "--mission",
         "apple_to_A",
+        "--model",
+        "embedded-base",
         "--alpha",
         "0.5",
         "--calibration",
-        str(calibration),
+        str(base_calibration),
         "--world",
         "symbolic",
         "--headless",
@@ -197,7 +210,7 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
     )
     assert done.returncode in (0, 1), done.stderr
     answers = [e for e in read_session_log(log).events if e["type"] == "help_answer"]
-    # Two calibration missions at alpha 0.5 put q_bar at the worse one: with the embedded
+    # Two calibration missions at alpha 0.5 put q_bar at the worse one: with the pre-trained
     # model's spread-out scores the sets are wide, so the run asks at its first step.
     assert answers
     assert all(a["who"] == "operator" and a["decision"] is None for a in answers)

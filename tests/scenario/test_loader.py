@@ -366,12 +366,12 @@ def test_a_shipped_name_wins_over_a_directory_of_that_name(
         (
             "text: Deliver the apple to location A",
             'text: "\\e[2JDeliver the apple to location A"',
-            "missions[0].predicates.pi1.text",
+            "missions[0].predicates.pi4.text",
         ),
         ("name: the fridge, centre", 'name: "the \\u202efridge", centre', "locations[3].name"),
         ("label: Coke can, name: Coke can 1", 'label: "Coke\\x9bcan", name: x', "objects[0].label"),
         ("description: A kitchen with", 'description: "\\x07" # A kitchen with', "description"),
-        ("formula: F pi1\n", 'formula: "F pi1\\e[0m"\n', "missions[0].formula"),
+        ("formula: F pi1\n", 'formula: "F pi1\\e[0m"\n', "missions[1].formula"),
     ],
 )
 def test_control_characters_in_texts_are_refused_at_their_line(
