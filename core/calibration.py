@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
-from core.conformal import Calibration, calibrate, sequence_nonconformity
+from core.conformal import Calibration, calibrate, inconsistency, sequence_nonconformity
 from core.errors import UserError
 from core.llm.score import ScoringMode
 from core.llm.scorer import DEFAULT_MODE, ScoringBackend
@@ -122,8 +123,9 @@ class CalibrationFile:
     missions: tuple[str, ...]
     scores: tuple[tuple[float, ...], ...]
 
-    def check(self, expected: Provenance, path: Path) -> None:
-        """Refuse a calibration made for another model, mode, template, scenario or method."""
+    def check(self, expected: Provenance, path: Path, alpha: float | None = None) -> None:
+        """Refuse a calibration made for another model, mode, template, scenario or method,
+        or (given ``alpha``) for another level alpha."""
         mine, theirs = asdict(self.provenance), asdict(expected)
         wrong = [key for key in mine if mine[key] != theirs[key]]
         if wrong:
@@ -132,6 +134,12 @@ class CalibrationFile:
                 f"{path}: this calibration was made for a different set-up ({details}). "
                 "Calibrate again for this one (heracles calibrate), or run without "
                 "--calibration to calibrate first."
+            )
+        made = self.calibration.alpha
+        if alpha is not None and abs(made - alpha) > 1e-12:
+            raise UserError(
+                f"{path}: calibrated for alpha = {made}, but the run asks for alpha = {alpha}; "
+                f"pass --alpha {made} or calibrate again."
             )
 
     def save(self, path: Path) -> None:
@@ -153,35 +161,127 @@ class CalibrationFile:
 
     @classmethod
     def read(cls, path: Path) -> CalibrationFile:
-        """Read a file written by :meth:`save`; a malformed one is a clear error."""
+        """Read a file written by :meth:`save` and check it; a malformed, out-of-range or
+        inconsistent one is a clear error.
+
+        Nothing stored is taken on trust: every number must be in its range, and M, each
+        non-conformity score and q_bar must be what the stored ground-truth scores and alpha
+        give, since q_bar decides which decisions go through without help.
+        """
+        record = _calibration_record(path)
         try:
-            record = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise UserError(f"{path}: no such calibration file.") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as error:
-            raise UserError(f"{path}: not a calibration file ({error}).") from None
-        if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
+            provenance: dict[str, Any] = {key: _string(record[key], key) for key in _PROVENANCE}
+            if provenance["method"] not in get_args(Method):
+                raise ValueError(f"'method' must be one of {', '.join(get_args(Method))}")
+            made = cls(
+                calibration=Calibration(
+                    alpha=_finite(record["alpha"], "alpha"),
+                    nonconformity=tuple(
+                        _finite(r, "nonconformity")
+                        for r in _items(record["nonconformity"], "nonconformity")
+                    ),
+                    q_bar=_finite(record["q_bar"], "q_bar"),
+                ),
+                provenance=Provenance(**provenance),
+                distribution=_string(record["distribution"], "distribution"),
+                seed=_whole(record["seed"], "seed"),
+                missions=tuple(
+                    _string(m, "missions") for m in _items(record["missions"], "missions")
+                ),
+                scores=tuple(
+                    tuple(_finite(g, "scores") for g in _items(sequence, "scores"))
+                    for sequence in _items(record["scores"], "scores")
+                ),
+            )
+            m, threshold = _whole(record["m"], "m"), _finite(record["threshold"], "threshold")
+        except KeyError as error:
             raise UserError(
-                f"{path}: not a calibration file of version {FILE_VERSION}; make a new one "
-                "with heracles calibrate."
+                f"{path}: the calibration file is incomplete (it has no {error}); make a new "
+                "one with heracles calibrate."
+            ) from None
+        except ValueError as error:
+            raise UserError(
+                f"{path}: the calibration file is damaged ({error}); make a new one with "
+                "heracles calibrate."
+            ) from None
+        problem = made.contradiction(m, threshold)
+        if problem is not None:
+            raise UserError(
+                f"{path}: the calibration file contradicts itself ({problem}); it was edited "
+                "or damaged. Make a new one with heracles calibrate."
             )
-        try:
-            provenance = Provenance(**{key: record[key] for key in Provenance.__dataclass_fields__})
-            calibration = Calibration(
-                alpha=float(record["alpha"]),
-                nonconformity=tuple(float(r) for r in record["nonconformity"]),
-                q_bar=float(record["q_bar"]),
+        return made
+
+    def contradiction(self, m: int, threshold: float) -> str | None:
+        """What contradicts what in this calibration and its file's stored ``m`` and
+        ``threshold``, as a phrase; None when everything is what the scores give."""
+        c = self.calibration
+        if len({m, c.m, len(self.missions), len(self.scores)}) > 1:
+            return (
+                f"M = {m}, with {c.m} non-conformity scores, {len(self.missions)} missions "
+                f"and {len(self.scores)} score sequences; all four must be equal"
             )
-            return cls(
-                calibration=calibration,
-                provenance=provenance,
-                distribution=str(record["distribution"]),
-                seed=int(record["seed"]),
-                missions=tuple(str(m) for m in record["missions"]),
-                scores=tuple(tuple(float(g) for g in s) for s in record["scores"]),
-            )
-        except (KeyError, TypeError, ValueError) as error:
-            raise UserError(f"{path}: the calibration file is incomplete ({error}).") from None
+        for number, (sequence, r) in enumerate(zip(self.scores, c.nonconformity, strict=True)):
+            if not sequence or any(not 0.0 <= g <= 1.0 for g in sequence):
+                return f"score sequence {number + 1} is empty or has a score outside [0, 1]"
+            if not math.isclose(r, sequence_nonconformity(sequence), abs_tol=1e-12):
+                return (
+                    f"non-conformity score {number + 1} is {r}, but its scores give "
+                    f"{sequence_nonconformity(sequence)}"
+                )
+        wrong = inconsistency(c)
+        if wrong is not None:
+            return wrong
+        if not math.isclose(threshold, c.threshold, abs_tol=1e-12):
+            return f"threshold = {threshold}, but 1 - q_bar = {c.threshold}"
+        return None
+
+
+_PROVENANCE = tuple(field.name for field in fields(Provenance))
+"""The provenance fields a file stores, all text; new fields are read the same way."""
+
+
+def _calibration_record(path: Path) -> dict[str, Any]:
+    """The JSON object in a calibration file of this version."""
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise UserError(f"{path}: no such calibration file.") from None
+    except IsADirectoryError:
+        raise UserError(f"{path}: a directory, not a calibration file.") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as error:
+        raise UserError(f"{path}: not a calibration file ({error}).") from None
+    if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
+        raise UserError(
+            f"{path}: not a calibration file of version {FILE_VERSION}; make a new one "
+            "with heracles calibrate."
+        )
+    return record
+
+
+def _items(value: Any, what: str) -> list[Any]:
+    if not isinstance(value, list):
+        raise ValueError(f"{what!r} must be a list, not {value!r}")
+    return value
+
+
+def _finite(value: Any, what: str) -> float:
+    """A finite JSON number (not a boolean, not a string)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise ValueError(f"{what!r} must be a finite number, not {value!r}")
+    return float(value)
+
+
+def _whole(value: Any, what: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"{what!r} must be an integer, not {value!r}")
+    return value
+
+
+def _string(value: Any, what: str) -> str:
+    if not isinstance(value, str):
+        raise ValueError(f"{what!r} must be text, not {value!r}")
+    return value
 
 
 def calibrate_missions(

@@ -64,13 +64,18 @@ def quantile_rank(m: int, alpha: float) -> int:
     return math.ceil(round((m + 1) * (1.0 - alpha), 12))
 
 
-def calibrate(nonconformity: Sequence[float], alpha: float) -> Calibration:
-    """Compute ``q_bar`` from the calibration sequences' non-conformity scores."""
+def check_alpha(alpha: float) -> None:
+    """Refuse an alpha outside (0, 1), before anything slow is done with it."""
     if not 0.0 < alpha < 1.0:
         raise UserError(
             f"alpha must lie strictly between 0 and 1 (the mission success target is "
             f"1 - alpha); got {alpha}."
         )
+
+
+def calibrate(nonconformity: Sequence[float], alpha: float) -> Calibration:
+    """Compute ``q_bar`` from the calibration sequences' non-conformity scores."""
+    check_alpha(alpha)
     if not nonconformity:
         raise UserError("Calibration needs at least one calibration mission; got none.")
     scores = tuple(float(r) for r in nonconformity)
@@ -79,6 +84,30 @@ def calibrate(nonconformity: Sequence[float], alpha: float) -> Calibration:
     rank = quantile_rank(len(scores), alpha)
     q_bar = 1.0 if rank > len(scores) else sorted(scores)[rank - 1]
     return Calibration(alpha=alpha, nonconformity=scores, q_bar=q_bar)
+
+
+def inconsistency(calibration: Calibration) -> str | None:
+    """What is wrong with a calibration read from a file or a log, as a phrase; None when
+    alpha is in (0, 1), every score in [0, 1] and q_bar is the one they give.
+
+    A stored q_bar is never trusted: it decides which decisions go through without help, so
+    it must be the quantile of the stored scores at the stored alpha.
+    """
+    alpha, scores = calibration.alpha, calibration.nonconformity
+    if not 0.0 < alpha < 1.0:
+        return f"alpha = {alpha} is not strictly between 0 and 1"
+    if not scores:
+        return "it holds no non-conformity scores"
+    outside = next((r for r in scores if not 0.0 <= r <= 1.0), None)
+    if outside is not None:
+        return f"the non-conformity score {outside} is not in [0, 1]"
+    expected = calibrate(scores, alpha).q_bar
+    if not math.isclose(calibration.q_bar, expected, rel_tol=0.0, abs_tol=1e-12):
+        return (
+            f"q_bar = {calibration.q_bar}, but its {len(scores)} scores at alpha = {alpha} "
+            f"give q_bar = {expected}"
+        )
+    return None
 
 
 def prediction_set(probabilities: Sequence[float], calibration: Calibration) -> tuple[int, ...]:

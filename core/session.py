@@ -201,13 +201,7 @@ def calibration_for(
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
         loaded = CalibrationFile.read(config.calibration)
-        loaded.check(expected, config.calibration)
-        if abs(loaded.calibration.alpha - config.alpha) > 1e-12:
-            raise UserError(
-                f"{config.calibration}: calibrated for alpha = {loaded.calibration.alpha}, "
-                f"but the run asks for alpha = {config.alpha}; pass --alpha "
-                f"{loaded.calibration.alpha} or calibrate again."
-            )
+        loaded.check(expected, config.calibration, config.alpha)
         return loaded
     cached = _cache_path(config, expected)
     if cache and cached.is_file():

@@ -1,17 +1,27 @@
-"""Crash-safe, self-describing session logs in JSON Lines.
+"""Crash-safe, self-describing, tamper-evident session logs in JSON Lines.
 
-A log is a header line ``{"type": "header", "schema_version": 1, ...}`` followed by one
+A log is a header line ``{"type": "header", "schema_version": 2, ...}`` followed by one
 event object a line, each with a ``"type"`` field (asciicast's layout). Every line is
 flushed and fsynced before :meth:`SessionLogWriter.append` returns, so a crash loses at
 most the line being written. The reader checks the schema version first, tolerates (and
 reports) a truncated last line, and names the line of any other corruption. Logs are never
 pickled: they must stay readable without this program's classes.
+
+Since version 2 every line ends in ``"chain": "<hex>"``, the SHA-256 of the previous line's
+chain value followed by the line's own bytes without that field (the header's previous value
+is empty). Editing, removing, adding or reordering lines breaks the chain at the first line
+affected, and the reader names that line. The chain has no secret: it shows that a log was
+changed by hand, not who may have rewritten it whole; and removing the last lines leaves a
+log like that of a run killed there. Version 1 logs have no chain; they are still read, and
+:attr:`SessionLog.chained` tells the front end to warn that they cannot be checked.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import re
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -21,9 +31,18 @@ from typing import IO, Any, Self
 
 from core.errors import UserError
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
+UNCHAINED_VERSION = 1
+"""The older version without the hash chain, still read."""
+CHAIN = "chain"
+"""The field each line's chain value is stored in; no record may use it for anything else."""
+UNCHAINED_WARNING = (
+    "this log was written before session logs were hash-chained (schema version 1), so "
+    "changes made to it after the run cannot be detected."
+)
 
 Record = dict[str, Any]
+_CHAIN_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})"\}\Z')
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,18 +53,27 @@ class SessionLog:
     header: Record
     events: tuple[Record, ...]
     truncated_tail: bool
+    tip: str | None = None
+    """The chain value of the last complete line; None: an unchained (version 1) log."""
+
+    @property
+    def chained(self) -> bool:
+        """Whether the log carries the hash chain, so edits to it would have been found."""
+        return self.tip is not None
 
 
 class SessionLogWriter:
     """Appends records to a log file, durably, one line each.
 
     ``create`` starts a new log with its header; ``resume`` reopens an existing one (after a
-    crash) for appending, first cutting a truncated last line so the file stays valid.
+    crash) for appending, first cutting a truncated last line so the file stays valid. Each
+    line is chained to the one before; a resumed version 1 log goes on without the chain.
     """
 
-    def __init__(self, path: Path, stream: IO[str]) -> None:
+    def __init__(self, path: Path, stream: IO[str], tip: str | None = "") -> None:
         self.path = path
         self._stream = stream
+        self._tip = tip
 
     @classmethod
     def create(cls, path: Path, header: Mapping[str, Any]) -> Self:
@@ -53,10 +81,7 @@ class SessionLogWriter:
         try:
             stream = path.open("x", encoding="utf-8")
         except FileExistsError:
-            raise UserError(
-                f"{path}: a session log already exists there; choose another --log file, "
-                f"or pass --resume {path} to continue that session."
-            ) from None
+            raise _exists(path) from None
         except OSError as error:
             raise UserError(f"{path}: cannot create the session log ({error.strerror}).") from None
         writer = cls(path, stream)
@@ -75,13 +100,17 @@ class SessionLogWriter:
                 raw.write(b"\n")
             raw.flush()
             os.fsync(raw.fileno())
-        return cls(path, path.open("a", encoding="utf-8")), log
+        return cls(path, path.open("a", encoding="utf-8"), log.tip), log
 
     def append(self, record: Mapping[str, Any]) -> None:
         """Write one record as a line and make it durable before returning."""
-        if "type" not in record:
-            raise ValueError("every log record needs a 'type'")
-        self._stream.write(json.dumps(record, ensure_ascii=False, allow_nan=False) + "\n")
+        if "type" not in record or CHAIN in record:
+            raise ValueError(f"every log record needs a 'type', and none may have a {CHAIN!r}")
+        line = json.dumps(record, ensure_ascii=False, allow_nan=False)
+        if self._tip is not None:
+            self._tip = chain_value(self._tip, line.encode("utf-8"))
+            line = f'{line[:-1]}, "{CHAIN}": "{self._tip}"}}'
+        self._stream.write(line + "\n")
         self._stream.flush()
         os.fsync(self._stream.fileno())
 
@@ -101,6 +130,21 @@ class SessionLogWriter:
         self.close()
 
 
+def check_new_log(path: Path) -> None:
+    """Refuse, before a run starts, a log path that :meth:`SessionLogWriter.create` would."""
+    if path.exists():
+        raise _exists(path)
+    if not path.parent.is_dir():
+        raise UserError(f"{path}: the folder {path.parent} does not exist; create it first.")
+
+
+def _exists(path: Path) -> UserError:
+    return UserError(
+        f"{path}: a session log already exists there; choose another --log file, or pass "
+        f"--resume {path} to continue that session."
+    )
+
+
 def default_log_path(scenario: str, mission: str) -> Path:
     """A new log's path under ``$XDG_STATE_HOME/heracles/sessions`` (created if missing)."""
     base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
@@ -109,12 +153,19 @@ def default_log_path(scenario: str, mission: str) -> Path:
     return folder / f"{scenario}-{mission}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
 
 
+def chain_value(previous: str, body: bytes) -> str:
+    """The chain value of a line whose bytes without the chain field are ``body``."""
+    return hashlib.sha256(previous.encode("ascii") + body).hexdigest()
+
+
 def read_session_log(path: Path) -> SessionLog:
     """Read and check a log; a cut last line is dropped and reported, not an error."""
     try:
         data = path.read_bytes()
     except FileNotFoundError:
         raise UserError(f"{path}: no such session log.") from None
+    except IsADirectoryError:
+        raise UserError(f"{path}: a directory, not a session log.") from None
     except OSError as error:
         raise UserError(f"{path}: cannot read the session log ({error.strerror}).") from None
     lines = data.split(b"\n")
@@ -127,7 +178,7 @@ def read_session_log(path: Path) -> SessionLog:
         last = number == len(lines)
         try:
             record = json.loads(raw.decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError):
+        except (UnicodeDecodeError, json.JSONDecodeError, RecursionError):
             if last and not complete_tail and number > 1:
                 truncated = True
                 break
@@ -146,9 +197,35 @@ def read_session_log(path: Path) -> SessionLog:
             f'{path}, line 1: the first line must be the header, not "{header["type"]}".'
         )
     version = header.get("schema_version")
-    if version != SCHEMA_VERSION:
+    if version not in (SCHEMA_VERSION, UNCHAINED_VERSION):
         raise UserError(
             f"{path}, line 1: session log schema version {version!r} is not supported; this "
-            f"program reads version {SCHEMA_VERSION}."
+            f"program reads versions {UNCHAINED_VERSION} and {SCHEMA_VERSION}."
         )
-    return SessionLog(path=path, header=header, events=tuple(records[1:]), truncated_tail=truncated)
+    tip = None
+    if version == SCHEMA_VERSION:
+        tip = _checked_chain(path, lines[: len(records)])
+        for record in records:
+            del record[CHAIN]
+    return SessionLog(
+        path=path, header=header, events=tuple(records[1:]), truncated_tail=truncated, tip=tip
+    )
+
+
+def _checked_chain(path: Path, lines: list[bytes]) -> str:
+    """Follow the hash chain through ``lines``; the chain value of the last one.
+
+    A line whose value is missing or wrong is a UserError naming it: the first line an edit,
+    a removal, an insertion or a reordering affects.
+    """
+    tip = ""
+    for number, raw in enumerate(lines, start=1):
+        found = _CHAIN_TAIL.search(raw)
+        if found is None or chain_value(tip, raw[: found.start()] + b"}") != found[1].decode():
+            raise UserError(
+                f"{path}, line {number}: the log's hash chain breaks here; this line was "
+                "edited, or a line before it was removed, added or moved, so the log cannot "
+                "be trusted from here on."
+            )
+        tip = found[1].decode()
+    return tip

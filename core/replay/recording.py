@@ -3,11 +3,15 @@
 The header says everything the run was made with (the embedded scenario, the mission, the
 planner, the calibration, model, scoring mode, templates, world and help policy), so a
 replay or a resume rebuilds the run from the log alone. Anything missing or inconsistent is
-a :class:`UserError` naming the log and line.
+a :class:`UserError` naming the log and line: the header is checked against itself and the
+events wherever they overlap (the scenario's name against the embedded scenario, q_bar
+against alpha and the calibration scores, the help policy against who answered, the model
+and scoring mode against the recorded scores).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, get_args
@@ -15,9 +19,9 @@ from typing import Any, get_args
 from pydantic import ValidationError
 
 from core.calibration import scenario_digest
-from core.conformal import Calibration
+from core.conformal import Calibration, inconsistency
 from core.errors import UserError
-from core.events import Event, HelpAnswered, MissionEnded, event_from_record
+from core.events import Event, HelpAnswered, MissionEnded, Scored, event_from_record
 from core.help import HelpAnswer
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
@@ -61,6 +65,8 @@ class Recording:
     events: tuple[Event, ...]
     truncated_tail: bool
     """Whether the log's last line was cut (a crash mid-write) and dropped."""
+    chained: bool = True
+    """Whether the log has the hash chain (an older one cannot be checked for edits)."""
 
     @property
     def finished(self) -> bool:
@@ -90,6 +96,11 @@ def recording_of(log: SessionLog) -> Recording:
             "by an older heracles and cannot be replayed or resumed."
         )
     scenario = embedded_scenario(log.path, header)
+    if header.get("scenario", scenario.name) != scenario.name:
+        raise UserError(
+            f"{log.path}, line 1: the header names scenario {header['scenario']!r}, but the "
+            f"scenario it embeds is {scenario.name!r}; the header was edited or damaged."
+        )
     try:
         mission = Mission.model_validate(header["mission"])
     except ValidationError as error:
@@ -104,26 +115,50 @@ def recording_of(log: SessionLog) -> Recording:
             "prompts cannot be rebuilt; replay it with the heracles version that wrote it "
             f"({header.get('program_version', 'unknown')})."
         )
+    calibration = _calibration(log.path, header)
     config = RunConfig(
         scenario=scenario,
         mission=mission,
         planner=_choice(log.path, header, "planner", Planner),
-        alpha=float(header["alpha"]),
-        seed=int(header["seed"]),
-        use_conformal=header["q_bar"] is not None,
+        alpha=_number(log.path, "alpha", header["alpha"]),
+        seed=_whole(log.path, "seed", header["seed"]),
+        use_conformal=calibration is not None,
         world=_choice(log.path, header, "world", WorldKind),
     )
-    return Recording(
+    recording = Recording(
         path=log.path,
         config=config,
-        calibration=_calibration(header),
+        calibration=calibration,
         model=str(header["model"]),
         mode=str(header["mode"]),
         help_policy=_choice(log.path, header, "help", HelpPolicy),
         records=log.events,
         events=recorded_events(log),
         truncated_tail=log.truncated_tail,
+        chained=log.chained,
     )
+    _check_events_against_header(recording)
+    return recording
+
+
+def _check_events_against_header(recording: Recording) -> None:
+    """Refuse a log whose events contradict its header: a help answer from someone else
+    than the recorded help policy, or scores from another model or mode."""
+    for index, event in enumerate(recording.events):
+        where = f"{recording.path}, line {recording.line(index)}"
+        if isinstance(event, HelpAnswered) and event.who != recording.help_policy:
+            raise UserError(
+                f"{where}: this help answer came from {event.who!r}, but the header says the "
+                f"help policy was {recording.help_policy!r}; the log was edited or damaged."
+            )
+        if isinstance(event, Scored) and (event.model, event.mode) != (
+            recording.model,
+            recording.mode,
+        ):
+            raise UserError(
+                f"{where}: these scores are from {event.model} ({event.mode}), but the header "
+                f"says {recording.model} ({recording.mode}); the log was edited or damaged."
+            )
 
 
 def model_backend(recording: Recording, model: str | None, server_model: str) -> ScoringBackend:
@@ -160,14 +195,39 @@ def embedded_scenario(path: Path, header: Record) -> Scenario:
     return scenario
 
 
-def _calibration(header: Record) -> Calibration | None:
+def _calibration(path: Path, header: Record) -> Calibration | None:
+    """The header's calibration, which must be what its scores give at its alpha."""
     if header["q_bar"] is None:
         return None
-    return Calibration(
-        alpha=float(header["alpha"]),
-        nonconformity=tuple(float(r) for r in header["nonconformity"]),
-        q_bar=float(header["q_bar"]),
+    scores = header["nonconformity"]
+    if not isinstance(scores, list):
+        raise UserError(f"{path}, line 1: the header's 'nonconformity' is not a list of scores.")
+    calibration = Calibration(
+        alpha=_number(path, "alpha", header["alpha"]),
+        nonconformity=tuple(_number(path, "nonconformity", r) for r in scores),
+        q_bar=_number(path, "q_bar", header["q_bar"]),
     )
+    problem = inconsistency(calibration)
+    if problem is not None:
+        raise UserError(
+            f"{path}, line 1: the header's calibration contradicts itself ({problem}); the "
+            "header was edited or damaged."
+        )
+    return calibration
+
+
+def _number(path: Path, key: str, value: Any) -> float:
+    """A header field's value that must be a finite number."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r}, not a number.")
+    return float(value)
+
+
+def _whole(path: Path, key: str, value: Any) -> int:
+    """A header field's value that must be an integer."""
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r}, not an integer.")
+    return value
 
 
 def _choice(path: Path, header: Record, key: str, kind: Any) -> Any:

@@ -275,6 +275,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
+    warn_if_unchained(log, recording.chained)
     config = recording.config
     scorer = model_backend(recording, model, server_model)
     automatic = automatic_helper(
@@ -293,6 +294,14 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
         typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
         ended = _print_run(resumed)
     _summarise(ended, time.perf_counter() - start, log)
+
+
+def warn_if_unchained(log: Path, chained: bool) -> None:
+    """Say on stderr that an older log without the hash chain could have been edited."""
+    from core.session_log import UNCHAINED_WARNING
+
+    if not chained:
+        typer.echo(f"heracles: warning: {log}: {UNCHAINED_WARNING}", err=True)
 
 
 def _print_run(events: Iterable[Event]) -> Event | None:

@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 
 from core.errors import UserError
 from heracles_tui.cli import app
-from tests.planner.replayed import lines
+from tests.planner.replayed import lines, relog
 
 runner = CliRunner()
 
@@ -30,7 +30,7 @@ def test_a_divergence_exits_1_naming_the_line(example_1_log: Path, tmp_path: Pat
     at = next(i for i, r in enumerate(records) if r["type"] == "action")
     records[at]["perception"] = "Something else."
     edited = tmp_path / "edited.jsonl"
-    edited.write_text("".join(json.dumps(r) + "\n" for r in records))
+    relog(edited, records)
     code, output, _ = _replay(str(edited), "--recorded")
     assert code == 1
     assert f"Diverged after {at - 1} matching events" in output
@@ -65,3 +65,34 @@ def test_verify_refuses_a_log_of_another_model_without_model(example_1_log: Path
     _, _, error = _replay(str(example_1_log), "--verify")
     assert isinstance(error, UserError)
     assert "scored by deterministic-test-scorer" in str(error) and "--model" in str(error)
+
+
+def test_a_header_edited_by_hand_is_refused_at_line_1(example_1_log: Path, tmp_path: Path) -> None:
+    text = example_1_log.read_text().splitlines()
+    text[0] = text[0].replace('"help": "oracle"', '"help": "operator"')
+    edited = tmp_path / "edited.jsonl"
+    edited.write_text("\n".join(text) + "\n")
+    _, _, error = _replay(str(edited), "--recorded")
+    assert isinstance(error, UserError)
+    assert "edited.jsonl, line 1: the log's hash chain breaks here" in str(error)
+
+
+def test_an_older_log_without_the_chain_replays_with_a_warning(
+    example_1_log: Path, tmp_path: Path
+) -> None:
+    records = lines(example_1_log)
+    records[0]["schema_version"] = 1
+    old = tmp_path / "old.jsonl"
+    old.write_text("".join(json.dumps(r) + "\n" for r in records))
+    code, output, _ = _replay(str(old), "--recorded")
+    assert code == 0 and "Replay matches" in output
+    assert "warning: " in output and "changes made to it after the run cannot be detected" in output
+
+
+def test_the_shipped_fixture_log_replays_on_its_recorded_scores() -> None:
+    from tests.tui.recorded import FIXTURE
+
+    code, output, _ = _replay(str(FIXTURE), "--recorded")
+    assert code == 0, output
+    assert "Replay matches: 89 events checked on the recorded scores." in output
+    assert "warning" not in output

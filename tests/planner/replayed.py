@@ -19,6 +19,7 @@ from core.session import (
     build_setup,
     logged_run,
 )
+from core.session_log import CHAIN, SessionLogWriter
 from core.world.executor import Executor, SymbolicExecutor
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -55,5 +56,15 @@ def untimed(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def lines(log: Path) -> list[dict[str, Any]]:
-    """Every record of a log, header first."""
-    return [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+    """Every record of a log, header first, without the lines' chain values."""
+    records = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+    return [{k: v for k, v in r.items() if k != CHAIN} for r in records]
+
+
+def relog(path: Path, records: list[dict[str, Any]]) -> Path:
+    """Write ``records`` (header first) to ``path`` as the program writes a log, hash chain
+    included: a log whose content differs from a run's without having been edited after."""
+    with SessionLogWriter(path, path.open("w", encoding="utf-8")) as writer:
+        for record in records:
+            writer.append(record)
+    return path

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -194,3 +195,71 @@ def test_ground_truth_steps_report_top1_with_the_runners_tie_break(kitchen: Scen
         kitchen, mission, ScriptedBackend(_truth_script(kitchen, mission)), _builder(kitchen)
     )
     assert len(steps) == 7 and all(step.top1 for step in steps)
+
+
+def _saved(tmp_path: Path, kitchen: Scenario, **changes: object) -> Path:
+    """A saved calibration file with fields of its JSON record changed."""
+    path = tmp_path / "calibration.json"
+    _file(kitchen).save(path)
+    record = json.loads(path.read_text())
+    record.update(changes)
+    path.write_text(json.dumps(record))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"q_bar": 7.5}, r"q_bar = 7.5, but its 3 scores at alpha = 0.25 give q_bar = 0.3"),
+        ({"q_bar": 0.2, "threshold": 0.8}, r"q_bar = 0.2, but its 3 scores"),
+        ({"alpha": 0.0}, r"alpha = 0.0 is not strictly between 0 and 1"),
+        ({"alpha": 0.6}, r"q_bar = 0.3, but its 3 scores at alpha = 0.6 give q_bar = 0.2"),
+        ({"threshold": 0.5}, r"threshold = 0.5, but 1 - q_bar"),
+        ({"m": 4}, r"M = 4, with 3 non-conformity scores, 3 missions and 3 score sequences"),
+        ({"missions": ["a"]}, r"M = 3, with 3 non-conformity scores, 1 missions"),
+        ({"nonconformity": [0.1, 0.2, 1.3]}, r"non-conformity score 3 is 1.3, but its scores"),
+        ({"scores": [[0.9], [0.8, 0.95], [0.75]]}, r"non-conformity score 3 is 0.3, but its"),
+        ({"scores": [[0.9], [], [0.7]]}, r"score sequence 2 is empty"),
+        ({"scores": [[0.9], [0.8, 1.95], [0.7]]}, r"score sequence 2 .* outside \[0, 1\]"),
+    ],
+)
+def test_a_calibration_file_that_contradicts_itself_is_refused(
+    tmp_path: Path, kitchen: Scenario, changes: dict[str, object], message: str
+) -> None:
+    path = _saved(tmp_path, kitchen, **changes)
+    with pytest.raises(UserError, match=rf"contradicts itself \({message}"):
+        CalibrationFile.read(path)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"alpha": "0.25"}, r"'alpha' must be a finite number, not '0.25'"),
+        ({"q_bar": True}, r"'q_bar' must be a finite number, not True"),
+        ({"nonconformity": [0.1, float("nan"), 0.3]}, r"'nonconformity' must be a finite"),
+        ({"seed": 3.5}, r"'seed' must be an integer"),
+        ({"model": 7}, r"'model' must be text"),
+        ({"method": "oracle"}, r"'method' must be one of heracles, knowno"),
+        ({"scores": "many"}, r"'scores' must be a list"),
+    ],
+)
+def test_a_calibration_field_of_the_wrong_kind_is_refused(
+    tmp_path: Path, kitchen: Scenario, changes: dict[str, object], message: str
+) -> None:
+    path = _saved(tmp_path, kitchen, **changes)
+    with pytest.raises(UserError, match=rf"calibration file is damaged \({message}"):
+        CalibrationFile.read(path)
+
+
+def test_the_shipped_calibration_fixture_passes_every_check() -> None:
+    recorded = Path(__file__).parent / "fixtures" / "kitchen-paper-20.json"
+    assert CalibrationFile.read(recorded).calibration.m == 20
+
+
+def test_a_calibration_for_another_alpha_is_refused(tmp_path: Path, kitchen: Scenario) -> None:
+    original = _file(kitchen)
+    original.check(original.provenance, tmp_path / "c.json", 0.25)
+    with pytest.raises(
+        UserError, match=r"calibrated for alpha = 0.25, but the run asks for alpha = 0.1"
+    ):
+        original.check(original.provenance, tmp_path / "c.json", 0.1)

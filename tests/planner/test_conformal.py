@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import random
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from hypothesis import strategies as st
 from core.calibration import CalibrationFile
 from core.conformal import (
     calibrate,
+    inconsistency,
     prediction_set,
     quantile_rank,
     sequence_covered,
@@ -158,3 +160,17 @@ def test_coverage_on_recorded_real_model_scores_reaches_one_minus_alpha(alpha: f
 
     trials = 4000
     assert _coverage(sequence, 10, alpha, trials, seed=3) >= _lower_bound(1 - alpha, trials)
+
+
+@given(
+    st.lists(st.floats(0.0, 1.0), min_size=1, max_size=30),
+    st.floats(0.01, 0.99),
+    st.floats(0.0, 1.0),
+)
+def test_a_stored_q_bar_is_accepted_only_when_the_scores_give_it(
+    scores: list[float], alpha: float, other: float
+) -> None:
+    calibrated = calibrate(scores, alpha)
+    assert inconsistency(calibrated) is None
+    edited = replace(calibrated, q_bar=other)
+    assert (inconsistency(edited) is None) == math.isclose(other, calibrated.q_bar, abs_tol=1e-12)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +20,7 @@ from core.session_log import read_session_log
 from core.world.executor import SymbolicExecutor
 from core.world.physical import PhysicalWorld
 from core.world.physical_executor import PhysicalExecutor
-from tests.planner.replayed import SCENARIOS, WIDE, lines, record
+from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend
 
 
@@ -33,8 +32,7 @@ def _rewrite(log: Path, out: Path, line: int, **changes: Any) -> Path:
     """A copy of ``log`` with fields of one record (1-based ``line``) changed."""
     records = lines(log)
     records[line - 1] = {**records[line - 1], **changes}
-    out.write_text("".join(json.dumps(r) + "\n" for r in records), encoding="utf-8")
-    return out
+    return relog(out, records)
 
 
 def _line_of(log: Path, kind: str, nth: int = 0) -> int:
@@ -165,7 +163,7 @@ def test_a_log_that_goes_on_after_the_re_run_ended_is_reported(
     records = lines(example_1_log)
     longer = tmp_path / "longer.jsonl"
     extra = {"type": "dfa", "t": 14, "source": "0", "target": "0", "letter": []}
-    longer.write_text("".join(json.dumps(r) + "\n" for r in [*records, extra]))
+    relog(longer, [*records, extra])
     recording = _recording(longer)
     verdict = verify(recording, RecordedScorer(recording), SymbolicExecutor(city))
     assert verdict.divergence is not None
@@ -190,11 +188,60 @@ def test_a_damaged_header_is_a_user_error(
         _recording(damaged)
 
 
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"scenario": "kitchen"}, "names scenario 'kitchen', but the scenario it embeds is 'city'"),
+        (
+            {"alpha": 0.9, "nonconformity": [0.2, 1.0]},
+            r"q_bar = 1.0, but its 2 scores at alpha = 0.9 give q_bar = 0.2",
+        ),
+        ({"alpha": 0}, r"alpha = 0.0 is not strictly between 0 and 1"),
+        ({"alpha": "0.1"}, r"the header's 'alpha' is '0.1', not a number"),
+        ({"q_bar": 0.5}, r"q_bar = 0.5, but its 1 scores at alpha = 0.1 give q_bar = 1.0"),
+        ({"nonconformity": [1.5]}, r"the non-conformity score 1.5 is not in \[0, 1\]"),
+        ({"seed": "zero"}, r"the header's 'seed' is 'zero', not an integer"),
+    ],
+)
+def test_a_header_that_contradicts_itself_is_refused(
+    example_1_log: Path, tmp_path: Path, changes: dict[str, Any], message: str
+) -> None:
+    edited = _rewrite(example_1_log, tmp_path / "edited.jsonl", 1, **changes)
+    with pytest.raises(UserError, match=rf"edited.jsonl, line 1: .*{message}"):
+        _recording(edited)
+
+
+@pytest.mark.parametrize(
+    ("changes", "kind", "message"),
+    [
+        (
+            {"help": "operator"},
+            "help_answer",
+            "this help answer came from 'oracle', but the header says",
+        ),
+        (
+            {"help": "none"},
+            "help_answer",
+            "this help answer came from 'oracle', but the header says",
+        ),
+        ({"model": "gpt-4"}, "scores", "these scores are from deterministic-test"),
+        ({"mode": "letter_mcqa"}, "scores", "these scores are from deterministic-test"),
+    ],
+)
+def test_a_header_that_contradicts_the_events_is_refused_at_the_first_event_it_contradicts(
+    example_1_log: Path, tmp_path: Path, changes: dict[str, Any], kind: str, message: str
+) -> None:
+    edited = _rewrite(example_1_log, tmp_path / "edited.jsonl", 1, **changes)
+    line = _line_of(example_1_log, kind)
+    with pytest.raises(UserError, match=rf"edited.jsonl, line {line}: {message}"):
+        _recording(edited)
+
+
 def test_a_header_from_before_replay_says_so(example_1_log: Path, tmp_path: Path) -> None:
     records = lines(example_1_log)
     del records[0]["scenario_model"], records[0]["world"]
     old = tmp_path / "old.jsonl"
-    old.write_text("".join(json.dumps(r) + "\n" for r in records))
+    relog(old, records)
     with pytest.raises(UserError, match=r"lacks scenario_model, world; .* older heracles"):
         _recording(old)
 

@@ -14,7 +14,7 @@ from core.replay.resume import resumable, resume
 from core.scenario.model import Scenario
 from core.session import automatic_helper
 from core.world.executor import SymbolicExecutor
-from tests.planner.replayed import lines, untimed
+from tests.planner.replayed import lines, relog, untimed
 from tests.planner.scripted import ScriptedBackend
 
 
@@ -87,10 +87,10 @@ def test_a_prefix_that_re_runs_differently_is_refused(
     example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
     killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "action") + 1)
-    text = killed.read_text().splitlines()
+    records = lines(killed)
     action = _line(example_1_log, "action")
-    text[action - 1] = text[action - 1].replace('"perception": "', '"perception": "Edited. ')
-    killed.write_text("\n".join(text) + "\n")
+    records[action - 1]["perception"] = "Edited. " + records[action - 1]["perception"]
+    relog(killed, records)
     before = killed.read_bytes()
     with pytest.raises(UserError, match=rf"Cannot resume: .*line {action}: .*'perception'"):
         _resume(resumable(killed), city)

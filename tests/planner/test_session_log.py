@@ -33,12 +33,17 @@ def test_round_trip_keeps_header_and_events_in_order(tmp_path: Path) -> None:
     assert list(log.events) == events
     assert not log.truncated_tail
     first = json.loads(path.read_text().splitlines()[0])
-    assert first["type"] == "header" and first["schema_version"] == 1
+    assert first["type"] == "header" and first["schema_version"] == 2
+    assert log.chained
 
 
 @given(
     st.lists(
-        st.dictionaries(st.text(max_size=5), st.integers() | st.text(max_size=8), max_size=3),
+        st.dictionaries(
+            st.text(max_size=5).filter(lambda key: key != "chain"),
+            st.integers() | st.text(max_size=8),
+            max_size=3,
+        ),
         max_size=5,
     )
 )
@@ -100,6 +105,7 @@ def test_corruption_before_the_last_line_names_the_line(tmp_path: Path) -> None:
         ('{"type": "subtask"}\n', "line 1: the first line must be the header"),
         ('{"type": "header", "schema_version": 99}\n', "schema version 99 is not supported"),
         ('{"type": "header", "schema_version": 1}\n[1, 2]\n', "line 2: a log record must be"),
+        ('{"type": "header", "schema_version": 2}\n', "line 1: the log's hash chain breaks"),
         ('{"no": "type"}\n', "line 1: a log record must be"),
     ],
 )
@@ -133,3 +139,71 @@ def test_default_logs_go_to_the_state_directory(
     path = default_log_path("kitchen", "apple_to_A")
     assert path.parent == tmp_path / "heracles" / "sessions" and path.parent.is_dir()
     assert path.name.startswith("kitchen-apple_to_A-") and path.suffix == ".jsonl"
+
+
+def _lines(path: Path) -> list[str]:
+    return path.read_text(encoding="utf-8").splitlines()
+
+
+def _rewrite(path: Path, lines: list[str]) -> None:
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def _edited(line: str, **change: object) -> str:
+    """A log line with fields changed, written back the way an editor of the file would."""
+    return json.dumps({**json.loads(line), **change}, ensure_ascii=False)
+
+
+@pytest.mark.parametrize(
+    ("tamper", "first_line"),
+    [
+        (lambda lines: [lines[0], _edited(lines[1], n=7), *lines[2:]], 2),
+        (lambda lines: [_edited(lines[0], alpha=0.5), *lines[1:]], 1),
+        (lambda lines: [lines[0], lines[1], lines[3], lines[4]], 3),
+        (lambda lines: [lines[0], lines[2], lines[1], lines[3], lines[4]], 2),
+        (lambda lines: [*lines[:3], lines[2], *lines[3:]], 4),
+        (lambda lines: [*lines[:4], lines[3].replace('"d"', '"e"')], 5),
+    ],
+    ids=["edit", "edit the header", "delete", "swap", "duplicate", "edit the last"],
+)
+def test_any_edit_deletion_or_reordering_is_reported_at_the_first_line_it_affects(
+    tmp_path: Path, tamper: object, first_line: int
+) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a", "n": 1}, {"type": "b"}, {"type": "c"}, {"type": "d"}])
+    assert callable(tamper)
+    _rewrite(path, tamper(_lines(path)))
+    with pytest.raises(UserError, match=rf"run.jsonl, line {first_line}: the log's hash chain"):
+        read_session_log(path)
+
+
+def test_a_resumed_log_continues_the_chain(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}, {"type": "b", "text": "cut me"}])
+    path.write_bytes(path.read_bytes()[:-5])
+    writer, before = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "c"})
+    after = read_session_log(path)
+    assert before.chained and after.chained and after.tip != before.tip
+    assert [e["type"] for e in after.events] == ["a", "c"]
+
+
+def test_an_older_unchained_log_is_read_and_said_to_be_unchecked(tmp_path: Path) -> None:
+    path = tmp_path / "old.jsonl"
+    path.write_text('{"type": "header", "schema_version": 1}\n{"type": "a"}\n')
+    log = read_session_log(path)
+    assert not log.chained and [e["type"] for e in log.events] == ["a"]
+    writer, _ = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "b"})
+    assert _lines(path)[-1] == '{"type": "b"}'
+    assert not read_session_log(path).chained
+
+
+def test_a_record_may_not_use_the_chain_field(tmp_path: Path) -> None:
+    with (
+        SessionLogWriter.create(tmp_path / "run.jsonl", {}) as writer,
+        pytest.raises(ValueError, match="chain"),
+    ):
+        writer.append({"type": "a", "chain": "0" * 64})

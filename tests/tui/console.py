@@ -16,7 +16,7 @@ import typer
 from textual.pilot import Pilot
 
 from core.calibration import CalibrationFile
-from core.conformal import Calibration
+from core.conformal import calibrate, sequence_nonconformity
 from core.scenario.loader import load
 from core.session import RunConfig, prompt_builder, provenance, select_mission
 from heracles_tui.cli.run import operate
@@ -24,7 +24,10 @@ from heracles_tui.mission_run import MissionSession
 from tests.planner.scripted import Script, ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
-CALIBRATED = Calibration(alpha=0.1, nonconformity=(0.7,), q_bar=0.7)
+CALIBRATION_SCORES = ((0.3,),) * 9
+"""Nine calibration missions whose worst ground-truth score is 0.3: at alpha = 0.1 the
+ceil(10 * 0.9) = 9th smallest non-conformity score is q_bar = 0.7."""
+CALIBRATED = calibrate([sequence_nonconformity(s) for s in CALIBRATION_SCORES], 0.1)
 """Threshold 0.3: a confident option stands alone in C, two torn ones both enter."""
 
 APPLE = [["go to the table"], ["pick up the apple"], ["go to location A"], ["put down"]]
@@ -62,8 +65,8 @@ def session(
         provenance=provenance(config, scorer, prompt_builder(config).digest),
         distribution="paper",
         seed=0,
-        missions=(),
-        scores=(),
+        missions=tuple(f"calibration_{n}" for n in range(len(CALIBRATION_SCORES))),
+        scores=CALIBRATION_SCORES,
     ).save(calibration)
     return MissionSession(replace(config, calibration=calibration), scorer, folder / "run.jsonl")
 

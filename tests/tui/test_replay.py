@@ -7,7 +7,6 @@ view, its status and its event log at the positions the keys reach.
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 from contextlib import AbstractContextManager, nullcontext
@@ -31,6 +30,7 @@ from heracles_tui.replay_app import replay_app
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase
 from heracles_tui.worlds import OpenWorld, WorldOpener
+from tests.planner.replayed import lines, relog
 from tests.tui.console import until
 from tests.tui.recorded import FIXTURE, record
 
@@ -177,13 +177,9 @@ async def test_a_cut_last_line_is_reported_in_the_status_line(tmp_path: Path) ->
 
 def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
     """The fixture with the record on ``line`` (1-based) changed."""
-    lines = FIXTURE.read_text().splitlines()
-    record = json.loads(lines[line - 1])
-    record.update(change)
-    lines[line - 1] = json.dumps(record)
-    damaged = tmp_path / "damaged.jsonl"
-    damaged.write_text("\n".join(lines) + "\n")
-    return damaged
+    records = lines(FIXTURE)
+    records[line - 1].update(change)
+    return relog(tmp_path / "damaged.jsonl", records)
 
 
 def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
