@@ -23,6 +23,8 @@ if TYPE_CHECKING:
     from collections.abc import Iterable
 
     from core.events import Event
+    from core.llm.scorer import ScoringBackend
+    from core.session import RunConfig
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -95,6 +97,8 @@ def calibrate(
 
     if out.exists():
         raise UserError(f"{out} exists already; choose another --out or remove it first.")
+    if not out.parent.is_dir():
+        raise UserError(f"{out}: the folder {out.parent} does not exist; create it first.")
     loaded = load(scenario)
     config = RunConfig(
         scenario=loaded,
@@ -107,6 +111,7 @@ def calibrate(
         seed=seed,
     )
     scorer = backend_for(model, server_model=server_model)
+    check_before_loading(config, scorer)
     with Progress(transient=True) as progress:
         task = progress.add_task("Loading the model", total=None)
         scorer.load()
@@ -222,6 +227,7 @@ def run(
     )
     automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
+    check_before_loading(config, scorer, log_path)
     open_world = world_opener(world.value)
     if not headless:
         from heracles_tui.mission_run import MissionSession
@@ -233,11 +239,22 @@ def run(
     scorer.load()
     result = None
     if config.use_conformal:
-        err(f"Calibrating on {m} missions (or reading the calibration file) ...", err=True)
-        result = calibration_for(config, scorer, prompt_builder(config))
+        scored: list[int] = []
+        if calibration is None:
+            err(f"Calibrating on {m} missions drawn from {distribution!r} ...", err=True)
+        else:
+            err(f"Reading the calibration file {calibration} ...", err=True)
+        result = calibration_for(
+            config, scorer, prompt_builder(config), lambda done, _: scored.append(done)
+        )
+        source = (
+            ""
+            if calibration is not None or scored
+            else f" (from the scores of these {m} missions cached by an earlier run)"
+        )
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
-            f"{result.calibration.threshold:.4f}.",
+            f"{result.calibration.threshold:.4f}{source}.",
             err=True,
         )
     if world is WorldKind.physical:
@@ -247,6 +264,32 @@ def run(
         start = time.perf_counter()
         ended = _print_run(logged_run(config, setup, log_path, result))
     _summarise(ended, time.perf_counter() - start, log_path)
+
+
+def check_before_loading(
+    config: RunConfig, scorer: ScoringBackend, log: Path | None = None
+) -> None:
+    """Refuse every argument and file that can be checked without the model, before the
+    model loads (which takes seconds to minutes): alpha, the distribution's name, the
+    calibration file (its ranges, its q_bar and the set-up it was made for) and ``log``."""
+    from core.calibration import CalibrationFile
+    from core.conformal import check_alpha
+    from core.errors import UserError
+    from core.scenario.distributions import DISTRIBUTIONS
+    from core.session import prompt_builder, provenance
+    from core.session_log import check_new_log
+
+    check_alpha(config.alpha)
+    if config.calibration is None and config.distribution not in DISTRIBUTIONS:
+        raise UserError(
+            f"--distribution {config.distribution!r}: there is no such mission distribution; "
+            f"choose one of {', '.join(DISTRIBUTIONS)}."
+        )
+    if config.calibration is not None and config.use_conformal:
+        expected = provenance(config, scorer, prompt_builder(config).digest)
+        CalibrationFile.read(config.calibration).check(expected, config.calibration, config.alpha)
+    if log is not None:
+        check_new_log(log)
 
 
 def named_predicates(given: list[str]) -> dict[str, str]:

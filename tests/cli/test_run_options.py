@@ -1,11 +1,19 @@
-"""Options of heracles run that are parsed before anything runs."""
+"""Options and files of heracles run and calibrate that are checked before anything runs."""
 
 from __future__ import annotations
 
+import json
+import re
+from pathlib import Path
+
 import pytest
+from typer.testing import CliRunner
 
 from core.errors import UserError
+from heracles_tui.cli import app
 from heracles_tui.cli.run import named_predicates
+from tests.planner.scripted import ScriptedBackend
+from tests.tui.console import APPLE, APPLE_TASK, session
 
 
 def test_pred_options_are_name_equals_text() -> None:
@@ -18,3 +26,91 @@ def test_pred_options_are_name_equals_text() -> None:
             named_predicates([bad])
     with pytest.raises(UserError, match="names a twice"):
         named_predicates(["a=x", "a=y"])
+
+
+class _NeverLoaded(ScriptedBackend):
+    """A back end that fails the test if anything makes it load."""
+
+    def load(self) -> None:
+        raise AssertionError("the model was loaded before the arguments were checked")
+
+
+@pytest.fixture
+def scorer(monkeypatch: pytest.MonkeyPatch) -> ScriptedBackend:
+    """The back end every run and calibration in these tests gets, whatever --model says."""
+    chosen = _NeverLoaded({APPLE_TASK: APPLE})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    return chosen
+
+
+def _calibration(folder: Path, **changes: object) -> Path:
+    """The test console's calibration file (made for the scripted back end), fields changed."""
+    folder.mkdir(exist_ok=True)
+    path = session(folder, {APPLE_TASK: APPLE}).config.calibration
+    assert path is not None
+    path.write_text(json.dumps({**json.loads(path.read_text()), **changes}))
+    return path
+
+
+def _run(*args: str) -> tuple[int, str, BaseException | None]:
+    result = CliRunner().invoke(app, list(args))
+    return result.exit_code, result.output, result.exception
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--alpha", "0"], "alpha must lie strictly between 0 and 1"),
+        (["--alpha", "1.5"], "alpha must lie strictly between 0 and 1"),
+        (["--distribution", "nope"], "--distribution 'nope': there is no such mission"),
+        (["--log", "{folder}/missing/run.jsonl"], "missing does not exist; create it first"),
+        (["--log", "{folder}/old.jsonl"], "a session log already exists there"),
+        (["--calibration", "{folder}/none.json"], "no such calibration file"),
+        (["--calibration", "{q_bar}"], r"contradicts itself \(q_bar = 7.5"),
+        (["--calibration", "{model}"], r"model: file has 'another-model', run uses 'scripted"),
+        (["--calibration", "{good}", "--alpha", "0.2"], "calibrated for alpha = 0.1, but the"),
+    ],
+)
+def test_run_refuses_bad_arguments_and_files_before_loading_the_model(
+    scorer: ScriptedBackend, tmp_path: Path, args: list[str], message: str
+) -> None:
+    (tmp_path / "old.jsonl").write_text("")
+    files = {
+        "folder": tmp_path,
+        "q_bar": _calibration(tmp_path / "a", q_bar=7.5),
+        "model": _calibration(tmp_path / "b", model="another-model"),
+        "good": _calibration(tmp_path / "c"),
+    }
+    given = [arg.format(**files) for arg in args]
+    _, _, error = _run("run", "kitchen", "--headless", "--world", "symbolic", *given)
+    assert isinstance(error, UserError), error
+    assert re.search(message, str(error)), str(error)
+
+
+def test_calibrate_refuses_bad_arguments_before_loading_the_model(
+    scorer: ScriptedBackend, tmp_path: Path
+) -> None:
+    out = str(tmp_path / "c.json")
+    for args, message in [
+        (["--alpha", "0"], "alpha must lie strictly between 0 and 1"),
+        (["--distribution", "nope"], "no such mission distribution"),
+        (["--out", str(tmp_path / "no" / "c.json")], "does not exist; create it first"),
+    ]:
+        _, _, error = _run("calibrate", "kitchen", "--out", out, *args)
+        assert isinstance(error, UserError) and message in str(error), error
+
+
+def test_a_headless_run_says_it_reads_the_calibration_file(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    chosen = ScriptedBackend({APPLE_TASK: APPLE})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    calibration = _calibration(tmp_path)
+    log = tmp_path / "run.jsonl"
+    code, output, error = _run(
+        "run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic",
+        "--help-policy", "oracle", "--calibration", str(calibration), "--log", str(log),
+    )  # fmt: skip
+    assert code == 0, (output, error)
+    assert f"Reading the calibration file {calibration} ..." in output
+    assert "Calibrating" not in output
