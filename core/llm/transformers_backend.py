@@ -28,6 +28,7 @@ import os
 import shutil
 import tempfile
 import time
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -145,10 +146,25 @@ class TransformersBackend(ScoringBackend):
         self._load_seconds = time.perf_counter() - start
 
     def _load_gguf(self, path: Path) -> tuple[Any, Any]:
+        """The GGUF model from its cache entry, or dequantised into a new entry; a damaged
+        entry is rebuilt, with a warning that says what was wrong."""
+        from safetensors import SafetensorError
+
         entry = weights_cache.entry_for(path, self._cache_root)
         if weights_cache.is_complete(entry):
-            self._origin = "cache"
-            return _load_pretrained(entry, {}, self._device)
+            problem = weights_cache.damage(entry)
+            if problem is None:
+                try:
+                    self._origin = "cache"
+                    return _load_pretrained(entry, {}, self._device)
+                except (UserError, SafetensorError, RuntimeError) as error:
+                    problem = f"it does not load: {' '.join(str(error).split())[:200]}"
+            warnings.warn(
+                f"The cached weights in {entry} are damaged ({problem}); rebuilding them "
+                f"from {path}.",
+                weights_cache.DamagedCacheWarning,
+                stacklevel=3,
+            )
         self._origin = "gguf"
         model, tokenizer = _load_pretrained(path.parent, {"gguf_file": path.name}, self._device)
         _save_entry(entry, model, tokenizer)
@@ -306,7 +322,7 @@ def _save_entry(entry: Path, model: Any, tokenizer: Any) -> None:
         config.save_pretrained(str(staging))
         save_model(model, str(staging / "model.safetensors"))
         tokenizer.save_pretrained(str(staging))
-        (staging / weights_cache.COMPLETE_MARKER).write_text("ok\n")
+        weights_cache.write_marker(staging)
         if entry.exists():
             shutil.rmtree(entry)
         staging.rename(entry)
