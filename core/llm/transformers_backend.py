@@ -112,6 +112,12 @@ class TransformersBackend(ScoringBackend):
         """The torch device the model runs on."""
         return str(self._device)
 
+    @property
+    def context_length(self) -> int:
+        """The most tokens the loaded model reads at once (its position embeddings)."""
+        self._require_loaded()
+        return int(self._model.config.max_position_embeddings)
+
     def load(self) -> None:
         """Read the weights and tokenizer (from the safetensors cache when it has them)."""
         if self._model is not None:

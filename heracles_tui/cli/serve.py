@@ -6,6 +6,7 @@ from typing import Annotated
 
 import typer
 
+from core.llm.completions_server import Limits
 from heracles_tui.cli.bench import ModelOption, ThreadsOption
 
 
@@ -17,17 +18,30 @@ def serve(
         "heracles"
     ),
     threads: ThreadsOption = None,
+    timeout: Annotated[
+        float,
+        typer.Option("--timeout", min=0.1, help="Seconds a request may take, waiting included."),
+    ] = Limits.seconds,
+    queue: Annotated[
+        int,
+        typer.Option("--queue", min=1, help="Requests admitted at once; the next get 503."),
+    ] = Limits.queue,
 ) -> None:
-    """Serve /v1/completions with echo and logprobs for consoles on other machines."""
+    """Serve /v1/completions with echo and logprobs for consoles on other machines.
+
+    Clients must ask for the --model-id; requests beyond --queue are answered 503 with
+    Retry-After, and a request is stopped after --timeout seconds (504)."""
     from core.llm.completions_server import CompletionsServer
     from core.llm.transformers_backend import TransformersBackend
 
     backend = TransformersBackend(model, threads=threads)
     backend.load()
-    with CompletionsServer(backend, model_id, host, port) as server:
+    limits = Limits(seconds=timeout, queue=queue)
+    with CompletionsServer(backend, model_id, host, port, limits) as server:
         typer.echo(
             f"Serving {backend.model} as {model_id!r} at {server.base_url} "
-            f"(loaded in {backend.load_seconds:.1f} s); Ctrl-C stops.",
+            f"(loaded in {backend.load_seconds:.1f} s; context {backend.context_length} tokens, "
+            f"{queue} requests at once, {timeout:g} s each); Ctrl-C stops.",
             err=True,
         )
         server.serve_forever()
