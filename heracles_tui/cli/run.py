@@ -22,8 +22,8 @@ from core.session_log import default_log_path
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
+    from core.calibration import CalibrationFile
     from core.events import Event
-    from core.llm.scorer import ScoringBackend
     from core.session import RunConfig
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
@@ -91,7 +91,6 @@ def calibrate(
     from rich.progress import Progress
 
     from core.errors import UserError
-    from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import RunConfig, calibration_for, prompt_builder, select_mission
 
@@ -110,8 +109,10 @@ def calibrate(
         distribution=distribution,
         seed=seed,
     )
+    check_before_loading(config)
+    from core.llm.choice import backend_for
+
     scorer = backend_for(model, server_model=server_model)
-    check_before_loading(config, scorer)
     with Progress(transient=True) as progress:
         task = progress.add_task("Loading the model", total=None)
         scorer.load()
@@ -194,7 +195,6 @@ def run(
 
     Opens the operator console; with --headless, prints the steps here instead.
     """
-    from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import (
         RunConfig,
@@ -203,6 +203,7 @@ def run(
         calibration_for,
         logged_run,
         prompt_builder,
+        provenance,
         select_mission,
     )
     from heracles_tui.worlds import world_opener
@@ -225,9 +226,14 @@ def run(
         use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
         world=world.value,
     )
+    given = check_before_loading(config, log_path)
+    from core.llm.choice import backend_for
+
     automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
-    check_before_loading(config, scorer, log_path)
+    if given is not None:
+        expected = provenance(config, scorer, prompt_builder(config).digest)
+        given.check(expected, calibration, alpha)
     open_world = world_opener(world.value)
     if not headless:
         from heracles_tui.mission_run import MissionSession
@@ -266,17 +272,15 @@ def run(
     _summarise(ended, time.perf_counter() - start, log_path)
 
 
-def check_before_loading(
-    config: RunConfig, scorer: ScoringBackend, log: Path | None = None
-) -> None:
-    """Refuse every argument and file that can be checked without the model, before the
-    model loads (which takes seconds to minutes): alpha, the distribution's name, the
-    calibration file (its ranges, its q_bar and the set-up it was made for) and ``log``."""
+def check_before_loading(config: RunConfig, log: Path | None = None) -> CalibrationFile | None:
+    """Refuse every argument and file that can be checked before the model's code is even
+    imported (torch alone takes seconds), let alone the model loaded: alpha, the
+    distribution's name, ``log``, and the calibration file's ranges and q_bar. The file,
+    when the run uses one, is returned for the caller to check against the model's name."""
     from core.calibration import CalibrationFile
     from core.conformal import check_alpha
     from core.errors import UserError
     from core.scenario.distributions import DISTRIBUTIONS
-    from core.session import prompt_builder, provenance
     from core.session_log import check_new_log
 
     check_alpha(config.alpha)
@@ -285,11 +289,11 @@ def check_before_loading(
             f"--distribution {config.distribution!r}: there is no such mission distribution; "
             f"choose one of {', '.join(DISTRIBUTIONS)}."
         )
-    if config.calibration is not None and config.use_conformal:
-        expected = provenance(config, scorer, prompt_builder(config).digest)
-        CalibrationFile.read(config.calibration).check(expected, config.calibration, config.alpha)
     if log is not None:
         check_new_log(log)
+    if config.calibration is None or not config.use_conformal:
+        return None
+    return CalibrationFile.read(config.calibration)
 
 
 def named_predicates(given: list[str]) -> dict[str, str]:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -114,3 +116,28 @@ def test_a_headless_run_says_it_reads_the_calibration_file(
     assert code == 0, (output, error)
     assert f"Reading the calibration file {calibration} ..." in output
     assert "Calibrating" not in output
+
+
+def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) -> None:
+    """Importing torch alone takes seconds; a bad --alpha or calibration file must not wait
+    for it."""
+    calibration = _calibration(tmp_path, q_bar=7.5)
+    script = (
+        "import sys\n"
+        "from heracles_tui.cli import main\n"
+        "for args in (['--alpha', '0'], ['--calibration', sys.argv[1]]):\n"
+        "    sys.argv = ['heracles', 'run', 'kitchen', '--headless', *args]\n"
+        "    try:\n"
+        "        main()\n"
+        "    except SystemExit as end:\n"
+        "        print('exit', end.code, 'torch' in sys.modules)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(calibration)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.stdout.split("\n")[:2] == ["exit 2 False", "exit 2 False"], done.stderr
+    assert "alpha must lie strictly" in done.stderr and "contradicts itself" in done.stderr

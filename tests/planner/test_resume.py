@@ -95,3 +95,20 @@ def test_a_prefix_that_re_runs_differently_is_refused(
     with pytest.raises(UserError, match=rf"Cannot resume: .*line {action}: .*'perception'"):
         _resume(resumable(killed), city)
     assert killed.read_bytes() == before, "a refused resume appends nothing"
+
+
+def test_a_killed_log_edited_afterwards_is_not_resumed(example_1_log: Path, tmp_path: Path) -> None:
+    """Editing the header by hand breaks the chain at line 1; an edit that re-computes the
+    chain still contradicts the recorded help answers. Either way nothing is appended."""
+    killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "unc"))
+    text = killed.read_text().splitlines()
+    text[0] = text[0].replace('"help": "oracle"', '"help": "operator"')
+    killed.write_text("\n".join(text) + "\n")
+    before = killed.read_bytes()
+    with pytest.raises(UserError, match=r"killed.jsonl, line 1: the log's hash chain breaks"):
+        resumable(killed)
+    assert killed.read_bytes() == before
+    rechained = relog(tmp_path / "rechained.jsonl", lines(killed))
+    answer = _line(example_1_log, "help_answer")
+    with pytest.raises(UserError, match=rf"line {answer}: this help answer came from 'oracle'"):
+        resumable(rechained)

@@ -106,6 +106,7 @@ def test_corruption_before_the_last_line_names_the_line(tmp_path: Path) -> None:
         ('{"type": "header", "schema_version": 99}\n', "schema version 99 is not supported"),
         ('{"type": "header", "schema_version": 1}\n[1, 2]\n', "line 2: a log record must be"),
         ('{"type": "header", "schema_version": 2}\n', "line 1: the log's hash chain breaks"),
+        ('{"type": "header", "schema_version": 1}\n' + "[" * 100_000 + "\n", "line 2: not a JSON"),
         ('{"no": "type"}\n', "line 1: a log record must be"),
     ],
 )
