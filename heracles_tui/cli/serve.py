@@ -21,11 +21,11 @@ def serve(
     timeout: Annotated[
         float,
         typer.Option("--timeout", min=0.1, help="Seconds a request may take, waiting included."),
-    ] = Limits.seconds,
+    ] = Limits().seconds,
     queue: Annotated[
         int,
         typer.Option("--queue", min=1, help="Requests admitted at once; the next get 503."),
-    ] = Limits.queue,
+    ] = Limits().queue,
 ) -> None:
     """Serve /v1/completions with echo and logprobs for consoles on other machines.
 

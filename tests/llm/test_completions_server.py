@@ -213,3 +213,26 @@ def test_a_burst_of_200_requests_is_answered_without_a_reset() -> None:
     assert not figures.unanswered, figures.lines()
     assert set(figures.statuses) <= {200, 503}
     assert figures.statuses[200] >= 1
+
+
+def test_heracles_serve_starts_with_its_limits(monkeypatch: pytest.MonkeyPatch) -> None:
+    from typer.testing import CliRunner
+
+    from heracles_tui.cli import app
+
+    class Loaded(_CharModel):
+        model, load_seconds = "tiny-model", 0.0
+
+        def __init__(self, path: object, threads: object) -> None:
+            super().__init__()
+
+        def load(self) -> None:
+            return None
+
+    served: list[Limits] = []
+    monkeypatch.setattr("core.llm.transformers_backend.TransformersBackend", Loaded)
+    monkeypatch.setattr(CompletionsServer, "serve_forever", lambda self: served.append(self.limits))
+    result = CliRunner().invoke(app, ["serve", "--port", "0", "--queue", "3"])
+    assert result.exit_code == 0, result.output
+    assert served == [Limits(queue=3)]
+    assert "context 64 tokens, 3 requests at once, 60 s each" in result.output
