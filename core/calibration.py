@@ -249,8 +249,8 @@ def _calibration_record(path: Path) -> dict[str, Any]:
         raise UserError(f"{path}: no such calibration file.") from None
     except IsADirectoryError:
         raise UserError(f"{path}: a directory, not a calibration file.") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError, RecursionError) as error:
-        raise UserError(f"{path}: not a calibration file ({error}).") from None
+    except (OSError, ValueError, RecursionError) as error:
+        raise UserError(f"{path}: not a calibration file ({str(error)[:200]}).") from None
     if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
         raise UserError(
             f"{path}: not a calibration file of version {FILE_VERSION}; make a new one "
@@ -261,26 +261,38 @@ def _calibration_record(path: Path) -> dict[str, Any]:
 
 def _items(value: Any, what: str) -> list[Any]:
     if not isinstance(value, list):
-        raise ValueError(f"{what!r} must be a list, not {value!r}")
+        raise ValueError(f"{what!r} must be a list, not {value!r:.40}")
     return value
 
 
+def finite_number(value: Any) -> float | None:
+    """A JSON value as a finite float; None for anything else (booleans, strings, NaN,
+    infinities and integers too large for a float)."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        number = float(value)
+    except OverflowError:
+        return None
+    return number if math.isfinite(number) else None
+
+
 def _finite(value: Any, what: str) -> float:
-    """A finite JSON number (not a boolean, not a string)."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise ValueError(f"{what!r} must be a finite number, not {value!r}")
-    return float(value)
+    number = finite_number(value)
+    if number is None:
+        raise ValueError(f"{what!r} must be a finite number, not {value!r:.40}")
+    return number
 
 
 def _whole(value: Any, what: str) -> int:
     if isinstance(value, bool) or not isinstance(value, int):
-        raise ValueError(f"{what!r} must be an integer, not {value!r}")
+        raise ValueError(f"{what!r} must be an integer, not {value!r:.40}")
     return value
 
 
 def _string(value: Any, what: str) -> str:
     if not isinstance(value, str):
-        raise ValueError(f"{what!r} must be text, not {value!r}")
+        raise ValueError(f"{what!r} must be text, not {value!r:.40}")
     return value
 
 

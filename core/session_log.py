@@ -178,7 +178,7 @@ def read_session_log(path: Path) -> SessionLog:
         last = number == len(lines)
         try:
             record = json.loads(raw.decode("utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError, RecursionError):
+        except (ValueError, RecursionError):
             if last and not complete_tail and number > 1:
                 truncated = True
                 break

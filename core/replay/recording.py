@@ -11,14 +11,13 @@ and scoring mode against the recorded scores).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, get_args
 
 from pydantic import ValidationError
 
-from core.calibration import scenario_digest
+from core.calibration import finite_number, scenario_digest
 from core.conformal import Calibration, inconsistency
 from core.errors import UserError
 from core.events import Event, HelpAnswered, MissionEnded, Scored, event_from_record
@@ -218,15 +217,16 @@ def _calibration(path: Path, header: Record) -> Calibration | None:
 
 def _number(path: Path, key: str, value: Any) -> float:
     """A header field's value that must be a finite number."""
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r}, not a number.")
-    return float(value)
+    number = finite_number(value)
+    if number is None:
+        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r:.40}, not a number.")
+    return number
 
 
 def _whole(path: Path, key: str, value: Any) -> int:
     """A header field's value that must be an integer."""
     if isinstance(value, bool) or not isinstance(value, int):
-        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r}, not an integer.")
+        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r:.40}, not an integer.")
     return value
 
 

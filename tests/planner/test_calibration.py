@@ -241,6 +241,7 @@ def test_a_calibration_file_that_contradicts_itself_is_refused(
         ({"model": 7}, r"'model' must be text"),
         ({"method": "oracle"}, r"'method' must be one of heracles, knowno"),
         ({"scores": "many"}, r"'scores' must be a list"),
+        ({"alpha": 10**400}, r"'alpha' must be a finite number, not 1000000000000000000000000"),
     ],
 )
 def test_a_calibration_field_of_the_wrong_kind_is_refused(
@@ -263,3 +264,10 @@ def test_a_calibration_for_another_alpha_is_refused(tmp_path: Path, kitchen: Sce
         UserError, match=r"calibrated for alpha = 0.25, but the run asks for alpha = 0.1"
     ):
         original.check(original.provenance, tmp_path / "c.json", 0.1)
+
+
+def test_a_number_json_cannot_read_is_a_clear_error(tmp_path: Path) -> None:
+    path = tmp_path / "c.json"
+    path.write_text('{"version": 1, "seed": ' + "9" * 5000 + "}")
+    with pytest.raises(UserError, match=r"not a calibration file .*Exceeds the limit"):
+        CalibrationFile.read(path)

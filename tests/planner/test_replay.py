@@ -201,6 +201,10 @@ def test_a_damaged_header_is_a_user_error(
         ({"q_bar": 0.5}, r"q_bar = 0.5, but its 1 scores at alpha = 0.1 give q_bar = 1.0"),
         ({"nonconformity": [1.5]}, r"the non-conformity score 1.5 is not in \[0, 1\]"),
         ({"seed": "zero"}, r"the header's 'seed' is 'zero', not an integer"),
+        (
+            {"q_bar": 10**400},
+            r"the header's 'q_bar' is 10{39}, not a number",
+        ),
     ],
 )
 def test_a_header_that_contradicts_itself_is_refused(

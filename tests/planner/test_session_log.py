@@ -107,6 +107,7 @@ def test_corruption_before_the_last_line_names_the_line(tmp_path: Path) -> None:
         ('{"type": "header", "schema_version": 1}\n[1, 2]\n', "line 2: a log record must be"),
         ('{"type": "header", "schema_version": 2}\n', "line 1: the log's hash chain breaks"),
         ('{"type": "header", "schema_version": 1}\n' + "[" * 100_000 + "\n", "line 2: not a JSON"),
+        ('{"type": "header", "schema_version": 1}\n{"n": ' + "9" * 5000 + "}\n", "line 2: not a"),
         ('{"no": "type"}\n', "line 1: a log record must be"),
     ],
 )
