@@ -21,7 +21,7 @@ import hashlib
 import json
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any, get_args
 
@@ -170,7 +170,7 @@ class CalibrationFile:
         """
         record = _calibration_record(path)
         try:
-            provenance: dict[str, Any] = {key: _string(record[key], key) for key in _PROVENANCE}
+            provenance = _provenance(record)
             if provenance["method"] not in get_args(Method):
                 raise ValueError(f"'method' must be one of {', '.join(get_args(Method))}")
             made = cls(
@@ -237,8 +237,20 @@ class CalibrationFile:
         return None
 
 
-_PROVENANCE = tuple(field.name for field in fields(Provenance))
-"""The provenance fields a file stores, all text; new fields are read the same way."""
+def _provenance(record: dict[str, Any]) -> dict[str, Any]:
+    """The provenance fields of a file's record, by :class:`Provenance`'s own fields: each a
+    JSON scalar (a field with a default may be missing, from a file older than the field).
+    Their values need no further check here: :meth:`CalibrationFile.check` compares every
+    one with the run's."""
+    found: dict[str, Any] = {}
+    for field in fields(Provenance):
+        if field.name not in record and field.default is not MISSING:
+            continue
+        value = record[field.name]
+        if not isinstance(value, str | int | float | bool | None):
+            raise ValueError(f"{field.name!r} must be text or a number, not {value!r:.40}")
+        found[field.name] = value
+    return found
 
 
 def _calibration_record(path: Path) -> dict[str, Any]:

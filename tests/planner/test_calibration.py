@@ -238,7 +238,7 @@ def test_a_calibration_file_that_contradicts_itself_is_refused(
         ({"q_bar": True}, r"'q_bar' must be a finite number, not True"),
         ({"nonconformity": [0.1, float("nan"), 0.3]}, r"'nonconformity' must be a finite"),
         ({"seed": 3.5}, r"'seed' must be an integer"),
-        ({"model": 7}, r"'model' must be text"),
+        ({"model": ["x"]}, r"'model' must be text or a number, not \['x'\]"),
         ({"method": "oracle"}, r"'method' must be one of heracles, knowno"),
         ({"scores": "many"}, r"'scores' must be a list"),
         ({"alpha": 10**400}, r"'alpha' must be a finite number, not 1000000000000000000000000"),
