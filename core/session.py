@@ -14,6 +14,7 @@ import json
 import time
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field, replace
+from importlib import resources
 from pathlib import Path
 from typing import Literal
 
@@ -39,6 +40,7 @@ from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_log import SessionLogWriter
+from core.terminal_text import clip, unsafe_reason
 from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
 
@@ -65,6 +67,9 @@ class RunConfig:
     """False: no prediction sets at all (the "without help" variants)."""
     world: WorldKind = "symbolic"
     """Where decisions are carried out; recorded so a replay rebuilds the same world."""
+    padded: bool = True
+    """The paper's sub-tasks of T steps each; False finishes each at its goal (the
+    console's default). Calibration builds the same sequences."""
     extra_header: dict[str, str] = field(default_factory=dict)
 
 
@@ -90,6 +95,15 @@ def select_mission(
             raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
         return scenario.missions[0]
     named = dict(named or {})
+    for name, text in named.items():
+        for part, value in (("name", name), ("text", text)):
+            reason = unsafe_reason(value)
+            if reason is not None:
+                raise UserError(
+                    f"--pred {clip(name, 20)}=...: the {part} {reason}; names and sub-task "
+                    "texts are plain text, without control characters or bidirectional "
+                    "overrides."
+                )
     known: dict[str, Predicate] = {}
     clashing: set[str] = set()
     for mission in scenario.missions:
@@ -100,8 +114,8 @@ def select_mission(
     unused = sorted(set(named) - set(used))
     if unused:
         raise UserError(
-            f"--pred names {', '.join(unused)}, which the formula {formula!r} does not use; "
-            "name only the formula's atoms."
+            f"--pred names {', '.join(unused)}, which the formula {clip(formula)!r} does not "
+            "use; name only the formula's atoms."
         )
     given = {name: predicate_by_text(scenario, text) for name, text in named.items()}
     ambiguous = [a for a in used if a in clashing and a not in given]
@@ -181,6 +195,7 @@ def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Pro
         templates=templates,
         scenario=config.scenario.name,
         scenario_digest=digest_of(config.scenario),
+        padded=config.padded,
     )
 
 
@@ -196,7 +211,9 @@ def calibration_for(
 
     A computed draw is kept in the user's cache and reused by later runs with the same
     model, templates, scenario and draw, so only the first run pays for it; ``cache=False``
-    neither reads nor writes that cache.
+    neither reads nor writes that cache. Calibrations of the default model on the shipped
+    scenarios ship with the package (:func:`shipped_calibration`) and serve as a first
+    cache entry, checked like any calibration file.
     """
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
@@ -204,13 +221,9 @@ def calibration_for(
         loaded.check(expected, config.calibration, config.alpha)
         return loaded
     cached = _cache_path(config, expected)
-    if cache and cached.is_file():
-        try:
-            earlier = CalibrationFile.read(cached)
-            earlier.check(expected, cached)
-        except UserError:
-            earlier = None
-        if earlier is not None and len(earlier.scores) == config.calibration_m:
+    for path in [*([cached] if cache else []), *_shipped_files()]:
+        earlier = _reusable(path, config, expected)
+        if earlier is not None:
             nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
             result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
             if config.calibration_out is not None:
@@ -228,6 +241,7 @@ def calibration_for(
         config.alpha,
         method=expected.method,
         progress=progress,
+        padded=config.padded,
     )
     result = CalibrationFile(
         calibration=calibration,
@@ -243,6 +257,33 @@ def calibration_for(
     if config.calibration_out is not None:
         result.save(config.calibration_out)
     return result
+
+
+def shipped_calibration(config: RunConfig, expected: Provenance) -> Path | None:
+    """The shipped calibration file that serves this run's draw, if there is one.
+
+    ``scenarios/calibrations/`` holds the default model's calibration draws on the shipped
+    scenarios (made by ``make calibrations``), so ``make run`` starts without calibrating.
+    """
+    return next((p for p in _shipped_files() if _reusable(p, config, expected)), None)
+
+
+def _shipped_files() -> list[Path]:
+    folder = Path(str(resources.files("scenarios") / "calibrations"))
+    return sorted(folder.glob("*.json")) if folder.is_dir() else []
+
+
+def _reusable(path: Path, config: RunConfig, expected: Provenance) -> CalibrationFile | None:
+    """The calibration in ``path`` if it was made for this set-up and draw, else None."""
+    if not path.is_file():
+        return None
+    try:
+        earlier = CalibrationFile.read(path)
+        earlier.check(expected, path)
+    except UserError:
+        return None
+    same_draw = (earlier.distribution, earlier.seed) == (config.distribution, config.seed)
+    return earlier if same_draw and len(earlier.scores) == config.calibration_m else None
 
 
 def _cache_path(config: RunConfig, expected: Provenance) -> Path:
@@ -286,7 +327,7 @@ def build_setup(
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor if executor is not None else SymbolicExecutor(scenario),
-        prompter=prompt_builder(config),
+        prompter=prompt_builder(config, scorer),
         scorer=scorer,
         helper=helper,
         calibration=(
@@ -294,13 +335,14 @@ def build_setup(
             if calibration is not None and config.use_conformal and config.planner != "saycan"
             else None
         ),
+        padded=config.padded,
     )
 
 
-def prompt_builder(config: RunConfig) -> PromptBuilder:
-    """The prompt builder of the configured scenario, on the shipped templates."""
+def prompt_builder(config: RunConfig, scorer: ScoringBackend) -> PromptBuilder:
+    """The prompt builder of the configured scenario, on the templates the model wants."""
     scenario = config.scenario
-    return PromptBuilder(scenario, decisions(scenario), load_templates())
+    return PromptBuilder(scenario, decisions(scenario), load_templates(scorer.templates))
 
 
 def _calibration_source(
@@ -353,8 +395,9 @@ def session_header(
         **_calibration_source(config, calibration),
         "model": setup.scorer.model,
         "mode": DEFAULT_MODE.name,
-        "templates": prompt_builder(config).digest,
+        "templates": prompt_builder(config, setup.scorer).digest,
         "world": config.world,
+        "padded": config.padded,
         "help": setup.helper.name,
         "seed": config.seed,
         "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),

@@ -12,12 +12,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import ClassVar
 
+from rich.text import Text
 from textual import work
 from textual.binding import Binding, BindingType
 from textual.reactive import reactive
 from textual.worker import get_current_worker
 
 from core.errors import UserError
+from core.terminal_text import printable
 from core.world.snapshot import WorldPicture
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import in_event_log, log_line
@@ -52,8 +54,10 @@ class ReplayApp(ConsoleApp):
         ("n, space", "to just after the next decision, help request or the end"),
         ("p", "back to just after the previous one"),
         ("Home End", "to the start, to the end"),
+        ("v", "on a small terminal: show the DFA, the map or the event log"),
+        ("l", "copy the session log's path"),
         ("q", "quit"),
-        ("?", "show this list (Escape closes it)"),
+        ("?", "show this list (?, q or Escape closes it)"),
     )
 
     position: reactive[int] = reactive(0, init=False, bindings=True)
@@ -72,6 +76,8 @@ class ReplayApp(ConsoleApp):
             model=str(header.get("model", "?")),
             threshold=None if q_bar is None else 1.0 - float(q_bar),
             calibrated=True,
+            padded=bool(header.get("padded", True)),
+            log=str(recording.log.path),
         )
         super().__init__(mission.formula, predicates, info)
         self.recording = recording
@@ -88,7 +94,8 @@ class ReplayApp(ConsoleApp):
         """Why the map is missing, or how far its rebuilding has come."""
 
     def begin(self) -> None:
-        self.query_one("#log").border_title = f"Events: {self.recording.log.path.name}"
+        name = printable(self.recording.log.path.name)
+        self.query_one("#log").border_title = Text(f"Events: {name}")  # literal, not markup
         if self.recording.header.get("world") == "physical":
             self.map_note = "Rebuilding the map from the log ..."
             self.rebuild_map()
@@ -159,7 +166,7 @@ class ReplayApp(ConsoleApp):
         panel.picture = self.pictures[step] if step < len(self.pictures) else None
         panel.note = self.map_note if panel.picture is None else ""
 
-    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+    def allows(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         """The keys that would not move show dimmed at the start and at the end."""
         if action in ("previous_event", "previous_mark", "start") and self.position == 0:
             return None

@@ -8,6 +8,8 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.terminal_text import printable
+from heracles_tui.digits import agreeing_decimals
 from heracles_tui.run_view import Decisions
 
 BAR = 10
@@ -38,21 +40,22 @@ class DecisionsPanel(Widget):
             return Text("This step is not scored yet.", style="dim")
         members = decisions.members or ()
         bar = BAR if self.size.width >= WIDE else SHORT_BAR
-        table = Table.grid(padding=(0, 1), expand=True)
-        table.add_column(no_wrap=True, width=2)
-        table.add_column(justify="right", no_wrap=True, width=5)
-        table.add_column(no_wrap=True, width=bar)
-        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         ranked = decisions.ranked()
         room = max(2, self.size.height)
         line_at = None if decisions.members is None else decisions.threshold
+        places = agreeing_decimals(line_at, decisions.scores, members)
+        table = Table.grid(padding=(0, 1), expand=True)
+        table.add_column(no_wrap=True, width=2)
+        table.add_column(justify="right", no_wrap=True, width=places + 2)
+        table.add_column(no_wrap=True, width=bar)
+        table.add_column(no_wrap=True, overflow="ellipsis", ratio=1)
         shown = 0
         for position, index in enumerate(ranked):
             score = decisions.scores[index]
             if line_at is not None and score < line_at:
                 table.add_row(
                     "",
-                    Text(f"{line_at:.3f}", style="yellow"),
+                    Text(f"{line_at:.{places}f}", style="yellow"),
                     Text("─" * bar, style="yellow"),
                     Text("threshold 1-q̄", style="yellow"),
                 )
@@ -67,9 +70,9 @@ class DecisionsPanel(Widget):
             style = "bold reverse" if top else ("bold" if marked else "dim")
             table.add_row(
                 Text(("▶" if top else " ") + ("●" if marked else " "), style="green"),
-                Text(f"{score:.3f}", style=style),
+                Text(f"{score:.{places}f}", style=style),
                 Text(score_bar(score, bar), style="green" if marked else "dim"),
-                Text(decisions.options[index], style=style),
+                Text(printable(decisions.options[index]), style=style),
             )
             shown += 1
         return table

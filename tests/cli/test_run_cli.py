@@ -48,7 +48,9 @@ def test_calibration_file_records_what_it_was_made_for(calibration: Path) -> Non
     assert record["m"] == 2 and record["alpha"] == 0.5
     assert record["model"].startswith("SmolLM2-135M-Instruct")
     assert record["mode"] == "option_likelihood" and record["method"] == "heracles"
-    assert len(record["scores"]) == 2 and all(len(s) == 7 for s in record["scores"])
+    # Sub-tasks end at their goal by default: an easy mission takes fewer than its T = 7 steps.
+    assert record["padded"] is False
+    assert len(record["scores"]) == 2 and all(1 <= len(s) < 7 for s in record["scores"])
     assert 0.0 <= record["q_bar"] <= 1.0
 
 
@@ -88,6 +90,8 @@ def test_headless_oracle_run_logs_every_event_and_sets_the_exit_status(
     assert session.header["mission"]["id"] == "apple_to_A"
     assert session.header["calibration"] == str(calibration)
     assert session.header["world"] == "symbolic" and session.header["help"] == "oracle"
+    assert session.header["padded"] is False
+    assert "a sub-task ends at its goal" in done.stderr
     end = session.events[-1]
     assert end["type"] == "mission_end" and end["success"] is (done.returncode == 0)
     assert ("Mission accomplished" if end["success"] else "Mission failed") in done.stdout
@@ -189,7 +193,7 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
         "--headless",
         "--log",
         str(log),
-        stdin="h\n" * 20,
+        stdin="h\ny\n" * 20,
     )
     assert done.returncode in (0, 1), done.stderr
     answers = [e for e in read_session_log(log).events if e["type"] == "help_answer"]
@@ -197,6 +201,8 @@ def test_the_operator_answers_at_the_terminal(calibration: Path, tmp_path: Path)
     # model's spread-out scores the sets are wide, so the run asks at its first step.
     assert answers
     assert all(a["who"] == "operator" and a["decision"] is None for a in answers)
+    # apple_to_A has one sub-task: a halt ends the mission, so the prompt asks first.
+    assert "Halting ends the mission: no other sub-task is left. Halt? [y/N]" in done.stdout
 
 
 def test_an_internal_error_is_one_sentence_without_a_traceback() -> None:

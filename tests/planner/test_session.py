@@ -42,18 +42,18 @@ def test_a_calibration_draw_is_cached_and_serves_any_alpha(
         calibration_out=tmp_path / "out.json",
     )
     first_scorer = ScriptedBackend({})
-    first = calibration_for(config, first_scorer, prompt_builder(config))
+    first = calibration_for(config, first_scorer, prompt_builder(config, first_scorer))
     assert first_scorer.sessions and (tmp_path / "out.json").is_file()
     again_scorer = ScriptedBackend({})
     stricter = replace(config, alpha=0.4, calibration_out=None)
-    again = calibration_for(stricter, again_scorer, prompt_builder(stricter))
+    again = calibration_for(stricter, again_scorer, prompt_builder(stricter, again_scorer))
     assert again_scorer.sessions == []
     assert again.scores == first.scores and again.calibration.alpha == 0.4
     other_draw = replace(stricter, seed=7)
-    calibration_for(other_draw, again_scorer, prompt_builder(other_draw))
+    calibration_for(other_draw, again_scorer, prompt_builder(other_draw, again_scorer))
     assert again_scorer.sessions
     fresh = ScriptedBackend({})
-    calibration_for(stricter, fresh, prompt_builder(stricter), cache=False)
+    calibration_for(stricter, fresh, prompt_builder(stricter, fresh), cache=False)
     assert fresh.sessions  # heracles calibrate always scores anew
 
 
@@ -74,6 +74,9 @@ def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
         (None, {"a": "Open the fridge"}, "pass --formula as well"),
         ("F a", {}, "which no mission of scenario 'kitchen' defines.*--pred a=TEXT"),
         ("F pi1", {}, "define differently; say which you mean with --pred pi1=TEXT"),
+        ("F a", {"a": "Open the \x1b[8mfridge"}, r"--pred a=\.\.\.: the text holds the control"),
+        ("F a", {"a": "Open the \u202efridge"}, r"the text holds the bidirectional .* U\+202E"),
+        ("F a", {"a\x9b": "Open the fridge"}, r"--pred a\\x9b=\.\.\.: the name holds"),
     ],
 )
 def test_pred_that_the_world_cannot_judge_is_refused(
@@ -82,3 +85,29 @@ def test_pred_that_the_world_cannot_judge_is_refused(
     kitchen = load(SCENARIOS / "kitchen.yaml")
     with pytest.raises(UserError, match=message):
         select_mission(kitchen, None, formula, named)
+
+
+@pytest.mark.parametrize("padded", [False, True])
+def test_the_default_model_reads_the_shipped_calibration_without_scoring(
+    padded: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from core.llm.choice import backend_for
+    from core.session import (
+        RunConfig,
+        calibration_for,
+        prompt_builder,
+        provenance,
+        shipped_calibration,
+    )
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    scorer = backend_for(None)  # not loaded: computing a calibration would fail
+    for name in ("kitchen", "city"):
+        scenario = load(SCENARIOS / f"{name}.yaml")
+        config = RunConfig(scenario=scenario, mission=scenario.missions[0], padded=padded)
+        builder = prompt_builder(config, scorer)
+        shipped = shipped_calibration(config, provenance(config, scorer, builder.digest))
+        assert shipped is not None and shipped.parent.name == "calibrations"
+        result = calibration_for(config, scorer, builder, cache=False)
+        assert len(result.scores) == config.calibration_m
+        assert result.provenance.model == scorer.model and result.provenance.padded is padded

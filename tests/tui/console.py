@@ -54,15 +54,20 @@ def session(
     mission: str = "apple_to_A",
     formula: str | None = None,
     scenario: str = "kitchen",
+    *,
+    padded: bool = False,
 ) -> MissionSession:
-    """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``."""
+    """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``; its
+    sub-tasks end at their goal, as the console's do by default, unless ``padded``."""
     loaded = load(SCENARIOS / f"{scenario}.yaml")
     scorer = ScriptedBackend(script)
-    config = RunConfig(scenario=loaded, mission=select_mission(loaded, mission, formula))
+    config = RunConfig(
+        scenario=loaded, mission=select_mission(loaded, mission, formula), padded=padded
+    )
     calibration = folder / "calibration.json"
     CalibrationFile(
         calibration=CALIBRATED,
-        provenance=provenance(config, scorer, prompt_builder(config).digest),
+        provenance=provenance(config, scorer, prompt_builder(config, scorer).digest),
         distribution="paper",
         seed=0,
         missions=tuple(f"calibration_{n}" for n in range(len(CALIBRATION_SCORES))),
