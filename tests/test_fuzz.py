@@ -216,10 +216,12 @@ def test_any_edited_log_header_reads_or_is_a_user_error(data: st.DataObject) -> 
 
 
 def test_a_header_field_of_the_wrong_kind_is_a_user_error() -> None:
-    lines = SESSION_LOG.splitlines()
+    """On a version 1 log, without the hash chain that would refuse the edit first."""
+    records = [json.loads(line) for line in SESSION_LOG.splitlines()]
+    lines = [json.dumps({k: v for k, v in r.items() if k != "chain"}) for r in records]
     for value in (None, "", "0.1x", [0.1], 1e400):
-        header = {**json.loads(lines[0]), "alpha": value, "seed": value}
+        header = {**json.loads(lines[0]), "schema_version": 1, "alpha": value, "seed": value}
         content = ("\n".join([json.dumps(header), *lines[1:]]) + "\n").encode()
-        expected = "line 1: a header field holds the wrong kind"
+        expected = r"line 1: the header's 'alpha' is .*, not a number"
         with _file(content) as path, pytest.raises(UserError, match=expected):
             _read_log(path)

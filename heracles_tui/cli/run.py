@@ -24,8 +24,10 @@ from core.session_log import default_log_path
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
+    from core.calibration import CalibrationFile
     from core.events import Event
     from core.scenario.model import Mission, Scenario
+    from core.session import RunConfig
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -102,12 +104,13 @@ def calibrate(
     from rich.progress import Progress
 
     from core.errors import UserError
-    from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import RunConfig, calibration_for, prompt_builder, select_mission
 
     if out.exists():
         raise UserError(f"{out} exists already; choose another --out or remove it first.")
+    if not out.parent.is_dir():
+        raise UserError(f"{out}: the folder {out.parent} does not exist; create it first.")
     loaded = load(scenario)
     config = RunConfig(
         scenario=loaded,
@@ -120,6 +123,9 @@ def calibrate(
         seed=seed,
         padded=pad_to_horizon,
     )
+    check_before_loading(config)
+    from core.llm.choice import backend_for
+
     scorer = backend_for(model, server_model=server_model)
     with Progress(transient=True) as progress:
         task = progress.add_task("Loading the model", total=None)
@@ -206,7 +212,6 @@ def run(
     """
     if not headless:
         require_terminal()
-    from core.llm.choice import backend_for
     from core.scenario.loader import load
     from core.session import (
         RunConfig,
@@ -215,6 +220,7 @@ def run(
         calibration_for,
         logged_run,
         prompt_builder,
+        provenance,
         select_mission,
     )
     from heracles_tui.worlds import world_opener
@@ -238,8 +244,14 @@ def run(
         world=world.value,
         padded=pad_to_horizon,
     )
+    given = check_before_loading(config, log_path)
+    from core.llm.choice import backend_for
+
     automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
     scorer = backend_for(model, server_model=server_model)
+    if given is not None:
+        expected = provenance(config, scorer, prompt_builder(config, scorer).digest)
+        given.check(expected, calibration, alpha)
     open_world = world_opener(world.value)
     if not headless:
         from heracles_tui.mission_run import MissionSession
@@ -256,11 +268,22 @@ def run(
     scorer.load()
     result = None
     if config.use_conformal:
-        err(f"Calibrating on {m} missions (or reading the calibration file) ...", err=True)
-        result = calibration_for(config, scorer, prompt_builder(config, scorer))
+        scored: list[int] = []
+        if calibration is None:
+            err(f"Calibrating on {m} missions drawn from {distribution!r} ...", err=True)
+        else:
+            err(f"Reading the calibration file {calibration} ...", err=True)
+        result = calibration_for(
+            config, scorer, prompt_builder(config, scorer), lambda done, _: scored.append(done)
+        )
+        source = (
+            ""
+            if calibration is not None or scored
+            else f" (from the scores of these {m} missions cached by an earlier run)"
+        )
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
-            f"{result.calibration.threshold:.4f}.",
+            f"{result.calibration.threshold:.4f}{source}.",
             err=True,
         )
     if world is WorldKind.physical:
@@ -270,6 +293,30 @@ def run(
         start = time.perf_counter()
         ended = _print_run(logged_run(config, setup, log_path, result))
     _summarise(ended, time.perf_counter() - start, log_path)
+
+
+def check_before_loading(config: RunConfig, log: Path | None = None) -> CalibrationFile | None:
+    """Refuse every argument and file that can be checked before the model's code is even
+    imported (torch alone takes seconds), let alone the model loaded: alpha, the
+    distribution's name, ``log``, and the calibration file's ranges and q_bar. The file,
+    when the run uses one, is returned for the caller to check against the model's name."""
+    from core.calibration import CalibrationFile
+    from core.conformal import check_alpha
+    from core.errors import UserError
+    from core.scenario.distributions import DISTRIBUTIONS
+    from core.session_log import check_new_log
+
+    check_alpha(config.alpha)
+    if config.calibration is None and config.distribution not in DISTRIBUTIONS:
+        raise UserError(
+            f"--distribution {config.distribution!r}: there is no such mission distribution; "
+            f"choose one of {', '.join(DISTRIBUTIONS)}."
+        )
+    if log is not None:
+        check_new_log(log)
+    if config.calibration is None or not config.use_conformal:
+        return None
+    return CalibrationFile.read(config.calibration)
 
 
 @contextmanager
@@ -310,6 +357,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
+    warn_if_unchained(log, recording.chained)
     config = recording.config
     scorer = model_backend(recording, model, server_model)
     automatic = automatic_helper(
@@ -330,6 +378,14 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
         typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
         ended = _print_run(resumed)
     _summarise(ended, time.perf_counter() - start, log)
+
+
+def warn_if_unchained(log: Path, chained: bool) -> None:
+    """Say on stderr that an older log without the hash chain could have been edited."""
+    from core.session_log import UNCHAINED_WARNING
+
+    if not chained:
+        typer.echo(f"heracles: warning: {log}: {UNCHAINED_WARNING}", err=True)
 
 
 def _print_run(events: Iterable[Event]) -> Event | None:

@@ -7,7 +7,6 @@ view, its status and its event log at the positions the keys reach.
 
 from __future__ import annotations
 
-import json
 import subprocess
 import sys
 from contextlib import AbstractContextManager, nullcontext
@@ -33,6 +32,7 @@ from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase
 from heracles_tui.worlds import OpenWorld, WorldOpener
+from tests.planner.replayed import lines, relog
 from tests.tui.console import until
 from tests.tui.recorded import FIXTURE, record
 
@@ -209,13 +209,9 @@ async def test_a_log_whose_name_looks_like_markup_is_shown_by_its_name(tmp_path:
 
 def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
     """The fixture with the record on ``line`` (1-based) changed."""
-    lines = FIXTURE.read_text().splitlines()
-    record = json.loads(lines[line - 1])
-    record.update(change)
-    lines[line - 1] = json.dumps(record)
-    damaged = tmp_path / "damaged.jsonl"
-    damaged.write_text("\n".join(lines) + "\n")
-    return damaged
+    records = lines(FIXTURE)
+    records[line - 1].update(change)
+    return relog(tmp_path / "damaged.jsonl", records)
 
 
 def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
