@@ -212,8 +212,8 @@ def calibration_for(
     A computed draw is kept in the user's cache and reused by later runs with the same
     model, templates, scenario and draw, so only the first run pays for it; ``cache=False``
     neither reads nor writes that cache. Calibrations of the default model on the shipped
-    scenarios ship with the package (:func:`shipped_calibration`) and serve as a first
-    cache entry, checked like any calibration file.
+    scenarios ship with the package (``scenarios/calibrations``, made by ``make
+    calibrations``) and serve as a first cache entry, checked like any calibration file.
     """
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
@@ -259,13 +259,14 @@ def calibration_for(
     return result
 
 
-def shipped_calibration(config: RunConfig, expected: Provenance) -> Path | None:
-    """The shipped calibration file that serves this run's draw, if there is one.
-
-    ``scenarios/calibrations/`` holds the default model's calibration draws on the shipped
-    scenarios (made by ``make calibrations``), so ``make run`` starts without calibrating.
-    """
-    return next((p for p in _shipped_files() if _reusable(p, config, expected)), None)
+def calibration_source(config: RunConfig, scorer: ScoringBackend, templates: str) -> Path | None:
+    """The file this run's calibration will be read from: the given one, the user's cached
+    draw or a shipped one; None when it must be computed (for front ends to say which)."""
+    if config.calibration is not None:
+        return config.calibration
+    expected = provenance(config, scorer, templates)
+    cached = _cache_path(config, expected)
+    return next((p for p in [cached, *_shipped_files()] if _reusable(p, config, expected)), None)
 
 
 def _shipped_files() -> list[Path]:

@@ -21,7 +21,14 @@ from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.replay.recording import Recording
 from core.replay.resume import resume
-from core.session import RunConfig, build_setup, calibration_for, logged_run, prompt_builder
+from core.session import (
+    RunConfig,
+    build_setup,
+    calibration_for,
+    calibration_source,
+    logged_run,
+    prompt_builder,
+)
 from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
 from heracles_tui.worlds import WorldOpener, symbolic_world
@@ -55,15 +62,19 @@ def drive(
     scorer.load()
     calibration = None
     if config.use_conformal and session.resume is None:
-        total = None if config.calibration is not None else config.calibration_m
-        post(StageChanged("Calibrating", 0, total))
+        builder = prompt_builder(config, scorer)
+        found = calibration_source(config, scorer, builder.digest)
+        if found is not None:
+            post(StageChanged(f"Reading the calibration {found.name}"))
+        else:
+            post(StageChanged("Calibrating", 0, config.calibration_m))
 
         def progress(done: int, count: int) -> None:
             if gate.closed:
                 raise RunCancelledError
             post(StageChanged("Calibrating", done, count))
 
-        calibration = calibration_for(config, scorer, prompt_builder(config, scorer), progress)
+        calibration = calibration_for(config, scorer, builder, progress)
     post(StageChanged("Opening the world"))
     with session.open_world(config.scenario) as opened:
         if opened.picture is not None:

@@ -218,6 +218,7 @@ def run(
         automatic_helper,
         build_setup,
         calibration_for,
+        calibration_source,
         logged_run,
         prompt_builder,
         provenance,
@@ -268,19 +269,14 @@ def run(
     scorer.load()
     result = None
     if config.use_conformal:
-        scored: list[int] = []
-        if calibration is None:
+        builder = prompt_builder(config, scorer)
+        found = calibration_source(config, scorer, builder.digest)
+        if found is None:
             err(f"Calibrating on {m} missions drawn from {distribution!r} ...", err=True)
         else:
-            err(f"Reading the calibration file {calibration} ...", err=True)
-        result = calibration_for(
-            config, scorer, prompt_builder(config, scorer), lambda done, _: scored.append(done)
-        )
-        source = (
-            ""
-            if calibration is not None or scored
-            else f" (from the scores of these {m} missions cached by an earlier run)"
-        )
+            err(f"Reading the calibration file {found} ...", err=True)
+        result = calibration_for(config, scorer, builder)
+        source = "" if found is None or calibration is not None else f" (read from {found})"
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
             f"{result.calibration.threshold:.4f}{source}.",

@@ -95,9 +95,8 @@ def test_the_default_model_reads_the_shipped_calibration_without_scoring(
     from core.session import (
         RunConfig,
         calibration_for,
+        calibration_source,
         prompt_builder,
-        provenance,
-        shipped_calibration,
     )
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
@@ -106,7 +105,7 @@ def test_the_default_model_reads_the_shipped_calibration_without_scoring(
         scenario = load(SCENARIOS / f"{name}.yaml")
         config = RunConfig(scenario=scenario, mission=scenario.missions[0], padded=padded)
         builder = prompt_builder(config, scorer)
-        shipped = shipped_calibration(config, provenance(config, scorer, builder.digest))
+        shipped = calibration_source(config, scorer, builder.digest)
         assert shipped is not None and shipped.parent.name == "calibrations"
         result = calibration_for(config, scorer, builder, cache=False)
         assert len(result.scores) == config.calibration_m
