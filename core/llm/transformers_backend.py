@@ -205,6 +205,11 @@ class TransformersBackend(ScoringBackend):
         self._origin = "gguf"
         model, tokenizer = _load_pretrained(path.parent, {"gguf_file": path.name}, self._device)
         _save_entry(entry, model, tokenizer)
+        if weights_cache.is_complete(entry) and weights_cache.damage(entry) is None:
+            # Scores must not depend on which start built the entry: the model as read back
+            # from the cache scores about 1e-3 apart from the one transformers dequantised,
+            # which would fail a replay made on the other (beyond its 1e-4 tolerance).
+            return _load_pretrained(entry, {}, self._device)
         return model, tokenizer
 
     def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:

@@ -94,7 +94,8 @@ def test_a_truncated_entry_is_rebuilt_and_said_so(loads: list[str], tmp_path: Pa
     with pytest.warns(DamagedCacheWarning, match=r"has 100 bytes, not the 1000 written\); rebu"):
         assert _start(gguf, tmp_path).origin == "gguf"
     assert _start(gguf, tmp_path).origin == "cache"
-    assert loads == ["gguf", "cache", "gguf", "cache"]
+    # A start that builds the entry reads it back, so every start scores the same weights.
+    assert loads == ["gguf", "cache", "cache", "gguf", "cache", "cache"]
 
 
 def test_an_entry_that_fails_to_load_is_rebuilt(loads: list[str], tmp_path: Path) -> None:
@@ -106,4 +107,4 @@ def test_an_entry_that_fails_to_load_is_rebuilt(loads: list[str], tmp_path: Path
     (entry / "complete").write_text("ok\n")
     with pytest.warns(DamagedCacheWarning, match=r"it does not load: Error while deserializing"):
         assert _start(gguf, tmp_path).origin == "gguf"
-    assert damage(entry) is None and loads == ["gguf", "cache", "gguf"]
+    assert damage(entry) is None and loads == ["gguf", "cache", "cache", "gguf", "cache"]
