@@ -37,8 +37,11 @@ check: install
 	$(BIN)/mypy
 	$(BIN)/lint-imports
 
+# One torch thread, as tests/llm/conftest.py does in-process: on a shared 2-core machine two
+# OpenMP threads are several times slower, and scores recorded and re-scored in separate
+# processes with two threads can differ past replay's 1e-4 tolerance (docs/planner.md).
 test: check
-	$(BIN)/python -m pytest $(PYTEST_ARGS)
+	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
 # Trains the default model's adapter (about 40 minutes on two CPU cores; docs/finetune.md)
 # and ships it: the package's adapter is replaced by the new one.

@@ -155,10 +155,11 @@ def _stream(
     generated: Sequence[_Room],
     excluded: frozenset[split.MissionKey],
 ) -> Iterator[Walk]:
-    """Walks of random missions, forever; missions an evaluation draw holds are skipped."""
+    """Walks of random missions (at most 200 draws a walk asked for); missions an evaluation
+    draw holds are skipped."""
     difficulties = [d for d, _ in DIFFICULTY_MIX]
     weights = [w for _, w in DIFFICULTY_MIX]
-    for index in range(10**9):
+    for index in range(200 * recipe.walks):
         room = rng.choice(shipped) if rng.random() < recipe.shipped_share else rng.choice(generated)
         difficulty = rng.choices(difficulties, weights)[0]
         try:
