@@ -220,15 +220,15 @@ def calibration_for(
         loaded = CalibrationFile.read(config.calibration)
         loaded.check(expected, config.calibration, config.alpha)
         return loaded
+    found = _stored_draw(config, expected, cache=cache)
+    if found is not None:
+        earlier = found[1]
+        nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
+        result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
+        if config.calibration_out is not None:
+            result.save(config.calibration_out)
+        return result
     cached = _cache_path(config, expected)
-    for path in [*([cached] if cache else []), *_shipped_files()]:
-        earlier = _reusable(path, config, expected)
-        if earlier is not None:
-            nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
-            result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
-            if config.calibration_out is not None:
-                result.save(config.calibration_out)
-            return result
     drawn = draw(
         config.scenario, config.distribution, config.seed, config.calibration_m, unique_only=True
     )
@@ -264,9 +264,21 @@ def calibration_source(config: RunConfig, scorer: ScoringBackend, templates: str
     draw or a shipped one; None when it must be computed (for front ends to say which)."""
     if config.calibration is not None:
         return config.calibration
-    expected = provenance(config, scorer, templates)
-    cached = _cache_path(config, expected)
-    return next((p for p in [cached, *_shipped_files()] if _reusable(p, config, expected)), None)
+    found = _stored_draw(config, provenance(config, scorer, templates), cache=True)
+    return None if found is None else found[0]
+
+
+def _stored_draw(
+    config: RunConfig, expected: Provenance, *, cache: bool
+) -> tuple[Path, CalibrationFile] | None:
+    """The first stored calibration of this set-up and draw: the user's cached one (when
+    ``cache``), else a shipped one; with its path."""
+    candidates = [*([_cache_path(config, expected)] if cache else []), *_shipped_files()]
+    for path in candidates:
+        earlier = _reusable(path, config, expected)
+        if earlier is not None:
+            return path, earlier
+    return None
 
 
 def _shipped_files() -> list[Path]:
