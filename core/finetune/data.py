@@ -22,18 +22,20 @@ from dataclasses import dataclass
 
 from core.errors import UserError
 from core.finetune import rooms, split
-from core.finetune.vocabulary import DELIVERY_PHRASINGS
+from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
 from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts
 from core.scenario.distributions import sample
 from core.scenario.loader import load
-from core.scenario.model import Mission, Scenario
+from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario
 from core.seeds import TRAINING
 from core.world.decisions import decisions
 from core.world.ground_truth import mission_truth
 from core.world.reachability import unreachable_locations
 
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
+OPENING_SHARE = 0.3
+"""Share of drawn missions with one delivery replaced by opening a closed container."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,6 +100,7 @@ class Recipe:
     seed: int = TRAINING.default
     mission_share: float = 0.25
     shipped_share: float = 0.25
+    opening_share: float = OPENING_SHARE
 
     def __post_init__(self) -> None:
         if self.seed not in TRAINING:
@@ -116,9 +119,34 @@ class Recipe:
             "seed": self.seed,
             "mission_share": self.mission_share,
             "shipped_share": self.shipped_share,
+            "opening_share": self.opening_share,
             "difficulty_mix": dict(DIFFICULTY_MIX),
             "phrasings": len(DELIVERY_PHRASINGS.training),
+            "opening_phrasings": len(OPENING_PHRASINGS.training),
         }
+
+
+def with_opening(
+    scenario: Scenario, mission: Mission, rng: random.Random, phrasings: Sequence[str]
+) -> Mission:
+    """``mission`` with one of its predicates replaced by opening a closed container of the room
+    (unchanged in a room without one). The distributions draw deliveries only; these missions
+    teach the open skill as a sub-task of its own."""
+    closed = [c for c in scenario.containers if c.status == ContainerStatus.CLOSED]
+    if not closed:
+        return mission
+    atom = rng.choice(sorted(mission.predicates))
+    container = rng.choice(closed)
+    text = rng.choice(phrasings).format(container=container.name)
+    opening = Predicate(
+        text=text[:1].upper() + text[1:], goal=Goal(open=Open(container=container.id))
+    )
+    return Mission(
+        id=mission.id,
+        formula=mission.formula,
+        predicates={**mission.predicates, atom: opening},
+        description=mission.description,
+    )
 
 
 class _Room:
@@ -174,6 +202,8 @@ def _stream(
             continue
         if split.mission_key(room.scenario.name, drawn) in excluded:
             continue
+        if rng.random() < recipe.opening_share:
+            drawn = with_opening(room.scenario, drawn, rng, OPENING_PHRASINGS.training)
         method: Method = "knowno" if rng.random() < recipe.mission_share else "heracles"
         padded = method == "heracles" and rng.random() < 0.5
         walks = mission_walks(

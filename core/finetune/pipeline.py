@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import platform
+import random
 import shutil
 import time
 from collections.abc import Callable
@@ -21,9 +22,9 @@ from typing import Any
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.finetune import rooms, train
-from core.finetune.data import Recipe, training_walks
+from core.finetune.data import Recipe, training_walks, with_opening
 from core.finetune.manifest import Manifest
-from core.finetune.vocabulary import DELIVERY_PHRASINGS
+from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
@@ -130,7 +131,9 @@ def write_adapter(
 
 def held_out_accuracy(scorer: TransformersBackend, count: int) -> dict[str, float | int]:
     """Per-step top-1 with sub-task prompts on ``count`` held-out rooms (one mission of each
-    difficulty each, drawn with the held-out phrasings), as the adapted model scores them."""
+    difficulty each, drawn with the held-out phrasings, and the easy one again with a
+    held-out opening predicate where the room has a closed container), as the adapted model
+    scores them."""
     scorer.load()
     steps: list[GroundTruthStep] = []
     templates: PromptTemplates = load_templates(scorer.templates)
@@ -149,6 +152,12 @@ def held_out_accuracy(scorer: TransformersBackend, count: int) -> dict[str, floa
                 )
             except UserError:
                 continue
-            steps.extend(ground_truth_steps(room, drawn.sample.mission, scorer, builder))
+            missions = [drawn.sample.mission]
+            if difficulty == "easy":
+                rng = random.Random(f"heracles-held-out-opening/{index}")
+                opening = with_opening(room, missions[0], rng, OPENING_PHRASINGS.held_out)
+                missions += [opening] if opening != missions[0] else []
+            for mission in missions:
+                steps.extend(ground_truth_steps(room, mission, scorer, builder))
     top1 = sum(s.top1 for s in steps) / len(steps) if steps else float("nan")
     return {"rooms": count, "steps": len(steps), "top1": round(top1, 4)}

@@ -1,9 +1,9 @@
 """Procedurally varied scenarios for training: random rooms the scenario validator accepts.
 
 A room has a random floor, three to seven places (named from the training vocabulary or by a
-letter), objects on them or inside containers (closed or open), walls around it, sometimes a
-piece of furniture, and sometimes a place boxed in by obstacles the robot does not know
-about, so that sub-tasks there are blocked and go to Sigma_unc. Every room is reproducible
+letter), objects on them or inside containers (closed or open), walls around it, a robot that
+often starts where an object lies, and sometimes a place boxed in by obstacles the robot does
+not know about, so that sub-tasks there are blocked and go to Sigma_unc. Every room is reproducible
 from its seed alone. With ``held_out=True`` the words come from the held-out vocabulary
 instead, which is how :func:`room` also serves evaluation-only rooms.
 """
@@ -52,7 +52,7 @@ def room(seed: int, *, held_out: bool = False) -> Scenario:
             *(["open"] if containers else []),
             "remain_idle",
         ],
-        "robot": {"position": _free_point(rng, boxes, width, depth), "radius": 0.3},
+        "robot": {"position": _start(rng, boxes, objects, locations, width, depth), "radius": 0.3},
         "locations": locations,
         "objects": objects,
         "containers": containers,
@@ -146,11 +146,23 @@ def _objects(
     return objects
 
 
-def _free_point(
-    rng: random.Random, boxes: list[tuple[float, float]], width: float, depth: float
+def _start(  # noqa: PLR0917 (the room's parts the start is chosen among)
+    rng: random.Random,
+    boxes: list[tuple[float, float]],
+    objects: list[dict[str, Any]],
+    locations: list[dict[str, Any]],
+    width: float,
+    depth: float,
 ) -> list[float]:
-    """The robot's start: inside a random place, or on free floor away from every place."""
-    if rng.random() < 0.3:
+    """The robot's start: often where an object lies (a sub-task whose first step is a pick-up,
+    as the city's depot gives), sometimes in another place, else on free floor."""
+    draw = rng.random()
+    if draw < 0.35:
+        held = {o["location"] for o in objects}
+        return list(
+            rng.choice([b for b, loc in zip(boxes, locations, strict=True) if loc["id"] in held])
+        )
+    if draw < 0.5:
         return list(rng.choice(boxes))
     for _ in range(200):
         x, y = rng.uniform(0.6, width - 0.6), rng.uniform(0.6, depth - 0.6)

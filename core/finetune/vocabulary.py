@@ -241,3 +241,18 @@ DELIVERY_PHRASINGS = Words(
     ),
 )
 """Ways of asking for a delivery; ``{source}`` is where the object starts."""
+
+OPENING_PHRASINGS = Words(
+    training=(
+        "Open {container}",
+        "Open up {container}",
+        "Get {container} open",
+        "Make sure {container} is open",
+        "Swing {container} open",
+        "Leave {container} open",
+        "Have {container} opened",
+        "Please open {container}",
+    ),
+    held_out=("Unlatch {container}", "Pull {container} open", "Unseal {container}"),
+)
+"""Ways of asking for a container to be opened (the held-out workshop's "Unlatch the oven")."""

@@ -10,7 +10,7 @@ from core import seeds
 from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.data import Recipe, Walk, training_walks
-from core.finetune.vocabulary import DELIVERY_PHRASINGS
+from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
 from core.prompt.builder import load_templates
 from core.scenario.distributions import DISTRIBUTIONS, draw
@@ -66,7 +66,11 @@ def test_no_evaluated_mission_occurs_in_the_training_data(walks: tuple[Walk, ...
     assert not trained & evaluated
 
 
-def _texts(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
+def _capital(texts: set[str]) -> set[str]:
+    return {text[:1].upper() + text[1:] for text in texts}
+
+
+def _deliveries(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
     """Every delivery text ``phrasings`` can make in ``scenario``, as the sampler writes it."""
     texts = set()
     for obj in scenario.objects:
@@ -74,22 +78,33 @@ def _texts(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
         source = source or scenario.location(obj.location).name
         for place in scenario.locations:
             for phrasing in phrasings:
-                text = phrasing.format(object=obj.name, place=place.name, source=source)
-                texts.add(text[:1].upper() + text[1:])
-    return texts
+                texts.add(phrasing.format(object=obj.name, place=place.name, source=source))
+    return _capital(texts)
+
+
+def _openings(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
+    """Every opening text ``phrasings`` can make in ``scenario``."""
+    return _capital({p.format(container=c.name) for c in scenario.containers for p in phrasings})
 
 
 def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> None:
     scenarios = {"kitchen": load("kitchen"), "city": load("city")}
+    openings = 0
     for walk in walks:
         name = walk.mission[0]
         if name not in scenarios:
             scenarios[name] = rooms.room(int(name.removeprefix("room_")))
         scenario = scenarios[name]
-        allowed = _texts(scenario, DELIVERY_PHRASINGS.training)
+        deliveries = _deliveries(scenario, DELIVERY_PHRASINGS.training)
+        opening = _openings(scenario, OPENING_PHRASINGS.training)
+        held_out = _deliveries(scenario, DELIVERY_PHRASINGS.held_out) | _openings(
+            scenario, OPENING_PHRASINGS.held_out
+        )
         for _, text in walk.mission[2]:
-            assert text in allowed, text
-            assert text not in _texts(scenario, DELIVERY_PHRASINGS.held_out) - allowed
+            assert text in deliveries | opening, text
+            assert text not in held_out - deliveries - opening
+            openings += text in opening
+    assert openings, "some training missions open a container"
 
 
 def test_a_training_seed_outside_its_range_is_refused() -> None:
