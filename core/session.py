@@ -13,16 +13,16 @@ import hashlib
 import json
 import time
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, replace
 from importlib import resources
 from pathlib import Path
-from typing import Literal
 
 from pydantic import ValidationError
 
 from core import __version__
 from core.calibration import CalibrationFile, Provenance, calibrate_missions
 from core.calibration import scenario_digest as digest_of
+from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
@@ -33,20 +33,17 @@ from core.ltl.ast import atoms
 from core.ltl.dfa import build_dfa
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
+from core.planners import planner
 from core.prompt.builder import PromptBuilder, load_templates, option_text
-from core.prompt.walk import Method
 from core.runner import Mission, Run, Setup
 from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
+from core.session_header import SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
 from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
-
-Planner = Literal["heracles", "knowno", "saycan"]
-WorldKind = Literal["physical", "symbolic"]
-HelpPolicy = Literal["operator", "oracle", "none"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,7 +52,7 @@ class RunConfig:
 
     scenario: Scenario
     mission: ScenarioMission
-    planner: Planner = "heracles"
+    planner: PlannerName = PlannerName.HERACLES
     alpha: float = 0.1
     calibration: Path | None = None
     """A calibration file to use; None calibrates first (and saves to ``calibration_out``)."""
@@ -65,12 +62,11 @@ class RunConfig:
     seed: int = 0
     use_conformal: bool = True
     """False: no prediction sets at all (the "without help" variants)."""
-    world: WorldKind = "symbolic"
+    world: WorldKind = WorldKind.SYMBOLIC
     """Where decisions are carried out; recorded so a replay rebuilds the same world."""
     padded: bool = True
     """The paper's sub-tasks of T steps each; False finishes each at its goal (the
     console's default). Calibration builds the same sequences."""
-    extra_header: dict[str, str] = field(default_factory=dict)
 
 
 def select_mission(
@@ -181,15 +177,10 @@ def _plain(text: str) -> str:
     return " ".join(text.split()).rstrip(".").casefold()
 
 
-def method_of(planner: Planner) -> Method:
-    """Which calibration a planner needs: sub-task prompts or whole-mission prompts."""
-    return "heracles" if planner == "heracles" else "knowno"
-
-
 def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Provenance:
     """What this run's calibration must have been made for."""
     return Provenance(
-        method=method_of(config.planner),
+        method=planner(config.planner).method,
         model=scorer.model,
         mode=DEFAULT_MODE.name,
         templates=templates,
@@ -345,7 +336,9 @@ def build_setup(
         helper=helper,
         calibration=(
             calibration.calibration
-            if calibration is not None and config.use_conformal and config.planner != "saycan"
+            if calibration is not None
+            and config.use_conformal
+            and planner(config.planner).conformal
             else None
         ),
         padded=config.padded,
@@ -358,29 +351,22 @@ def prompt_builder(config: RunConfig, scorer: ScoringBackend) -> PromptBuilder:
     return PromptBuilder(scenario, decisions(scenario), load_templates(scorer.templates))
 
 
-def _calibration_source(
-    config: RunConfig, calibration: CalibrationFile | None
-) -> dict[str, str | None]:
-    """Which calibration file the run used, and a digest of its bytes."""
+def _calibration_file(config: RunConfig, calibration: CalibrationFile | None) -> Path | None:
+    """The calibration file the run read or wrote, if it used one."""
     path = config.calibration or config.calibration_out
-    if calibration is None or path is None or not path.is_file():
-        return {"calibration": None, "calibration_digest": None}
-    return {
-        "calibration": str(path),
-        "calibration_digest": hashlib.sha256(path.read_bytes()).hexdigest(),
-    }
+    return path if calibration is not None and path is not None and path.is_file() else None
 
 
 def automatic_helper(
-    policy: HelpPolicy, scenario: Scenario, mission: ScenarioMission, planner: Planner
+    policy: HelpPolicy, scenario: Scenario, mission: ScenarioMission, name: PlannerName
 ) -> HelpProvider | None:
     """The help provider a policy names, or None for the operator (who needs a front end).
 
     SayCan never asks, so it gets :class:`NoHelp` whatever the policy.
     """
-    if policy == "none" or planner == "saycan":
+    if policy == HelpPolicy.NONE or not planner(name).conformal:
         return NoHelp()
-    if policy == "oracle":
+    if policy == HelpPolicy.ORACLE:
         unreachable = SymbolicExecutor(scenario).unreachable
         return OracleHelp(scenario, dict(mission.predicates), decisions(scenario), unreachable)
     return None
@@ -388,40 +374,40 @@ def automatic_helper(
 
 def session_header(
     config: RunConfig, setup: Setup, calibration: CalibrationFile | None
-) -> dict[str, object]:
+) -> SessionHeader:
     """The log header: everything a replay needs to rebuild this run without guessing.
 
     The scenario is embedded whole (with its digest), so a log replays anywhere, also where
     the scenario file is gone or has changed.
     """
     conformal = setup.calibration
-    return {
-        "program_version": __version__,
-        "scenario": config.scenario.name,
-        "scenario_digest": digest_of(config.scenario),
-        "scenario_model": config.scenario.model_dump(mode="json"),
-        "mission": config.mission.model_dump(mode="json"),
-        "planner": config.planner,
-        "alpha": config.alpha,
-        "q_bar": None if conformal is None else conformal.q_bar,
-        "nonconformity": None if conformal is None else list(conformal.nonconformity),
-        **_calibration_source(config, calibration),
-        "model": setup.scorer.model,
-        "mode": DEFAULT_MODE.name,
-        "templates": prompt_builder(config, setup.scorer).digest,
-        "world": config.world,
-        "padded": config.padded,
-        "help": setup.helper.name,
-        "seed": config.seed,
-        "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
-        **config.extra_header,
-    }
+    used = _calibration_file(config, calibration)
+    return SessionHeader(
+        program_version=__version__,
+        scenario=config.scenario.name,
+        scenario_digest=digest_of(config.scenario),
+        scenario_model=config.scenario,
+        mission=config.mission,
+        planner=config.planner,
+        alpha=config.alpha,
+        q_bar=None if conformal is None else conformal.q_bar,
+        nonconformity=None if conformal is None else conformal.nonconformity,
+        calibration=None if used is None else str(used),
+        calibration_digest=None if used is None else hashlib.sha256(used.read_bytes()).hexdigest(),
+        model=setup.scorer.model,
+        mode=DEFAULT_MODE.name,
+        templates=prompt_builder(config, setup.scorer).digest,
+        world=config.world,
+        padded=config.padded,
+        help=HelpPolicy(setup.helper.name),
+        seed=config.seed,
+        started=time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+    )
 
 
 def planned_events(config: RunConfig, setup: Setup) -> Iterator[Event]:
     """The configured planner's events: Algorithm 1, or a whole-mission baseline."""
-    run = Run(setup)
-    return run.heracles() if config.planner == "heracles" else run.whole_mission()
+    return planner(config.planner).events(Run(setup))
 
 
 def logged_run(
@@ -429,7 +415,7 @@ def logged_run(
 ) -> Iterator[Event]:
     """Run the configured planner, appending each event to ``log`` before yielding it."""
     header = session_header(config, setup, calibration)
-    with SessionLogWriter.create(log, header) as writer:
+    with SessionLogWriter.create(log, header.record()) as writer:
         for event in planned_events(config, setup):
             writer.append(event.to_record())
             yield event

@@ -18,23 +18,22 @@ from pathlib import Path
 from core.calibration import scenario_digest
 from core.errors import UserError
 from core.events import ActionBlocked, ActionExecuted, Event
-from core.replay.recording import embedded_scenario
 from core.scenario.loader import load
 from core.scenario.model import Scenario
-from core.session_log import Record
+from core.session_header import SessionHeader, embedded_scenario
 from core.world.decisions import decisions
 from core.world.executor import Blocked
 from core.world.snapshot import WorldPicture
 from heracles_tui.worlds import WorldOpener, physical_world
 
 
-def recorded_scenario(header: Record, path: Path) -> Scenario:
+def recorded_scenario(header: SessionHeader, path: Path) -> Scenario:
     """The scenario the log at ``path`` was recorded in: the one its header embeds, or, for
     a log written before headers embedded it, the shipped scenario of that name with the
     recorded digest."""
-    if "scenario_model" in header:
+    if header.scenario_model is not None:
         return embedded_scenario(path, header)
-    name = str(header.get("scenario"))
+    name = header.scenario
     try:
         scenario = load(name)
     except UserError as error:
@@ -42,7 +41,7 @@ def recorded_scenario(header: Record, path: Path) -> Scenario:
             f"No map: the log was recorded in scenario {name!r}, which cannot be loaded "
             f"({error.message}) and is not embedded in this older log."
         ) from None
-    if scenario_digest(scenario) != header.get("scenario_digest"):
+    if scenario_digest(scenario) != header.scenario_digest:
         raise UserError(
             f"No map: scenario {name!r} has changed since {path.name} was recorded (its digest "
             "differs), and this older log does not embed the original."

@@ -10,16 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
-from pydantic import ValidationError
-
-from core.errors import UserError
 from core.events import ActionBlocked, ActionExecuted, Event, HelpRequested, MissionEnded
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.replay.recording import recorded_events
 from core.scenario.model import Mission
+from core.session_header import SessionHeader, read_header
 from core.session_log import SessionLog, read_session_log
 from heracles_tui.run_view import RunView, apply
 
@@ -32,14 +29,15 @@ class Recording:
     """A recorded session, folded: ``views[i]`` is the run after its first ``i`` events."""
 
     log: SessionLog
-    mission: Mission
+    header: SessionHeader
+    """What the run was: scenario, mission, planner, model, alpha ..."""
     events: tuple[Event, ...]
     views: tuple[RunView, ...]
 
     @property
-    def header(self) -> dict[str, Any]:
-        """The log's header line: what the run was (scenario, planner, model, alpha ...)."""
-        return self.log.header
+    def mission(self) -> Mission:
+        """The mission the header records."""
+        return self.header.mission
 
     @property
     def size(self) -> int:
@@ -65,22 +63,11 @@ class Recording:
 def read_recording(path: Path) -> Recording:
     """Read, check and fold the session log at ``path``."""
     log = read_session_log(path)
-    mission = _mission(log)
+    header = read_header(log, rebuild=False)
     events = recorded_events(log)
-    view = RunView(dfa_state=build_dfa(parse(mission.formula)).initial)
+    view = RunView(dfa_state=build_dfa(parse(header.mission.formula)).initial)
     views = [view]
     for event in events:
         view = apply(view, event)
         views.append(view)
-    return Recording(log, mission, events, tuple(views))
-
-
-def _mission(log: SessionLog) -> Mission:
-    """The mission the header records."""
-    try:
-        return Mission.model_validate(log.header.get("mission"))
-    except ValidationError:
-        raise UserError(
-            f"{log.path}, line 1: the header does not record a valid mission (formula and "
-            "predicates); this is not a session log heracles run wrote, or it is damaged."
-        ) from None
+    return Recording(log, header, events, tuple(views))

@@ -18,6 +18,7 @@ from textual.binding import Binding, BindingType
 from textual.reactive import reactive
 from textual.worker import get_current_worker
 
+from core.choices import WorldKind
 from core.errors import UserError
 from core.terminal_text import printable
 from core.world.snapshot import WorldPicture
@@ -67,16 +68,15 @@ class ReplayApp(ConsoleApp):
         header = recording.header
         mission = recording.mission
         predicates = {name: p.text for name, p in mission.predicates.items()}
-        q_bar = header.get("q_bar")
         info = MissionInfo(
             formula=mission.formula,
             predicates=tuple(predicates.items()),
-            planner=str(header.get("planner", "?")),
-            alpha=float(header.get("alpha", 0.0)),
-            model=str(header.get("model", "?")),
-            threshold=None if q_bar is None else 1.0 - float(q_bar),
+            planner=header.planner,
+            alpha=header.alpha,
+            model=header.model,
+            threshold=None if header.q_bar is None else 1.0 - header.q_bar,
             calibrated=True,
-            padded=bool(header.get("padded", True)),
+            padded=header.padded,
             log=str(recording.log.path),
         )
         super().__init__(mission.formula, predicates, info)
@@ -96,7 +96,7 @@ class ReplayApp(ConsoleApp):
     def begin(self) -> None:
         name = printable(self.recording.log.path.name)
         self.query_one("#log").border_title = Text(f"Events: {name}")  # literal, not markup
-        if self.recording.header.get("world") == "physical":
+        if self.recording.header.world is WorldKind.PHYSICAL:
             self.map_note = "Rebuilding the map from the log ..."
             self.rebuild_map()
         self._show(self.position)

@@ -6,8 +6,8 @@ from collections.abc import Callable, Iterator
 from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass
 
+from core.choices import WorldKind
 from core.scenario.model import Scenario
-from core.session import WorldKind
 from core.world.executor import Executor, SymbolicExecutor
 from core.world.snapshot import WorldPicture
 
@@ -42,4 +42,4 @@ def physical_world(scenario: Scenario) -> Iterator[OpenWorld]:
 
 def world_opener(kind: WorldKind) -> WorldOpener:
     """The opener of the world a run (or its log's header) names."""
-    return physical_world if kind == "physical" else symbolic_world
+    return physical_world if kind == WorldKind.PHYSICAL else symbolic_world

@@ -23,6 +23,7 @@ from benchmarks.paper.protocol import (
     kitchen_missions,
 )
 from benchmarks.paper.rates import Outcome, Rates, averaged, calibration_subsets, rates
+from core.choices import PlannerName
 from core.conformal import calibrate
 from core.llm.score_cache import CachedBackend
 from core.ltl.dfa import build_dfa
@@ -31,7 +32,6 @@ from core.ltl.planner import SymbolicPlanner
 from core.prompt.walk import Method
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
-from core.session import Planner
 
 Report = Callable[[str, int, int], None]
 """Progress: (phase, done, total)."""
@@ -222,10 +222,10 @@ def _no_help(
     report: Report,
 ) -> dict[str, Any]:
     """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo."""
-    plans: tuple[tuple[str, Planner, bool], ...] = (
-        ("heracles_no_cp", "heracles", False),
-        ("saycan", "saycan", False),
-        ("knowno_no_help", "knowno", True),
+    plans: tuple[tuple[str, PlannerName, bool], ...] = (
+        ("heracles_no_cp", PlannerName.HERACLES, False),
+        ("saycan", PlannerName.SAYCAN, False),
+        ("knowno_no_help", PlannerName.KNOWNO, True),
     )
     outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name, _, _ in plans}
     for done, (i, case) in enumerate(enumerate(cases)):
@@ -321,7 +321,7 @@ def _with_help(
     bench: Bench, cases: Sequence[Case], method: Method
 ) -> Callable[[int, float], Outcome]:
     """Case ``i``'s run with the oracle user at threshold ``q``, as :func:`averaged` wants."""
-    return lambda i, q: bench.with_help(cases[i].mission, method, q)
+    return lambda i, q: bench.with_help(cases[i].mission, PlannerName(method), q)
 
 
 def _runtime(

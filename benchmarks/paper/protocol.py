@@ -20,17 +20,19 @@ from typing import Any
 
 from benchmarks.paper.rates import Outcome
 from core.calibration import ground_truth_scores
+from core.choices import PlannerName
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.scorer import ScoringBackend
+from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import Method
 from core.runner import Run, Setup
 from core.scenario.distributions import draw
 from core.scenario.model import Mission, Scenario
-from core.session import Planner, RunConfig, build_setup
+from core.session import RunConfig, build_setup
 from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from core.world.ground_truth import mission_truth
@@ -131,9 +133,9 @@ class Bench:
         self.options = decisions(scenario)
         self.unreachable = unreachable_locations(scenario)
         self.builder = PromptBuilder(scenario, self.options, load_templates(scorer.templates))
-        self._setups: dict[tuple[str, Planner], Setup] = {}
+        self._setups: dict[tuple[str, PlannerName], Setup] = {}
         self._oracles: dict[str, _MemoOracle] = {}
-        self._runs: dict[tuple[str, Planner, float], Outcome] = {}
+        self._runs: dict[tuple[str, PlannerName, float], Outcome] = {}
         self.seconds: dict[str, float] = {}
         """The model time of each distinct prompt's score in the runs, for the runtime table."""
 
@@ -168,7 +170,7 @@ class Bench:
                 progress(done + 1, len(missions))
         return found
 
-    def with_help(self, mission: Mission, planner: Planner, q_bar: float) -> Outcome:
+    def with_help(self, mission: Mission, planner: PlannerName, q_bar: float) -> Outcome:
         """The run with the oracle user at threshold ``q_bar`` (memoised).
 
         The runner reads only q_bar from a calibration, so the one built here carries no
@@ -181,7 +183,7 @@ class Bench:
         return self._runs[key]
 
     def without_help(
-        self, mission: Mission, planner: Planner, calibration: Calibration | None
+        self, mission: Mission, planner: PlannerName, calibration: Calibration | None
     ) -> Outcome:
         """The run where nobody helps: the robot takes its top-scored decision."""
         return self.run(mission, planner, calibration, NoHelp())
@@ -189,7 +191,7 @@ class Bench:
     def run(
         self,
         mission: Mission,
-        planner: Planner,
+        planner: PlannerName,
         calibration: Calibration | None,
         helper: HelpProvider,
     ) -> Outcome:
@@ -200,14 +202,13 @@ class Bench:
             helper=helper,
             calibration=calibration,
         )
-        run = Run(setup)
-        events = list(run.heracles() if planner == "heracles" else run.whole_mission())
+        events = list(planner_spec(planner).events(Run(setup)))
         prompts = [e.prompt for e in events if isinstance(e, PromptBuilt)]
         scores = [e.seconds for e in events if isinstance(e, Scored)]
         self.seconds.update(zip(prompts, scores, strict=True))
         return outcome_of(events)
 
-    def _setup(self, mission: Mission, planner: Planner) -> Setup:
+    def _setup(self, mission: Mission, planner: PlannerName) -> Setup:
         key = (mission.id, planner)
         if key not in self._setups:
             config = RunConfig(self.scenario, mission, planner=planner, padded=self.padded)

@@ -13,40 +13,21 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, get_args
 
-from pydantic import ValidationError
-
-from core.calibration import finite_number, scenario_digest
-from core.conformal import Calibration, inconsistency
+from core.choices import HelpPolicy
+from core.conformal import Calibration
 from core.errors import UserError
 from core.events import Event, HelpAnswered, MissionEnded, Scored, event_from_record
 from core.help import HelpAnswer
 from core.llm import adapter
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
-from core.scenario.model import Mission, Scenario
-from core.session import HelpPolicy, Planner, RunConfig, WorldKind
+from core.session import RunConfig
+from core.session_header import embedded_scenario, header_calibration, read_header
 from core.session_log import Record, SessionLog
 
 FIRST_EVENT_LINE = 2
 """Line 1 of a log is its header; event ``i`` (from 0) is on line ``i + 2``."""
-
-_REQUIRED = (
-    "scenario_model",
-    "scenario_digest",
-    "mission",
-    "planner",
-    "alpha",
-    "q_bar",
-    "nonconformity",
-    "model",
-    "mode",
-    "templates",
-    "world",
-    "help",
-    "seed",
-)
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,54 +71,35 @@ class Recording:
 
 def recording_of(log: SessionLog) -> Recording:
     """The recording a session log holds; a log that cannot be rebuilt is a UserError."""
-    header = log.header
-    missing = [key for key in _REQUIRED if key not in header]
-    if missing:
-        raise UserError(
-            f"{log.path}, line 1: the header lacks {', '.join(missing)}; the log was written "
-            "by an older heracles and cannot be replayed or resumed."
-        )
+    header = read_header(log)
     scenario = embedded_scenario(log.path, header)
-    if header.get("scenario", scenario.name) != scenario.name:
-        raise UserError(
-            f"{log.path}, line 1: the header names scenario {header['scenario']!r}, but the "
-            f"scenario it embeds is {scenario.name!r}; the header was edited or damaged."
-        )
-    try:
-        mission = Mission.model_validate(header["mission"])
-    except ValidationError as error:
-        raise UserError(
-            f"{log.path}, line 1: the recorded mission is not valid ({error})."
-        ) from None
     known = {load_templates(d).digest: d for d in (None, adapter.shipped() / adapter.TEMPLATES)}
-    recorded = header["templates"]
-    if not isinstance(recorded, str) or recorded not in known:
+    if header.templates not in known:
         raise UserError(
             f"{log.path}, line 1: the log was made with other prompt templates (digest "
-            f"{str(recorded)[:12]}, this heracles has "
+            f"{header.templates[:12]}, this heracles has "
             f"{' and '.join(d[:12] for d in known)}), so its prompts cannot be rebuilt; replay "
-            "it with the heracles version that wrote it "
-            f"({header.get('program_version', 'unknown')})."
+            f"it with the heracles version that wrote it ({header.program_version})."
         )
-    calibration = _calibration(log.path, header)
+    calibration = header_calibration(log.path, header)
     config = RunConfig(
         scenario=scenario,
-        mission=mission,
-        planner=_choice(log.path, header, "planner", Planner),
-        alpha=_number(log.path, "alpha", header["alpha"]),
-        seed=_whole(log.path, "seed", header["seed"]),
+        mission=header.mission,
+        planner=header.planner,
+        alpha=header.alpha,
+        seed=header.seed,
         use_conformal=calibration is not None,
-        world=_choice(log.path, header, "world", WorldKind),
-        padded=_flag(log.path, "padded", header.get("padded", True)),
+        world=header.world,
+        padded=header.padded,
     )
     recording = Recording(
         path=log.path,
         config=config,
         calibration=calibration,
-        model=str(header["model"]),
-        mode=str(header["mode"]),
-        templates=known[recorded],
-        help_policy=_choice(log.path, header, "help", HelpPolicy),
+        model=header.model,
+        mode=header.mode,
+        templates=known[header.templates],
+        help_policy=header.help,
         records=log.events,
         events=recorded_events(log),
         truncated_tail=log.truncated_tail,
@@ -188,77 +150,6 @@ def model_backend(recording: Recording, model: str | None, server_model: str) ->
         f"model ({' or '.join(s.model for s in embedded)}); pass --model with that model's "
         "path or server URL (or use --recorded, which needs no model)."
     )
-
-
-def embedded_scenario(path: Path, header: Record) -> Scenario:
-    """The scenario embedded in the header of the log at ``path``, checked against its
-    recorded digest."""
-    try:
-        scenario = Scenario.model_validate(header["scenario_model"])
-    except (ValidationError, ValueError) as error:
-        raise UserError(f"{path}, line 1: the embedded scenario is not valid ({error}).") from None
-    if scenario_digest(scenario) != header["scenario_digest"]:
-        raise UserError(
-            f"{path}, line 1: the embedded scenario does not match its recorded digest; the "
-            "header was edited or damaged."
-        )
-    return scenario
-
-
-def _calibration(path: Path, header: Record) -> Calibration | None:
-    """The header's calibration, which must be what its scores give at its alpha."""
-    if header["q_bar"] is None:
-        return None
-    scores = header["nonconformity"]
-    if not isinstance(scores, list):
-        raise UserError(f"{path}, line 1: the header's 'nonconformity' is not a list of scores.")
-    calibration = Calibration(
-        alpha=_number(path, "alpha", header["alpha"]),
-        nonconformity=tuple(_number(path, "nonconformity", r) for r in scores),
-        q_bar=_number(path, "q_bar", header["q_bar"]),
-    )
-    problem = inconsistency(calibration)
-    if problem is not None:
-        raise UserError(
-            f"{path}, line 1: the header's calibration contradicts itself ({problem}); the "
-            "header was edited or damaged."
-        )
-    return calibration
-
-
-def _number(path: Path, key: str, value: Any) -> float:
-    """A header field's value that must be a finite number."""
-    number = finite_number(value)
-    if number is None:
-        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r:.40}, not a number.")
-    return number
-
-
-def _flag(path: Path, key: str, value: Any) -> bool:
-    """A header field's value that must be true or false."""
-    if not isinstance(value, bool):
-        raise UserError(
-            f"{path}, line 1: the header's {key!r} is {value!r:.40}, not true or false."
-        )
-    return value
-
-
-def _whole(path: Path, key: str, value: Any) -> int:
-    """A header field's value that must be an integer."""
-    if isinstance(value, bool) or not isinstance(value, int):
-        raise UserError(f"{path}, line 1: the header's {key!r} is {value!r:.40}, not an integer.")
-    return value
-
-
-def _choice(path: Path, header: Record, key: str, kind: Any) -> Any:
-    """A header field that must be one of a Literal's values."""
-    allowed = get_args(kind)
-    if header[key] not in allowed:
-        raise UserError(
-            f"{path}, line 1: the header's {key!r} is {header[key]!r}, not one of "
-            f"{', '.join(allowed)}."
-        )
-    return header[key]
 
 
 def recorded_events(log: SessionLog) -> tuple[Event, ...]:

@@ -12,12 +12,12 @@ import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
-from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
+from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session_log import default_log_path
 
@@ -32,29 +32,6 @@ if TYPE_CHECKING:
     from heracles_tui.run_view import RunView
 
 DEFAULT_SCENARIO = "kitchen"
-
-
-class PlannerName(StrEnum):
-    """The planners a run can use."""
-
-    heracles = "heracles"
-    knowno = "knowno"
-    saycan = "saycan"
-
-
-class WorldKind(StrEnum):
-    """Where decisions are carried out."""
-
-    physical = "physical"
-    symbolic = "symbolic"
-
-
-class HelpPolicy(StrEnum):
-    """Who answers help requests."""
-
-    operator = "operator"
-    oracle = "oracle"
-    none = "none"
 
 
 ScenarioArgument = Annotated[
@@ -94,7 +71,7 @@ def calibrate(
     ),
     m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
     alpha: AlphaOption = 0.1,
-    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.heracles,
+    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
     seed: Annotated[int, typer.Option("--seed")] = 0,
@@ -115,7 +92,7 @@ def calibrate(
     config = RunConfig(
         scenario=loaded,
         mission=select_mission(loaded, None, None),
-        planner=planner.value,
+        planner=planner,
         alpha=alpha,
         calibration_out=out,
         calibration_m=m,
@@ -172,8 +149,8 @@ def run(
         Path | None,
         typer.Option("--calibration", help="Calibration file (default: calibrate first)."),
     ] = None,
-    help_policy: Annotated[HelpPolicy, typer.Option("--help-policy")] = HelpPolicy.operator,
-    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.heracles,
+    help_policy: Annotated[HelpPolicy, typer.Option("--help-policy")] = HelpPolicy.OPERATOR,
+    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
     log: Annotated[
@@ -194,7 +171,7 @@ def run(
             help="physical: pybullet with mapping, blocks found by sensing; symbolic: blocks "
             "decided on the true map.",
         ),
-    ] = WorldKind.physical,
+    ] = WorldKind.PHYSICAL,
     resume: Annotated[
         Path | None,
         typer.Option(
@@ -212,6 +189,7 @@ def run(
     """
     if not headless:
         require_terminal()
+    from core.planners import PLANNERS
     from core.scenario.loader import load
     from core.session import (
         RunConfig,
@@ -234,26 +212,26 @@ def run(
     config = RunConfig(
         scenario=loaded,
         mission=chosen,
-        planner=planner.value,
+        planner=planner,
         alpha=alpha,
         calibration=calibration,
         calibration_out=None if calibration else log_path.with_suffix(".calibration.json"),
         calibration_m=m,
         distribution=distribution,
         seed=seed,
-        use_conformal=help_policy is not HelpPolicy.none and planner is not PlannerName.saycan,
-        world=world.value,
+        use_conformal=help_policy is not HelpPolicy.NONE and PLANNERS[planner].conformal,
+        world=world,
         padded=pad_to_horizon,
     )
     given = check_before_loading(config, log_path)
     from core.llm.choice import backend_for
 
-    automatic = automatic_helper(help_policy.value, loaded, chosen, planner.value)
+    automatic = automatic_helper(help_policy, loaded, chosen, planner)
     scorer = backend_for(model, server_model=server_model)
     if given is not None:
         expected = provenance(config, scorer, prompt_builder(config, scorer).digest)
         given.check(expected, calibration, alpha)
-    open_world = world_opener(world.value)
+    open_world = world_opener(world)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
@@ -264,7 +242,7 @@ def run(
     err = typer.echo
     err(f"Session log: {log_path}", err=True)
     err(f"Loading {scorer.model} ...", err=True)
-    if planner is PlannerName.heracles:
+    if PLANNERS[planner].subtask_prompts:
         err(f"Planning sub-task by sub-task: {ending_text(config.padded)}.", err=True)
     scorer.load()
     result = None
@@ -282,7 +260,7 @@ def run(
             f"{result.calibration.threshold:.4f}{source}.",
             err=True,
         )
-    if world is WorldKind.physical:
+    if world is WorldKind.PHYSICAL:
         err("Building the pybullet world ...", err=True)
     with open_world(loaded) as opened, log_named_on_exit(log_path):
         setup = build_setup(config, scorer, helper, result, opened.executor)

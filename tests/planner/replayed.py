@@ -7,18 +7,12 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
+from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import Calibration
 from core.help import HelpProvider
 from core.llm.scorer import ScoringBackend
 from core.scenario.model import Scenario
-from core.session import (
-    Planner,
-    RunConfig,
-    WorldKind,
-    automatic_helper,
-    build_setup,
-    logged_run,
-)
+from core.session import RunConfig, automatic_helper, build_setup, logged_run
 from core.session_log import CHAIN, SessionLogWriter
 from core.world.executor import Executor, SymbolicExecutor
 
@@ -36,8 +30,8 @@ def record(
     calibration: Calibration | None = WIDE,
     helper: HelpProvider | None = None,
     executor: Executor | None = None,
-    world: WorldKind = "symbolic",
-    planner: Planner = "heracles",
+    world: WorldKind = WorldKind.SYMBOLIC,
+    planner: PlannerName = PlannerName.HERACLES,
     padded: bool = True,
 ) -> list[dict[str, Any]]:
     """Run ``mission`` (the oracle helping) and log it to ``log``; its event records."""
@@ -48,7 +42,7 @@ def record(
         planner=planner,
         padded=padded,
     )
-    helper = helper or automatic_helper("oracle", scenario, config.mission, planner)
+    helper = helper or automatic_helper(HelpPolicy.ORACLE, scenario, config.mission, planner)
     assert helper is not None
     executor = executor or SymbolicExecutor(scenario)
     setup = replace(build_setup(config, scorer, helper, None, executor), calibration=calibration)

@@ -7,6 +7,7 @@ from typing import Any
 
 import pytest
 
+from core.choices import PlannerName
 from core.errors import UserError
 from core.llm.deterministic import DeterministicTestBackend
 from core.llm.scorer import DEFAULT_MODE
@@ -15,7 +16,6 @@ from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify
 from core.scenario.loader import load
 from core.scenario.model import Scenario
-from core.session import Planner
 from core.session_log import read_session_log
 from core.world.executor import SymbolicExecutor
 from core.world.physical import PhysicalWorld
@@ -63,7 +63,7 @@ def test_recorded_scores_replay_every_event(example_1_log: Path, city: Scenario)
 
 @pytest.mark.parametrize("planner", ["knowno", "saycan"])
 def test_whole_mission_baselines_replay_too(
-    city: Scenario, tmp_path: Path, planner: Planner
+    city: Scenario, tmp_path: Path, planner: PlannerName
 ) -> None:
     log = tmp_path / f"{planner}.jsonl"
     calibration = WIDE if planner == "knowno" else None

@@ -17,6 +17,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from core.calibration import CalibrationFile
+from core.choices import WorldKind
 from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session import build_setup, logged_run
 from tests.tui.console import session
@@ -63,7 +64,7 @@ def record(log: Path) -> None:
     """Run the scripted session, writing its session log to ``log`` (which must not exist)."""
     with tempfile.TemporaryDirectory() as folder:
         made = session(Path(folder), SCRIPT, mission="example_1", scenario="city", padded=True)
-        config = replace(made.config, extra_header={"world": "symbolic"})
+        config = replace(made.config, world=WorldKind.SYMBOLIC)
         assert config.calibration is not None
         calibration = CalibrationFile.read(config.calibration)
         setup = build_setup(config, made.scorer, ScriptedOperator(), calibration)

@@ -20,6 +20,7 @@ from core.errors import UserError
 from core.events import UncReason
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.session_header import read_header
 from core.session_log import read_session_log
 from core.world.decisions import Decision
 from core.world.executor import Execution, SymbolicExecutor
@@ -221,7 +222,7 @@ def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
         UserError, match=r"line 14: A 'unc' event's 'reason' is 'boredom', where one"
     ):
         read_recording(_damaged(tmp_path, 14, {"reason": "boredom"}))
-    with pytest.raises(UserError, match=r"line 1: the header does not record a valid mission"):
+    with pytest.raises(UserError, match=r"line 1: the recorded mission is not valid"):
         read_recording(_damaged(tmp_path, 1, {"mission": "none"}))
 
 
@@ -277,17 +278,17 @@ def test_the_map_is_rebuilt_step_by_step_and_stops_where_the_world_disagrees(
 
 
 def test_the_map_needs_the_scenario_the_session_ran_in() -> None:
-    header = read_session_log(FIXTURE).header
+    header = read_header(read_session_log(FIXTURE))
     assert recorded_scenario(header, FIXTURE) == load("city")
-    changed = {**header, "scenario_digest": "0" * 64}
+    changed = header.model_copy(update={"scenario_digest": "0" * 64})
     with pytest.raises(UserError, match="does not match its recorded digest"):
         recorded_scenario(changed, FIXTURE)
-    older = {k: v for k, v in header.items() if k != "scenario_model"}
+    older = header.model_copy(update={"scenario_model": None})
     assert recorded_scenario(older, FIXTURE) == load("city")
     with pytest.raises(UserError, match=r"has changed since city_session\.jsonl was recorded"):
-        recorded_scenario({**older, "scenario_digest": "0" * 64}, FIXTURE)
+        recorded_scenario(older.model_copy(update={"scenario_digest": "0" * 64}), FIXTURE)
     with pytest.raises(UserError, match="'atlantis', which cannot be loaded"):
-        recorded_scenario({**older, "scenario": "atlantis"}, FIXTURE)
+        recorded_scenario(older.model_copy(update={"scenario": "atlantis"}), FIXTURE)
 
 
 @pytest.mark.slow

@@ -1,0 +1,34 @@
+"""The choices a run is made of: which planner, which world, who answers help requests.
+
+One definition of each, as string enums: the command line offers their values, the run
+configuration holds them, and the session log header records them (a member equals its
+string, so JSON and comparisons need no conversion). What each planner needs is said in
+:mod:`core.planners`.
+"""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+
+class PlannerName(StrEnum):
+    """The planners a run can use."""
+
+    HERACLES = "heracles"
+    KNOWNO = "knowno"
+    SAYCAN = "saycan"
+
+
+class WorldKind(StrEnum):
+    """Where decisions are carried out: the pybullet world, or the symbolic one."""
+
+    PHYSICAL = "physical"
+    SYMBOLIC = "symbolic"
+
+
+class HelpPolicy(StrEnum):
+    """Who answers help requests: the operator, the ground-truth oracle, or nobody."""
+
+    OPERATOR = "operator"
+    ORACLE = "oracle"
+    NONE = "none"
