@@ -26,6 +26,7 @@ from core.finetune.data import Recipe, training_walks, with_opening
 from core.finetune.manifest import Manifest
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
+from core.llm.dtype import native_bf16
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.scenario.distributions import draw
@@ -79,7 +80,7 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
         recipe=job.recipe.as_json(),
         templates_digest=templates.digest,
         settings=asdict(job.settings) | {"targets": list(train.TARGET_MODULES)},
-        bf16_autocast=train.native_bf16(),
+        bf16_autocast=native_bf16(),
         walks=len(sequences),
         walks_skipped=len(encoded) - len(sequences),
         tokens=tokens,

@@ -29,6 +29,7 @@ import torch
 
 from core.errors import UserError
 from core.finetune.data import Walk
+from core.llm.dtype import native_bf16
 
 TARGET_MODULES = ("q_proj", "k_proj", "v_proj", "o_proj", "gate_proj", "up_proj", "down_proj")
 CHECKPOINT = "checkpoint"
@@ -125,18 +126,6 @@ def lora_config(settings: Settings, layers: int) -> Any:
         layers_to_transform=list(range(settings.first_layer, layers)),
         task_type="CAUSAL_LM",
     )
-
-
-def native_bf16() -> bool:
-    """Whether bf16 matrix products run natively here (a CUDA GPU with bf16, or AMX/AVX-512
-    bf16 on the CPU), which is when bf16 autocast pays."""
-    if torch.cuda.is_available():
-        return bool(torch.cuda.is_bf16_supported())
-    try:
-        flags = Path("/proc/cpuinfo").read_text(encoding="utf-8")
-    except OSError:
-        return False
-    return "amx_bf16" in flags or "avx512_bf16" in flags
 
 
 def train(

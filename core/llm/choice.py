@@ -12,9 +12,12 @@
 
 from __future__ import annotations
 
+from functools import partial
 from pathlib import Path
 
+from core.errors import UserError
 from core.llm import adapter
+from core.llm.dtype import REFERENCE
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.scorer import ScoringBackend
 from core.llm.transformers_backend import TransformersBackend
@@ -23,17 +26,33 @@ EMBEDDED = "embedded"
 EMBEDDED_BASE = "embedded-base"
 
 
+def is_server(model: str) -> bool:
+    """Whether ``model`` names an OpenAI-compatible server rather than a local model."""
+    return model.startswith(("http://", "https://"))
+
+
 def backend_for(
-    model: str | None, *, server_model: str = "default", threads: int | None = None
+    model: str | None,
+    *,
+    server_model: str = "default",
+    threads: int | None = None,
+    dtype: str = REFERENCE,
 ) -> ScoringBackend:
-    """The back end for ``model``; nothing is loaded yet."""
-    if model is None or model == EMBEDDED:
-        return TransformersBackend(None, threads=threads, adapter=adapter.shipped())
-    if model == EMBEDDED_BASE:
-        return TransformersBackend(None, threads=threads)
-    if model.startswith(("http://", "https://")):
+    """The back end for ``model``, computing in ``dtype`` (:mod:`core.llm.dtype`; a server
+    computes in its own); nothing is loaded yet."""
+    if model is not None and is_server(model):
+        if dtype != REFERENCE:
+            raise UserError(
+                f"--dtype {dtype} applies to local models; a server ({model}) computes in the "
+                "dtype it was started with. Leave --dtype out."
+            )
         return OpenAICompletionsBackend(model, server_model)
+    local = partial(TransformersBackend, threads=threads, dtype=dtype)
+    if model is None or model == EMBEDDED:
+        return local(None, adapter=adapter.shipped())
+    if model == EMBEDDED_BASE:
+        return local(None)
     path = Path(model).expanduser()
     if (path / adapter.CONFIG).is_file():
-        return TransformersBackend(None, threads=threads, adapter=path)
-    return TransformersBackend(path, threads=threads)
+        return local(None, adapter=path)
+    return local(path)

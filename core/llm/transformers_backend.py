@@ -40,6 +40,7 @@ import torch
 
 from core.errors import UserError
 from core.llm import adapter as lora
+from core.llm import dtype as dtypes
 from core.llm import embedded, weights_cache
 from core.llm.scorer import ScoringBackend, ScoringSession
 
@@ -77,16 +78,19 @@ class TransformersBackend(ScoringBackend):
         threads: int | None = None,
         cache_root: Path | None = None,
         adapter: Path | None = None,
+        dtype: str = dtypes.REFERENCE,
     ) -> None:
         """Remember what to load; nothing is read until :meth:`load`.
 
         ``model_path`` is ``None`` for the embedded model. ``device`` defaults to ``"cuda"``
         when available, else ``"cpu"``; ``threads`` sets torch's CPU threads; ``cache_root``
         overrides where dequantised GGUF weights are kept; ``adapter`` is a LoRA adapter
-        directory to merge into the weights.
+        directory to merge into the weights; ``dtype`` is what the model computes in
+        (:mod:`core.llm.dtype`; ``auto`` is resolved here).
         """
         self._path = model_path
         self._adapter = adapter
+        self._dtype = dtypes.resolved(dtype)
         self._name: str | None = None
         self._device_name = device
         self._threads = threads
@@ -106,12 +110,19 @@ class TransformersBackend(ScoringBackend):
 
     @property
     def model(self) -> str:
-        """The base model's name, and the adapter's digest when there is one."""
-        if self._adapter is None:
-            return self.base_model
+        """The base model's name, the adapter's digest when there is one, and the dtype when
+        it is not float32 (so scores of one dtype never pass for another's)."""
         if self._name is None:
-            self._name = lora.model_name(self.base_model, self._adapter)
+            name = self.base_model
+            if self._adapter is not None:
+                name = lora.model_name(name, self._adapter)
+            self._name = name if self._dtype == dtypes.REFERENCE else f"{name} ({self._dtype})"
         return self._name
+
+    @property
+    def dtype(self) -> dtypes.Dtype:
+        """What the model computes in."""
+        return self._dtype
 
     @property
     def templates(self) -> Path | None:
@@ -178,6 +189,8 @@ class TransformersBackend(ScoringBackend):
             )
         if self._adapter is not None:
             lora.merge(model, self._adapter, self.base_fingerprint())
+        if self._dtype != dtypes.REFERENCE:
+            model = model.to(getattr(torch, self._dtype))
         model.eval()
         self._model, self._tokenizer = model, tokenizer
         self._load_seconds = time.perf_counter() - start

@@ -130,25 +130,30 @@ def _check_events_against_header(recording: Recording) -> None:
 
 
 def model_backend(recording: Recording, model: str | None, server_model: str) -> ScoringBackend:
-    """The back end to re-score a recording with: ``model``, or else the recorded one.
+    """The back end to re-score a recording with: ``model``, or else the recorded one, in
+    the dtype the log was scored in.
 
     Without ``model`` the embedded model is meant, adapted or pre-trained as the log says; a
     log scored by another model is refused, since its scores would not be repeated.
     (Imported here: a model back end pulls in torch, which a replay on the recorded scores
     does without.)
     """
-    from core.llm.choice import EMBEDDED, EMBEDDED_BASE, backend_for
+    from core.llm.choice import EMBEDDED, EMBEDDED_BASE, backend_for, is_server
+    from core.llm.dtype import DTYPES
 
-    if model is not None:
+    if model is not None and is_server(model):
         return backend_for(model, server_model=server_model)
-    embedded = [backend_for(name) for name in (EMBEDDED, EMBEDDED_BASE)]
-    for scorer in embedded:
+    names = (EMBEDDED, EMBEDDED_BASE) if model is None else (model,)
+    candidates = [backend_for(name, dtype=dtype) for name in names for dtype in DTYPES]
+    for scorer in candidates:
         if scorer.model == recording.model:
             return scorer
+    if model is not None:
+        return candidates[0]
     raise UserError(
         f"{recording.path}: the log was scored by {recording.model}, not by the embedded "
-        f"model ({' or '.join(s.model for s in embedded)}); pass --model with that model's "
-        "path or server URL (or use --recorded, which needs no model)."
+        f"model ({' or '.join(s.model for s in candidates[:: len(DTYPES)])}); pass --model "
+        "with that model's path or server URL (or use --recorded, which needs no model)."
     )
 
 

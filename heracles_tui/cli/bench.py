@@ -13,10 +13,12 @@ from rich.console import Console
 from rich.table import Table
 
 from core.errors import UserError
+from heracles_tui.cli.run import DtypeOption
 
 if TYPE_CHECKING:
     from benchmarks.ltl import BuildFigures
     from core.llm.score import ScoringMode
+    from core.llm.transformers_backend import TransformersBackend
 
 bench_app = typer.Typer(
     name="bench", help="Benchmarks (medians over repeats).", no_args_is_help=True
@@ -172,10 +174,12 @@ def _ms(seconds: float) -> str:
     return f"{seconds * 1e3:.2f}"
 
 
-ModelOption = Annotated[
-    Path | None,
+LocalModelOption = Annotated[
+    str | None,
     typer.Option(
-        "--model", help="Local Hugging Face model directory or .gguf file (default: embedded)."
+        "--model",
+        help="A local model (default: embedded, adapted; embedded-base: pre-trained; an "
+        "adapter directory, a model directory or .gguf file).",
     ),
 ]
 ThreadsOption = Annotated[int | None, typer.Option("--threads", min=1, help="Torch CPU threads.")]
@@ -231,6 +235,7 @@ def accuracy_bench_command(
     model: str | None = typer.Option(
         None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
     ),
+    dtype: DtypeOption = "float32",
     templates: Annotated[
         Path | None,
         typer.Option("--templates", help="Prompt template directory (default: the model's)."),
@@ -262,7 +267,7 @@ def accuracy_bench_command(
     }[prompts]
     world = load(scenario)
     groups = accuracy.missions_of(world, source.value, missions, seed)
-    scorer = backend_for(model)
+    scorer = backend_for(model, dtype=dtype)
     chosen = load_templates(templates if templates is not None else scorer.templates)
     scorer.load()
     rows = accuracy.measure(
@@ -274,38 +279,62 @@ def accuracy_bench_command(
     typer.echo(accuracy.table(rows, scorer.model, world.name))
 
 
+def local_backend(model: str | None, threads: int | None, dtype: str) -> TransformersBackend:
+    """The local model ``model`` names (see ``--model``); a server URL is refused."""
+    from core.llm.choice import backend_for
+    from core.llm.transformers_backend import TransformersBackend
+
+    backend = backend_for(model, threads=threads, dtype=dtype)
+    if not isinstance(backend, TransformersBackend):
+        raise UserError(
+            f"{model} is a server; this command runs a local model. Pass --model with a local "
+            "model (embedded, embedded-base, an adapter, a model directory or .gguf file)."
+        )
+    return backend
+
+
 @bench_app.command("scoring")
 def scoring(
     json_output: Annotated[
         bool, typer.Option("--json", help="Print one JSON object only.")
     ] = False,
-    model: ModelOption = None,
+    model: LocalModelOption = None,
     mode: ModeOption = ModeName.option_likelihood,
     decisions: Annotated[
         int | None,
         typer.Option("--decisions", min=1, help="Stop after this many decisions (default: all)."),
     ] = None,
     threads: ThreadsOption = None,
+    dtypes: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--dtype",
+            help="A dtype to measure (repeat for several; default: float32 and bfloat16). The "
+            "first one's figures are the JSON's top level.",
+        ),
+    ] = None,
 ) -> None:
-    """Naive versus KV-cached scoring of kitchen decisions with 17 options, in one run."""
+    """Naive versus KV-cached scoring of kitchen decisions with 17 options, and the floor of
+    one token's forward pass, for each dtype, in one run."""
     import torch
 
     from benchmarks import scoring as bench
-    from core.llm import adapter
-    from core.llm.transformers_backend import TransformersBackend
+    from core.llm.dtype import DTYPES
 
-    shipped = adapter.shipped() if model is None else None
-    backend = TransformersBackend(model, threads=threads, adapter=shipped)
-    backend.load()
-    result = bench.run(backend, _scoring_mode(mode), decisions)
+    benches, notes = [], []
+    for dtype in dtypes or DTYPES:
+        backend = local_backend(model, threads, dtype)
+        backend.load()
+        benches.append(bench.measure(backend, _scoring_mode(mode), decisions))
+        notes.append(f"{backend.dtype} {backend.load_seconds:.1f} s ({backend.origin})")
     if json_output:
-        typer.echo(json.dumps(result.to_json()))
+        typer.echo(json.dumps(bench.to_json(benches)))
         return
     note = (
-        f"Model load: {backend.load_seconds:.1f} s (weights from {backend.origin}), "
-        f"device {backend.device}, torch threads {torch.get_num_threads()}."
+        f"Model load: {', '.join(notes)}; device {backend.device}, torch threads "
+        f"{torch.get_num_threads()}."
     )
-    typer.echo(bench.report(result, note))
+    typer.echo(bench.report(benches, note))
 
 
 @bench_app.command("paper")
@@ -316,6 +345,7 @@ def paper_bench_command(
     model: str | None = typer.Option(
         None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
     ),
+    dtype: DtypeOption = "float32",
     out: Annotated[
         Path, typer.Option("--out", help="Directory for the tables, figures and results.json.")
     ] = Path("paper-results"),
@@ -352,7 +382,7 @@ def paper_bench_command(
     from core.llm.weights_cache import cache_root
 
     path = score_cache or cache_root() / "scores" / "scores.sqlite"
-    scorer = CachedBackend(backend_for(model, threads=threads), ScoreStore(path))
+    scorer = CachedBackend(backend_for(model, threads=threads, dtype=dtype), ScoreStore(path))
     settings = experiment.QUICK if quick else experiment.reduced(scenarios)
     console = Console(stderr=True)
     if quick:

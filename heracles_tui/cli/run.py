@@ -47,6 +47,15 @@ ModelOption = Annotated[
         "model directory or .gguf file, or an OpenAI-compatible server URL ending in /v1.",
     ),
 ]
+DtypeOption = Annotated[
+    str,
+    typer.Option(
+        "--dtype",
+        help="What a local model computes in: float32 (the reference, which the shipped "
+        "calibrations were made with), bfloat16 (faster on CPUs with AMX or AVX-512 bf16; "
+        "calibrates anew), or auto (bfloat16 where it runs natively).",
+    ),
+]
 ServerModelOption = Annotated[
     str, typer.Option("--server-model", help="Model id to ask an OpenAI-compatible server for.")
 ]
@@ -74,6 +83,7 @@ def calibrate(
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
+    dtype: DtypeOption = "float32",
     seed: Annotated[int, typer.Option("--seed")] = 0,
     pad_to_horizon: PadOption = False,
 ) -> None:
@@ -103,7 +113,7 @@ def calibrate(
     check_before_loading(config)
     from core.llm.choice import backend_for
 
-    scorer = backend_for(model, server_model=server_model)
+    scorer = backend_for(model, server_model=server_model, dtype=dtype)
     with Progress(transient=True) as progress:
         task = progress.add_task("Loading the model", total=None)
         scorer.load()
@@ -153,6 +163,7 @@ def run(
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
+    dtype: DtypeOption = "float32",
     log: Annotated[
         Path | None, typer.Option("--log", help="Session log to write (JSON Lines).")
     ] = None,
@@ -227,7 +238,7 @@ def run(
     from core.llm.choice import backend_for
 
     automatic = automatic_helper(help_policy, loaded, chosen, planner)
-    scorer = backend_for(model, server_model=server_model)
+    scorer = backend_for(model, server_model=server_model, dtype=dtype)
     if given is not None:
         expected = provenance(config, scorer, prompt_builder(config, scorer).digest)
         given.check(expected, calibration, alpha)

@@ -7,17 +7,19 @@ from typing import Annotated
 import typer
 
 from core.llm.completions_server import Limits
-from heracles_tui.cli.bench import ModelOption, ThreadsOption
+from heracles_tui.cli.bench import LocalModelOption, ThreadsOption, local_backend
+from heracles_tui.cli.run import DtypeOption
 
 
 def serve(
-    model: ModelOption = None,
+    model: LocalModelOption = None,
     host: Annotated[str, typer.Option("--host", help="Address to listen on.")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="Port (0: any free port).")] = 8000,
     model_id: Annotated[str, typer.Option("--model-id", help="Model id clients ask for.")] = (
         "heracles"
     ),
     threads: ThreadsOption = None,
+    dtype: DtypeOption = "float32",
     timeout: Annotated[
         float,
         typer.Option("--timeout", min=0.1, help="Seconds a request may take, waiting included."),
@@ -32,9 +34,8 @@ def serve(
     Clients must ask for the --model-id; requests beyond --queue are answered 503 with
     Retry-After, and a request is stopped after --timeout seconds (504)."""
     from core.llm.completions_server import CompletionsServer
-    from core.llm.transformers_backend import TransformersBackend
 
-    backend = TransformersBackend(model, threads=threads)
+    backend = local_backend(model, threads, dtype)
     backend.load()
     limits = Limits(seconds=timeout, queue=queue)
     with CompletionsServer(backend, model_id, host, port, limits) as server:

@@ -1,5 +1,7 @@
 """The scoring benchmark's decisions, its JSON shape, and the CLI's handling of bad models."""
 
+import dataclasses
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -32,9 +34,12 @@ def test_the_decisions_are_the_builders_prompts_along_a_ground_truth_plan() -> N
 def test_the_json_object_has_exactly_the_agreed_fields() -> None:
     backend = DeterministicTestBackend()
     backend.load()
-    result = scoring.run(backend, OptionLikelihood(), max_decisions=7)
-    record = result.to_json()
-    assert set(record) == {
+    result = scoring.run(
+        backend, OptionLikelihood(), max_decisions=7, dtype="float32", floor_s=0.05
+    )
+    other = dataclasses.replace(result, dtype="bfloat16", floor_s=0.025)
+    record = scoring.to_json([result, other])
+    figures = {
         "model",
         "options",
         "decisions",
@@ -42,7 +47,18 @@ def test_the_json_object_has_exactly_the_agreed_fields() -> None:
         "cached",
         "speedup",
         "max_abs_prob_diff",
+        "dtype",
+        "floor_s",
+        "median_ratio_to_floor",
     }
+    assert set(record) == figures | {"dtypes"}
+    assert record["dtype"] == "float32" and record["floor_s"] == 0.05
+    ratios = [latency / 0.05 for latency in result.cached.latencies]
+    assert record["median_ratio_to_floor"] == statistics.median(ratios)
+    assert set(record["dtypes"]) == {"float32", "bfloat16"}
+    for dtype, entry in record["dtypes"].items():
+        assert set(entry) == figures | {"max_abs_prob_diff_to_first"} and entry["dtype"] == dtype
+    assert record["dtypes"]["bfloat16"]["median_ratio_to_floor"] == 2 * statistics.median(ratios)
     assert record["options"] == 17
     assert record["decisions"] == 7
     for path in ("naive", "cached"):
@@ -51,9 +67,10 @@ def test_the_json_object_has_exactly_the_agreed_fields() -> None:
         assert isinstance(record[path]["tokens_forwarded"], int)
     assert record["max_abs_prob_diff"] == 0.0
     assert isinstance(record["speedup"], float)
-    text = scoring.report(result, "Model load: none.")
+    text = scoring.report([result, other], "Model load: none.")
     assert f"kitchen mission {scoring.MISSION}" in text
     assert "deterministic-test-scorer" in text
+    assert "floor (one token's forward pass, median): 25.0 ms" in text
 
 
 def test_a_bad_model_path_is_a_one_line_error_with_exit_status_2(tmp_path: Path) -> None:

@@ -1,0 +1,65 @@
+"""The dtype a local model computes in: its choice, its identity, and what it does to scores."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import pytest
+
+from core.errors import UserError
+from core.llm import dtype as dtypes
+from core.llm.choice import EMBEDDED, EMBEDDED_BASE, backend_for
+from core.llm.option_likelihood import OptionLikelihood
+from core.llm.transformers_backend import TransformersBackend
+from core.replay.recording import Recording, model_backend
+
+
+def test_auto_is_bfloat16_exactly_where_it_runs_natively() -> None:
+    assert dtypes.resolved("auto") == ("bfloat16" if dtypes.native_bf16() else "float32")
+    assert [dtypes.resolved(d) for d in dtypes.DTYPES] == list(dtypes.DTYPES)
+
+
+def test_an_unknown_dtype_is_a_user_error_naming_the_choices() -> None:
+    with pytest.raises(UserError, match=r"--dtype 'float16' .* float32, bfloat16 or auto"):
+        backend_for(None, dtype="float16")
+
+
+def test_the_dtype_is_part_of_the_model_identity() -> None:
+    names = {
+        backend_for(m, dtype=d).model for m in (EMBEDDED, EMBEDDED_BASE) for d in dtypes.DTYPES
+    }
+    assert len(names) == 4, "no two (model, dtype) pairs share a name"
+    assert backend_for(EMBEDDED_BASE).model == TransformersBackend(None).model, "float32 is plain"
+    assert backend_for(EMBEDDED, dtype="bfloat16").model.endswith(" (bfloat16)")
+
+
+def test_a_server_computes_in_its_own_dtype() -> None:
+    with pytest.raises(UserError, match="applies to local models"):
+        backend_for("http://localhost:8000/v1", dtype="bfloat16")
+
+
+@pytest.mark.parametrize("dtype", dtypes.DTYPES)
+def test_a_replay_rescores_in_the_dtype_the_log_was_scored_in(
+    example_1_log: Path, dtype: str
+) -> None:
+    from core.replay.recording import recording_of
+    from core.session_log import read_session_log
+
+    recorded = recording_of(read_session_log(example_1_log))
+    scored = backend_for(EMBEDDED, dtype=dtype).model
+    recording: Recording = dataclasses.replace(recorded, model=scored)
+    chosen = model_backend(recording, None, "default")
+    assert isinstance(chosen, TransformersBackend)
+    assert chosen.dtype == dtype and chosen.model == scored
+
+
+@pytest.mark.slow
+def test_bfloat16_scores_lie_close_to_float32(embedded_backend: TransformersBackend) -> None:
+    half = TransformersBackend(threads=1, dtype="bfloat16")
+    half.load()
+    prompt, options = "Task: bring the apple to the table.\nStep 1:", [" go to the apple", " wait"]
+    full = embedded_backend.score(prompt, options, OptionLikelihood()).probabilities
+    close = half.score(prompt, options, OptionLikelihood()).probabilities
+    assert max(abs(a - b) for a, b in zip(full, close, strict=True)) < 0.02
+    assert half.model != embedded_backend.model
