@@ -43,11 +43,11 @@ from heracles_tui.messages import (
 from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
-from heracles_tui.run_view import apply
+from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.status import Phase, Status, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, timings_text
 
 PAUSED_HINT = "space: step, a: run"
 
@@ -118,7 +118,7 @@ class OperatorApp(ConsoleApp):
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
-        self.status = Status(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
+        self.status = RunStatus(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
 
     def on_prepared(self, message: Prepared) -> None:
         if self.info is not None:
@@ -126,37 +126,37 @@ class OperatorApp(ConsoleApp):
                 self.info, model=message.model, threshold=message.threshold, calibrated=True
             )
         self._started = self.clock()
-        self.status = Status(Phase.PAUSED, f"Ready. {PAUSED_HINT}", timings=self._timings())
+        self.status = RunStatus(Phase.PAUSED, f"Ready. {PAUSED_HINT}", timings=self._timings())
 
     def on_run_event_posted(self, message: RunEventPosted) -> None:
         event = message.event
         if in_event_log(event):
             self.event_log.add(log_line(event, self.view))
-        self.view = apply(self.view, event)
+        self.view = advance(self.view, event)
         self.status = self._status_after(event)
 
-    def _status_after(self, event: object) -> Status:
+    def _status_after(self, event: object) -> RunStatus:
         timings = self._timings()
         match event:
             case MissionEnded(success=True):
                 asked = counted(event.help_requests, "help request")
                 done = f"Mission accomplished in {counted(event.steps, 'step')}, {asked}."
-                return Status(Phase.DONE, f"{done} q quits.", timings=timings)
+                return RunStatus(Phase.DONE, f"{done} q quits.", timings=timings)
             case MissionEnded():
-                return Status(Phase.FAILED, outcome_text(event), timings=timings)
+                return RunStatus(Phase.FAILED, outcome_text(event), timings=timings)
             case HelpRequested():
-                return Status(Phase.HELP, "The robot asks for help.", timings=timings)
+                return RunStatus(Phase.HELP, "The robot asks for help.", timings=timings)
             case ActionBlocked():
                 blocked = f"{event.text!r} was blocked: {event.reason}"
-                return Status(Phase.BLOCKED, blocked, timings=timings)
+                return RunStatus(Phase.BLOCKED, blocked, timings=timings)
             case PromptBuilt() if not self.gate.auto:
                 task = self.view.subtask.next if self.view.subtask is not None else "the mission"
                 where = f"Paused before step {event.k + 1} of {task}."
                 if self.status.phase is Phase.BLOCKED:
                     return replace(self.status, message=f"{where} {self.status.message}")
-                return Status(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
+                return RunStatus(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
             case HelpAnswered() | ActionExecuted() if self.status.phase is Phase.HELP:
-                return Status(Phase.RUNNING, "Carrying out the answer ...", timings=timings)
+                return RunStatus(Phase.RUNNING, "Carrying out the answer ...", timings=timings)
             case _:
                 # A help request holds until answered; a pause or a block until the next key.
                 held = self.status.phase is Phase.HELP or (
@@ -164,7 +164,7 @@ class OperatorApp(ConsoleApp):
                 )
                 if held:
                     return replace(self.status, timings=timings)
-                return Status(Phase.RUNNING, self._running_text(), timings=timings)
+                return RunStatus(Phase.RUNNING, self._running_text(), timings=timings)
 
     def _running_text(self) -> str:
         if self.gate.auto:
@@ -187,7 +187,7 @@ class OperatorApp(ConsoleApp):
         self.query_one(OccupancyPanel).picture = message.picture
 
     def on_help_needed(self, message: HelpNeeded) -> None:
-        self.status = Status(
+        self.status = RunStatus(
             Phase.HELP, "The robot asks for help: pick or halt.", timings=self._timings()
         )
         config = self.session.config
@@ -209,7 +209,7 @@ class OperatorApp(ConsoleApp):
         self.error = error
         text = error.message if isinstance(error, UserError) else f"{type(error).__name__}: {error}"
         self.event_log.add(Text(f"The run stopped: {text}", style="bold red"))
-        self.status = Status(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
+        self.status = RunStatus(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
 
     @property
     def mission_running(self) -> bool:
@@ -227,7 +227,7 @@ class OperatorApp(ConsoleApp):
         if self.mission_running:
             self.gate.step()
             if self.status.phase in (Phase.PAUSED, Phase.BLOCKED):
-                self.status = Status(
+                self.status = RunStatus(
                     Phase.RUNNING, "Deciding one step ...", timings=self._timings()
                 )
 
@@ -235,13 +235,13 @@ class OperatorApp(ConsoleApp):
         """Run decisions until the next help request."""
         if self.mission_running:
             self.gate.run()
-            self.status = Status(Phase.RUNNING, self._running_text(), timings=self._timings())
+            self.status = RunStatus(Phase.RUNNING, self._running_text(), timings=self._timings())
 
     def action_pause(self) -> None:
         """Stop before the next decision."""
         if self.mission_running:
             self.gate.pause()
-            self.status = Status(
+            self.status = RunStatus(
                 Phase.PAUSED,
                 f"Pausing before the next decision. {PAUSED_HINT}",
                 timings=self._timings(),

@@ -29,7 +29,7 @@ from heracles_tui.widgets.event_log import EventLog
 from heracles_tui.widgets.mission import MissionInfo, MissionPanel
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.plan import PlanPanel
-from heracles_tui.widgets.status import Phase, Status, StatusLine
+from heracles_tui.widgets.status import Phase, RunStatus, StatusLine
 from heracles_tui.widgets.subtask import SubtaskPanel
 
 TITLES = {
@@ -67,8 +67,8 @@ class ConsoleApp(App[None]):
 
     view: reactive[RunView] = reactive(RunView(dfa_state=""), init=False)
     """The run as folded from its events so far."""
-    status: reactive[Status] = reactive(
-        Status(Phase.LOADING, "Starting ..."), init=False, bindings=True
+    status: reactive[RunStatus] = reactive(
+        RunStatus(Phase.LOADING, "Starting ..."), init=False, bindings=True
     )
     """What the run is doing now (which keys are of use depends on it)."""
     info: reactive[MissionInfo | None] = reactive(None, init=False)
@@ -114,7 +114,7 @@ class ConsoleApp(App[None]):
     def watch_view(self, view: RunView) -> None:
         self._show_view(view)
 
-    def watch_status(self, status: Status) -> None:
+    def watch_status(self, status: RunStatus) -> None:
         self.query_one(StatusLine).status = status
 
     def watch_info(self, info: MissionInfo | None) -> None:

@@ -2,7 +2,7 @@
 
 :func:`read_recording` checks the whole log up front (a damaged line is a :class:`UserError`
 naming the file and line), rebuilds the events with :func:`recorded_events`, and folds them
-with :func:`~heracles_tui.run_view.apply`, so that moving to any position is a look-up. Nothing
+with :func:`~heracles_tui.run_view.advance`, so that moving to any position is a look-up. Nothing
 here loads a model or opens a world.
 """
 
@@ -21,7 +21,7 @@ from core.ltl.parser import parse
 from core.replay.recording import recorded_events
 from core.scenario.model import Mission
 from core.session_log import SessionLog, read_session_log
-from heracles_tui.run_view import RunView, apply
+from heracles_tui.run_view import RunView, advance
 
 MARKS = (ActionExecuted, ActionBlocked, HelpRequested, MissionEnded)
 """The events a jump stops at: a decision carried out or blocked, a help request, the end."""
@@ -70,7 +70,7 @@ def read_recording(path: Path) -> Recording:
     view = RunView(dfa_state=build_dfa(parse(mission.formula)).initial)
     views = [view]
     for event in events:
-        view = apply(view, event)
+        view = advance(view, event)
         views.append(view)
     return Recording(log, mission, events, tuple(views))
 

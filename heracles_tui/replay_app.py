@@ -28,7 +28,7 @@ from heracles_tui.messages import MapChanged, MapUnavailable
 from heracles_tui.recording import Recording, read_recording
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.status import Phase, Status, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, timings_text
 
 ONE_EVENT = Binding.Group("event", compact=True)
 ONE_DECISION = Binding.Group("decision", compact=True)
@@ -136,7 +136,7 @@ class ReplayApp(ConsoleApp):
         recording = self.recording
         self.view = recording.views[position]
         self.event_log.show([self.lines[i] for i in self.listed if i < position])
-        self.status = Status(
+        self.status = RunStatus(
             Phase.REPLAY,
             self._where(position),
             timings=timings_text(

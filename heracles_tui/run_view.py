@@ -1,6 +1,6 @@
 """What the screen shows about a run, folded from its events by a pure function.
 
-:func:`apply` takes the view so far and one event and returns the next view; the app keeps
+:func:`advance` takes the view so far and one event and returns the next view; the app keeps
 the result in a reactive attribute and hands it to the widgets. A recorded session folds the
 same way, so the screen can be rebuilt at any event.
 """
@@ -93,7 +93,7 @@ class RunView:
         return self.plan[-1].t if self.plan else 0
 
 
-def apply(view: RunView, event: Event) -> RunView:
+def advance(view: RunView, event: Event) -> RunView:
     """The view after ``event``."""
     view = replace(view, events=view.events + 1)
     match event:

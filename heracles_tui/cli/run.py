@@ -386,13 +386,13 @@ def warn_if_unchained(log: Path, chained: bool) -> None:
 
 def _print_run(events: Iterable[Event]) -> Event | None:
     """Print each event a person following the run wants to see; the last event."""
-    from heracles_tui.run_view import RunView, apply
+    from heracles_tui.run_view import RunView, advance
 
     last = None
     view = RunView(dfa_state="")
     for last in events:
         line = describe(last, view)
-        view = apply(view, last)
+        view = advance(view, last)
         if line:
             typer.echo(line)
     return last

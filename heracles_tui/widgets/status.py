@@ -37,8 +37,9 @@ _STYLE = {
 
 
 @dataclass(frozen=True, slots=True)
-class Status:
-    """The phase, one sentence about it, optional progress, and timings."""
+class RunStatus:
+    """What the status line says about the run, live or replayed: the phase, one sentence
+    about it, optional progress, and timings."""
 
     phase: Phase
     message: str
@@ -71,7 +72,7 @@ class StatusLine(Widget):
     A long message is cut with an ellipsis so that the timings always show.
     """
 
-    status: reactive[Status] = reactive(Status(Phase.LOADING, "Starting ..."))
+    status: reactive[RunStatus] = reactive(RunStatus(Phase.LOADING, "Starting ..."))
     """What to show."""
 
     def render(self) -> RenderableType:

@@ -10,7 +10,7 @@ from rich.console import Console
 
 from heracles_tui.replay_app import replay_app
 from heracles_tui.widgets.decisions import DecisionsPanel
-from heracles_tui.widgets.status import Phase, Status, StatusLine, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, StatusLine, timings_text
 from tests.tui.recorded import FIXTURE
 
 pytestmark = pytest.mark.anyio
@@ -51,7 +51,7 @@ async def test_the_timings_stay_on_the_status_line_when_the_message_is_long() ->
     async with app.run_test(size=(80, 24)) as pilot:
         line = app.query_one(StatusLine)
         timings = timings_text(12, 3.25, 65)
-        line.status = Status(Phase.BLOCKED, "a very long sentence " * 8, timings=timings)
+        line.status = RunStatus(Phase.BLOCKED, "a very long sentence " * 8, timings=timings)
         await pilot.pause()
         [shown] = _text(line.render(), 80)
         assert shown.endswith("t=12  scored in 3.2 s  elapsed 01:05") and "…" in shown

@@ -22,7 +22,7 @@ from core.events import (
 from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp
 from core.runner import Run
 from core.session import build_setup
-from heracles_tui.run_view import RunView, apply
+from heracles_tui.run_view import RunView, advance
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
 
 COKE_TASK = "Deliver Coke can 2 to location A"
@@ -59,7 +59,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> list[list[Event]]:
 
 
 def _fold(events: list[Event]) -> RunView:
-    return reduce(apply, events, RunView(dfa_state="0"))
+    return reduce(advance, events, RunView(dfa_state="0"))
 
 
 def test_a_whole_run_folds_to_its_plan_and_end(runs: list[list[Event]]) -> None:
