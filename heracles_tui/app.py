@@ -16,7 +16,7 @@ from typing import ClassVar
 
 from rich.text import Text
 from textual import work
-from textual.binding import Binding, BindingType
+from textual.binding import BindingType
 from textual.geometry import Region
 from textual.worker import Worker, WorkerState
 
@@ -33,6 +33,7 @@ from core.world.decisions import decisions
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
+from heracles_tui.key_table import KeyTable, bindings, key
 from heracles_tui.messages import (
     HelpNeeded,
     MapChanged,
@@ -56,29 +57,21 @@ class OperatorApp(ConsoleApp):
     """Operate one mission: watch the planner, answer its help requests."""
 
     TITLE = "HERACLEs operator console"
-    BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("space,s", "step", "step", key_display="space"),
-        Binding("a", "auto", "auto-run"),
-        Binding("p", "pause", "pause"),
-        Binding("question_mark", "keys", "keys", key_display="?"),
-        Binding("q", "quit_console", "quit"),
-    ]
-    KEYS = (
-        ("space, s", "step: let one decision through, then pause"),
-        ("a", "auto-run until the robot next asks for help"),
-        ("p", "pause before the next decision"),
-        ("v", "on a small terminal: show the DFA, the map or the event log"),
-        ("l", "copy the session log's path"),
-        ("q", "quit (asks first while a mission runs)"),
-        ("?", "show this list (?, q or Escape closes it)"),
+    KEYS: ClassVar[KeyTable] = (
+        key(
+            "space,s",
+            "step",
+            "step: let one decision through, then pause",
+            "step",
+            key_display="space",
+        ),
+        key("a", "auto", "auto-run until the robot next asks for help", "auto-run"),
+        key("p", "pause", "pause before the next decision", "pause"),
+        key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
+        key("q", "quit_console", "quit (asks first while a mission runs)", "quit"),
     )
-    HELP_KEYS = (
-        ("1-9", "pick the decision with that number"),
-        ("10 Enter", "from 10 on, type the number; Enter ends it when more digits could follow"),
-        ("↑ ↓ Enter", "pick the highlighted decision"),
-        ("h", "halt: the sub-task goes to Σ_unc, the planner proposes another"),
-        ("", "when no other sub-task is left, halting ends the mission: y confirms, n goes back"),
-    )
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
+    HELP_KEYS = HelpScreen.KEYS
 
     def __init__(
         self, session: MissionSession, clock: Callable[[], float] = time.perf_counter

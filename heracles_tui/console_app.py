@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from typing import ClassVar
 
 from textual.app import App, ComposeResult
-from textual.binding import Binding, BindingType
+from textual.binding import BindingType
 from textual.containers import Horizontal, Vertical, VerticalScroll
 from textual.reactive import reactive
 from textual.screen import ModalScreen
@@ -20,8 +20,9 @@ from textual.widgets import Footer
 
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
+from heracles_tui.key_table import KeyTable, bindings, key, listed_keys
 from heracles_tui.run_view import RunView
-from heracles_tui.screens.keys import Keys, KeysScreen
+from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.decisions import DecisionsPanel
 from heracles_tui.widgets.dfa import DfaPanel
@@ -56,13 +57,19 @@ class ConsoleApp(App[None]):
     ENABLE_COMMAND_PALETTE = False
     HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (120, "-wide")]  # noqa: RUF012 (as App types it)
     VERTICAL_BREAKPOINTS = [(0, "-short"), (40, "-tall")]  # noqa: RUF012
-    BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("v", "next_side", "DFA/map/events", key_display="v"),
-        Binding("l", "copy_log", "copy log path", show=False),
-    ]
-    KEYS: ClassVar[Keys] = ()
-    """What the keys of this screen do, for the ``?`` list."""
-    HELP_KEYS: ClassVar[Keys] = ()
+    KEYS: ClassVar[KeyTable] = (
+        key(
+            "v",
+            "next_side",
+            "on a small terminal: show the DFA, the map or the event log",
+            "DFA/map/events",
+            key_display="v",
+        ),
+        key("l", "copy_log", "copy the session log's path", "copy log path", show=False),
+    )
+    """The keys of every console screen; each screen's own come first in the ``?`` list."""
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
+    HELP_KEYS: ClassVar[KeyTable] = ()
     """The keys of a help request, when this screen asks one."""
 
     view: reactive[RunView] = reactive(RunView(dfa_state=""), init=False)
@@ -183,7 +190,7 @@ class ConsoleApp(App[None]):
 
     def action_keys(self) -> None:
         """Show what each key does."""
-        self.push_screen(KeysScreen(self.KEYS, self.HELP_KEYS))
+        self.push_screen(KeysScreen(listed_keys(type(self)), self.HELP_KEYS))
 
     def action_quit_console(self) -> None:
         """Quit, asking first while a mission runs."""

@@ -23,6 +23,7 @@ from core.terminal_text import printable
 from core.world.snapshot import WorldPicture
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import in_event_log, log_line
+from heracles_tui.key_table import Key, KeyTable, bindings, key
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.messages import MapChanged, MapUnavailable
 from heracles_tui.recording import Recording, read_recording
@@ -39,26 +40,51 @@ class ReplayApp(ConsoleApp):
 
     TITLE = "HERACLEs replay"
     # The arrows, Home and End take priority over the panes, which would scroll with them.
-    BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("left", "previous_event", "back", key_display="←", priority=True, group=ONE_EVENT),
-        Binding("right", "next_event", "on", key_display="→", priority=True, group=ONE_EVENT),
-        Binding("p", "previous_mark", "back", group=ONE_DECISION),
-        Binding("n,space", "next_mark", "on", key_display="n", group=ONE_DECISION),
-        Binding("home", "start", "start", show=False, priority=True),
-        Binding("end", "finish", "end", show=False, priority=True),
-        Binding("question_mark", "keys", "keys", key_display="?"),
-        Binding("q", "quit_console", "quit"),
-    ]
-    KEYS = (
-        ("→ ←", "one event forward, one back"),
-        ("n, space", "to just after the next decision, help request or the end"),
-        ("p", "back to just after the previous one"),
-        ("Home End", "to the start, to the end"),
-        ("v", "on a small terminal: show the DFA, the map or the event log"),
-        ("l", "copy the session log's path"),
-        ("q", "quit"),
-        ("?", "show this list (?, q or Escape closes it)"),
+    KEYS: ClassVar[KeyTable] = (
+        Key(
+            (
+                Binding(
+                    "left",
+                    "previous_event",
+                    "back",
+                    key_display="←",
+                    priority=True,
+                    group=ONE_EVENT,
+                ),
+                Binding(
+                    "right", "next_event", "on", key_display="→", priority=True, group=ONE_EVENT
+                ),
+            ),
+            "one event back, one forward",
+            "← →",
+        ),
+        key(
+            "p",
+            "previous_mark",
+            "back to just after the previous decision or help request",
+            "back",
+            group=ONE_DECISION,
+        ),
+        key(
+            "n,space",
+            "next_mark",
+            "to just after the next decision, help request or the end",
+            "on",
+            key_display="n",
+            group=ONE_DECISION,
+        ),
+        Key(
+            (
+                Binding("home", "start", "start", show=False, priority=True),
+                Binding("end", "finish", "end", show=False, priority=True),
+            ),
+            "to the start, to the end",
+            "Home End",
+        ),
+        key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
+        key("q", "quit_console", "quit", "quit"),
     )
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
 
     position: reactive[int] = reactive(0, init=False, bindings=True)
     """How many of the log's events have happened on screen."""

@@ -26,6 +26,7 @@ from textual.widgets.option_list import Option
 from core.help import HelpRequest
 from heracles_tui.digits import agreeing_decimals
 from heracles_tui.event_text import on_screen
+from heracles_tui.key_table import Key, KeyTable, bindings, key
 from heracles_tui.offer import Row, halt_text, offered, question, rows, typed_pick
 from heracles_tui.widgets.decisions import score_bar
 
@@ -33,15 +34,39 @@ from heracles_tui.widgets.decisions import score_bar
 class HelpScreen(ModalScreen[int | None]):
     """Asks the operator to pick a decision for the robot, or to halt the sub-task."""
 
-    BINDINGS: ClassVar[list[BindingType]] = [
-        *(Binding(str(n), f"digit({n})", show=False) for n in range(10)),
-        Binding("enter", "enter", "pick", priority=True, show=False),
-        Binding("backspace", "erase", show=False),
-        Binding("h", "halt", "halt"),
-        Binding("y", "confirm(True)", "halt and end the mission"),
-        Binding("n,escape", "confirm(False)", "back to the set"),
-        Binding("q", "app.quit_console", "quit"),
-    ]
+    KEYS: ClassVar[KeyTable] = (
+        Key(
+            tuple(Binding(str(n), f"digit({n})", show=False) for n in range(10)),
+            "pick the decision with that number; from 10 on, type its digits",
+            "1-9",
+        ),
+        key(
+            "enter",
+            "enter",
+            "pick the highlighted decision (↑ ↓ move), or end a number typed from 10 on",
+            "pick",
+            names="Enter",
+            priority=True,
+            show=False,
+        ),
+        key("backspace", "erase", "forget the number being typed", names="Backspace", show=False),
+        key("h", "halt", "halt: the sub-task goes to Σ_unc, the planner proposes another", "halt"),
+        key(
+            "y",
+            "confirm(True)",
+            "confirm a halt that ends the mission (when no other sub-task is left)",
+            "halt and end the mission",
+        ),
+        key(
+            "n,escape",
+            "confirm(False)",
+            "do not confirm it: back to the set",
+            "back to the set",
+            names="n, Esc",
+        ),
+        key("q", "app.quit_console", "quit (asks first)", "quit"),
+    )
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
 
     APP_ACTIONS: ClassVar[frozenset[str]] = frozenset({"quit_console"})
     """The app's actions this screen's keys still reach (q asks whether to quit)."""

@@ -1,7 +1,8 @@
 """The key bindings, explained: ``?`` opens this list, any of ``?``, ``q``, Escape or Enter
 closes it (and nothing underneath moves meanwhile).
 
-Each screen names its own keys (a live run and a replay have different ones).
+Each screen names its own keys (a live run and a replay have different ones), in its key
+table (:mod:`heracles_tui.key_table`); this list is made from the tables.
 """
 
 from __future__ import annotations
@@ -10,32 +11,38 @@ from typing import ClassVar
 
 from rich.table import Table
 from textual.app import ComposeResult
-from textual.binding import Binding, BindingType
+from textual.binding import BindingType
 from textual.containers import Vertical
 from textual.screen import ModalScreen
 from textual.widgets import Static
 
-Keys = tuple[tuple[str, str], ...]
-"""Keys and what each does, in the order to list them."""
+from heracles_tui.key_table import Key, KeyTable, bindings, key
 
 
-def _table(keys: Keys) -> Table:
+def _table(keys: tuple[Key, ...]) -> Table:
     table = Table.grid(padding=(0, 2))
     table.add_column(style="bold cyan", no_wrap=True, min_width=9)
     table.add_column()
-    for key, meaning in keys:
-        table.add_row(key, meaning)
+    for row in keys:
+        table.add_row(row.names, row.meaning)
     return table
 
 
 class KeysScreen(ModalScreen[None]):
     """What each key does, on the main screen and, if it asks any, in a help request."""
 
-    BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("question_mark,escape,enter,q", "close", "close"),
-    ]
+    KEYS: ClassVar[KeyTable] = (
+        key(
+            "question_mark,escape,enter,q",
+            "close",
+            "close this list",
+            "close",
+            names="?, Esc, Enter, q",
+        ),
+    )
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
 
-    def __init__(self, keys: Keys, help_keys: Keys = ()) -> None:
+    def __init__(self, keys: tuple[Key, ...], help_keys: tuple[Key, ...] = ()) -> None:
         super().__init__()
         self.keys = keys
         self.help_keys = help_keys
@@ -47,6 +54,8 @@ class KeysScreen(ModalScreen[None]):
             if self.help_keys:
                 yield Static("\nWhen the robot asks for help:", classes="keys-heading")
                 yield Static(_table(self.help_keys))
+            yield Static("\nIn this list:", classes="keys-heading")
+            yield Static(_table(self.KEYS))
 
     def action_close(self) -> None:
         """Back to the mission."""
