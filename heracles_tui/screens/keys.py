@@ -37,7 +37,7 @@ class KeysScreen(ModalScreen[None]):
             "close",
             "close this list",
             "close",
-            names="?, Esc, Enter, q",
+            names="? Esc Enter q",
         ),
     )
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
@@ -50,12 +50,11 @@ class KeysScreen(ModalScreen[None]):
     def compose(self) -> ComposeResult:
         with Vertical(id="keys-dialog") as dialog:
             dialog.border_title = "Keys"
+            dialog.border_subtitle = "   ".join(f"{row.names}: {row.meaning}" for row in self.KEYS)
             yield Static(_table(self.keys))
             if self.help_keys:
                 yield Static("\nWhen the robot asks for help:", classes="keys-heading")
                 yield Static(_table(self.help_keys))
-            yield Static("\nIn this list:", classes="keys-heading")
-            yield Static(_table(self.KEYS))
 
     def action_close(self) -> None:
         """Back to the mission."""

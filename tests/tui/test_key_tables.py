@@ -83,5 +83,7 @@ async def test_question_mark_shows_every_key_of_the_replay() -> None:
             for static in app.screen.query(Static)
             for strip in static.render_lines(Region(0, 0, *static.size))
         )
-        for row in (*listed_keys(type(app)), *KeysScreen.KEYS):
+        for row in listed_keys(type(app)):
             assert row.names in shown and row.meaning in shown
+        closing = str(app.screen.query_one("#keys-dialog").border_subtitle)
+        assert all(row.names in closing for row in KeysScreen.KEYS)
