@@ -43,7 +43,7 @@ class HelpScreen(ModalScreen[int | None]):
         key(
             "enter",
             "enter",
-            "pick the highlighted decision (↑ ↓ move), or end a number typed from 10 on",
+            "pick the highlighted decision (↑ ↓ move), or end a typed number",
             "pick",
             names="Enter",
             priority=True,
@@ -54,7 +54,7 @@ class HelpScreen(ModalScreen[int | None]):
         key(
             "y",
             "confirm(True)",
-            "confirm a halt that ends the mission (when no other sub-task is left)",
+            "confirm a halt that ends the mission: no other sub-task is left",
             "halt and end the mission",
         ),
         key(
