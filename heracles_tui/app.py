@@ -16,7 +16,7 @@ from typing import ClassVar
 
 from rich.text import Text
 from textual import work
-from textual.binding import Binding, BindingType
+from textual.binding import BindingType
 from textual.geometry import Region
 from textual.worker import Worker, WorkerState
 
@@ -33,6 +33,7 @@ from core.world.decisions import decisions
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
+from heracles_tui.key_table import KeyTable, bindings, key
 from heracles_tui.messages import (
     HelpNeeded,
     MapChanged,
@@ -43,11 +44,11 @@ from heracles_tui.messages import (
 from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
-from heracles_tui.run_view import apply
+from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.status import Phase, Status, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, timings_text
 
 PAUSED_HINT = "space: step, a: run"
 
@@ -56,29 +57,21 @@ class OperatorApp(ConsoleApp):
     """Operate one mission: watch the planner, answer its help requests."""
 
     TITLE = "HERACLEs operator console"
-    BINDINGS: ClassVar[list[BindingType]] = [
-        Binding("space,s", "step", "step", key_display="space"),
-        Binding("a", "auto", "auto-run"),
-        Binding("p", "pause", "pause"),
-        Binding("question_mark", "keys", "keys", key_display="?"),
-        Binding("q", "quit_console", "quit"),
-    ]
-    KEYS = (
-        ("space, s", "step: let one decision through, then pause"),
-        ("a", "auto-run until the robot next asks for help"),
-        ("p", "pause before the next decision"),
-        ("v", "on a small terminal: show the DFA, the map or the event log"),
-        ("l", "copy the session log's path"),
-        ("q", "quit (asks first while a mission runs)"),
-        ("?", "show this list (?, q or Escape closes it)"),
+    KEYS: ClassVar[KeyTable] = (
+        key(
+            "space,s",
+            "step",
+            "step: let one decision through, then pause",
+            "step",
+            key_display="space",
+        ),
+        key("a", "auto", "auto-run until the robot next asks for help", "auto-run"),
+        key("p", "pause", "pause before the next decision", "pause"),
+        key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
+        key("q", "quit_console", "quit (asks first while a mission runs)", "quit"),
     )
-    HELP_KEYS = (
-        ("1-9", "pick the decision with that number"),
-        ("10 Enter", "from 10 on, type the number; Enter ends it when more digits could follow"),
-        ("↑ ↓ Enter", "pick the highlighted decision"),
-        ("h", "halt: the sub-task goes to Σ_unc, the planner proposes another"),
-        ("", "when no other sub-task is left, halting ends the mission: y confirms, n goes back"),
-    )
+    BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
+    HELP_KEYS = HelpScreen.KEYS
 
     def __init__(
         self, session: MissionSession, clock: Callable[[], float] = time.perf_counter
@@ -118,7 +111,7 @@ class OperatorApp(ConsoleApp):
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
-        self.status = Status(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
+        self.status = RunStatus(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
 
     def on_prepared(self, message: Prepared) -> None:
         if self.info is not None:
@@ -126,37 +119,37 @@ class OperatorApp(ConsoleApp):
                 self.info, model=message.model, threshold=message.threshold, calibrated=True
             )
         self._started = self.clock()
-        self.status = Status(Phase.PAUSED, f"Ready. {PAUSED_HINT}", timings=self._timings())
+        self.status = RunStatus(Phase.PAUSED, f"Ready. {PAUSED_HINT}", timings=self._timings())
 
     def on_run_event_posted(self, message: RunEventPosted) -> None:
         event = message.event
         if in_event_log(event):
             self.event_log.add(log_line(event, self.view))
-        self.view = apply(self.view, event)
+        self.view = advance(self.view, event)
         self.status = self._status_after(event)
 
-    def _status_after(self, event: object) -> Status:
+    def _status_after(self, event: object) -> RunStatus:
         timings = self._timings()
         match event:
             case MissionEnded(success=True):
                 asked = counted(event.help_requests, "help request")
                 done = f"Mission accomplished in {counted(event.steps, 'step')}, {asked}."
-                return Status(Phase.DONE, f"{done} q quits.", timings=timings)
+                return RunStatus(Phase.DONE, f"{done} q quits.", timings=timings)
             case MissionEnded():
-                return Status(Phase.FAILED, outcome_text(event), timings=timings)
+                return RunStatus(Phase.FAILED, outcome_text(event), timings=timings)
             case HelpRequested():
-                return Status(Phase.HELP, "The robot asks for help.", timings=timings)
+                return RunStatus(Phase.HELP, "The robot asks for help.", timings=timings)
             case ActionBlocked():
                 blocked = f"{event.text!r} was blocked: {event.reason}"
-                return Status(Phase.BLOCKED, blocked, timings=timings)
+                return RunStatus(Phase.BLOCKED, blocked, timings=timings)
             case PromptBuilt() if not self.gate.auto:
                 task = self.view.subtask.next if self.view.subtask is not None else "the mission"
                 where = f"Paused before step {event.k + 1} of {task}."
                 if self.status.phase is Phase.BLOCKED:
                     return replace(self.status, message=f"{where} {self.status.message}")
-                return Status(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
+                return RunStatus(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
             case HelpAnswered() | ActionExecuted() if self.status.phase is Phase.HELP:
-                return Status(Phase.RUNNING, "Carrying out the answer ...", timings=timings)
+                return RunStatus(Phase.RUNNING, "Carrying out the answer ...", timings=timings)
             case _:
                 # A help request holds until answered; a pause or a block until the next key.
                 held = self.status.phase is Phase.HELP or (
@@ -164,7 +157,7 @@ class OperatorApp(ConsoleApp):
                 )
                 if held:
                     return replace(self.status, timings=timings)
-                return Status(Phase.RUNNING, self._running_text(), timings=timings)
+                return RunStatus(Phase.RUNNING, self._running_text(), timings=timings)
 
     def _running_text(self) -> str:
         if self.gate.auto:
@@ -187,7 +180,7 @@ class OperatorApp(ConsoleApp):
         self.query_one(OccupancyPanel).picture = message.picture
 
     def on_help_needed(self, message: HelpNeeded) -> None:
-        self.status = Status(
+        self.status = RunStatus(
             Phase.HELP, "The robot asks for help: pick or halt.", timings=self._timings()
         )
         config = self.session.config
@@ -209,7 +202,7 @@ class OperatorApp(ConsoleApp):
         self.error = error
         text = error.message if isinstance(error, UserError) else f"{type(error).__name__}: {error}"
         self.event_log.add(Text(f"The run stopped: {text}", style="bold red"))
-        self.status = Status(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
+        self.status = RunStatus(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
 
     @property
     def mission_running(self) -> bool:
@@ -227,7 +220,7 @@ class OperatorApp(ConsoleApp):
         if self.mission_running:
             self.gate.step()
             if self.status.phase in (Phase.PAUSED, Phase.BLOCKED):
-                self.status = Status(
+                self.status = RunStatus(
                     Phase.RUNNING, "Deciding one step ...", timings=self._timings()
                 )
 
@@ -235,13 +228,13 @@ class OperatorApp(ConsoleApp):
         """Run decisions until the next help request."""
         if self.mission_running:
             self.gate.run()
-            self.status = Status(Phase.RUNNING, self._running_text(), timings=self._timings())
+            self.status = RunStatus(Phase.RUNNING, self._running_text(), timings=self._timings())
 
     def action_pause(self) -> None:
         """Stop before the next decision."""
         if self.mission_running:
             self.gate.pause()
-            self.status = Status(
+            self.status = RunStatus(
                 Phase.PAUSED,
                 f"Pausing before the next decision. {PAUSED_HINT}",
                 timings=self._timings(),

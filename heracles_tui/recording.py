@@ -2,7 +2,7 @@
 
 :func:`read_recording` checks the whole log up front (a damaged line is a :class:`UserError`
 naming the file and line), rebuilds the events with :func:`recorded_events`, and folds them
-with :func:`~heracles_tui.run_view.apply`, so that moving to any position is a look-up. Nothing
+with :func:`~heracles_tui.run_view.advance`, so that moving to any position is a look-up. Nothing
 here loads a model or opens a world.
 """
 
@@ -18,7 +18,7 @@ from core.replay.recording import recorded_events
 from core.scenario.model import Mission
 from core.session_header import SessionHeader, read_header
 from core.session_log import SessionLog, read_session_log
-from heracles_tui.run_view import RunView, apply
+from heracles_tui.run_view import RunView, advance
 
 MARKS = (ActionExecuted, ActionBlocked, HelpRequested, MissionEnded)
 """The events a jump stops at: a decision carried out or blocked, a help request, the end."""
@@ -68,6 +68,6 @@ def read_recording(path: Path) -> Recording:
     view = RunView(dfa_state=build_dfa(parse(header.mission.formula)).initial)
     views = [view]
     for event in events:
-        view = apply(view, event)
+        view = advance(view, event)
         views.append(view)
     return Recording(log, header, events, tuple(views))
