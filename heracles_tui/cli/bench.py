@@ -1,4 +1,4 @@
-"""``heracles bench``: benchmarks that print figures; the logic lives in ``benchmarks/``."""
+"""``heracles bench``: benchmarks that print figures; the logic lives in ``heracles_bench/``."""
 
 from __future__ import annotations
 
@@ -15,8 +15,8 @@ from rich.table import Table
 from core.errors import UserError
 
 if TYPE_CHECKING:
-    from benchmarks.ltl import BuildFigures
     from core.llm.score import ScoringMode
+    from heracles_bench.ltl import BuildFigures
 
 bench_app = typer.Typer(
     name="bench", help="Benchmarks (medians over repeats).", no_args_is_help=True
@@ -39,8 +39,8 @@ def ltl_bench(
     ),
 ) -> None:
     """DFA build and planner query times for the paper's formula shapes, next to Spot's."""
-    from benchmarks.ltl import PAPER_QUERY_SECONDS, measure, measure_builds, spot_module, wide
     from core.ltl.examples import SHAPES
+    from heracles_bench.ltl import PAPER_QUERY_SECONDS, measure, measure_builds, spot_module, wide
 
     figures = measure(repeats=repeats, queries=queries)
     builds = measure_builds([shape.formula for shape in SHAPES], repeats)
@@ -118,7 +118,7 @@ def startup_bench(
     repeats: int = typer.Option(5, "--repeats", min=1, help="Runs per median."),
 ) -> None:
     """Start-up time of each command that loads no model, each in a fresh interpreter."""
-    from benchmarks import startup
+    from heracles_bench import startup
 
     rows = startup.measure(repeats)
     if as_json:
@@ -147,7 +147,7 @@ def ground_truth_bench_command(
     samples: int = typer.Option(20, "--samples", min=1, help="Mission samples for uniqueness."),
 ) -> None:
     """Reachability, whole-mission ground truth and uniqueness checks on kitchen and city."""
-    from benchmarks import ground_truth as ground_truth_bench
+    from heracles_bench import ground_truth as ground_truth_bench
 
     typer.echo(ground_truth_bench.table(ground_truth_bench.measure(repeats, samples)))
 
@@ -159,7 +159,7 @@ def world_bench_command(
     scans: int = typer.Option(36, "--scans", min=1, help="Depth scans timed per scenario."),
 ) -> None:
     """Depth scan, map integration, "go to" and whole-plan times in the kitchen and city."""
-    from benchmarks import world as world_bench
+    from heracles_bench import world as world_bench
 
     rows = world_bench.measure(repeats=repeats, scans=scans)
     if as_json:
@@ -243,11 +243,11 @@ def accuracy_bench_command(
     mode: ModeOption = ModeName.option_likelihood,
 ) -> None:
     """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty."""
-    from benchmarks import accuracy
     from core.llm.choice import backend_for
     from core.prompt.builder import load_templates
     from core.scenario.loader import load
     from core.seeds import ACCURACY
+    from heracles_bench import accuracy
 
     if seed not in ACCURACY:
         raise UserError(
@@ -290,9 +290,9 @@ def scoring(
     """Naive versus KV-cached scoring of kitchen decisions with 17 options, in one run."""
     import torch
 
-    from benchmarks import scoring as bench
     from core.llm import adapter
     from core.llm.transformers_backend import TransformersBackend
+    from heracles_bench import scoring as bench
 
     shipped = adapter.shipped() if model is None else None
     backend = TransformersBackend(model, threads=threads, adapter=shipped)
@@ -346,10 +346,10 @@ def paper_bench_command(
         TimeElapsedColumn,
     )
 
-    from benchmarks.paper import experiment, report
     from core.llm.choice import backend_for
     from core.llm.score_cache import CachedBackend, ScoreStore
     from core.llm.weights_cache import cache_root
+    from heracles_bench.paper import experiment, report
 
     path = score_cache or cache_root() / "scores" / "scores.sqlite"
     scorer = CachedBackend(backend_for(model, threads=threads), ScoreStore(path))

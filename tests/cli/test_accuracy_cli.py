@@ -18,7 +18,7 @@ ROOT = Path(__file__).parents[2]
 def test_bench_accuracy_scores_a_file_outside_scenarios_and_prints_its_schema(
     tmp_path: Path,
 ) -> None:
-    spec = yaml.safe_load((ROOT / "benchmarks" / "heldout" / "workshop.yaml").read_text())
+    spec = yaml.safe_load((ROOT / "heracles_bench" / "heldout" / "workshop.yaml").read_text())
     spec["missions"] = spec["missions"][:1]
     own = tmp_path / "mine.yaml"
     own.write_text(yaml.safe_dump(spec))

@@ -14,7 +14,7 @@ import sys
 import pytest
 from typer.testing import CliRunner
 
-from benchmarks import startup
+from heracles_bench import startup
 from heracles_tui.cli import COMMANDS, app, load_command
 
 HEAVY = ("torch", "transformers", "pybullet", "open3d", "matplotlib")

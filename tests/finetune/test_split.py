@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import pytest
 
-from benchmarks.paper.experiment import FULL
-from benchmarks.paper.protocol import feasible_missions, kitchen_missions
 from core import seeds
 from core.errors import UserError
 from core.finetune import rooms, split
@@ -16,6 +14,8 @@ from core.prompt.builder import load_templates
 from core.scenario.distributions import DISTRIBUTIONS, draw
 from core.scenario.loader import load
 from core.scenario.model import Mission, Scenario
+from heracles_bench.paper.experiment import FULL
+from heracles_bench.paper.protocol import feasible_missions, kitchen_missions
 
 
 def test_the_seed_ranges_are_disjoint_and_hold_their_defaults() -> None:

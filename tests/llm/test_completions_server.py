@@ -16,9 +16,9 @@ from typing import Any
 
 import pytest
 
-from benchmarks.serve_load import load_test
 from core.llm.completions_server import CompletionsServer, Limits
 from core.llm.transformers_backend import TokenLogprob
+from heracles_bench.serve_load import load_test
 
 MODEL = "tiny"
 
@@ -205,7 +205,7 @@ def test_a_full_queue_is_answered_503_with_retry_after_at_once() -> None:
 
 
 def test_a_burst_of_200_requests_is_answered_without_a_reset() -> None:
-    """The load test (benchmarks/serve_load.py) on the stand-in model: 50 clients at once
+    """The load test (heracles_bench/serve_load.py) on the stand-in model: 50 clients at once
     against the default backlog and a queue of 4. Every request gets 200 or 503."""
     with _serving(_CharModel(delay=0.002, context=8192), Limits(queue=4)) as server:
         figures = load_test(server.base_url, MODEL, requests=200, clients=50, timeout=60)

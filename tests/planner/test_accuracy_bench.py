@@ -6,11 +6,11 @@ from pathlib import Path
 
 import pytest
 
-from benchmarks.accuracy import DIFFICULTIES, Row, measure, missions_of, table, to_json
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
 from core.scenario.loader import load
+from heracles_bench.accuracy import DIFFICULTIES, Row, measure, missions_of, table, to_json
 from tests.planner.scripted import ScriptedBackend
 
 ROOT = Path(__file__).parents[2]
@@ -64,7 +64,7 @@ def test_the_templates_prompt_styles_and_mode_are_the_ones_asked_for(tmp_path: P
 
 def test_a_scenario_file_outside_scenarios_is_scored_on_its_own_missions(tmp_path: Path) -> None:
     copy = tmp_path / "workshop.yaml"
-    shutil.copy(ROOT / "benchmarks" / "heldout" / "workshop.yaml", copy)
+    shutil.copy(ROOT / "heracles_bench" / "heldout" / "workshop.yaml", copy)
     workshop = load(str(copy))
     groups = missions_of(workshop, "file", 1, 1000)
     assert [(d, [m.id for m in ms]) for d, ms in groups] == [

@@ -2,10 +2,10 @@
 
 import pytest
 
-from benchmarks.paper.granularity import GROUPINGS, deliveries, grouped_mission
 from core.scenario.loader import load
 from core.world.ground_truth import mission_truth
 from core.world.symbolic import initial_state
+from heracles_bench.paper.granularity import GROUPINGS, deliveries, grouped_mission
 
 KITCHEN = load("kitchen")
 

@@ -3,13 +3,13 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
-from benchmarks.paper import spec_length
-from benchmarks.paper.experiment import FULL, SPEC_MISSIONS, delivery_mission, reduced
-from benchmarks.paper.protocol import Bench
-from benchmarks.paper.report import banner
 from core.conformal import Calibration
 from core.llm.deterministic import DeterministicTestBackend
 from core.scenario.loader import load
+from heracles_bench.paper import spec_length
+from heracles_bench.paper.experiment import FULL, SPEC_MISSIONS, delivery_mission, reduced
+from heracles_bench.paper.protocol import Bench
+from heracles_bench.paper.report import banner
 from tests.planner.scripted import ScriptedBackend
 
 KITCHEN = load("kitchen")

@@ -2,7 +2,7 @@
 
 import pytest
 
-from benchmarks.paper.rates import (
+from heracles_bench.paper.rates import (
     Outcome,
     averaged,
     calibration_subsets,

@@ -11,7 +11,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from benchmarks.paper.plots import draw_all
+from heracles_bench.paper.plots import draw_all
 
 NAMES = {
     "heracles": "HERACLEs",

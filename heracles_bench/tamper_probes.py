@@ -8,7 +8,7 @@ library is imported here, so the same file run with ``PYTHONPATH`` pointing at a
 checkout shows how that one behaved. Run it from a folder without a checkout in it, so that
 ``PYTHONPATH`` or the installed package decides which heracles is probed::
 
-    cd /tmp && python /path/to/benchmarks/tamper_probes.py [--cache | --cache-only]
+    cd /tmp && python /path/to/heracles_bench/tamper_probes.py [--cache | --cache-only]
 
 ``--cache`` adds the weights cache probes (a fresh cache, dequantised once: a minute or
 more), ``--cache-only`` runs only those. The serve probes start ``heracles serve --port 0``

@@ -5,7 +5,7 @@ is the calibration default, 1000 the accuracy benchmark's and 7000 the prompt tu
 Each scenario's ground-truth plan is scored once per prompt style (sub-task prompts for
 HERACLEs, the whole mission for KnowNo); the minimum over its steps gives its
 non-conformity score, and the scenarios' scores are the calibration pool
-(:func:`benchmarks.paper.rates.calibration_subsets`).
+(:func:`heracles_bench.paper.rates.calibration_subsets`).
 
 A run with the oracle user depends on its calibration only through q_bar, so runs are
 memoised on (scenario, planner, q_bar); with the score cache the repeated runs are cheap
@@ -18,7 +18,6 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
-from benchmarks.paper.rates import Outcome
 from core.calibration import ground_truth_scores
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
@@ -35,6 +34,7 @@ from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from core.world.ground_truth import mission_truth
 from core.world.reachability import unreachable_locations
+from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")
 METHODS: tuple[Method, ...] = ("heracles", "knowno")

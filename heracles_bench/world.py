@@ -10,7 +10,7 @@ Measured on the shipped kitchen and city, as medians:
 - *whole plan*: each shipped mission's ground-truth plan executed from a fresh world
   (set-up excluded, measured separately as *set-up*).
 
-Run it as ``heracles bench world`` or ``.venv/bin/python -m benchmarks.world``.
+Run it as ``heracles bench world`` or ``.venv/bin/python -m heracles_bench.world``.
 """
 
 from __future__ import annotations

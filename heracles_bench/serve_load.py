@@ -6,7 +6,7 @@ a per-request timeout, so the test stops by itself. Every request must end in an
 (200, a 4xx refusal, or 503 with Retry-After when the queue is full); a connection the
 server resets or drops without an answer is counted as such.
 
-``python -m benchmarks.serve_load`` serves the embedded model in this process, with the
+``python -m heracles_bench.serve_load`` serves the embedded model in this process, with the
 default limits, and prints the figures (docs/reliability.md).
 """
 

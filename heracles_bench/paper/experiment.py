@@ -1,7 +1,7 @@
 """The whole evaluation: every experiment of the paper, gathered into one JSON-ready record.
 
 The record is what ``results.json`` holds; the Markdown tables and the figures are drawn
-from it alone (:mod:`benchmarks.paper.report`, :mod:`benchmarks.paper.plots`).
+from it alone (:mod:`heracles_bench.paper.report`, :mod:`heracles_bench.paper.plots`).
 """
 
 from __future__ import annotations
@@ -13,16 +13,6 @@ from dataclasses import asdict, dataclass, replace
 from functools import partial
 from typing import Any
 
-from benchmarks.paper import granularity, spec_length
-from benchmarks.paper.protocol import (
-    DIFFICULTIES,
-    METHODS,
-    Bench,
-    Case,
-    feasible_missions,
-    kitchen_missions,
-)
-from benchmarks.paper.rates import Outcome, Rates, averaged, calibration_subsets, rates
 from core.conformal import calibrate
 from core.llm.score_cache import CachedBackend
 from core.ltl.dfa import build_dfa
@@ -32,6 +22,16 @@ from core.prompt.walk import Method
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.session import Planner
+from heracles_bench.paper import granularity, spec_length
+from heracles_bench.paper.protocol import (
+    DIFFICULTIES,
+    METHODS,
+    Bench,
+    Case,
+    feasible_missions,
+    kitchen_missions,
+)
+from heracles_bench.paper.rates import Outcome, Rates, averaged, calibration_subsets, rates
 
 Report = Callable[[str, int, int], None]
 """Progress: (phase, done, total)."""

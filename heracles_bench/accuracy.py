@@ -11,7 +11,7 @@ Two sources of missions: ``distribution`` draws unique-plan samples of each diff
 the scenario (a seed of their own, :data:`core.seeds.ACCURACY`, so they are not the
 calibration draws); ``file`` scores the scenario file's own missions with their own texts
 (one row, difficulty ``file``), which is how scenario files that training never saw, such as
-``benchmarks/heldout/``, judge an adapted model.
+``heracles_bench/heldout/``, judge an adapted model.
 
 Run as ``heracles bench accuracy [--scenario FILE|NAME] [--source distribution|file]
 [--missions N] [--seed S] [--model M] [--templates DIR] [--prompts both|subtask|mission]
