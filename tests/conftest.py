@@ -9,9 +9,9 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-from core.llm.deterministic import DeterministicTestBackend
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, record
 
 settings.register_profile("heracles", deadline=None)

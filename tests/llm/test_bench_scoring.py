@@ -4,9 +4,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from core.llm.deterministic import DeterministicTestBackend
 from core.llm.option_likelihood import OptionLikelihood
 from heracles_bench import scoring
+from tests.llm.deterministic import DeterministicTestBackend
 
 
 def test_the_decisions_are_the_builders_prompts_along_a_ground_truth_plan() -> None:

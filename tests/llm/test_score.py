@@ -7,10 +7,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.errors import UserError
-from core.llm.deterministic import DeterministicTestBackend
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.option_likelihood import OptionLikelihood
 from core.llm.score import Score, softmax
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.llm.kitchen import OPTIONS, PROMPTS
 
 finite = st.floats(min_value=-50.0, max_value=50.0, allow_nan=False)

@@ -4,12 +4,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.conformal import Calibration
-from core.llm.deterministic import DeterministicTestBackend
 from core.scenario.loader import load
 from heracles_bench.paper import spec_length
 from heracles_bench.paper.experiment import FULL, SPEC_MISSIONS, delivery_mission, reduced
 from heracles_bench.paper.protocol import Bench
 from heracles_bench.paper.report import banner
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.scripted import ScriptedBackend
 
 KITCHEN = load("kitchen")

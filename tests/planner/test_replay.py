@@ -8,7 +8,6 @@ from typing import Any
 import pytest
 
 from core.errors import UserError
-from core.llm.deterministic import DeterministicTestBackend
 from core.llm.scorer import DEFAULT_MODE
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
@@ -20,6 +19,7 @@ from core.session_log import read_session_log
 from core.world.executor import SymbolicExecutor
 from core.world.physical import PhysicalWorld
 from core.world.physical_executor import PhysicalExecutor
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend
 

@@ -13,7 +13,6 @@ from rich.console import Console
 from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
-from core.llm.deterministic import DeterministicTestBackend
 from core.replay.resume import resumable
 from core.scenario.loader import load
 from core.session import automatic_helper
@@ -24,6 +23,7 @@ from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.mission import MissionPanel
 from heracles_tui.widgets.status import Phase
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, lines, record, untimed
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
 
