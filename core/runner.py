@@ -47,7 +47,7 @@ from core.events import (
     UncReason,
 )
 from core.help import HelpProvider, HelpRequest
-from core.llm.scorer import ScoringBackend, ScoringSession
+from core.llm.backend import ScoringBackend, ScoringSession
 from core.ltl.dfa import Dfa
 from core.ltl.planner import SubTask, SymbolicPlanner
 from core.scenario.model import Predicate

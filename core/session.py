@@ -27,7 +27,7 @@ from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
 from core.help import HelpProvider, NoHelp, OracleHelp
-from core.llm.scorer import DEFAULT_MODE, ScoringBackend
+from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.weights_cache import cache_root
 from core.ltl.ast import atoms
 from core.ltl.dfa import build_dfa

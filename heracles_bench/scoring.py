@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from core.llm.backend import ScoringBackend
 from core.llm.score import Score, ScoringMode
-from core.llm.scorer import ScoringBackend
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.prompt.walk import PromptedPlan, ground_truth_prompts
 from core.scenario.loader import load

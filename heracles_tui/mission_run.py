@@ -18,7 +18,7 @@ from textual.message import Message
 
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.help import HelpProvider
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.replay.recording import Recording
 from core.replay.resume import resume
 from core.session import (

@@ -15,8 +15,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from core.llm import adapter
+from core.llm.backend import ScoringBackend
 from core.llm.openai_backend import OpenAICompletionsBackend
-from core.llm.scorer import ScoringBackend
 from core.llm.transformers_backend import TransformersBackend
 
 EMBEDDED = "embedded"

@@ -4,7 +4,7 @@ Each continuation is scored by one request for ``prompt + continuation`` with ``
 ``logprobs`` and ``max_tokens: 0``; servers that refuse zero new tokens are asked for one,
 which is then ignored. The continuation's tokens are found by the ``text_offset`` of each
 echoed token: a token belongs to the continuation when it ends after the prompt and starts
-before the end of the request text, which is the boundary rule of :mod:`core.llm.scorer`.
+before the end of the request text, which is the boundary rule of :mod:`core.llm.backend`.
 This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
 the server's business, so cached and naive sessions are the same here.
 
@@ -23,7 +23,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from core.errors import UserError
-from core.llm.scorer import ScoringBackend, ScoringSession
+from core.llm.backend import ScoringBackend, ScoringSession
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})

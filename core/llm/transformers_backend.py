@@ -41,7 +41,7 @@ import torch
 from core.errors import UserError
 from core.llm import adapter as lora
 from core.llm import embedded, weights_cache
-from core.llm.scorer import ScoringBackend, ScoringSession
+from core.llm.backend import ScoringBackend, ScoringSession
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,7 @@ from core.errors import UserError
 from core.events import Event, HelpAnswered, MissionEnded, Scored, event_from_record
 from core.help import HelpAnswer
 from core.llm import adapter
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.prompt.builder import load_templates
 from core.scenario.model import Mission, Scenario
 from core.session import HelpPolicy, Planner, RunConfig, WorldKind

@@ -14,7 +14,7 @@ from pathlib import Path
 from core.errors import UserError
 from core.events import Event
 from core.help import HelpProvider, ReplayHelp
-from core.llm.scorer import DEFAULT_MODE, ScoringBackend
+from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import replay_setup, rerun

@@ -16,7 +16,7 @@ from typing import Any
 
 from core.events import Event
 from core.help import HelpProvider, ReplayHelp
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.replay.recording import Recording
 from core.replay.scorer import DivergenceError
 from core.runner import Setup

@@ -14,7 +14,7 @@ from functools import partial
 from typing import Any
 
 from core.conformal import calibrate
-from core.llm.score_cache import CachedBackend
+from core.llm.cached_backend import CachedBackend
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner

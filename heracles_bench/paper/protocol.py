@@ -23,7 +23,7 @@ from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import Method
 from core.runner import Run, Setup

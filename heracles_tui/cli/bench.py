@@ -346,8 +346,8 @@ def paper_bench_command(
         TimeElapsedColumn,
     )
 
+    from core.llm.cached_backend import CachedBackend, ScoreStore
     from core.llm.choice import backend_for
-    from core.llm.score_cache import CachedBackend, ScoreStore
     from core.llm.weights_cache import cache_root
     from heracles_bench.paper import experiment, report
 

@@ -153,7 +153,7 @@ def test_the_manifest_round_trips(tmp_path: Path) -> None:
 
 def test_the_adapted_and_the_base_model_never_share_an_identity() -> None:
     from core.help import NoHelp
-    from core.llm.score_cache import score_key
+    from core.llm.cached_backend import score_key
     from core.scenario.loader import load
     from core.session import RunConfig, build_setup, prompt_builder, provenance, session_header
 

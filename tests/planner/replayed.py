@@ -9,7 +9,7 @@ from typing import Any
 
 from core.conformal import Calibration
 from core.help import HelpProvider
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.scenario.model import Scenario
 from core.session import (
     Planner,

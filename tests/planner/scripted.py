@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 from collections.abc import Mapping, Sequence
 
-from core.llm.scorer import ScoringBackend, ScoringSession
+from core.llm.backend import ScoringBackend, ScoringSession
 
 Script = Mapping[str, Sequence[Sequence[str]]]
 

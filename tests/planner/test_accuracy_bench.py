@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from core.llm.backend import ScoringBackend
 from core.llm.letter_mcqa import LetterMcqa
-from core.llm.scorer import ScoringBackend
 from core.prompt.builder import load_templates
 from core.scenario.loader import load
 from heracles_bench.accuracy import DIFFICULTIES, Row, measure, missions_of, table, to_json

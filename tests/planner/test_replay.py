@@ -8,7 +8,7 @@ from typing import Any
 import pytest
 
 from core.errors import UserError
-from core.llm.scorer import DEFAULT_MODE
+from core.llm.backend import DEFAULT_MODE
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify

@@ -4,10 +4,10 @@ import sqlite3
 from collections.abc import Sequence
 from pathlib import Path
 
+from core.llm.backend import ScoringSession
+from core.llm.cached_backend import CachedBackend, ScoreStore, score_key
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.option_likelihood import OptionLikelihood
-from core.llm.score_cache import CachedBackend, ScoreStore, score_key
-from core.llm.scorer import ScoringSession
 from tests.llm.deterministic import DeterministicTestBackend
 
 OPTIONS = (" go to the fridge", " open the fridge", " remain idle")

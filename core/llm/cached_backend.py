@@ -21,8 +21,8 @@ import threading
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
 from core.llm.score import ParamValue, Score, ScoringMode
-from core.llm.scorer import DEFAULT_MODE, ScoringBackend, ScoringSession
 
 KEY_VERSION = 1
 """Part of every key; bump it when what a key covers changes."""
