@@ -29,7 +29,7 @@ from typing import Any, get_args
 from core.conformal import Calibration, calibrate, inconsistency, sequence_nonconformity
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
-from core.llm.score import ScoringMode
+from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, option_text
 from core.prompt.walk import Method, ground_truth_prompts
 from core.scenario.model import Mission, Scenario

@@ -28,7 +28,7 @@ from typing import Literal
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
-from core.llm.score import ScoringMode
+from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.prompt.walk import Method
 from core.scenario.distributions import draw

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from core.llm.backend import ScoringBackend
-from core.llm.score import Score, ScoringMode
+from core.llm.score import Score
+from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.prompt.walk import PromptedPlan, ground_truth_prompts
 from core.scenario.loader import load

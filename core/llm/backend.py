@@ -23,7 +23,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from core.llm.option_likelihood import OptionLikelihood
-from core.llm.score import Score, ScoringMode
+from core.llm.score import Score
+from core.llm.scoring_mode import ScoringMode
 
 DEFAULT_MODE = OptionLikelihood()
 """Option likelihood, no length normalisation, temperature 1: the paper's released scores."""

@@ -22,7 +22,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
-from core.llm.score import ParamValue, Score, ScoringMode
+from core.llm.score import ParamValue, Score
+from core.llm.scoring_mode import ScoringMode
 
 KEY_VERSION = 1
 """Part of every key; bump it when what a key covers changes."""

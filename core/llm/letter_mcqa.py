@@ -14,7 +14,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from core.errors import UserError
-from core.llm.score import ContinuationScorer, ModeResult, ParamValue, check_options, softmax
+from core.llm.score import ParamValue
+from core.llm.scoring_mode import ContinuationScorer, ModeResult, check_options, softmax
 
 LETTERS = string.ascii_uppercase
 

@@ -1,4 +1,4 @@
-"""What a scoring call returns, and the small protocols the scoring modes are written against.
+"""What a scoring call returns: the confidences of every option of one decision.
 
 A :class:`Score` is self-describing: it carries the option texts, the raw log-likelihoods, the
 probabilities derived from them, the scoring mode with its parameters, the model, the time it
@@ -9,11 +9,8 @@ without the code that made it.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Protocol
-
-from core.errors import UserError
 
 ParamValue = float | int | bool | str
 """A scoring-mode parameter as recorded with every score."""
@@ -72,63 +69,3 @@ class Score:
             "seconds": self.seconds,
             "tokens_forwarded": self.tokens_forwarded,
         }
-
-
-class ContinuationScorer(Protocol):
-    """Anything that gives the token log-probabilities of continuations of a prompt."""
-
-    def continuation_logprobs(
-        self, continuations: Sequence[str], *, suffix: str = ""
-    ) -> tuple[tuple[float, ...], ...]:
-        """Token log-probabilities of each continuation after the prompt followed by ``suffix``."""
-        ...
-
-
-@dataclass(frozen=True)
-class ModeResult:
-    """What a scoring mode computed, before timing and model are attached."""
-
-    logprobs: tuple[float, ...]
-    probabilities: tuple[float, ...]
-    token_counts: tuple[int, ...]
-
-
-class ScoringMode(Protocol):
-    """A way of turning continuation log-probabilities into one confidence per option."""
-
-    @property
-    def name(self) -> str:
-        """Short stable name recorded with every score, e.g. ``"option_likelihood"``."""
-        ...
-
-    def params(self) -> Mapping[str, ParamValue]:
-        """The mode's parameters, recorded with every score."""
-        ...
-
-    def evaluate(self, scorer: ContinuationScorer, options: Sequence[str]) -> ModeResult:
-        """Score ``options`` through ``scorer``."""
-        ...
-
-
-def softmax(values: Sequence[float], temperature: float = 1.0) -> tuple[float, ...]:
-    """Numerically stable softmax of ``values / temperature``."""
-    if temperature <= 0.0:
-        raise UserError(f"The scoring temperature must be positive; got {temperature}.")
-    top = max(values)
-    weights = [math.exp((v - top) / temperature) for v in values]
-    total = math.fsum(weights)
-    return tuple(w / total for w in weights)
-
-
-def check_options(options: Sequence[str]) -> None:
-    """Reject option lists no mode can score: empty, blank or repeated options."""
-    if not options:
-        raise UserError("There are no options to score; give at least one decision.")
-    for index, option in enumerate(options):
-        if not option.strip():
-            raise UserError(f"Option {index + 1} is empty; every decision needs some text.")
-    seen: set[str] = set()
-    for option in options:
-        if option in seen:
-            raise UserError(f"The option {option!r} appears twice; options must be distinct.")
-        seen.add(option)

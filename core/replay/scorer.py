@@ -15,7 +15,8 @@ from pathlib import Path
 from core.errors import UserError
 from core.events import PromptBuilt, Scored
 from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
-from core.llm.score import Score, ScoringMode
+from core.llm.score import Score
+from core.llm.scoring_mode import ScoringMode
 from core.replay.recording import Recording
 
 

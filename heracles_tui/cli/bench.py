@@ -15,7 +15,7 @@ from rich.table import Table
 from core.errors import UserError
 
 if TYPE_CHECKING:
-    from core.llm.score import ScoringMode
+    from core.llm.scoring_mode import ScoringMode
     from heracles_bench.ltl import BuildFigures
 
 bench_app = typer.Typer(

@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.option_likelihood import OptionLikelihood
-from core.llm.score import Score, softmax
+from core.llm.score import Score
+from core.llm.scoring_mode import softmax
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.llm.kitchen import OPTIONS, PROMPTS
 
