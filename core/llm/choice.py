@@ -17,9 +17,9 @@ from pathlib import Path
 
 from core.errors import UserError
 from core.llm import adapter
+from core.llm.backend import ScoringBackend
 from core.llm.dtype import REFERENCE
 from core.llm.openai_backend import OpenAICompletionsBackend
-from core.llm.scorer import ScoringBackend
 from core.llm.transformers_backend import TransformersBackend
 
 EMBEDDED = "embedded"

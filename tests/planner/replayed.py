@@ -10,7 +10,7 @@ from typing import Any
 from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import Calibration
 from core.help import HelpProvider
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.scenario.model import Scenario
 from core.session import RunConfig, automatic_helper, build_setup, logged_run
 from core.session_log import CHAIN, SessionLogWriter

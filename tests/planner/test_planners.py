@@ -54,7 +54,7 @@ def test_the_check_finds_a_planner_name_test() -> None:
 def test_no_code_outside_the_registry_tests_a_planner_name() -> None:
     sources = [
         p
-        for package in ("core", "heracles_tui", "benchmarks")
+        for package in ("core", "heracles_tui", "heracles_bench")
         for p in sorted((ROOT / package).rglob("*.py"))
         if p != REGISTRY
     ]

@@ -9,8 +9,7 @@ import pytest
 
 from core.choices import PlannerName
 from core.errors import UserError
-from core.llm.deterministic import DeterministicTestBackend
-from core.llm.scorer import DEFAULT_MODE
+from core.llm.backend import DEFAULT_MODE
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify
@@ -20,6 +19,7 @@ from core.session_log import read_session_log
 from core.world.executor import SymbolicExecutor
 from core.world.physical import PhysicalWorld
 from core.world.physical_executor import PhysicalExecutor
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend
 

@@ -25,8 +25,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from core.llm.score import Score, ScoringMode
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
+from core.llm.score import Score
+from core.llm.scoring_mode import ScoringMode
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.prompt.walk import PromptedPlan, ground_truth_prompts

@@ -11,7 +11,7 @@ Two sources of missions: ``distribution`` draws unique-plan samples of each diff
 the scenario (a seed of their own, :data:`core.seeds.ACCURACY`, so they are not the
 calibration draws); ``file`` scores the scenario file's own missions with their own texts
 (one row, difficulty ``file``), which is how scenario files that training never saw, such as
-``benchmarks/heldout/``, judge an adapted model.
+``heracles_bench/heldout/``, judge an adapted model.
 
 Run as ``heracles bench accuracy [--scenario FILE|NAME] [--source distribution|file]
 [--missions N] [--seed S] [--model M] [--templates DIR] [--prompts both|subtask|mission]
@@ -27,8 +27,8 @@ from typing import Literal
 
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
-from core.llm.score import ScoringMode
-from core.llm.scorer import DEFAULT_MODE, ScoringBackend
+from core.llm.backend import DEFAULT_MODE, ScoringBackend
+from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.prompt.walk import Method
 from core.scenario.distributions import draw

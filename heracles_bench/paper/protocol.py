@@ -5,7 +5,7 @@ is the calibration default, 1000 the accuracy benchmark's and 7000 the prompt tu
 Each scenario's ground-truth plan is scored once per prompt style (sub-task prompts for
 HERACLEs, the whole mission for KnowNo); the minimum over its steps gives its
 non-conformity score, and the scenarios' scores are the calibration pool
-(:func:`benchmarks.paper.rates.calibration_subsets`).
+(:func:`heracles_bench.paper.rates.calibration_subsets`).
 
 A run with the oracle user depends on its calibration only through q_bar, so runs are
 memoised on (scenario, planner, q_bar); with the score cache the repeated runs are cheap
@@ -18,14 +18,13 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from typing import Any
 
-from benchmarks.paper.rates import Outcome
 from core.calibration import ground_truth_scores
 from core.choices import PlannerName
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
-from core.llm.scorer import ScoringBackend
+from core.llm.backend import ScoringBackend
 from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import Method
@@ -37,6 +36,7 @@ from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
 from core.world.ground_truth import mission_truth
 from core.world.reachability import unreachable_locations
+from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")
 METHODS: tuple[Method, ...] = ("heracles", "knowno")
