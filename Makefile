@@ -40,11 +40,11 @@ check: install
 test: check
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# Trains the default model's adapter (about 40 minutes on two CPU cores; docs/finetune.md)
+# Trains the default model's adapter (about 56 minutes on two shared CPU cores; docs/finetune.md)
 # and ships it: the package's adapter is replaced by the new one.
 ADAPTER_OUT := out/adapter
 adapter: install
-	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1100 --rooms 150 --minutes 55 --threads 1
+	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1300 --rooms 150 --minutes 58 --threads 1
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
 
 # The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
