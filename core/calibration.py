@@ -33,8 +33,8 @@ from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, option_text
 from core.prompt.walk import Method, ground_truth_prompts
 from core.scenario.model import Mission, Scenario
+from core.truth.ground_truth import MissionTruth
 from core.world.decisions import decisions
-from core.world.ground_truth import MissionTruth
 
 FILE_VERSION = 1
 

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 from core.errors import UserError
 from core.events import HelpReason
 from core.scenario.model import Predicate, Scenario
+from core.truth.ground_truth import Status, subtask_truth
 from core.world.decisions import Decision, idle
-from core.world.ground_truth import Status, subtask_truth
 from core.world.symbolic import SymbolicState
 
 

@@ -36,12 +36,12 @@ from core.ltl.parser import parse
 from core.planners import planner
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.runner import Mission, Run, Setup
-from core.scenario.distributions import draw
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_header import SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
+from core.truth.distributions import draw
 from core.world.decisions import decisions
 from core.world.executor import Executor, SymbolicExecutor
 

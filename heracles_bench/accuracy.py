@@ -31,10 +31,10 @@ from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.prompt.walk import Method
-from core.scenario.distributions import draw
 from core.scenario.model import Mission, Scenario
+from core.truth.distributions import draw
+from core.truth.ground_truth import mission_truth
 from core.world.decisions import decisions
-from core.world.ground_truth import mission_truth
 
 DIFFICULTIES = ("easy", "medium", "hard")
 METHODS: tuple[Method, ...] = ("heracles", "knowno")

@@ -15,12 +15,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 
-from core.scenario.distributions import sample
 from core.scenario.loader import load
 from core.scenario.model import Mission, Scenario
-from core.world.ground_truth import mission_truth
-from core.world.reachability import unreachable_locations
-from core.world.sequences import count_sequences
+from core.truth.distributions import sample
+from core.truth.ground_truth import mission_truth
+from core.truth.reachability import unreachable_locations
+from core.truth.sequences import count_sequences
 
 
 @dataclass(frozen=True, slots=True)

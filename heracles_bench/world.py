@@ -26,10 +26,10 @@ from functools import partial
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
-from core.world.grid import OccupancyGrid
-from core.world.ground_truth import mission_truth
-from core.world.mapping import VoxelMap, integrate
-from core.world.physical import PhysicalWorld, Succeeded
+from core.simulation.grid import OccupancyGrid
+from core.simulation.mapping import VoxelMap, integrate
+from core.simulation.physical import PhysicalWorld, Succeeded
+from core.truth.ground_truth import mission_truth
 
 SCENARIOS = ("kitchen", "city")
 

@@ -21,9 +21,9 @@ from core.events import ActionBlocked, ActionExecuted, Event
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.session_header import SessionHeader, embedded_scenario
+from core.simulation.snapshot import WorldPicture
 from core.world.decisions import decisions
 from core.world.executor import Blocked
-from core.world.snapshot import WorldPicture
 from heracles_tui.worlds import WorldOpener, physical_world
 
 

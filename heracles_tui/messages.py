@@ -15,7 +15,7 @@ from textual.message import Message
 
 from core.events import Event
 from core.help import HelpRequest
-from core.world.snapshot import WorldPicture
+from core.simulation.snapshot import WorldPicture
 
 
 @dataclass

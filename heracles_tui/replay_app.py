@@ -20,8 +20,8 @@ from textual.worker import get_current_worker
 
 from core.choices import WorldKind
 from core.errors import UserError
+from core.simulation.snapshot import WorldPicture
 from core.terminal_text import printable
-from core.world.snapshot import WorldPicture
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import in_event_log, log_line
 from heracles_tui.key_table import Key, KeyTable, bindings, key

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 from core.choices import WorldKind
 from core.scenario.model import Scenario
+from core.simulation.snapshot import WorldPicture
 from core.world.executor import Executor, SymbolicExecutor
-from core.world.snapshot import WorldPicture
 
 
 @dataclass(frozen=True, slots=True)
@@ -33,8 +33,8 @@ def symbolic_world(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
 @contextmanager
 def physical_world(scenario: Scenario) -> Iterator[OpenWorld]:
     """The pybullet world with mapping, open for the run and closed after it."""
-    from core.world.physical import PhysicalWorld
-    from core.world.physical_executor import PhysicalExecutor
+    from core.simulation.physical import PhysicalWorld
+    from core.simulation.physical_executor import PhysicalExecutor
 
     with PhysicalWorld(scenario) as world:
         yield OpenWorld(PhysicalExecutor(world), world.picture)

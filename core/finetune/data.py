@@ -25,13 +25,13 @@ from core.finetune import rooms, split
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
 from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts
-from core.scenario.distributions import sample
 from core.scenario.loader import load
 from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario
 from core.seeds import TRAINING
+from core.truth.distributions import sample
+from core.truth.ground_truth import mission_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions
-from core.world.ground_truth import mission_truth
-from core.world.reachability import unreachable_locations
 
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
 OPENING_SHARE = 0.3

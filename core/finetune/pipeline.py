@@ -29,8 +29,8 @@ from core.llm import adapter
 from core.llm.dtype import native_bf16
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
-from core.scenario.distributions import draw
 from core.seeds import ACCURACY
+from core.truth.distributions import draw
 from core.world.decisions import decisions
 
 

@@ -16,10 +16,10 @@ from __future__ import annotations
 
 from functools import cache
 
-from core.scenario.distributions import DISTRIBUTIONS, sample
 from core.scenario.loader import load
 from core.scenario.model import Mission
 from core.seeds import EVALUATION, VALIDATION
+from core.truth.distributions import DISTRIBUTIONS, sample
 
 MissionKey = tuple[str, str, tuple[tuple[str, str], ...]]
 """What makes two missions the same: scenario name, formula, and each predicate's text."""

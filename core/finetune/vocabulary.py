@@ -4,7 +4,7 @@ Each list has a training part and a held-out part. Training rooms and missions u
 training parts; the held-out parts never enter training and are what the held-out scenario
 files (``heracles_bench/heldout``) are written with, so the adapted model is judged on objects,
 places and phrasings it has never seen. The shipped kitchen and city keep their own words
-and the four phrasings of :data:`core.scenario.distributions.PHRASINGS` (both are trained on,
+and the four phrasings of :data:`core.truth.distributions.PHRASINGS` (both are trained on,
 with fresh draws; their evaluation draws are kept out by :mod:`core.finetune.split`).
 """
 

@@ -22,8 +22,8 @@ from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder
 from core.scenario.model import Mission, Scenario
+from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
-from core.world.ground_truth import MissionTruth, mission_truth
 from core.world.symbolic import Applied, SymbolicState, apply, initial_state
 
 Method = Literal["heracles", "knowno"]

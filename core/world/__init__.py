@@ -1,2 +1,6 @@
-"""The symbolic world: decisions, state, skill effects, goals, ground truth, and the 2D grid
-shared with the physical world."""
+"""The symbolic world: the decision set, the robot's state, skill effects, goals, the
+interface a run executes decisions against, and cautions on a prediction set.
+
+May import ``core.scenario`` and ``core.errors``; it knows nothing of LTL, geometry or
+simulation, so that the skill effects are the same in every world built on it.
+"""

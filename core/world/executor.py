@@ -13,8 +13,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 from core.scenario.model import Scenario
+from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision
-from core.world.reachability import blocked_reason, unreachable_locations
 from core.world.symbolic import Applied, SymbolicState, apply, initial_state
 
 

@@ -2,7 +2,7 @@
 
 Applying a decision is a pure function, :func:`apply`, returning the next state with the
 perception text p(t) it produced, or the reason the decision cannot be applied. Whether the
-map lets the robot reach a place is a separate question (:mod:`core.world.reachability`, or
+map lets the robot reach a place is a separate question (:mod:`core.truth.reachability`, or
 the physical world at run time), so that the skill effects stay the same everywhere.
 
 The robot knows where every object is, but not whether a container is open: its belief

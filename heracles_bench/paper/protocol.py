@@ -29,13 +29,13 @@ from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import Method
 from core.runner import Run, Setup
-from core.scenario.distributions import draw
 from core.scenario.model import Mission, Scenario
 from core.session import RunConfig, build_setup
+from core.truth.distributions import draw
+from core.truth.ground_truth import mission_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions
 from core.world.executor import SymbolicExecutor
-from core.world.ground_truth import mission_truth
-from core.world.reachability import unreachable_locations
 from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")

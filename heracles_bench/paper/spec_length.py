@@ -20,9 +20,9 @@ from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp, atoms
 from core.ltl.parser import parse
 from core.ltl.printer import to_string
 from core.scenario.model import Mission, Scenario, Skill
+from core.truth.ground_truth import Status, subtask_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision
-from core.world.ground_truth import Status, subtask_truth
-from core.world.reachability import unreachable_locations
 from core.world.symbolic import initial_state
 
 

@@ -42,7 +42,7 @@ def replay(
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")
     if not (verify or recorded):
-        from core.world.quiet import terminal_reserved
+        from core.simulation.quiet import terminal_reserved
         from heracles_tui.replay_app import replay_app
 
         app = replay_app(log)

@@ -288,8 +288,8 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
     from core.calibration import CalibrationFile
     from core.conformal import check_alpha
     from core.errors import UserError
-    from core.scenario.distributions import DISTRIBUTIONS
     from core.session_log import check_new_log
+    from core.truth.distributions import DISTRIBUTIONS
 
     check_alpha(config.alpha)
     if config.calibration is None and config.distribution not in DISTRIBUTIONS:
@@ -405,7 +405,7 @@ def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
 def operate(session: MissionSession) -> NoReturn:
     """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise."""
     from core.errors import UserError
-    from core.world.quiet import terminal_reserved
+    from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
     from heracles_tui.event_text import counted, outcome_text
 

@@ -8,14 +8,14 @@ import warnings
 
 import typer
 
-from core.scenario.distributions import DISTRIBUTIONS, Draw, draw
 from core.scenario.loader import OperatorJudgedWarning, load
 from core.scenario.model import Scenario
 from core.scenario.schema import schema_text
 from core.terminal_text import printable
+from core.truth.distributions import DISTRIBUTIONS, Draw, draw
+from core.truth.ground_truth import MissionTruth, Status, mission_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions as decision_set
-from core.world.ground_truth import MissionTruth, Status, mission_truth
-from core.world.reachability import unreachable_locations
 
 scenario_app = typer.Typer(
     name="scenario",

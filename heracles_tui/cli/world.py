@@ -7,7 +7,7 @@ from pathlib import Path
 import typer
 
 from core.errors import UserError
-from core.world.grid import FREE, OCCUPIED, UNKNOWN
+from core.simulation.grid import FREE, OCCUPIED, UNKNOWN
 
 SCENARIO = typer.Argument(
     ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
@@ -22,8 +22,8 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
     """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
     # Imported here: the physics and mapping libraries take a second to load.
     from core.scenario.loader import load
-    from core.world.physical import Blocked, PhysicalWorld
-    from core.world.snapshot import draw_png
+    from core.simulation.physical import Blocked, PhysicalWorld
+    from core.simulation.snapshot import draw_png
 
     if not snapshot.parent.is_dir():
         raise UserError(

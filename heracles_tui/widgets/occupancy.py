@@ -17,8 +17,8 @@ from textual.reactive import reactive
 from textual.widget import Widget
 
 from core.scenario.model import Scenario
-from core.world.grid import FREE, OCCUPIED, XY
-from core.world.snapshot import WorldPicture
+from core.simulation.grid import FREE, OCCUPIED, XY
+from core.simulation.snapshot import WorldPicture
 
 _CELL = {OCCUPIED: ("█", "grey70"), FREE: (" ", ""), -1: ("·", "grey35")}
 _HEADINGS = "→↗↑↖←↙↓↘"

@@ -14,8 +14,8 @@ from core.finetune.vocabulary import (
     PLACES,
 )
 from core.seeds import TRAINING
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions
-from core.world.reachability import unreachable_locations
 
 
 def _words(room_seed: int, held_out: bool) -> tuple[set[str], set[str], set[str]]:

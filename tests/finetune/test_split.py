@@ -11,9 +11,9 @@ from core.finetune.data import Recipe, Walk, training_walks
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
 from core.prompt.builder import load_templates
-from core.scenario.distributions import DISTRIBUTIONS, draw
 from core.scenario.loader import load
 from core.scenario.model import Mission, Scenario
+from core.truth.distributions import DISTRIBUTIONS, draw
 from heracles_bench.paper.experiment import FULL
 from heracles_bench.paper.protocol import feasible_missions, kitchen_missions
 

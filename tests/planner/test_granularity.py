@@ -3,7 +3,7 @@
 import pytest
 
 from core.scenario.loader import load
-from core.world.ground_truth import mission_truth
+from core.truth.ground_truth import mission_truth
 from core.world.symbolic import initial_state
 from heracles_bench.paper.granularity import GROUPINGS, deliveries, grouped_mission
 

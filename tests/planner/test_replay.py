@@ -16,9 +16,9 @@ from core.replay.verify import TOLERANCE, verify
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.session_log import read_session_log
+from core.simulation.physical import PhysicalWorld
+from core.simulation.physical_executor import PhysicalExecutor
 from core.world.executor import SymbolicExecutor
-from core.world.physical import PhysicalWorld
-from core.world.physical_executor import PhysicalExecutor
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend

@@ -14,9 +14,9 @@ from hypothesis import strategies as st
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from core.simulation.snapshot import WorldPicture
 from core.world.executor import SymbolicExecutor
-from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
-from core.world.snapshot import WorldPicture
 from heracles_tui.app import operator_app
 from heracles_tui.widgets.occupancy import (
     OccupancyPanel,

@@ -16,7 +16,7 @@ from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.scenario.model import Mission, Scenario
-from core.world.ground_truth import Status, SubTaskTruth, subtask_truth
+from core.truth.ground_truth import Status, SubTaskTruth, subtask_truth
 from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
 

@@ -15,9 +15,9 @@ way to the goal. The other preconditions (holding something, a closed container)
 symbolic world's (:func:`core.world.symbolic.apply`), evaluated on the state read back from
 the simulation, so that the two worlds cannot drift apart.
 
-Every call into pybullet or open3d runs inside :func:`core.world.quiet.native_output_captured`
+Every call into pybullet or open3d runs inside :func:`core.simulation.quiet.native_output_captured`
 and what they printed is kept in ``native_log``. A TUI that calls a world from a worker
-thread must run inside :func:`core.world.quiet.terminal_reserved`, or the scoped redirection
+thread must run inside :func:`core.simulation.quiet.terminal_reserved`, or the scoped redirection
 would also catch the frames it draws meanwhile. One world is used from one thread at a time.
 """
 
@@ -31,14 +31,14 @@ from types import TracebackType
 from typing import Any
 
 from core.scenario.model import Location, Region, Scenario, Skill
-from core.world.camera import CameraSpec, DepthScan, capture, mounted_pose
+from core.simulation.camera import CameraSpec, DepthScan, capture, mounted_pose
+from core.simulation.grid import XY, OccupancyGrid, rasterize, shortest_path
+from core.simulation.mapping import HeightBand, VoxelMap, clear_disc, integrate
+from core.simulation.navigation import first_blocked, heading, inflate, waypoints
+from core.simulation.quiet import native_output_captured
+from core.simulation.scene import ROBOT_HEIGHT, Scene, build_scene, shape_of
+from core.simulation.snapshot import WorldPicture
 from core.world.decisions import Decision
-from core.world.grid import XY, OccupancyGrid, rasterize, shortest_path
-from core.world.mapping import HeightBand, VoxelMap, clear_disc, integrate
-from core.world.navigation import first_blocked, heading, inflate, waypoints
-from core.world.quiet import native_output_captured
-from core.world.scene import ROBOT_HEIGHT, Scene, build_scene, shape_of
-from core.world.snapshot import WorldPicture
 from core.world.symbolic import Applied, Failed, Place, SymbolicState, apply
 
 _SLOT = 0.16

@@ -7,10 +7,10 @@ import pytest
 
 from core.scenario.loader import load
 from core.scenario.model import Region
+from core.simulation.grid import OCCUPIED, shortest_path
+from core.simulation.navigation import inflate
+from core.simulation.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 from core.world.decisions import by_text
-from core.world.grid import OCCUPIED, shortest_path
-from core.world.navigation import inflate
-from core.world.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 
 pytestmark = pytest.mark.slow
 

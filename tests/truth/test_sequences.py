@@ -2,7 +2,7 @@
 
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Holding, Mission, Predicate
-from core.world.sequences import count_sequences
+from core.truth.sequences import count_sequences
 
 KITCHEN = load("kitchen")
 CITY = load("city")

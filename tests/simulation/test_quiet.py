@@ -12,7 +12,7 @@ import textwrap
 
 
 def _run(body: str) -> subprocess.CompletedProcess[str]:
-    script = "from core.world.quiet import native_output_captured, terminal_reserved\n"
+    script = "from core.simulation.quiet import native_output_captured, terminal_reserved\n"
     script += textwrap.dedent(body)
     return subprocess.run(
         [sys.executable, "-c", script], capture_output=True, text=True, check=False, timeout=60

@@ -9,9 +9,9 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.ltl.ast import atoms
 from core.ltl.parser import parse
-from core.scenario.distributions import DISTRIBUTIONS, Category, draw, sample
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.truth.distributions import DISTRIBUTIONS, Category, draw, sample
 
 KITCHEN = load("kitchen")
 CITY = load("city")

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from core.scenario.loader import load
 from core.scenario.model import Region
-from core.world.grid import (
+from core.simulation.grid import (
     FREE,
     OCCUPIED,
     UNKNOWN,

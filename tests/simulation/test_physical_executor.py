@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from core.scenario.loader import load
+from core.simulation.physical import PhysicalWorld
+from core.simulation.physical_executor import PhysicalExecutor
 from core.world.decisions import by_text
 from core.world.executor import Blocked, Done
-from core.world.physical import PhysicalWorld
-from core.world.physical_executor import PhysicalExecutor
 from core.world.symbolic import initial_state
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

@@ -7,9 +7,9 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Predicate, Scenario
+from core.truth.ground_truth import Status, subtask_truth
+from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.ground_truth import Status, subtask_truth
-from core.world.reachability import blocked_reason, unreachable_locations
 from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
 KITCHEN = load("kitchen")

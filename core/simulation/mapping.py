@@ -21,8 +21,8 @@ import numpy as np
 import numpy.typing as npt
 import open3d as o3d
 
-from core.world.camera import DepthScan
-from core.world.grid import FREE, OCCUPIED, UNKNOWN, XY, OccupancyGrid
+from core.simulation.camera import DepthScan
+from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, XY, OccupancyGrid
 
 BoolArray = npt.NDArray[np.bool_]
 
@@ -44,7 +44,7 @@ class VoxelMap:
     """What the robot knows of the floor: occupied voxels, seen-free cells, known footprints.
 
     ``occupied`` is ``(rows, cols, layers)``; ``free`` and ``known`` are ``(rows, cols)``,
-    indexed like :class:`~core.world.grid.OccupancyGrid` cells.
+    indexed like :class:`~core.simulation.grid.OccupancyGrid` cells.
     """
 
     occupied: BoolArray

@@ -3,7 +3,7 @@
 Random decision sequences (seeded, biased towards decisions whose preconditions hold, so
 that objects really move; the kitchen seeds open both containers and take their contents
 out) run through both worlds side by side. A "go to" the physical
-world finds blocked must be one the true map blocks (:mod:`core.world.reachability`), and
+world finds blocked must be one the true map blocks (:mod:`core.truth.reachability`), and
 leaves the symbolic state as it was.
 """
 
@@ -15,10 +15,10 @@ import pytest
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
+from core.simulation.physical import Blocked, PhysicalWorld, Succeeded
+from core.truth.ground_truth import mission_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.ground_truth import mission_truth
-from core.world.physical import Blocked, PhysicalWorld, Succeeded
-from core.world.reachability import unreachable_locations
 from core.world.symbolic import Applied, Failed, SymbolicState, apply, initial_state
 
 pytestmark = pytest.mark.slow

@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from core.scenario.model import Region, Scenario
-from core.world.grid import XY, OccupancyGrid
-from core.world.scene import shape_of
+from core.simulation.grid import XY, OccupancyGrid
+from core.simulation.scene import shape_of
 
 _UNKNOWN_RGB = "#c9ccd1"
 _FREE_RGB = "#ffffff"

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.world.camera import (
+from core.simulation.camera import (
     NO_BODY,
     CameraSpec,
     back_project,
@@ -19,7 +19,7 @@ from core.world.camera import (
     linearize_depth,
     mounted_pose,
 )
-from core.world.quiet import native_output_captured
+from core.simulation.quiet import native_output_captured
 
 SPEC = CameraSpec()
 

@@ -12,13 +12,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from core.world.grid import OCCUPIED, XY, OccupancyGrid
+from core.simulation.grid import OCCUPIED, XY, OccupancyGrid
 
 
 def inflate(grid: OccupancyGrid, radius: float) -> OccupancyGrid:
     """``grid`` with every cell within ``radius`` (plus half a cell) of an occupied cell occupied.
 
-    The half cell matches :func:`core.world.grid.rasterize`, so the prior map and the map
+    The half cell matches :func:`core.simulation.grid.rasterize`, so the prior map and the map
     built from scans are grown alike.
     """
     reach = radius / grid.resolution + 0.5

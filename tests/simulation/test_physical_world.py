@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from core.scenario.loader import load
+from core.simulation.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 from core.world.decisions import by_text
-from core.world.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 from core.world.symbolic import initial_state
 
 pytestmark = pytest.mark.slow
@@ -89,7 +89,7 @@ def test_native_output_never_reaches_stdout_or_stderr() -> None:
         """
         from core.scenario.loader import load
         from core.world.decisions import by_text
-        from core.world.physical import PhysicalWorld
+        from core.simulation.physical import PhysicalWorld
         scenario = load("kitchen")
         with PhysicalWorld(scenario) as world:
             world.execute(by_text(scenario, "go to the drawer"))

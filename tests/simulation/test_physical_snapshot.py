@@ -10,9 +10,9 @@ import pytest
 from typer.testing import CliRunner
 
 from core.scenario.loader import load
+from core.simulation.physical import PhysicalWorld
+from core.simulation.snapshot import draw_png
 from core.world.decisions import by_text
-from core.world.physical import PhysicalWorld
-from core.world.snapshot import draw_png
 from heracles_tui.cli import app, main
 
 pytestmark = pytest.mark.slow

@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from core.world.camera import NO_BODY, DepthScan
-from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
-from core.world.mapping import HeightBand, VoxelMap, clear_disc, integrate
+from core.simulation.camera import NO_BODY, DepthScan
+from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from core.simulation.mapping import HeightBand, VoxelMap, clear_disc, integrate
 
 FRAME = OccupancyGrid.filled((4.0, 3.0), 0.1)
 EYE = np.array([0.55, 1.55, 0.6])

@@ -1,9 +1,9 @@
 """Whole-mission ground truth along the symbolic planner's sub-tasks (Algorithm 1)."""
 
-from core.scenario.distributions import draw
 from core.scenario.loader import load
-from core.world.ground_truth import Status, mission_truth
-from core.world.reachability import unreachable_locations
+from core.truth.distributions import draw
+from core.truth.ground_truth import Status, mission_truth
+from core.truth.reachability import unreachable_locations
 
 KITCHEN = load("kitchen")
 CITY = load("city")

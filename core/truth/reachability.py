@@ -13,8 +13,8 @@ import networkx as nx
 import numpy as np
 
 from core.scenario.model import Scenario, Skill
+from core.simulation.grid import navigation_graph, rasterize, snap
 from core.world.decisions import Decision
-from core.world.grid import navigation_graph, rasterize, snap
 
 
 def unreachable_locations(scenario: Scenario, *, resolution: float | None = None) -> frozenset[str]:

@@ -9,8 +9,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from core.world.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
-from core.world.navigation import first_blocked, heading, inflate, waypoints
+from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+from core.simulation.navigation import first_blocked, heading, inflate, waypoints
 
 cells = arrays(
     np.int8,

@@ -34,9 +34,9 @@ from core.scenario.model import (
     Scenario,
     Skill,
 )
+from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, decisions, idle
 from core.world.goals import holds
-from core.world.reachability import blocked_reason, unreachable_locations
 from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
 
 DEFAULT_SEARCH_LIMIT = 10_000
@@ -107,7 +107,7 @@ def subtask_truth(
     """Every shortest plan completing ``target`` from ``state`` without touching ``unsafe``.
 
     ``unreachable`` are the locations the true map blocks (see
-    :func:`core.world.reachability.unreachable_locations`). The horizon is the target's own
+    :func:`core.truth.reachability.unreachable_locations`). The horizon is the target's own
     (:meth:`Scenario.horizon_of`). Past it the search goes on, up to ``search_limit`` states,
     only to tell "longer than T" from "impossible"; with ``past_horizon=False`` it stops at
     T and reports anything longer as undecided.

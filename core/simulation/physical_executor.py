@@ -8,9 +8,9 @@ is a no-op whose feedback says why, so Sigma_unc only ever holds what the world 
 
 from __future__ import annotations
 
+from core.simulation.physical import PhysicalWorld, Succeeded
 from core.world.decisions import Decision
 from core.world.executor import Blocked, Done, Execution, Executor
-from core.world.physical import PhysicalWorld, Succeeded
 from core.world.symbolic import Failed, SymbolicState, apply
 
 

@@ -17,7 +17,7 @@ Templates (``p1`` ... ``pn`` are the predicates):
   order; ``partial``, the paper's Case III shape, a chain with one predicate left free.
 
 :func:`draw` adds to each sample how many sub-task sequences complete it in the world
-(:mod:`core.world.sequences`), and can keep only the samples with a unique feasible plan,
+(:mod:`core.truth.sequences`), and can keep only the samples with a unique feasible plan,
 as the paper's theorem assumes. ``both`` and ``partial`` missions have several by design.
 """
 
@@ -35,8 +35,8 @@ from core.errors import UserError
 from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.ltl.printer import to_string
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
-from core.world.reachability import unreachable_locations
-from core.world.sequences import SequenceCount, count_sequences
+from core.truth.reachability import unreachable_locations
+from core.truth.sequences import SequenceCount, count_sequences
 
 
 class Category(StrEnum):
