@@ -23,7 +23,7 @@ from core.events import HelpReason
 from core.scenario.model import Predicate, Scenario
 from core.truth.ground_truth import Status, subtask_truth
 from core.world.decisions import Decision, idle
-from core.world.symbolic import SymbolicState
+from core.world.state import SymbolicState
 
 
 @dataclass(frozen=True, slots=True)

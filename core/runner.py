@@ -53,7 +53,7 @@ from core.ltl.planner import SubTask, SymbolicPlanner
 from core.scenario.model import Predicate
 from core.world.decisions import Decision
 from core.world.executor import Blocked, Executor
-from core.world.symbolic import SymbolicState
+from core.world.state import SymbolicState
 from core.world.symbolic import events as completed_predicates
 
 

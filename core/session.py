@@ -42,8 +42,9 @@ from core.session_header import SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
 from core.truth.distributions import draw
+from core.truth.executor import SymbolicExecutor
 from core.world.decisions import decisions
-from core.world.executor import Executor, SymbolicExecutor
+from core.world.executor import Executor
 
 
 @dataclass(frozen=True, slots=True)

@@ -9,7 +9,8 @@ from dataclasses import dataclass
 from core.choices import WorldKind
 from core.scenario.model import Scenario
 from core.simulation.snapshot import WorldPicture
-from core.world.executor import Executor, SymbolicExecutor
+from core.truth.executor import SymbolicExecutor
+from core.world.executor import Executor
 
 
 @dataclass(frozen=True, slots=True)

@@ -26,7 +26,8 @@ from string import Template
 from core.errors import UserError
 from core.scenario.model import Scenario, Skill
 from core.world.decisions import Decision
-from core.world.symbolic import SymbolicState, initial_state, where_is
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import where_is
 
 PARTS = ("system", "environment", "example", "subtask", "mission", "status")
 

@@ -24,7 +24,8 @@ from core.prompt.builder import PromptBuilder
 from core.scenario.model import Mission, Scenario
 from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
-from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply
 
 Method = Literal["heracles", "knowno"]
 """Sub-task prompts (HERACLEs) or the whole mission in one prompt (KnowNo, SayCan)."""

@@ -39,7 +39,8 @@ from core.simulation.quiet import native_output_captured
 from core.simulation.scene import ROBOT_HEIGHT, Scene, build_scene, shape_of
 from core.simulation.snapshot import WorldPicture
 from core.world.decisions import Decision
-from core.world.symbolic import Applied, Failed, Place, SymbolicState, apply
+from core.world.state import Place, SymbolicState
+from core.world.symbolic import Applied, Failed, apply
 
 _SLOT = 0.16
 """Spacing of object resting spots inside a location (metres)."""

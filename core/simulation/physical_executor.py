@@ -11,7 +11,8 @@ from __future__ import annotations
 from core.simulation.physical import PhysicalWorld, Succeeded
 from core.world.decisions import Decision
 from core.world.executor import Blocked, Done, Execution, Executor
-from core.world.symbolic import Failed, SymbolicState, apply
+from core.world.state import SymbolicState
+from core.world.symbolic import Failed, apply
 
 
 class PhysicalExecutor(Executor):

@@ -37,7 +37,8 @@ from core.scenario.model import (
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, decisions, idle
 from core.world.goals import holds
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply, events
 
 DEFAULT_SEARCH_LIMIT = 10_000
 """States a sub-task search may visit past the horizon before it stops deciding feasibility

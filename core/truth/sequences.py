@@ -17,7 +17,8 @@ from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.scenario.model import Mission, Scenario
 from core.truth.ground_truth import Status, SubTaskTruth, subtask_truth
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply, events
 
 
 @dataclass(frozen=True, slots=True)

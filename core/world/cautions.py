@@ -12,7 +12,8 @@ from collections.abc import Mapping
 
 from core.scenario.model import Predicate, Scenario
 from core.world.decisions import Decision
-from core.world.symbolic import Applied, SymbolicState, apply, events
+from core.world.state import SymbolicState
+from core.world.symbolic import Applied, apply, events
 
 
 def caution(

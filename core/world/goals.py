@@ -2,12 +2,8 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from core.scenario.model import At, Condition, Deliver, Goal, Holding, Open
-
-if TYPE_CHECKING:
-    from core.world.symbolic import SymbolicState
+from core.world.state import SymbolicState
 
 
 def holds(condition: Condition, state: SymbolicState) -> bool:

@@ -32,10 +32,10 @@ from core.runner import Run, Setup
 from core.scenario.model import Mission, Scenario
 from core.session import RunConfig, build_setup
 from core.truth.distributions import draw
+from core.truth.executor import SymbolicExecutor
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions
-from core.world.executor import SymbolicExecutor
 from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")

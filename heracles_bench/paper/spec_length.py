@@ -23,7 +23,7 @@ from core.scenario.model import Mission, Scenario, Skill
 from core.truth.ground_truth import Status, subtask_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision
-from core.world.symbolic import initial_state
+from core.world.state import initial_state
 
 
 @dataclass(frozen=True, slots=True)

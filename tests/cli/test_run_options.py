@@ -18,7 +18,8 @@ from core.events import HelpReason
 from core.help import HelpRequest
 from core.scenario.loader import load
 from core.world.decisions import by_text, decisions
-from core.world.symbolic import Applied, apply, initial_state
+from core.world.state import initial_state
+from core.world.symbolic import Applied, apply
 from heracles_tui.cli import app
 from heracles_tui.cli.run import TerminalOperator, log_named_on_exit, named_predicates
 from tests.planner.scripted import ScriptedBackend

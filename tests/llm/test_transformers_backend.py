@@ -8,7 +8,8 @@ from core.llm.transformers_backend import TransformersBackend, _Trie, common_pre
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.scenario.loader import load
 from core.world.decisions import by_text, decisions
-from core.world.symbolic import Applied, apply, initial_state
+from core.world.state import initial_state
+from core.world.symbolic import Applied, apply
 from tests.llm.kitchen import OPTIONS, PROMPTS, STEPS
 
 pytestmark = pytest.mark.slow

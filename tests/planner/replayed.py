@@ -14,7 +14,8 @@ from core.llm.backend import ScoringBackend
 from core.scenario.model import Scenario
 from core.session import RunConfig, automatic_helper, build_setup, logged_run
 from core.session_log import CHAIN, SessionLogWriter
-from core.world.executor import Executor, SymbolicExecutor
+from core.truth.executor import SymbolicExecutor
+from core.world.executor import Executor
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 WIDE = Calibration(alpha=0.1, nonconformity=(1.0,), q_bar=1.0)

@@ -26,9 +26,9 @@ from core.scenario.loader import load
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Scenario
 from core.session import runner_mission
+from core.truth.executor import SymbolicExecutor
 from core.truth.ground_truth import mission_truth
 from core.world.decisions import decisions
-from core.world.executor import SymbolicExecutor
 from tests.planner.scripted import ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

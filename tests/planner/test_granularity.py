@@ -4,7 +4,7 @@ import pytest
 
 from core.scenario.loader import load
 from core.truth.ground_truth import mission_truth
-from core.world.symbolic import initial_state
+from core.world.state import initial_state
 from heracles_bench.paper.granularity import GROUPINGS, deliveries, grouped_mission
 
 KITCHEN = load("kitchen")

@@ -12,9 +12,10 @@ from core.events import HelpReason
 from core.help import HelpAnswer, HelpRequest, NoHelp, OracleHelp, ReplayHelp
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.truth.executor import SymbolicExecutor
 from core.world.decisions import by_text, decisions
-from core.world.executor import Blocked, Done, SymbolicExecutor
-from core.world.symbolic import SymbolicState, initial_state
+from core.world.executor import Blocked, Done
+from core.world.state import SymbolicState, initial_state
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 

@@ -18,7 +18,7 @@ from core.scenario.model import Scenario
 from core.session_log import read_session_log
 from core.simulation.physical import PhysicalWorld
 from core.simulation.physical_executor import PhysicalExecutor
-from core.world.executor import SymbolicExecutor
+from core.truth.executor import SymbolicExecutor
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend

@@ -12,7 +12,7 @@ from core.replay.recording import Recording
 from core.replay.resume import resumable, resume
 from core.scenario.model import Scenario
 from core.session import automatic_helper
-from core.world.executor import SymbolicExecutor
+from core.truth.executor import SymbolicExecutor
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import lines, relog, untimed
 from tests.planner.scripted import ScriptedBackend

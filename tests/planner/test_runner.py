@@ -29,8 +29,8 @@ from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Predicate, Scenario
 from core.session import runner_mission
+from core.truth.executor import SymbolicExecutor
 from core.world.decisions import decisions
-from core.world.executor import SymbolicExecutor
 from tests.planner.scripted import Script, ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

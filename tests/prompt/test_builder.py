@@ -12,7 +12,8 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.world.decisions import by_text, decisions
-from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 

@@ -19,7 +19,8 @@ from core.simulation.physical import Blocked, PhysicalWorld, Succeeded
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.symbolic import Applied, Failed, SymbolicState, apply, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, Failed, apply
 
 pytestmark = pytest.mark.slow
 

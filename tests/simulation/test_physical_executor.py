@@ -9,7 +9,7 @@ from core.simulation.physical import PhysicalWorld
 from core.simulation.physical_executor import PhysicalExecutor
 from core.world.decisions import by_text
 from core.world.executor import Blocked, Done
-from core.world.symbolic import initial_state
+from core.world.state import initial_state
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 

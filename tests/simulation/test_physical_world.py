@@ -12,7 +12,7 @@ import pytest
 from core.scenario.loader import load
 from core.simulation.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
 from core.world.decisions import by_text
-from core.world.symbolic import initial_state
+from core.world.state import initial_state
 
 pytestmark = pytest.mark.slow
 

@@ -10,7 +10,8 @@ from core.scenario.model import Deliver, Goal, Predicate, Scenario
 from core.truth.ground_truth import Status, subtask_truth
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply, events
 
 KITCHEN = load("kitchen")
 CITY = load("city")

@@ -16,7 +16,7 @@ from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
 from core.simulation.snapshot import WorldPicture
-from core.world.executor import SymbolicExecutor
+from core.truth.executor import SymbolicExecutor
 from heracles_tui.app import operator_app
 from heracles_tui.widgets.occupancy import (
     OccupancyPanel,

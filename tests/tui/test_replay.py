@@ -24,8 +24,9 @@ from core.session_header import read_header
 from core.session_log import read_session_log
 from core.simulation.grid import OccupancyGrid
 from core.simulation.snapshot import WorldPicture
+from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision
-from core.world.executor import Execution, SymbolicExecutor
+from core.world.executor import Execution
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.recording import read_recording
 from heracles_tui.replay_app import replay_app

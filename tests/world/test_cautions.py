@@ -5,7 +5,8 @@ from __future__ import annotations
 from core.scenario.loader import load
 from core.world.cautions import caution
 from core.world.decisions import by_text
-from core.world.symbolic import Applied, SymbolicState, apply, initial_state
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import Applied, apply
 
 KITCHEN = load("kitchen")
 MISSION = KITCHEN.mission("a_can_then_the_apple")

@@ -18,16 +18,8 @@ from core.scenario.model import (
 )
 from core.world.decisions import by_text, decisions
 from core.world.goals import achieved
-from core.world.symbolic import (
-    Applied,
-    Failed,
-    Place,
-    SymbolicState,
-    apply,
-    events,
-    initial_state,
-    where_is,
-)
+from core.world.state import Place, SymbolicState, initial_state
+from core.world.symbolic import Applied, Failed, apply, events, where_is
 
 KITCHEN = load("kitchen")
 CITY = load("city")
