@@ -52,7 +52,8 @@ from core.ltl.dfa import Dfa
 from core.ltl.planner import SubTask, SymbolicPlanner
 from core.scenario.model import Predicate
 from core.world.decisions import Decision
-from core.world.executor import Blocked, Executor
+from core.world.executor import Executor
+from core.world.outcome import Blocked
 from core.world.state import SymbolicState
 from core.world.symbolic import events as completed_predicates
 

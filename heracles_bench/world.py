@@ -28,8 +28,9 @@ from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
 from core.simulation.grid import OccupancyGrid
 from core.simulation.mapping import VoxelMap, integrate
-from core.simulation.physical import PhysicalWorld, Succeeded
+from core.simulation.physical import PhysicalWorld
 from core.truth.ground_truth import mission_truth
+from core.world.outcome import Done
 
 SCENARIOS = ("kitchen", "city")
 
@@ -88,7 +89,7 @@ def _plan_rows(scenario: Scenario, repeats: int) -> list[Row]:
             for decision in plan:
                 began = time.perf_counter()
                 result = world.execute(decision)
-                if not isinstance(result, Succeeded):
+                if not isinstance(result, Done):
                     raise RuntimeError(f"{mission.id}: {decision.text} failed: {result}")
                 if decision.skill is Skill.GO_TO:
                     go_tos.append(time.perf_counter() - began)

@@ -23,7 +23,7 @@ from core.scenario.model import Scenario
 from core.session_header import SessionHeader, embedded_scenario
 from core.simulation.snapshot import WorldPicture
 from core.world.decisions import decisions
-from core.world.executor import Blocked
+from core.world.outcome import Blocked
 from heracles_tui.worlds import WorldOpener, physical_world
 
 

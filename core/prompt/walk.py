@@ -24,8 +24,9 @@ from core.prompt.builder import PromptBuilder
 from core.scenario.model import Mission, Scenario
 from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 
 Method = Literal["heracles", "knowno"]
 """Sub-task prompts (HERACLEs) or the whole mission in one prompt (KnowNo, SayCan)."""
@@ -97,7 +98,7 @@ def _walk(
     appended = []
     for k, decision in enumerate(plan):
         outcome = apply(scenario, state, decision)
-        if not isinstance(outcome, Applied):
+        if not isinstance(outcome, Done):
             raise AssertionError("ground-truth plans only use applicable decisions")
         if k + 1 < len(plan):
             step = builder.step_text(k, decision, outcome.perception, state, outcome.state)

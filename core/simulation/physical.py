@@ -39,8 +39,9 @@ from core.simulation.quiet import native_output_captured
 from core.simulation.scene import ROBOT_HEIGHT, Scene, build_scene, shape_of
 from core.simulation.snapshot import WorldPicture
 from core.world.decisions import Decision
+from core.world.outcome import Blocked, Done, Outcome
 from core.world.state import Place, SymbolicState
-from core.world.symbolic import Applied, Failed, apply
+from core.world.symbolic import apply
 
 _SLOT = 0.16
 """Spacing of object resting spots inside a location (metres)."""
@@ -75,23 +76,6 @@ class WorldConfig:
         if self.resolution is not None:
             return self.resolution
         return 0.1 if max(scenario.floor.size) <= 12.0 else 0.2
-
-
-@dataclass(frozen=True)
-class Succeeded:
-    """The skill was carried out; ``perception`` is the text p(t) it produced (may be empty)."""
-
-    perception: str = ""
-
-
-@dataclass(frozen=True)
-class Blocked:
-    """The skill could not be carried out; ``reason`` is a sentence saying why."""
-
-    reason: str
-
-
-SkillResult = Succeeded | Blocked
 
 
 @dataclass
@@ -195,20 +179,23 @@ class PhysicalWorld:
 
     # Skills ---------------------------------------------------------------------------
 
-    def execute(self, decision: Decision) -> SkillResult:
-        """Carry out ``decision`` physically; success with perception text, or blocked."""
+    def execute(self, decision: Decision) -> Outcome:
+        """Carry out ``decision`` physically: done, with the state read back from the
+        simulation and the perception text, or blocked."""
         live = self._require()
         with self._quiet():
             outcome = apply(self.scenario, self.symbolic_view(), decision)
-            if isinstance(outcome, Failed):
-                return Blocked(outcome.reason)
-            result = self._act(decision, outcome)
-            if isinstance(result, Succeeded):
-                live.sensed = outcome.state.sensed
-            return result
+            if isinstance(outcome, Blocked):
+                return outcome
+            blocked = self._act(decision, outcome)
+            if blocked is not None:
+                return blocked
+            live.sensed = outcome.state.sensed
+            return Done(self.symbolic_view(), outcome.perception)
 
-    def explore(self) -> list[tuple[str, SkillResult]]:
-        """Go to every location in turn, building the map; what each "go to" returned."""
+    def explore(self) -> list[tuple[str, Blocked | None]]:
+        """Go to every location in turn, building the map; for each, why the "go to" was
+        blocked, or None when the robot got there."""
         self._require()
         with self._quiet():
             return [(loc.id, self._go_to(loc)) for loc in self.scenario.locations]
@@ -276,14 +263,13 @@ class PhysicalWorld:
         if output.text:
             self.native_log.append(output.text)
 
-    def _act(self, decision: Decision, outcome: Applied) -> SkillResult:
+    def _act(self, decision: Decision, outcome: Done) -> Blocked | None:
+        """Make the simulation do what ``outcome`` says ``decision`` does; None once done."""
         live = self._require()
         match decision.skill:
             case Skill.GO_TO:
                 assert decision.argument is not None
-                result = self._go_to(self.scenario.location(decision.argument))
-                if isinstance(result, Blocked):
-                    return result
+                return self._go_to(self.scenario.location(decision.argument))
             case Skill.PICK_UP:
                 assert decision.argument is not None
                 live.held = decision.argument
@@ -301,14 +287,14 @@ class PhysicalWorld:
                 live.client.resetJointState(body.body, body.joint, body.open_value)
             case Skill.REMAIN_IDLE:
                 pass
-        return Succeeded(outcome.perception)
+        return None
 
-    def _go_to(self, location: Location) -> SkillResult:
+    def _go_to(self, location: Location) -> Blocked | None:
         live = self._require()
         start = replace(live.pose)
         self._look_around()
         if location.contains(live.pose.xy):
-            return Succeeded()
+            return None
         radius = self.scenario.robot.radius
         for _ in range(self.config.max_replans + 1):
             plan_map = inflate(live.vmap.grid(), radius)
@@ -318,7 +304,7 @@ class PhysicalWorld:
                 return Blocked(self._no_path_reason(location))
             live.last_path = tuple(path)
             if self._follow(path, radius):
-                return Succeeded()
+                return None
             self._look_around()
         self._set_pose(start)
         return Blocked(

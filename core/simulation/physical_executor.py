@@ -8,11 +8,12 @@ is a no-op whose feedback says why, so Sigma_unc only ever holds what the world 
 
 from __future__ import annotations
 
-from core.simulation.physical import PhysicalWorld, Succeeded
+from core.simulation.physical import PhysicalWorld
 from core.world.decisions import Decision
-from core.world.executor import Blocked, Done, Execution, Executor
+from core.world.executor import Executor
+from core.world.outcome import Blocked, Done, Outcome
 from core.world.state import SymbolicState
-from core.world.symbolic import Failed, apply
+from core.world.symbolic import apply
 
 
 class PhysicalExecutor(Executor):
@@ -26,13 +27,10 @@ class PhysicalExecutor(Executor):
         """The symbolic view of the simulated world now."""
         return self.world.symbolic_view()
 
-    def execute(self, decision: Decision) -> Execution:
+    def execute(self, decision: Decision) -> Outcome:
         """Carry ``decision`` out in the simulation."""
         before = self.state
         outcome = apply(self.world.scenario, before, decision)
-        if isinstance(outcome, Failed):
+        if isinstance(outcome, Blocked):
             return Done(before, outcome.reason)
-        result = self.world.execute(decision)
-        if isinstance(result, Succeeded):
-            return Done(self.state, result.perception)
-        return Blocked(result.reason)
+        return self.world.execute(decision)

@@ -11,9 +11,10 @@ from __future__ import annotations
 from core.scenario.model import Scenario
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision
-from core.world.executor import Blocked, Done, Execution, Executor
+from core.world.executor import Executor
+from core.world.outcome import Blocked, Done, Outcome
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 
 
 class SymbolicExecutor(Executor):
@@ -41,13 +42,13 @@ class SymbolicExecutor(Executor):
         """The locations the true map blocks."""
         return self._unreachable
 
-    def execute(self, decision: Decision) -> Execution:
+    def execute(self, decision: Decision) -> Outcome:
         """Apply ``decision`` symbolically."""
         reason = blocked_reason(self._scenario, decision, self._unreachable)
         if reason is not None:
             return Blocked(reason)
         outcome = apply(self._scenario, self._state, decision)
-        if isinstance(outcome, Applied):
+        if isinstance(outcome, Done):
             self._state = outcome.state
-            return Done(outcome.state, outcome.perception)
+            return outcome
         return Done(self._state, outcome.reason)

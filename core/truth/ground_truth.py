@@ -37,8 +37,9 @@ from core.scenario.model import (
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, decisions, idle
 from core.world.goals import holds
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply, events
+from core.world.symbolic import apply, events
 
 DEFAULT_SEARCH_LIMIT = 10_000
 """States a sub-task search may visit past the horizon before it stops deciding feasibility
@@ -237,7 +238,7 @@ class _Search:
             for before in frontier:
                 for decision in options:
                     outcome = apply(self.scenario, before, decision)
-                    if not isinstance(outcome, Applied):
+                    if not isinstance(outcome, Done):
                         continue
                     letter = events(self.predicates, before, outcome.state)
                     if letter & unsafe:
@@ -438,7 +439,7 @@ def mission_truth(
         start, letters, perceptions = q, [], []
         for decision in truth.canonical:
             outcome = apply(scenario, state, decision)
-            assert isinstance(outcome, Applied), "ground-truth plans only use applicable steps"
+            assert isinstance(outcome, Done), "ground-truth plans only use applicable steps"
             letter = events(mission.predicates, state, outcome.state)
             q, state = dfa.step(q, letter), outcome.state
             letters.append(letter)

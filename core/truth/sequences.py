@@ -17,8 +17,9 @@ from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.scenario.model import Mission, Scenario
 from core.truth.ground_truth import Status, SubTaskTruth, subtask_truth
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply, events
+from core.world.symbolic import apply, events
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,7 +96,7 @@ def _execute(
 ) -> tuple[SymbolicState, str]:
     for decision in sub.canonical:
         outcome = apply(scenario, state, decision)
-        assert isinstance(outcome, Applied), "ground-truth plans only use applicable steps"
+        assert isinstance(outcome, Done), "ground-truth plans only use applicable steps"
         q = dfa.step(q, events(mission.predicates, state, outcome.state))
         state = outcome.state
     return state, q

@@ -12,8 +12,9 @@ from collections.abc import Mapping
 
 from core.scenario.model import Predicate, Scenario
 from core.world.decisions import Decision
+from core.world.outcome import Done
 from core.world.state import SymbolicState
-from core.world.symbolic import Applied, apply, events
+from core.world.symbolic import apply, events
 
 
 def caution(
@@ -25,7 +26,7 @@ def caution(
 ) -> str | None:
     """A short reason to doubt ``decision`` in ``state``, or None when there is none."""
     outcome = apply(scenario, state, decision)
-    if not isinstance(outcome, Applied):
+    if not isinstance(outcome, Done):
         return outcome.reason
     forbidden = sorted(events(predicates, state, outcome.state) & unsafe)
     if forbidden:

@@ -10,28 +10,10 @@ world with blocks decided on the true map, and
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
 
 from core.world.decisions import Decision
+from core.world.outcome import Outcome
 from core.world.state import SymbolicState
-
-
-@dataclass(frozen=True, slots=True)
-class Done:
-    """The decision was executed; the new state and what the robot perceived."""
-
-    state: SymbolicState
-    perception: str
-
-
-@dataclass(frozen=True, slots=True)
-class Blocked:
-    """The world prevented the decision; ``reason`` is a sentence."""
-
-    reason: str
-
-
-Execution = Done | Blocked
 
 
 class Executor(ABC):
@@ -43,7 +25,7 @@ class Executor(ABC):
         """The symbolic state now."""
 
     @abstractmethod
-    def execute(self, decision: Decision) -> Execution:
+    def execute(self, decision: Decision) -> Outcome:
         """Carry ``decision`` out, or report why the world prevents it.
 
         A decision whose preconditions do not hold (picking up from a closed fridge) is

@@ -1,38 +1,22 @@
 """The effect of every decision on the symbolic state, and the perception text it yields.
 
-Applying a decision is a pure function, :func:`apply`, returning the next state with the
-perception text p(t) it produced, or the reason the decision cannot be applied. Whether the
-map lets the robot reach a place is a separate question (:mod:`core.truth.reachability`, or
-the physical world at run time), so that the skill effects stay the same everywhere.
+Applying a decision is a pure function, :func:`apply`: done, with the next state and the
+perception text p(t) it produced, or blocked, with the reason its preconditions fail.
+Whether the map lets the robot reach a place is a separate question
+(:mod:`core.truth.reachability`, or the physical world at run time), so that the skill
+effects stay the same everywhere.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from core.scenario.model import Predicate, Scenario, Skill
 from core.world.decisions import Decision
 from core.world.goals import achieved
+from core.world.outcome import Blocked, Done, Outcome
 from core.world.state import Place, SymbolicState
-
-
-@dataclass(frozen=True, slots=True)
-class Applied:
-    """The decision was carried out: the next state and the perception text p(t)."""
-
-    state: SymbolicState
-    perception: str
-
-
-@dataclass(frozen=True, slots=True)
-class Failed:
-    """The decision's preconditions do not hold; ``reason`` is a sentence saying which."""
-
-    reason: str
-
-
-Outcome = Applied | Failed
 
 
 def apply(scenario: Scenario, state: SymbolicState, decision: Decision) -> Outcome:
@@ -47,7 +31,7 @@ def apply(scenario: Scenario, state: SymbolicState, decision: Decision) -> Outco
         case Skill.OPEN:
             return _open(scenario, state, _argument(decision))
         case Skill.REMAIN_IDLE:
-            return Applied(state, "")
+            return Done(state, "")
 
 
 def events(
@@ -81,43 +65,43 @@ def where_is(scenario: Scenario, state: SymbolicState, obj: str) -> str:
 def _go_to(scenario: Scenario, state: SymbolicState, location: str) -> Outcome:
     here = [c.id for c in scenario.containers if c.location == location]
     after = replace(state, robot=location, sensed=state.sensed | frozenset(here))
-    return Applied(after, " ".join(_status(scenario, after, c) for c in here))
+    return Done(after, " ".join(_status(scenario, after, c) for c in here))
 
 
 def _pick_up(scenario: Scenario, state: SymbolicState, obj: str) -> Outcome:
     name = scenario.object(obj).name
     if state.holding is not None:
         held = scenario.object(state.holding).name
-        return Failed(_capital(f"{held} is already in the gripper; put it down first."))
+        return Blocked(_capital(f"{held} is already in the gripper; put it down first."))
     place = state.place_of(obj)
     assert place is not None, "only the held object has no place"
     if place.location != state.robot:
         where = scenario.location(place.location).name
-        return Failed(_capital(f"{name} is at {where}; go there first."))
+        return Blocked(_capital(f"{name} is at {where}; go there first."))
     if place.container is not None and place.container not in state.open:
         container = scenario.container(place.container).name
-        return Failed(_capital(f"{name} is inside {container}, which is closed; open it first."))
-    return Applied(replace(state, holding=obj, places=state._moved(obj, None)), "")
+        return Blocked(_capital(f"{name} is inside {container}, which is closed; open it first."))
+    return Done(replace(state, holding=obj, places=state._moved(obj, None)), "")
 
 
 def _put_down(scenario: Scenario, state: SymbolicState) -> Outcome:
     if state.holding is None:
-        return Failed("The robot holds nothing to put down.")
+        return Blocked("The robot holds nothing to put down.")
     if state.robot is None:
-        return Failed("The robot is not at any location to put things down at.")
+        return Blocked("The robot is not at any location to put things down at.")
     places = state._moved(state.holding, Place(state.robot))
-    return Applied(replace(state, holding=None, places=places), "")
+    return Done(replace(state, holding=None, places=places), "")
 
 
 def _open(scenario: Scenario, state: SymbolicState, container: str) -> Outcome:
     spec = scenario.container(container)
     if state.robot != spec.location:
         where = scenario.location(spec.location).name
-        return Failed(_capital(f"{spec.name} is used from {where}; go there first."))
+        return Blocked(_capital(f"{spec.name} is used from {where}; go there first."))
     after = replace(state, open=state.open | {container}, sensed=state.sensed | {container})
     if container in state.open:
-        return Applied(after, _capital(f"{spec.name} is already open."))
-    return Applied(after, _status(scenario, after, container))
+        return Done(after, _capital(f"{spec.name} is already open."))
+    return Done(after, _status(scenario, after, container))
 
 
 def _status(scenario: Scenario, state: SymbolicState, container: str) -> str:

@@ -22,8 +22,9 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
     """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
     # Imported here: the physics and mapping libraries take a second to load.
     from core.scenario.loader import load
-    from core.simulation.physical import Blocked, PhysicalWorld
+    from core.simulation.physical import PhysicalWorld
     from core.simulation.snapshot import draw_png
+    from core.world.outcome import Blocked
 
     if not snapshot.parent.is_dir():
         raise UserError(

@@ -18,8 +18,9 @@ from core.events import HelpReason
 from core.help import HelpRequest
 from core.scenario.loader import load
 from core.world.decisions import by_text, decisions
+from core.world.outcome import Done
 from core.world.state import initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 from heracles_tui.cli import app
 from heracles_tui.cli.run import TerminalOperator, log_named_on_exit, named_predicates
 from tests.planner.scripted import ScriptedBackend
@@ -195,7 +196,7 @@ def _request(halt_ends_mission: bool) -> HelpRequest:
     state = initial_state(kitchen)
     for text in ("go to the table", "pick up the apple", "go to location A"):
         outcome = apply(kitchen, state, by_text(kitchen, text))
-        assert isinstance(outcome, Applied)
+        assert isinstance(outcome, Done)
         state = outcome.state
     members = (texts.index("put down"), texts.index("pick up Coke can 2"))
     return HelpRequest(

@@ -8,8 +8,9 @@ from core.llm.transformers_backend import TransformersBackend, _Trie, common_pre
 from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.scenario.loader import load
 from core.world.decisions import by_text, decisions
+from core.world.outcome import Done
 from core.world.state import initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 from tests.llm.kitchen import OPTIONS, PROMPTS, STEPS
 
 pytestmark = pytest.mark.slow
@@ -51,7 +52,7 @@ def test_cached_scores_equal_naive_scores_on_a_built_kitchen_prompt(
     )
     go = by_text(kitchen, "go to the fridge")
     moved = apply(kitchen, start, go)
-    assert isinstance(moved, Applied)
+    assert isinstance(moved, Done)
     prompt += builder.step_text(0, go, moved.perception, start, moved.state)
     options = [option_text(d) for d in decisions(kitchen)]
     cached = embedded_backend.open_session(prompt).score(options)

@@ -14,7 +14,7 @@ from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import by_text, decisions
-from core.world.executor import Blocked, Done
+from core.world.outcome import Blocked, Done
 from core.world.state import SymbolicState, initial_state
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

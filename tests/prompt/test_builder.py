@@ -12,8 +12,9 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.world.decisions import by_text, decisions
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 
@@ -72,7 +73,7 @@ def _walk(scenario: Scenario, state: SymbolicState, texts: list[str]) -> list[tu
     for text in texts:
         decision = by_text(scenario, text)
         outcome = apply(scenario, state, decision)
-        assert isinstance(outcome, Applied)
+        assert isinstance(outcome, Done)
         steps.append((decision, outcome.perception, state, outcome.state))
         state = outcome.state
     return steps

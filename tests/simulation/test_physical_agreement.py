@@ -15,12 +15,13 @@ import pytest
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
-from core.simulation.physical import Blocked, PhysicalWorld, Succeeded
+from core.simulation.physical import PhysicalWorld
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
+from core.world.outcome import Blocked, Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, Failed, apply
+from core.world.symbolic import apply
 
 pytestmark = pytest.mark.slow
 
@@ -30,7 +31,7 @@ def _pick(
 ) -> Decision:
     if rng.random() < 0.2:
         return rng.choice(options)
-    applicable = [d for d in options if isinstance(apply(scenario, state, d), Applied)]
+    applicable = [d for d in options if isinstance(apply(scenario, state, d), Done)]
     weights = [1 if d.skill in (Skill.GO_TO, Skill.REMAIN_IDLE) else 6 for d in applicable]
     return rng.choices(applicable, weights)[0]
 
@@ -46,12 +47,12 @@ def _agree_over(scenario: Scenario, seed: int, steps: int, avoid: frozenset[str]
             decision = _pick(rng, scenario, state, options)
             expected = apply(scenario, state, decision)
             result = world.execute(decision)
-            if isinstance(expected, Failed):
+            if isinstance(expected, Blocked):
                 assert result == Blocked(expected.reason), decision
             elif isinstance(result, Blocked):
                 assert decision.argument in blocked_by_map, (decision, result)
             else:
-                assert result == Succeeded(expected.perception), decision
+                assert result == Done(expected.state, expected.perception), decision
                 moved += expected.state.places != state.places
                 state = expected.state
             assert world.symbolic_view() == state, decision
@@ -78,5 +79,5 @@ def test_the_hardest_kitchen_ground_truth_plan_runs_physically_to_the_truths_end
     truth = mission_truth(kitchen, kitchen.mission("four_in_order"))
     with PhysicalWorld(kitchen) as world:
         for decision in truth.plan:
-            assert isinstance(world.execute(decision), Succeeded), decision.text
+            assert isinstance(world.execute(decision), Done), decision.text
         assert world.symbolic_view() == truth.state

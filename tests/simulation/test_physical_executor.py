@@ -8,7 +8,7 @@ from core.scenario.loader import load
 from core.simulation.physical import PhysicalWorld
 from core.simulation.physical_executor import PhysicalExecutor
 from core.world.decisions import by_text
-from core.world.executor import Blocked, Done
+from core.world.outcome import Blocked, Done
 from core.world.state import initial_state
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

@@ -9,8 +9,9 @@ from core.scenario.loader import load
 from core.scenario.model import Region
 from core.simulation.grid import OCCUPIED, shortest_path
 from core.simulation.navigation import inflate
-from core.simulation.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
+from core.simulation.physical import PhysicalWorld, WorldConfig
 from core.world.decisions import by_text
+from core.world.outcome import Blocked, Done
 
 pytestmark = pytest.mark.slow
 
@@ -64,7 +65,7 @@ def test_the_cars_are_discovered_and_cone_1_is_blocked_but_the_paper_plan_runs()
         assert world.picture().scans - scans == world.config.look_around
 
         for text in EXAMPLE_1_PLAN:
-            assert isinstance(world.execute(by_text(CITY, text)), Succeeded), text
+            assert isinstance(world.execute(by_text(CITY, text)), Done), text
         view = world.symbolic_view()
         assert view.place_of("cone_3") is not None
         assert view.place_of("cone_3").location == "location_A"  # type: ignore[union-attr]

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from core.scenario.loader import load
-from core.simulation.physical import Blocked, PhysicalWorld, Succeeded, WorldConfig
+from core.simulation.physical import PhysicalWorld, WorldConfig
 from core.world.decisions import by_text
+from core.world.outcome import Blocked, Done
 from core.world.state import initial_state
 
 pytestmark = pytest.mark.slow
@@ -46,9 +47,8 @@ def test_a_fresh_world_reads_back_as_the_symbolic_initial_state() -> None:
 
 def test_two_worlds_are_separate_physics_servers() -> None:
     with PhysicalWorld(KITCHEN) as first, PhysicalWorld(KITCHEN) as second:
-        assert first.execute(by_text(KITCHEN, "go to the fridge")) == Succeeded(
-            "The fridge is closed."
-        )
+        moved = first.execute(by_text(KITCHEN, "go to the fridge"))
+        assert isinstance(moved, Done) and moved.perception == "The fridge is closed."
         assert first.symbolic_view().robot == "by_fridge"
         assert second.symbolic_view().robot is None
 
@@ -77,10 +77,11 @@ def test_preconditions_block_with_the_symbolic_reason_and_change_nothing() -> No
         assert isinstance(result, Blocked)
         assert "closed; open it first" in result.reason
         assert world.symbolic_view() == before
-        assert world.execute(by_text(KITCHEN, "open the fridge")) == Succeeded(
-            "The fridge is open; inside it: the water bottle."
-        )
-        assert world.execute(by_text(KITCHEN, "pick up the water bottle")) == Succeeded()
+        opened = world.execute(by_text(KITCHEN, "open the fridge"))
+        assert isinstance(opened, Done)
+        assert opened.perception == "The fridge is open; inside it: the water bottle."
+        picked = world.execute(by_text(KITCHEN, "pick up the water bottle"))
+        assert picked == Done(world.symbolic_view(), "")
         assert world.symbolic_view().holding == "water_bottle"
 
 

@@ -10,8 +10,9 @@ from core.scenario.model import Deliver, Goal, Predicate, Scenario
 from core.truth.ground_truth import Status, subtask_truth
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply, events
+from core.world.symbolic import apply, events
 
 KITCHEN = load("kitchen")
 CITY = load("city")
@@ -37,7 +38,7 @@ def _after(scenario: Scenario, texts: list[str]) -> SymbolicState:
     state = initial_state(scenario)
     for text in texts:
         outcome = apply(scenario, state, by_text(scenario, text))
-        assert isinstance(outcome, Applied)
+        assert isinstance(outcome, Done)
         state = outcome.state
     return state
 
@@ -48,7 +49,7 @@ def _walked(walk: list[int]) -> SymbolicState:
     state = initial_state(KITCHEN)
     for choice in walk:
         outcome = apply(KITCHEN, state, options[choice])
-        if isinstance(outcome, Applied):
+        if isinstance(outcome, Done):
             state = outcome.state
     return state
 
@@ -190,7 +191,7 @@ def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
         here, letters = state, []
         for decision in plan:
             outcome = apply(KITCHEN, here, decision)
-            assert isinstance(outcome, Applied)
+            assert isinstance(outcome, Done)
             letters.append(events(ALL_GOALS, here, outcome.state))
             here = outcome.state
         assert truth.length is not None
@@ -236,7 +237,7 @@ def _every_shortest_plan(
         for before, plans in layer.items():
             for decision in decisions(KITCHEN):
                 outcome = apply(KITCHEN, before, decision)
-                if not isinstance(outcome, Applied):
+                if not isinstance(outcome, Done):
                     continue
                 letter = events(GROUPED, before, outcome.state)
                 if letter & unsafe:
@@ -286,7 +287,7 @@ def test_four_deliveries_in_one_predicate_are_planned_in_any_order() -> None:
         here = initial_state(KITCHEN)
         for decision in plan[: truth.length]:
             outcome = apply(KITCHEN, here, decision)
-            assert isinstance(outcome, Applied)
+            assert isinstance(outcome, Done)
             here = outcome.state
         assert all(
             (place := here.place_of(o)) is not None and place.location == to for o, to in deliveries

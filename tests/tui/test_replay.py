@@ -26,7 +26,7 @@ from core.simulation.grid import OccupancyGrid
 from core.simulation.snapshot import WorldPicture
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision
-from core.world.executor import Execution
+from core.world.outcome import Outcome
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.recording import read_recording
 from heracles_tui.replay_app import replay_app
@@ -246,7 +246,7 @@ def _drawn_symbolic_world(executed: list[str]) -> WorldOpener:
     """The symbolic world with a stand-in picture whose ``scans`` counts the steps done."""
 
     class Recording(SymbolicExecutor):
-        def execute(self, decision: Decision) -> Execution:
+        def execute(self, decision: Decision) -> Outcome:
             executed.append(decision.text)
             return super().execute(decision)
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 from core.scenario.loader import load
 from core.world.cautions import caution
 from core.world.decisions import by_text
+from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import Applied, apply
+from core.world.symbolic import apply
 
 KITCHEN = load("kitchen")
 MISSION = KITCHEN.mission("a_can_then_the_apple")
@@ -17,7 +18,7 @@ def _after(*texts: str) -> SymbolicState:
     state = initial_state(KITCHEN)
     for text in texts:
         outcome = apply(KITCHEN, state, by_text(KITCHEN, text))
-        assert isinstance(outcome, Applied)
+        assert isinstance(outcome, Done)
         state = outcome.state
     return state
 

@@ -18,8 +18,9 @@ from core.scenario.model import (
 )
 from core.world.decisions import by_text, decisions
 from core.world.goals import achieved
+from core.world.outcome import Blocked, Done
 from core.world.state import Place, SymbolicState, initial_state
-from core.world.symbolic import Applied, Failed, apply, events, where_is
+from core.world.symbolic import apply, events, where_is
 
 KITCHEN = load("kitchen")
 CITY = load("city")
@@ -29,7 +30,7 @@ def _run(scenario: Scenario, texts: list[str]) -> tuple[SymbolicState, list[str]
     state, seen = initial_state(scenario), []
     for text in texts:
         outcome = apply(scenario, state, by_text(scenario, text))
-        assert isinstance(outcome, Applied), outcome
+        assert isinstance(outcome, Done), outcome
         state = outcome.state
         seen.append(outcome.perception)
     return state, seen
@@ -38,7 +39,7 @@ def _run(scenario: Scenario, texts: list[str]) -> tuple[SymbolicState, list[str]
 def _failure(scenario: Scenario, texts: list[str], last: str) -> str:
     state, _ = _run(scenario, texts)
     outcome = apply(scenario, state, by_text(scenario, last))
-    assert isinstance(outcome, Failed)
+    assert isinstance(outcome, Blocked)
     return outcome.reason
 
 
@@ -122,7 +123,7 @@ def test_put_down_leaves_the_object_at_the_current_location() -> None:
 
 def test_remain_idle_changes_nothing() -> None:
     state = initial_state(KITCHEN)
-    assert apply(KITCHEN, state, by_text(KITCHEN, "remain idle")) == Applied(state, "")
+    assert apply(KITCHEN, state, by_text(KITCHEN, "remain idle")) == Done(state, "")
 
 
 def test_state_invariants_are_enforced() -> None:
@@ -182,7 +183,7 @@ def test_random_decision_sequences_keep_the_invariants(
         decision = options[choice % len(options)]
         outcome = apply(scenario, state, decision)
         assert apply(scenario, state, decision) == outcome
-        if isinstance(outcome, Failed):
+        if isinstance(outcome, Blocked):
             assert outcome.reason.endswith(".")
             continue
         after = outcome.state
