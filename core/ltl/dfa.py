@@ -45,7 +45,7 @@ from typing import TYPE_CHECKING
 from core.errors import UserError
 from core.ltl.ast import Atom, Binary, Const, Formula, Unary
 from core.ltl.cosafe import check_cosafe, to_nnf
-from core.ltl.decisions import Decision
+from core.ltl.decision_trees import DecisionTree
 from core.ltl.diagrams import Diagrams
 from core.ltl.guards import guards
 from core.ltl.printer import to_string
@@ -110,9 +110,9 @@ class Dfa:
         return state in self.accepting
 
     @cached_property
-    def transitions(self) -> dict[str, Decision[str]]:
+    def transitions(self) -> dict[str, DecisionTree[str]]:
         """Each state's transition function as a reduced ordered decision tree."""
-        memo: dict[int, Decision[str]] = {}
+        memo: dict[int, DecisionTree[str]] = {}
         name = self.states.__getitem__
         return {
             state: self.store.tree(root, name, memo)

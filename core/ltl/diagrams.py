@@ -10,7 +10,7 @@ Sharing is what makes the automaton builder symbolic: the transition functions o
 that agree on part of the alphabet share that part, and an operation on diagrams
 (:meth:`Diagrams.combine`, :meth:`Diagrams.relabel`) visits each shared node once with a memo,
 never the ``2^|AP|`` letters. Unfolded into a tree (:meth:`Diagrams.tree`) a diagram is the
-reduced ordered decision tree of :mod:`core.ltl.decisions`.
+reduced ordered decision tree of :mod:`core.ltl.decision_trees`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from __future__ import annotations
 from collections.abc import Callable, Hashable
 from typing import TypeVar
 
-from core.ltl.decisions import Branch, Decision
+from core.ltl.decision_trees import Branch, DecisionTree
 
 Leaf = TypeVar("Leaf", bound=Hashable)
 
@@ -67,7 +67,7 @@ class Diagrams:
     def relabel(self, root: int, label: Callable[[int], int], memo: dict[int, int]) -> int:
         """``root`` with every leaf value ``v`` replaced by ``label(v)``, reduced again.
 
-        Leaves are visited low side first, in the order of :func:`core.ltl.decisions.paths`,
+        Leaves are visited low side first, in the order of :func:`core.ltl.decision_trees.paths`,
         so a ``label`` that numbers new values sees them in path order. ``memo`` may be shared
         between calls that use the same ``label``.
         """
@@ -144,15 +144,15 @@ class Diagrams:
         return walk(root)
 
     def tree(
-        self, root: int, name: Callable[[int], Leaf], memo: dict[int, Decision[Leaf]]
-    ) -> Decision[Leaf]:
+        self, root: int, name: Callable[[int], Leaf], memo: dict[int, DecisionTree[Leaf]]
+    ) -> DecisionTree[Leaf]:
         """``root`` unfolded into a decision tree with leaf values renamed by ``name``.
 
         ``name`` must be one-to-one: the tree is built node for node, without reducing again.
         """
         atom, low, high = self.atom, self.low, self.high
 
-        def walk(at: int) -> Decision[Leaf]:
+        def walk(at: int) -> DecisionTree[Leaf]:
             done = memo.get(at)
             if done is None:
                 done = name(~at) if at < 0 else Branch(atom[at], walk(low[at]), walk(high[at]))

@@ -23,12 +23,12 @@ from collections.abc import Iterator, Mapping, Sequence
 from functools import reduce
 
 from core.ltl.ast import TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.ltl.decisions import Branch, Cube, Decision, Leaf
+from core.ltl.decision_trees import Branch, Cube, DecisionTree, Leaf
 
 Literals = Mapping[str, bool]
 
 
-def guards(tree: Decision[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
+def guards(tree: DecisionTree[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
     """The guard of every leaf of ``tree``: the letters that reach it, as a simplified
     formula testing atoms in ``order``; leaves in the order their first path is found."""
     cubes: dict[Leaf, list[tuple[Cube, Formula | None]]] = {}
@@ -45,15 +45,15 @@ def guards(tree: Decision[Leaf], order: Sequence[str]) -> dict[Leaf, Formula]:
 
 
 def _paths(
-    tree: Decision[Leaf], rank: Mapping[str, int]
+    tree: DecisionTree[Leaf], rank: Mapping[str, int]
 ) -> Iterator[tuple[Cube, Leaf, Formula | None]]:
-    """:func:`~core.ltl.decisions.paths`, each with its product of literals built along the
+    """:func:`~core.ltl.decision_trees.paths`, each with its product of literals built along the
     way (shared by the paths through one node), or ``None`` where the tree's tests are out
     of ``rank`` order."""
     literals: dict[tuple[str, bool], Formula] = {}
 
     def walk(
-        node: Decision[Leaf], cube: Cube, product: Formula | None, top: int
+        node: DecisionTree[Leaf], cube: Cube, product: Formula | None, top: int
     ) -> Iterator[tuple[Cube, Leaf, Formula | None]]:
         if not isinstance(node, Branch):
             yield cube, node, product
@@ -73,7 +73,7 @@ def _paths(
 
 
 def _guard(
-    tree: Decision[Leaf], target: Leaf, cubes: list[dict[str, bool]], order: Sequence[str]
+    tree: DecisionTree[Leaf], target: Leaf, cubes: list[dict[str, bool]], order: Sequence[str]
 ) -> Formula:
     primes: list[dict[str, bool]] = []
     for cube in cubes:
@@ -90,7 +90,7 @@ def _guard(
 
 
 def _expand(
-    cube: dict[str, bool], tree: Decision[Leaf], target: Leaf, order: Sequence[str]
+    cube: dict[str, bool], tree: DecisionTree[Leaf], target: Leaf, order: Sequence[str]
 ) -> dict[str, bool]:
     """``cube`` with every literal dropped, in ``order``, that keeps it inside ``target``."""
     grown = dict(cube)
@@ -101,7 +101,7 @@ def _expand(
     return grown
 
 
-def _only(tree: Decision[Leaf], cube: Literals, target: Leaf) -> bool:
+def _only(tree: DecisionTree[Leaf], cube: Literals, target: Leaf) -> bool:
     """Whether every path of ``tree`` inside ``cube`` ends in ``target``."""
     if not isinstance(tree, Branch):
         return tree == target

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core.ltl.decisions import paths
+from core.ltl.decision_trees import paths
 from core.ltl.diagrams import Diagrams, leaf
 from tests.ltl.automata import letters
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.ltl.ast import TRUE, Binary, BinaryOp, Formula
-from core.ltl.decisions import Decision, branch
+from core.ltl.decision_trees import DecisionTree, branch
 from core.ltl.guards import guards
 from core.ltl.printer import to_string
 from tests.ltl.automata import guard_holds, letters
@@ -17,10 +17,10 @@ ATOMS = ("a", "b", "c", "d")
 ALL = letters(ATOMS)
 
 
-def _tree(on: set[frozenset[str]], atoms: tuple[str, ...]) -> Decision[bool]:
+def _tree(on: set[frozenset[str]], atoms: tuple[str, ...]) -> DecisionTree[bool]:
     """The reduced decision tree of the letters ``on`` (leaf ``True``) over ``atoms``."""
 
-    def grow(i: int, letter: frozenset[str]) -> Decision[bool]:
+    def grow(i: int, letter: frozenset[str]) -> DecisionTree[bool]:
         if i == len(atoms):
             return letter in on
         return branch(atoms[i], grow(i + 1, letter), grow(i + 1, letter | {atoms[i]}))
@@ -49,7 +49,7 @@ def test_shared_literals_are_factored_out() -> None:
 
 def test_a_wide_disjunction_is_found_without_enumerating_letters() -> None:
     names = [f"p{i}" for i in range(16)]
-    chain: Decision[bool] = False
+    chain: DecisionTree[bool] = False
     for name in reversed(names):
         chain = branch(name, chain, True)
     start = time.perf_counter()

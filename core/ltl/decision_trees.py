@@ -22,26 +22,26 @@ class Branch(Generic[Leaf]):
     """Test ``atom``: follow ``high`` when it is in the letter, ``low`` otherwise."""
 
     atom: str
-    low: Decision[Leaf]
-    high: Decision[Leaf]
+    low: DecisionTree[Leaf]
+    high: DecisionTree[Leaf]
 
 
-Decision: TypeAlias = Branch[Leaf] | Leaf
+DecisionTree: TypeAlias = Branch[Leaf] | Leaf
 
 
-def branch(atom: str, low: Decision[Leaf], high: Decision[Leaf]) -> Decision[Leaf]:
+def branch(atom: str, low: DecisionTree[Leaf], high: DecisionTree[Leaf]) -> DecisionTree[Leaf]:
     """The reduced tree testing ``atom``: just ``low`` when both children are equal."""
     return low if low == high else Branch(atom, low, high)
 
 
-def evaluate(tree: Decision[Leaf], letter: frozenset[str]) -> Leaf:
+def evaluate(tree: DecisionTree[Leaf], letter: frozenset[str]) -> Leaf:
     """The leaf that ``letter`` (the set of atoms true now) reaches."""
     while isinstance(tree, Branch):
         tree = tree.high if tree.atom in letter else tree.low
     return tree
 
 
-def relabel(tree: Decision[Leaf], label: Callable[[Leaf], Other]) -> Decision[Other]:
+def relabel(tree: DecisionTree[Leaf], label: Callable[[Leaf], Other]) -> DecisionTree[Other]:
     """The reduced tree with every leaf replaced by ``label(leaf)``."""
     if isinstance(tree, Branch):
         return branch(tree.atom, relabel(tree.low, label), relabel(tree.high, label))
@@ -51,7 +51,7 @@ def relabel(tree: Decision[Leaf], label: Callable[[Leaf], Other]) -> Decision[Ot
 Cube = tuple[tuple[str, bool], ...]
 
 
-def paths(tree: Decision[Leaf], prefix: Cube = ()) -> Iterator[tuple[Cube, Leaf]]:
+def paths(tree: DecisionTree[Leaf], prefix: Cube = ()) -> Iterator[tuple[Cube, Leaf]]:
     """Every root-to-leaf path as the cube of tested atoms and their values, low side first.
 
     The cubes are pairwise disjoint and together cover every letter.
