@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from core.errors import UserError
 from core.events import HelpReason
 from core.scenario.model import Predicate, Scenario
-from core.truth.ground_truth import Status, subtask_truth
+from core.truth.ground_truth import Feasibility, subtask_truth
 from core.world.decisions import Decision, idle
 from core.world.state import SymbolicState
 
@@ -121,7 +121,7 @@ class OracleHelp(HelpProvider):
             unreachable=self._unreachable,
             past_horizon=False,
         )
-        if truth.status in (Status.INFEASIBLE, Status.UNDECIDED):
+        if truth.status in (Feasibility.INFEASIBLE, Feasibility.UNDECIDED):
             return frozenset()
         if truth.length is None or truth.length > request.remaining_steps:
             return frozenset()

@@ -46,8 +46,8 @@ DEFAULT_SEARCH_LIMIT = 10_000
 (a few seconds; the kitchen's whole state space is far larger, the city's is smaller)."""
 
 
-class Status(StrEnum):
-    """How a sub-task stands in a state."""
+class Feasibility(StrEnum):
+    """Whether a sub-task can be completed from a state, and within the horizon."""
 
     FEASIBLE = "feasible"
     """Completed within the horizon T; ``plans`` holds every shortest plan, padded to T."""
@@ -65,7 +65,7 @@ class SubTaskTruth:
 
     target: str
     unsafe: frozenset[str]
-    status: Status
+    status: Feasibility
     length: int | None
     """Decisions in a shortest plan, without padding; None when none was found."""
     plans: tuple[tuple[Decision, ...], ...]
@@ -84,14 +84,14 @@ class SubTaskTruth:
     def describe(self) -> str:
         """A sentence on the status, for reports and logs."""
         match self.status:
-            case Status.FEASIBLE:
+            case Feasibility.FEASIBLE:
                 plans = "1 shortest plan" if self.unique else f"{len(self.plans)} shortest plans"
                 return f"{self.target} takes {self.length} decisions ({plans})."
-            case Status.BEYOND_HORIZON:
+            case Feasibility.BEYOND_HORIZON:
                 return f"{self.target} needs {self.length} decisions, more than the horizon."
-            case Status.INFEASIBLE:
+            case Feasibility.INFEASIBLE:
                 return f"{self.target} cannot be completed from this state."
-            case Status.UNDECIDED:
+            case Feasibility.UNDECIDED:
                 return f"{self.target} cannot be completed within the horizon."
 
 
@@ -128,7 +128,7 @@ def subtask_truth(
             "truth; give it a goal (deliver, open, at or holding) in the scenario file."
         )
     if any(_cut_off(scenario, c, state, unreachable) for c in goal.conditions):
-        return SubTaskTruth(target, unsafe, Status.INFEASIBLE, None, ())
+        return SubTaskTruth(target, unsafe, Feasibility.INFEASIBLE, None, ())
     usable = [d for d in decisions(scenario) if blocked_reason(scenario, d, unreachable) is None]
     search = _Search(scenario, predicates, state, target, unsafe, scenario.horizon_of(predicate))
     touching = _touching(scenario, goal.conditions, state)
@@ -261,15 +261,15 @@ class _Search:
     def _truth(self, found: _Layers) -> SubTaskTruth:
         target, unsafe, horizon, level = self.target, self.unsafe, self.horizon, found.level
         if not found.finishing:
-            status = Status.UNDECIDED if found.open else Status.INFEASIBLE
+            status = Feasibility.UNDECIDED if found.open else Feasibility.INFEASIBLE
             return SubTaskTruth(target, unsafe, status, None, ())
         order = decisions(self.scenario)
         plans = _shortest_plans(self.state, found.parents, found.finishing, order)
         if level > horizon:
-            return SubTaskTruth(target, unsafe, Status.BEYOND_HORIZON, level, plans)
+            return SubTaskTruth(target, unsafe, Feasibility.BEYOND_HORIZON, level, plans)
         padding = (idle(self.scenario),) * (horizon - level)
         padded = tuple(plan + padding for plan in plans)
-        return SubTaskTruth(target, unsafe, Status.FEASIBLE, level, padded)
+        return SubTaskTruth(target, unsafe, Feasibility.FEASIBLE, level, padded)
 
 
 @dataclass(frozen=True, slots=True)
@@ -432,7 +432,7 @@ def mission_truth(
             unreachable=blocked,
             search_limit=search_limit,
         )
-        if truth.status is not Status.FEASIBLE:
+        if truth.status is not Feasibility.FEASIBLE:
             unc |= {subtask.next}
             steps.append(MissionStep(q, truth, (), ()))
             continue

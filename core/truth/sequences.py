@@ -16,7 +16,7 @@ from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.scenario.model import Mission, Scenario
-from core.truth.ground_truth import Status, SubTaskTruth, subtask_truth
+from core.truth.ground_truth import Feasibility, SubTaskTruth, subtask_truth
 from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
 from core.world.symbolic import apply, events
@@ -74,7 +74,7 @@ def count_sequences(
             if alone == q or alone not in live:
                 continue
             sub = truth(state, atom)
-            if sub.status is not Status.FEASIBLE:
+            if sub.status is not Feasibility.FEASIBLE:
                 continue
             after, reached = _execute(scenario, mission, dfa, q, state, sub=sub)
             if reached != q and reached in live:

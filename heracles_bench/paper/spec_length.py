@@ -20,7 +20,7 @@ from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp, atoms
 from core.ltl.parser import parse
 from core.ltl.printer import to_string
 from core.scenario.model import Mission, Scenario, Skill
-from core.truth.ground_truth import Status, subtask_truth
+from core.truth.ground_truth import Feasibility, subtask_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision
 from core.world.state import initial_state
@@ -125,7 +125,7 @@ def compare(scenario: Scenario, difficulty: str, mission: Mission) -> Comparison
     expansions: dict[str, Formula] = {}
     for name in mission.predicates:
         truth = subtask_truth(scenario, mission.predicates, start, name, unreachable=unreachable)
-        if truth.status is not Status.FEASIBLE:
+        if truth.status is not Feasibility.FEASIBLE:
             raise ValueError(f"{mission.id}: predicate {name} has no ground-truth plan")
         expansions[name] = in_order(state_atoms(scenario, truth.canonical))
     natural = parse(mission.formula)

@@ -13,7 +13,7 @@ from core.scenario.model import Scenario
 from core.scenario.schema import schema_text
 from core.terminal_text import printable
 from core.truth.distributions import DISTRIBUTIONS, Draw, draw
-from core.truth.ground_truth import MissionTruth, Status, mission_truth
+from core.truth.ground_truth import Feasibility, MissionTruth, mission_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions as decision_set
 
@@ -142,7 +142,7 @@ def ground_truth(
         unsafe = ", ".join(sorted(sub.unsafe)) or "none"
         head = f"[{step.dfa_state}] {sub.target} {spec.predicates[sub.target].text!r}"
         typer.echo(f"{head} (unsafe: {unsafe}): {sub.describe()}")
-        if sub.status is Status.FEASIBLE:
+        if sub.status is Feasibility.FEASIBLE:
             for number, decision in enumerate(sub.canonical, 1):
                 typer.echo(f"    {number}. {printable(decision.text)}")
 

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Predicate, Scenario
-from core.truth.ground_truth import Status, subtask_truth
+from core.truth.ground_truth import Feasibility, subtask_truth
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
 from core.world.outcome import Done
@@ -61,7 +61,7 @@ def _texts(plan: tuple[Decision, ...]) -> list[str]:
 def test_the_water_bottle_needs_the_fridge_opened_first() -> None:
     mission = KITCHEN.mission("water_bottle_to_B")
     truth = subtask_truth(KITCHEN, mission.predicates, initial_state(KITCHEN), "pi1")
-    assert truth.status is Status.FEASIBLE and truth.length == 5 and truth.unique
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 5 and truth.unique
     assert _texts(truth.canonical) == [
         "go to the fridge",
         "open the fridge",
@@ -87,7 +87,7 @@ def test_unsafe_goals_are_never_completed_on_the_way() -> None:
     safe = subtask_truth(
         KITCHEN, predicates, apple_at_a, "coke_to_table", frozenset({"apple_to_A"})
     )
-    assert safe.status is Status.FEASIBLE and safe.length == 5
+    assert safe.status is Feasibility.FEASIBLE and safe.length == 5
     assert set(safe.plans) < set(free.plans)
     assert "put down" not in [plan[0].text for plan in safe.plans]
 
@@ -100,7 +100,7 @@ def test_ties_return_every_shortest_plan_canonical_first() -> None:
     holding_coke = _after(KITCHEN, ["go to the table", "pick up Coke can 2"])
     truth = subtask_truth(KITCHEN, predicates, holding_coke, "apple_to_A", frozenset({"coke_back"}))
     # The Coke can may go down anywhere but the table: six places, six shortest plans.
-    assert truth.status is Status.FEASIBLE and truth.length == 6
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 6
     assert [plan[0].text for plan in truth.plans] == [
         "go to the counter",
         "go to the shelf",
@@ -125,7 +125,7 @@ def test_city_cone_1_is_blocked_and_cone_3_is_not() -> None:
     cone_1 = subtask_truth(
         CITY, mission.predicates, state, "pi1", frozenset({"pi4"}), unreachable=blocked
     )
-    assert cone_1.status is Status.INFEASIBLE and cone_1.plans == ()
+    assert cone_1.status is Feasibility.INFEASIBLE and cone_1.plans == ()
     cone_3 = subtask_truth(
         CITY, mission.predicates, state, "pi3", frozenset({"pi4"}), unreachable=blocked
     )
@@ -136,14 +136,14 @@ def test_city_cone_1_is_blocked_and_cone_3_is_not() -> None:
         "put down",
     ]
     unblocked = subtask_truth(CITY, mission.predicates, state, "pi1", frozenset({"pi4"}))
-    assert unblocked.status is Status.FEASIBLE
+    assert unblocked.status is Feasibility.FEASIBLE
 
 
 def test_beyond_the_horizon_is_reported() -> None:
     short = KITCHEN.model_copy(update={"horizon": 3})
     mission = short.mission("water_bottle_to_B")
     truth = subtask_truth(short, mission.predicates, initial_state(short), "pi1")
-    assert truth.status is Status.BEYOND_HORIZON and truth.length == 5
+    assert truth.status is Feasibility.BEYOND_HORIZON and truth.length == 5
     assert "more than the horizon" in truth.describe()
 
 
@@ -167,9 +167,9 @@ def test_goals_needing_an_unreachable_place_are_infeasible(
 ) -> None:
     predicates = {"p": Predicate(text="p", goal=Goal.model_validate(goal))}
     state = initial_state(KITCHEN)
-    assert subtask_truth(KITCHEN, predicates, state, "p").status is Status.FEASIBLE
+    assert subtask_truth(KITCHEN, predicates, state, "p").status is Feasibility.FEASIBLE
     cut = subtask_truth(KITCHEN, predicates, state, "p", unreachable=frozenset({blocked}))
-    assert cut.status is Status.INFEASIBLE and cut.plans == ()
+    assert cut.status is Feasibility.INFEASIBLE and cut.plans == ()
 
 
 @settings(max_examples=15, deadline=None)
@@ -185,7 +185,7 @@ def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
     state = _walked(walk)
     avoid = frozenset(unsafe - {target})
     truth = subtask_truth(KITCHEN, ALL_GOALS, state, target, avoid, past_horizon=False)
-    assert (truth.status is Status.FEASIBLE) == bool(truth.plans)
+    assert (truth.status is Feasibility.FEASIBLE) == bool(truth.plans)
     for plan in truth.plans:
         assert len(plan) == KITCHEN.horizon
         here, letters = state, []
@@ -281,7 +281,7 @@ def test_four_deliveries_in_one_predicate_are_planned_in_any_order() -> None:
     goal = {"all": [{"deliver": {"object": o, "to": to}} for o, to in deliveries]}
     predicates = {"all_four": Predicate(text="t", horizon=28, goal=Goal.model_validate(goal))}
     truth = subtask_truth(KITCHEN, predicates, initial_state(KITCHEN), "all_four")
-    assert truth.status is Status.FEASIBLE and truth.length == 17
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 17
     assert len(truth.plans) > 1 and all(len(plan) == 28 for plan in truth.plans)
     for plan in truth.plans:
         here = initial_state(KITCHEN)

@@ -2,7 +2,7 @@
 
 from core.scenario.loader import load
 from core.truth.distributions import draw
-from core.truth.ground_truth import Status, mission_truth
+from core.truth.ground_truth import Feasibility, mission_truth
 from core.truth.reachability import unreachable_locations
 
 KITCHEN = load("kitchen")
@@ -14,10 +14,10 @@ def test_city_example_1_is_the_papers_plan_once_cones_1_and_2_are_blocked() -> N
     assert truth.accepted
     assert truth.unc == {"pi1", "pi2"}
     assert [(s.truth.target, s.truth.status) for s in truth.steps] == [
-        ("pi1", Status.INFEASIBLE),
-        ("pi2", Status.INFEASIBLE),
-        ("pi3", Status.FEASIBLE),
-        ("pi4", Status.FEASIBLE),
+        ("pi1", Feasibility.INFEASIBLE),
+        ("pi2", Feasibility.INFEASIBLE),
+        ("pi3", Feasibility.FEASIBLE),
+        ("pi4", Feasibility.FEASIBLE),
     ]
     assert truth.steps[2].truth.unsafe == {"pi4"}  # Example 1: pi4 must wait for a cone
     executed = [d.text for d in truth.plan if d.text != "remain idle"]
@@ -72,7 +72,7 @@ def test_a_mission_that_cannot_be_done_is_not_accepted() -> None:
     truth = mission_truth(only_cone_1, CITY.mission("example_1"))
     assert not truth.accepted
     assert truth.unc == {"pi1", "pi2", "pi3"}
-    assert all(s.truth.status is not Status.FEASIBLE for s in truth.steps)
+    assert all(s.truth.status is not Feasibility.FEASIBLE for s in truth.steps)
     assert truth.plan == ()
 
 
