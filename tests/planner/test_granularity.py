@@ -3,8 +3,8 @@
 import pytest
 
 from core.scenario.loader import load
-from core.world.ground_truth import mission_truth
-from core.world.symbolic import initial_state
+from core.truth.ground_truth import mission_truth
+from core.world.state import initial_state
 from heracles_bench.paper.granularity import GROUPINGS, deliveries, grouped_mission
 
 KITCHEN = load("kitchen")

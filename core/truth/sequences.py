@@ -16,8 +16,10 @@ from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.scenario.model import Mission, Scenario
-from core.world.ground_truth import Status, SubTaskTruth, subtask_truth
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.truth.ground_truth import Feasibility, SubTaskTruth, subtask_truth
+from core.world.outcome import Done
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import apply, events
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,7 +74,7 @@ def count_sequences(
             if alone == q or alone not in live:
                 continue
             sub = truth(state, atom)
-            if sub.status is not Status.FEASIBLE:
+            if sub.status is not Feasibility.FEASIBLE:
                 continue
             after, reached = _execute(scenario, mission, dfa, q, state, sub=sub)
             if reached != q and reached in live:
@@ -94,7 +96,7 @@ def _execute(
 ) -> tuple[SymbolicState, str]:
     for decision in sub.canonical:
         outcome = apply(scenario, state, decision)
-        assert isinstance(outcome, Applied), "ground-truth plans only use applicable steps"
+        assert isinstance(outcome, Done), "ground-truth plans only use applicable steps"
         q = dfa.step(q, events(mission.predicates, state, outcome.state))
         state = outcome.state
     return state, q

@@ -7,10 +7,12 @@ from hypothesis import strategies as st
 from core.errors import UserError
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Predicate, Scenario
+from core.truth.ground_truth import Feasibility, subtask_truth
+from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.ground_truth import Status, subtask_truth
-from core.world.reachability import blocked_reason, unreachable_locations
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.world.outcome import Done
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import apply, events
 
 KITCHEN = load("kitchen")
 CITY = load("city")
@@ -36,7 +38,7 @@ def _after(scenario: Scenario, texts: list[str]) -> SymbolicState:
     state = initial_state(scenario)
     for text in texts:
         outcome = apply(scenario, state, by_text(scenario, text))
-        assert isinstance(outcome, Applied)
+        assert isinstance(outcome, Done)
         state = outcome.state
     return state
 
@@ -47,7 +49,7 @@ def _walked(walk: list[int]) -> SymbolicState:
     state = initial_state(KITCHEN)
     for choice in walk:
         outcome = apply(KITCHEN, state, options[choice])
-        if isinstance(outcome, Applied):
+        if isinstance(outcome, Done):
             state = outcome.state
     return state
 
@@ -59,7 +61,7 @@ def _texts(plan: tuple[Decision, ...]) -> list[str]:
 def test_the_water_bottle_needs_the_fridge_opened_first() -> None:
     mission = KITCHEN.mission("water_bottle_to_B")
     truth = subtask_truth(KITCHEN, mission.predicates, initial_state(KITCHEN), "pi1")
-    assert truth.status is Status.FEASIBLE and truth.length == 5 and truth.unique
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 5 and truth.unique
     assert _texts(truth.canonical) == [
         "go to the fridge",
         "open the fridge",
@@ -85,7 +87,7 @@ def test_unsafe_goals_are_never_completed_on_the_way() -> None:
     safe = subtask_truth(
         KITCHEN, predicates, apple_at_a, "coke_to_table", frozenset({"apple_to_A"})
     )
-    assert safe.status is Status.FEASIBLE and safe.length == 5
+    assert safe.status is Feasibility.FEASIBLE and safe.length == 5
     assert set(safe.plans) < set(free.plans)
     assert "put down" not in [plan[0].text for plan in safe.plans]
 
@@ -98,7 +100,7 @@ def test_ties_return_every_shortest_plan_canonical_first() -> None:
     holding_coke = _after(KITCHEN, ["go to the table", "pick up Coke can 2"])
     truth = subtask_truth(KITCHEN, predicates, holding_coke, "apple_to_A", frozenset({"coke_back"}))
     # The Coke can may go down anywhere but the table: six places, six shortest plans.
-    assert truth.status is Status.FEASIBLE and truth.length == 6
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 6
     assert [plan[0].text for plan in truth.plans] == [
         "go to the counter",
         "go to the shelf",
@@ -123,7 +125,7 @@ def test_city_cone_1_is_blocked_and_cone_3_is_not() -> None:
     cone_1 = subtask_truth(
         CITY, mission.predicates, state, "pi1", frozenset({"pi4"}), unreachable=blocked
     )
-    assert cone_1.status is Status.INFEASIBLE and cone_1.plans == ()
+    assert cone_1.status is Feasibility.INFEASIBLE and cone_1.plans == ()
     cone_3 = subtask_truth(
         CITY, mission.predicates, state, "pi3", frozenset({"pi4"}), unreachable=blocked
     )
@@ -134,14 +136,14 @@ def test_city_cone_1_is_blocked_and_cone_3_is_not() -> None:
         "put down",
     ]
     unblocked = subtask_truth(CITY, mission.predicates, state, "pi1", frozenset({"pi4"}))
-    assert unblocked.status is Status.FEASIBLE
+    assert unblocked.status is Feasibility.FEASIBLE
 
 
 def test_beyond_the_horizon_is_reported() -> None:
     short = KITCHEN.model_copy(update={"horizon": 3})
     mission = short.mission("water_bottle_to_B")
     truth = subtask_truth(short, mission.predicates, initial_state(short), "pi1")
-    assert truth.status is Status.BEYOND_HORIZON and truth.length == 5
+    assert truth.status is Feasibility.BEYOND_HORIZON and truth.length == 5
     assert "more than the horizon" in truth.describe()
 
 
@@ -165,9 +167,9 @@ def test_goals_needing_an_unreachable_place_are_infeasible(
 ) -> None:
     predicates = {"p": Predicate(text="p", goal=Goal.model_validate(goal))}
     state = initial_state(KITCHEN)
-    assert subtask_truth(KITCHEN, predicates, state, "p").status is Status.FEASIBLE
+    assert subtask_truth(KITCHEN, predicates, state, "p").status is Feasibility.FEASIBLE
     cut = subtask_truth(KITCHEN, predicates, state, "p", unreachable=frozenset({blocked}))
-    assert cut.status is Status.INFEASIBLE and cut.plans == ()
+    assert cut.status is Feasibility.INFEASIBLE and cut.plans == ()
 
 
 @settings(max_examples=15, deadline=None)
@@ -183,13 +185,13 @@ def test_every_shortest_plan_completes_the_target_and_nothing_unsafe(
     state = _walked(walk)
     avoid = frozenset(unsafe - {target})
     truth = subtask_truth(KITCHEN, ALL_GOALS, state, target, avoid, past_horizon=False)
-    assert (truth.status is Status.FEASIBLE) == bool(truth.plans)
+    assert (truth.status is Feasibility.FEASIBLE) == bool(truth.plans)
     for plan in truth.plans:
         assert len(plan) == KITCHEN.horizon
         here, letters = state, []
         for decision in plan:
             outcome = apply(KITCHEN, here, decision)
-            assert isinstance(outcome, Applied)
+            assert isinstance(outcome, Done)
             letters.append(events(ALL_GOALS, here, outcome.state))
             here = outcome.state
         assert truth.length is not None
@@ -235,7 +237,7 @@ def _every_shortest_plan(
         for before, plans in layer.items():
             for decision in decisions(KITCHEN):
                 outcome = apply(KITCHEN, before, decision)
-                if not isinstance(outcome, Applied):
+                if not isinstance(outcome, Done):
                     continue
                 letter = events(GROUPED, before, outcome.state)
                 if letter & unsafe:
@@ -279,13 +281,13 @@ def test_four_deliveries_in_one_predicate_are_planned_in_any_order() -> None:
     goal = {"all": [{"deliver": {"object": o, "to": to}} for o, to in deliveries]}
     predicates = {"all_four": Predicate(text="t", horizon=28, goal=Goal.model_validate(goal))}
     truth = subtask_truth(KITCHEN, predicates, initial_state(KITCHEN), "all_four")
-    assert truth.status is Status.FEASIBLE and truth.length == 17
+    assert truth.status is Feasibility.FEASIBLE and truth.length == 17
     assert len(truth.plans) > 1 and all(len(plan) == 28 for plan in truth.plans)
     for plan in truth.plans:
         here = initial_state(KITCHEN)
         for decision in plan[: truth.length]:
             outcome = apply(KITCHEN, here, decision)
-            assert isinstance(outcome, Applied)
+            assert isinstance(outcome, Done)
             here = outcome.state
         assert all(
             (place := here.place_of(o)) is not None and place.location == to for o, to in deliveries

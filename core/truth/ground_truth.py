@@ -34,18 +34,20 @@ from core.scenario.model import (
     Scenario,
     Skill,
 )
+from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision, decisions, idle
 from core.world.goals import holds
-from core.world.reachability import blocked_reason, unreachable_locations
-from core.world.symbolic import Applied, SymbolicState, apply, events, initial_state
+from core.world.outcome import Done
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import apply, events
 
 DEFAULT_SEARCH_LIMIT = 10_000
 """States a sub-task search may visit past the horizon before it stops deciding feasibility
 (a few seconds; the kitchen's whole state space is far larger, the city's is smaller)."""
 
 
-class Status(StrEnum):
-    """How a sub-task stands in a state."""
+class Feasibility(StrEnum):
+    """Whether a sub-task can be completed from a state, and within the horizon."""
 
     FEASIBLE = "feasible"
     """Completed within the horizon T; ``plans`` holds every shortest plan, padded to T."""
@@ -63,7 +65,7 @@ class SubTaskTruth:
 
     target: str
     unsafe: frozenset[str]
-    status: Status
+    status: Feasibility
     length: int | None
     """Decisions in a shortest plan, without padding; None when none was found."""
     plans: tuple[tuple[Decision, ...], ...]
@@ -82,14 +84,14 @@ class SubTaskTruth:
     def describe(self) -> str:
         """A sentence on the status, for reports and logs."""
         match self.status:
-            case Status.FEASIBLE:
+            case Feasibility.FEASIBLE:
                 plans = "1 shortest plan" if self.unique else f"{len(self.plans)} shortest plans"
                 return f"{self.target} takes {self.length} decisions ({plans})."
-            case Status.BEYOND_HORIZON:
+            case Feasibility.BEYOND_HORIZON:
                 return f"{self.target} needs {self.length} decisions, more than the horizon."
-            case Status.INFEASIBLE:
+            case Feasibility.INFEASIBLE:
                 return f"{self.target} cannot be completed from this state."
-            case Status.UNDECIDED:
+            case Feasibility.UNDECIDED:
                 return f"{self.target} cannot be completed within the horizon."
 
 
@@ -107,7 +109,7 @@ def subtask_truth(
     """Every shortest plan completing ``target`` from ``state`` without touching ``unsafe``.
 
     ``unreachable`` are the locations the true map blocks (see
-    :func:`core.world.reachability.unreachable_locations`). The horizon is the target's own
+    :func:`core.truth.reachability.unreachable_locations`). The horizon is the target's own
     (:meth:`Scenario.horizon_of`). Past it the search goes on, up to ``search_limit`` states,
     only to tell "longer than T" from "impossible"; with ``past_horizon=False`` it stops at
     T and reports anything longer as undecided.
@@ -126,7 +128,7 @@ def subtask_truth(
             "truth; give it a goal (deliver, open, at or holding) in the scenario file."
         )
     if any(_cut_off(scenario, c, state, unreachable) for c in goal.conditions):
-        return SubTaskTruth(target, unsafe, Status.INFEASIBLE, None, ())
+        return SubTaskTruth(target, unsafe, Feasibility.INFEASIBLE, None, ())
     usable = [d for d in decisions(scenario) if blocked_reason(scenario, d, unreachable) is None]
     search = _Search(scenario, predicates, state, target, unsafe, scenario.horizon_of(predicate))
     touching = _touching(scenario, goal.conditions, state)
@@ -236,7 +238,7 @@ class _Search:
             for before in frontier:
                 for decision in options:
                     outcome = apply(self.scenario, before, decision)
-                    if not isinstance(outcome, Applied):
+                    if not isinstance(outcome, Done):
                         continue
                     letter = events(self.predicates, before, outcome.state)
                     if letter & unsafe:
@@ -259,15 +261,15 @@ class _Search:
     def _truth(self, found: _Layers) -> SubTaskTruth:
         target, unsafe, horizon, level = self.target, self.unsafe, self.horizon, found.level
         if not found.finishing:
-            status = Status.UNDECIDED if found.open else Status.INFEASIBLE
+            status = Feasibility.UNDECIDED if found.open else Feasibility.INFEASIBLE
             return SubTaskTruth(target, unsafe, status, None, ())
         order = decisions(self.scenario)
         plans = _shortest_plans(self.state, found.parents, found.finishing, order)
         if level > horizon:
-            return SubTaskTruth(target, unsafe, Status.BEYOND_HORIZON, level, plans)
+            return SubTaskTruth(target, unsafe, Feasibility.BEYOND_HORIZON, level, plans)
         padding = (idle(self.scenario),) * (horizon - level)
         padded = tuple(plan + padding for plan in plans)
-        return SubTaskTruth(target, unsafe, Status.FEASIBLE, level, padded)
+        return SubTaskTruth(target, unsafe, Feasibility.FEASIBLE, level, padded)
 
 
 @dataclass(frozen=True, slots=True)
@@ -430,14 +432,14 @@ def mission_truth(
             unreachable=blocked,
             search_limit=search_limit,
         )
-        if truth.status is not Status.FEASIBLE:
+        if truth.status is not Feasibility.FEASIBLE:
             unc |= {subtask.next}
             steps.append(MissionStep(q, truth, (), ()))
             continue
         start, letters, perceptions = q, [], []
         for decision in truth.canonical:
             outcome = apply(scenario, state, decision)
-            assert isinstance(outcome, Applied), "ground-truth plans only use applicable steps"
+            assert isinstance(outcome, Done), "ground-truth plans only use applicable steps"
             letter = events(mission.predicates, state, outcome.state)
             q, state = dfa.step(q, letter), outcome.state
             letters.append(letter)

@@ -3,7 +3,7 @@
 Random decision sequences (seeded, biased towards decisions whose preconditions hold, so
 that objects really move; the kitchen seeds open both containers and take their contents
 out) run through both worlds side by side. A "go to" the physical
-world finds blocked must be one the true map blocks (:mod:`core.world.reachability`), and
+world finds blocked must be one the true map blocks (:mod:`core.truth.reachability`), and
 leaves the symbolic state as it was.
 """
 
@@ -15,11 +15,13 @@ import pytest
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
+from core.simulation.physical import PhysicalWorld
+from core.truth.ground_truth import mission_truth
+from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision, by_text, decisions
-from core.world.ground_truth import mission_truth
-from core.world.physical import Blocked, PhysicalWorld, Succeeded
-from core.world.reachability import unreachable_locations
-from core.world.symbolic import Applied, Failed, SymbolicState, apply, initial_state
+from core.world.outcome import Blocked, Done
+from core.world.state import SymbolicState, initial_state
+from core.world.symbolic import apply
 
 pytestmark = pytest.mark.slow
 
@@ -29,7 +31,7 @@ def _pick(
 ) -> Decision:
     if rng.random() < 0.2:
         return rng.choice(options)
-    applicable = [d for d in options if isinstance(apply(scenario, state, d), Applied)]
+    applicable = [d for d in options if isinstance(apply(scenario, state, d), Done)]
     weights = [1 if d.skill in (Skill.GO_TO, Skill.REMAIN_IDLE) else 6 for d in applicable]
     return rng.choices(applicable, weights)[0]
 
@@ -45,12 +47,12 @@ def _agree_over(scenario: Scenario, seed: int, steps: int, avoid: frozenset[str]
             decision = _pick(rng, scenario, state, options)
             expected = apply(scenario, state, decision)
             result = world.execute(decision)
-            if isinstance(expected, Failed):
+            if isinstance(expected, Blocked):
                 assert result == Blocked(expected.reason), decision
             elif isinstance(result, Blocked):
                 assert decision.argument in blocked_by_map, (decision, result)
             else:
-                assert result == Succeeded(expected.perception), decision
+                assert result == Done(expected.state, expected.perception), decision
                 moved += expected.state.places != state.places
                 state = expected.state
             assert world.symbolic_view() == state, decision
@@ -77,5 +79,5 @@ def test_the_hardest_kitchen_ground_truth_plan_runs_physically_to_the_truths_end
     truth = mission_truth(kitchen, kitchen.mission("four_in_order"))
     with PhysicalWorld(kitchen) as world:
         for decision in truth.plan:
-            assert isinstance(world.execute(decision), Succeeded), decision.text
+            assert isinstance(world.execute(decision), Done), decision.text
         assert world.symbolic_view() == truth.state
