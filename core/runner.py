@@ -46,11 +46,10 @@ from core.events import (
     UncChanged,
     UncReason,
 )
+from core.grounding import GroundedMission
 from core.help import HelpProvider, HelpRequest
 from core.llm.backend import ScoringBackend, ScoringSession
-from core.ltl.dfa import Dfa
 from core.ltl.planner import SubTask, SymbolicPlanner
-from core.scenario.model import Predicate
 from core.world.decisions import Decision
 from core.world.executor import Executor
 from core.world.outcome import Blocked
@@ -82,23 +81,11 @@ class Prompter(Protocol):
 
 
 @dataclass(frozen=True, slots=True)
-class Mission:
-    """What is planned for: the formula's DFA, the predicates, and each one's horizon T_n."""
-
-    dfa: Dfa
-    predicates: Mapping[str, Predicate]
-    horizons: Mapping[str, int]
-    """Decisions each predicate's sub-task gets (``Scenario.horizon_of``)."""
-    english: str
-    """The mission in English, for the whole-mission baselines."""
-
-
-@dataclass(frozen=True, slots=True)
 class Setup:
     """Everything a run needs. ``calibration`` None means no conformal prediction: the set
     is the top-scored decision alone and the robot never asks."""
 
-    mission: Mission
+    mission: GroundedMission
     options: Sequence[Decision]
     option_texts: Sequence[str]
     """What is scored for each decision (its text as the prompt continues it)."""

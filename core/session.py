@@ -26,16 +26,15 @@ from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
+from core.grounding import Grounding, ground, ground_scenario
 from core.help import HelpProvider, NoHelp, OracleHelp
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.weights_cache import cache_root
 from core.ltl.ast import atoms
-from core.ltl.dfa import build_dfa
-from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.planners import planner
 from core.prompt.builder import PromptBuilder, load_templates, option_text
-from core.runner import Mission, Run, Setup
+from core.runner import Run, Setup
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_header import SessionHeader
@@ -303,36 +302,29 @@ def _cache_path(config: RunConfig, expected: Provenance) -> Path:
     return cache_root() / "calibrations" / f"{hashlib.sha256(key).hexdigest()[:20]}.json"
 
 
-def runner_mission(
-    scenario: Scenario, formula: str, predicates: Mapping[str, Predicate]
-) -> Mission:
-    """What the runner plans for: the formula's DFA, the predicates, each one's horizon T_n
-    in ``scenario``, and the mission in English for the whole-mission baselines."""
-    parsed = parse(formula)
-    return Mission(
-        build_dfa(parsed),
-        predicates,
-        {name: scenario.horizon_of(p) for name, p in predicates.items()},
-        to_english(parsed, {n: p.text for n, p in predicates.items()}),
-    )
-
-
 def build_setup(
     config: RunConfig,
     scorer: ScoringBackend,
     helper: HelpProvider,
     calibration: CalibrationFile | None,
     executor: Executor | None = None,
+    *,
+    grounding: Grounding | None = None,
 ) -> Setup:
-    """The runner's inputs for this configuration."""
-    scenario, mission = config.scenario, config.mission
-    options = decisions(scenario)
+    """The runner's inputs for this configuration (``grounding``: the configuration's
+    scenario and mission as already grounded; by default they are grounded here)."""
+    grounded = grounding or ground(config.scenario, config.mission)
+    options = grounded.scenario.decisions
     return Setup(
-        mission=runner_mission(scenario, mission.formula, mission.predicates),
+        mission=grounded.mission,
         options=options,
         option_texts=tuple(option_text(d) for d in options),
-        executor=executor if executor is not None else SymbolicExecutor(scenario),
-        prompter=prompt_builder(config, scorer),
+        executor=(
+            executor
+            if executor is not None
+            else SymbolicExecutor(config.scenario, unreachable=grounded.scenario.unreachable)
+        ),
+        prompter=PromptBuilder(config.scenario, options, load_templates(scorer.templates)),
         scorer=scorer,
         helper=helper,
         calibration=(
@@ -368,8 +360,10 @@ def automatic_helper(
     if policy == HelpPolicy.NONE or not planner(name).conformal:
         return NoHelp()
     if policy == HelpPolicy.ORACLE:
-        unreachable = SymbolicExecutor(scenario).unreachable
-        return OracleHelp(scenario, dict(mission.predicates), decisions(scenario), unreachable)
+        grounded = ground_scenario(scenario)
+        return OracleHelp(
+            scenario, dict(mission.predicates), grounded.decisions, grounded.unreachable
+        )
     return None
 
 

@@ -29,7 +29,7 @@ from core.events import (
     MissionEnded,
     PromptBuilt,
 )
-from core.world.decisions import decisions
+from core.grounding import ground
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
@@ -87,7 +87,10 @@ class OperatorApp(ConsoleApp):
             padded=config.padded,
             log=str(session.log),
         )
-        super().__init__(config.mission.formula, predicates, info)
+        self.grounding = ground(config.scenario, config.mission)
+        """The run's scenario and mission, grounded once: the console shows this DFA and the
+        run plans on it."""
+        super().__init__(self.grounding.mission.dfa, predicates, info)
         self.session = session
         self.clock = clock
         """Seconds on a monotonic clock, for the elapsed time shown."""
@@ -106,7 +109,7 @@ class OperatorApp(ConsoleApp):
     def run_mission(self) -> None:
         """Prepare and run the mission in this worker thread."""
         try:
-            drive(self.session, self.helper, self.gate, self.post_message)
+            drive(self.session, self.helper, self.gate, self.post_message, self.grounding)
         except RunCancelledError:
             return
 
@@ -185,7 +188,10 @@ class OperatorApp(ConsoleApp):
         )
         config = self.session.config
         offer = rows(
-            message.request, config.scenario, config.mission.predicates, decisions(config.scenario)
+            message.request,
+            config.scenario,
+            config.mission.predicates,
+            self.grounding.scenario.decisions,
         )
         threshold = self.view.decisions.threshold if self.view.decisions is not None else None
         screen = HelpScreen(message.request, offer, self._help_region, threshold)

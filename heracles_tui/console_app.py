@@ -18,8 +18,7 @@ from textual.reactive import reactive
 from textual.screen import ModalScreen
 from textual.widgets import Footer
 
-from core.ltl.dfa import build_dfa
-from core.ltl.parser import parse
+from core.ltl.dfa import Dfa
 from heracles_tui.key_table import KeyTable, bindings, key, listed_keys
 from heracles_tui.run_view import RunView
 from heracles_tui.screens.keys import KeysScreen
@@ -83,9 +82,9 @@ class ConsoleApp(App[None]):
     side: reactive[str] = reactive("dfa", init=False)
     """Which of :data:`SIDE_PANES` a small terminal shows."""
 
-    def __init__(self, formula: str, predicates: Mapping[str, str], info: MissionInfo) -> None:
+    def __init__(self, dfa: Dfa, predicates: Mapping[str, str], info: MissionInfo) -> None:
         super().__init__()
-        self.dfa = build_dfa(parse(formula))
+        self.dfa = dfa
         self.predicates = dict(predicates)
         self.set_reactive(ConsoleApp.view, RunView(dfa_state=self.dfa.initial))
         self.set_reactive(ConsoleApp.info, info)

@@ -17,6 +17,7 @@ from pathlib import Path
 from textual.message import Message
 
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
+from core.grounding import Grounding
 from core.help import HelpProvider
 from core.llm.backend import ScoringBackend
 from core.replay.recording import Recording
@@ -54,9 +55,11 @@ def drive(
     helper: HelpProvider,
     gate: DecisionGate,
     post: Callable[[Message], object],
+    grounding: Grounding,
 ) -> None:
-    """Prepare and run the mission, posting progress and events; returns when it is over
-    or the gate is closed (raises :class:`RunCancelledError` when closed while calibrating)."""
+    """Prepare and run the mission (grounded as ``grounding``), posting progress and events;
+    returns when it is over or the gate is closed (raises :class:`RunCancelledError` when
+    closed while calibrating)."""
     config, scorer = session.config, session.scorer
     post(StageChanged(f"Loading {scorer.model}"))
     scorer.load()
@@ -80,7 +83,9 @@ def drive(
         if opened.picture is not None:
             post(MapChanged(opened.picture()))
         if session.resume is None:
-            setup = build_setup(config, scorer, helper, calibration, opened.executor)
+            setup = build_setup(
+                config, scorer, helper, calibration, opened.executor, grounding=grounding
+            )
             conformal = setup.calibration
             events = logged_run(config, setup, session.log, calibration)
             replayed = 0

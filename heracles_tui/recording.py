@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from core.events import ActionBlocked, ActionExecuted, Event, HelpRequested, MissionEnded
-from core.ltl.dfa import build_dfa
+from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.parser import parse
 from core.replay.recording import recorded_events
 from core.scenario.model import Mission
@@ -30,6 +30,8 @@ class Recording:
 
     log: SessionLog
     header: SessionHeader
+    dfa: Dfa
+    """The recorded mission's DFA, built once for the views and the console."""
     """What the run was: scenario, mission, planner, model, alpha ..."""
     events: tuple[Event, ...]
     views: tuple[RunView, ...]
@@ -65,9 +67,10 @@ def read_recording(path: Path) -> Recording:
     log = read_session_log(path)
     header = read_header(log, rebuild=False)
     events = recorded_events(log)
-    view = RunView(dfa_state=build_dfa(parse(header.mission.formula)).initial)
+    dfa = build_dfa(parse(header.mission.formula))
+    view = RunView(dfa_state=dfa.initial)
     views = [view]
     for event in events:
         view = advance(view, event)
         views.append(view)
-    return Recording(log, header, events, tuple(views))
+    return Recording(log, header, dfa, events, tuple(views))

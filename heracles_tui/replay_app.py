@@ -105,7 +105,7 @@ class ReplayApp(ConsoleApp):
             padded=header.padded,
             log=str(recording.log.path),
         )
-        super().__init__(mission.formula, predicates, info)
+        super().__init__(recording.dfa, predicates, info)
         self.recording = recording
         self.lines = tuple(
             log_line(event, before)

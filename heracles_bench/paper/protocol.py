@@ -23,6 +23,7 @@ from core.choices import PlannerName
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
+from core.grounding import Grounding, ground_mission, ground_scenario
 from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.backend import ScoringBackend
 from core.planners import planner as planner_spec
@@ -35,7 +36,6 @@ from core.truth.distributions import draw
 from core.truth.executor import SymbolicExecutor
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
-from core.world.decisions import decisions
 from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")
@@ -130,9 +130,11 @@ class Bench:
         self.scorer = scorer
         self.padded = padded
         """HERACLEs sub-tasks of T steps each (the paper's), or finished at their goal."""
-        self.options = decisions(scenario)
-        self.unreachable = unreachable_locations(scenario)
-        self.builder = PromptBuilder(scenario, self.options, load_templates(scorer.templates))
+        self.grounded = ground_scenario(scenario)
+        """The scenario's decisions and unreachable places, shared by every run."""
+        self.builder = PromptBuilder(
+            scenario, self.grounded.decisions, load_templates(scorer.templates)
+        )
         self._setups: dict[tuple[str, PlannerName], Setup] = {}
         self._oracles: dict[str, _MemoOracle] = {}
         self._runs: dict[tuple[str, PlannerName, float], Outcome] = {}
@@ -198,7 +200,7 @@ class Bench:
         """One run of ``planner`` on ``mission`` on the symbolic executor."""
         setup = replace(
             self._setup(mission, planner),
-            executor=SymbolicExecutor(self.scenario, unreachable=self.unreachable),
+            executor=SymbolicExecutor(self.scenario, unreachable=self.grounded.unreachable),
             helper=helper,
             calibration=calibration,
         )
@@ -212,14 +214,19 @@ class Bench:
         key = (mission.id, planner)
         if key not in self._setups:
             config = RunConfig(self.scenario, mission, planner=planner, padded=self.padded)
-            self._setups[key] = replace(
-                build_setup(config, self.scorer, NoHelp(), None), prompter=self.builder
+            grounding = Grounding(
+                self.grounded, ground_mission(self.scenario, mission.formula, mission.predicates)
             )
+            setup = build_setup(config, self.scorer, NoHelp(), None, grounding=grounding)
+            self._setups[key] = replace(setup, prompter=self.builder)
         return self._setups[key]
 
     def _oracle(self, mission: Mission) -> _MemoOracle:
         if mission.id not in self._oracles:
             self._oracles[mission.id] = _MemoOracle(
-                self.scenario, dict(mission.predicates), self.options, self.unreachable
+                self.scenario,
+                dict(mission.predicates),
+                self.grounded.decisions,
+                self.grounded.unreachable,
             )
         return self._oracles[mission.id]

@@ -17,6 +17,7 @@ from core.calibration import (
     scenario_digest,
 )
 from core.errors import UserError
+from core.grounding import ground_mission
 from core.help import NoHelp
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
@@ -25,7 +26,6 @@ from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Scenario
-from core.session import runner_mission
 from core.truth.executor import SymbolicExecutor
 from core.truth.ground_truth import mission_truth
 from core.world.decisions import decisions
@@ -73,7 +73,7 @@ def _run_prompts(
     """Run the mission without help on ``backend``; whether it succeeded."""
     options = decisions(scenario)
     setup = Setup(
-        mission=runner_mission(scenario, mission.formula, mission.predicates),
+        mission=ground_mission(scenario, mission.formula, mission.predicates),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=SymbolicExecutor(scenario),

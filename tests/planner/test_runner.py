@@ -21,6 +21,7 @@ from core.events import (
     UncChanged,
     UncReason,
 )
+from core.grounding import ground_mission
 from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
@@ -28,7 +29,6 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Predicate, Scenario
-from core.session import runner_mission
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import decisions
 from tests.planner.scripted import Script, ScriptedBackend
@@ -62,7 +62,7 @@ def _run(
     options = decisions(scenario)
     executor = SymbolicExecutor(scenario)
     setup = Setup(
-        mission=runner_mission(scenario, formula, predicates),
+        mission=ground_mission(scenario, formula, predicates),
         options=options,
         option_texts=tuple(option_text(d) for d in options),
         executor=executor,
