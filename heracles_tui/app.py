@@ -48,7 +48,7 @@ from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.status import Phase, RunStatus, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, stage_timings, timings_text
 
 PAUSED_HINT = "space: step, a: run"
 
@@ -100,6 +100,8 @@ class OperatorApp(ConsoleApp):
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
+        self._stage: tuple[str, float] | None = None
+        """The countable stage under way (calibrating) and when it began."""
 
     def begin(self) -> None:
         self.set_interval(1.0, self._tick)
@@ -114,7 +116,15 @@ class OperatorApp(ConsoleApp):
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
-        self.status = RunStatus(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
+        timings = ""
+        if message.total:
+            if self._stage is None or self._stage[0] != message.stage:
+                self._stage = (message.stage, self.clock())
+            elapsed = self.clock() - self._stage[1]
+            timings = stage_timings(message.done or 0, message.total, elapsed)
+        self.status = RunStatus(
+            Phase.LOADING, f"{message.stage} ...", message.done, message.total, timings
+        )
 
     def on_prepared(self, message: Prepared) -> None:
         if self.info is not None:

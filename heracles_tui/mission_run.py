@@ -16,6 +16,7 @@ from pathlib import Path
 
 from textual.message import Message
 
+from core.calibration import CalibrationFile
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.grounding import Grounding
 from core.help import HelpProvider
@@ -50,6 +51,29 @@ class MissionSession:
     """A killed run's recording to continue (``log`` is its file); None: a new run."""
 
 
+def _calibration(
+    session: MissionSession, gate: DecisionGate, post: Callable[[Message], object]
+) -> CalibrationFile | None:
+    """The run's calibration, read or computed (posting its progress); None without
+    prediction sets or when resuming (the log has it)."""
+    config, scorer = session.config, session.scorer
+    if not config.use_conformal or session.resume is not None:
+        return None
+    builder = prompt_builder(config, scorer)
+    found = calibration_source(config, scorer, builder.digest)
+    if found is not None:
+        post(StageChanged(f"Reading the calibration {found.name}"))
+    else:
+        post(StageChanged("Calibrating", 0, config.calibration_m))
+
+    def progress(done: int, count: int) -> None:
+        if gate.closed:
+            raise RunCancelledError
+        post(StageChanged("Calibrating", done, count))
+
+    return calibration_for(config, scorer, builder, progress)
+
+
 def drive(
     session: MissionSession,
     helper: HelpProvider,
@@ -61,27 +85,15 @@ def drive(
     returns when it is over or the gate is closed (raises :class:`RunCancelledError` when
     closed while calibrating)."""
     config, scorer = session.config, session.scorer
-    post(StageChanged(f"Loading {scorer.model}"))
-    scorer.load()
-    calibration = None
-    if config.use_conformal and session.resume is None:
-        builder = prompt_builder(config, scorer)
-        found = calibration_source(config, scorer, builder.digest)
-        if found is not None:
-            post(StageChanged(f"Reading the calibration {found.name}"))
-        else:
-            post(StageChanged("Calibrating", 0, config.calibration_m))
-
-        def progress(done: int, count: int) -> None:
-            if gate.closed:
-                raise RunCancelledError
-            post(StageChanged("Calibrating", done, count))
-
-        calibration = calibration_for(config, scorer, builder, progress)
     post(StageChanged("Opening the world"))
+    # The world first: its map is on screen, beside the DFA, while the model loads and
+    # calibrates, which can take minutes for a scenario of one's own.
     with session.open_world(config.scenario) as opened:
         if opened.picture is not None:
             post(MapChanged(opened.picture()))
+        post(StageChanged(f"Loading {scorer.model}"))
+        scorer.load()
+        calibration = _calibration(session, gate, post)
         if session.resume is None:
             setup = build_setup(
                 config, scorer, helper, calibration, opened.executor, grounding=grounding

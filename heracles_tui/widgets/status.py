@@ -55,9 +55,22 @@ def timings_text(t: int, scored: float | None = None, elapsed: float | None = No
     if scored is not None:
         parts.append(f"scored in {scored:.1f} s")
     if elapsed is not None:
-        seconds = int(elapsed)
-        parts.append(f"elapsed {seconds // 60:02d}:{seconds % 60:02d}")
+        parts.append(f"elapsed {_clock(elapsed)}")
     return "  ".join(parts)
+
+
+def stage_timings(done: int, total: int, elapsed: float) -> str:
+    """``elapsed 01:05  about 03:10 left``: how long a countable stage (calibrating) has
+    run and, once part of it is done, how long the rest takes at the same pace."""
+    parts = [f"elapsed {_clock(elapsed)}"]
+    if 0 < done < total:
+        parts.append(f"about {_clock(elapsed / done * (total - done))} left")
+    return "  ".join(parts)
+
+
+def _clock(seconds: float) -> str:
+    whole = int(seconds)
+    return f"{whole // 60:02d}:{whole % 60:02d}"
 
 
 def progress_text(done: int, total: int, width: int = 20) -> str:
