@@ -29,7 +29,7 @@ from core.events import (
     MissionEnded,
     PromptBuilt,
 )
-from core.world.decisions import decisions
+from core.grounding import ground
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
@@ -48,7 +48,7 @@ from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
-from heracles_tui.widgets.status import Phase, RunStatus, timings_text
+from heracles_tui.widgets.status import Phase, RunStatus, stage_timings, timings_text
 
 PAUSED_HINT = "space: step, a: run"
 
@@ -87,7 +87,10 @@ class OperatorApp(ConsoleApp):
             padded=config.padded,
             log=str(session.log),
         )
-        super().__init__(config.mission.formula, predicates, info)
+        self.grounding = ground(config.scenario, config.mission)
+        """The run's scenario and mission, grounded once: the console shows this DFA and the
+        run plans on it."""
+        super().__init__(self.grounding.mission.dfa, predicates, info)
         self.session = session
         self.clock = clock
         """Seconds on a monotonic clock, for the elapsed time shown."""
@@ -97,6 +100,8 @@ class OperatorApp(ConsoleApp):
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
+        self._stage: tuple[str, float] | None = None
+        """The countable stage under way (calibrating) and when it began."""
 
     def begin(self) -> None:
         self.set_interval(1.0, self._tick)
@@ -106,12 +111,20 @@ class OperatorApp(ConsoleApp):
     def run_mission(self) -> None:
         """Prepare and run the mission in this worker thread."""
         try:
-            drive(self.session, self.helper, self.gate, self.post_message)
+            drive(self.session, self.helper, self.gate, self.post_message, self.grounding)
         except RunCancelledError:
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
-        self.status = RunStatus(Phase.LOADING, f"{message.stage} ...", message.done, message.total)
+        timings = ""
+        if message.total:
+            if self._stage is None or self._stage[0] != message.stage:
+                self._stage = (message.stage, self.clock())
+            elapsed = self.clock() - self._stage[1]
+            timings = stage_timings(message.done or 0, message.total, elapsed)
+        self.status = RunStatus(
+            Phase.LOADING, f"{message.stage} ...", message.done, message.total, timings
+        )
 
     def on_prepared(self, message: Prepared) -> None:
         if self.info is not None:
@@ -185,7 +198,10 @@ class OperatorApp(ConsoleApp):
         )
         config = self.session.config
         offer = rows(
-            message.request, config.scenario, config.mission.predicates, decisions(config.scenario)
+            message.request,
+            config.scenario,
+            config.mission.predicates,
+            self.grounding.scenario.decisions,
         )
         threshold = self.view.decisions.threshold if self.view.decisions is not None else None
         screen = HelpScreen(message.request, offer, self._help_region, threshold)
