@@ -1,7 +1,7 @@
 """``heracles replay``: the operator screen over a recorded session, stepped by keys.
 
 The screen is the live console's (:class:`ConsoleApp`); the events come from a
-:class:`Recording` instead of a run, and no model is loaded. ``position`` says how many of
+:class:`Timeline` instead of a run, and no model is loaded. ``position`` says how many of
 the log's events have happened; every pane shows the folded view at that position. When the
 session ran in the physical world, its map is rebuilt in a thread worker by carrying the
 logged decisions out again (:mod:`heracles_tui.map_rebuild`).
@@ -27,7 +27,7 @@ from heracles_tui.event_text import in_event_log, log_line
 from heracles_tui.key_table import Key, KeyTable, bindings, key
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.messages import MapChanged, MapUnavailable
-from heracles_tui.recording import Recording, read_recording
+from heracles_tui.timeline import Timeline, read_timeline
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase, RunStatus, timings_text
@@ -90,9 +90,9 @@ class ReplayApp(ConsoleApp):
     position: reactive[int] = reactive(0, init=False, bindings=True)
     """How many of the log's events have happened on screen."""
 
-    def __init__(self, recording: Recording) -> None:
-        header = recording.header
-        mission = recording.mission
+    def __init__(self, timeline: Timeline) -> None:
+        header = timeline.header
+        mission = timeline.mission
         predicates = {name: p.text for name, p in mission.predicates.items()}
         info = MissionInfo(
             formula=mission.formula,
@@ -103,16 +103,16 @@ class ReplayApp(ConsoleApp):
             threshold=None if header.q_bar is None else 1.0 - header.q_bar,
             calibrated=True,
             padded=header.padded,
-            log=str(recording.log.path),
+            log=str(timeline.log.path),
         )
-        super().__init__(recording.dfa, predicates, info)
-        self.recording = recording
+        super().__init__(timeline.dfa, predicates, info)
+        self.timeline = timeline
         self.lines = tuple(
             log_line(event, before)
-            for event, before in zip(recording.events, recording.views, strict=False)
+            for event, before in zip(timeline.events, timeline.views, strict=False)
         )
         """Each event's line in the event log pane."""
-        self.listed = tuple(i for i, event in enumerate(recording.events) if in_event_log(event))
+        self.listed = tuple(i for i, event in enumerate(timeline.events) if in_event_log(event))
         """The events the pane lists (not the DFA's self-loops), by index."""
         self.pictures: list[WorldPicture] = []
         """The rebuilt map before the first step and after each step, as far as rebuilt."""
@@ -120,9 +120,9 @@ class ReplayApp(ConsoleApp):
         """Why the map is missing, or how far its rebuilding has come."""
 
     def begin(self) -> None:
-        name = printable(self.recording.log.path.name)
+        name = printable(self.timeline.log.path.name)
         self.query_one("#log").border_title = Text(f"Events: {name}")  # literal, not markup
-        if self.recording.header.world is WorldKind.PHYSICAL:
+        if self.timeline.header.world is WorldKind.PHYSICAL:
             self.map_note = "Rebuilding the map from the log ..."
             self.rebuild_map()
         self._show(self.position)
@@ -131,11 +131,11 @@ class ReplayApp(ConsoleApp):
     def rebuild_map(self) -> None:
         """Carry the logged decisions out again, posting the map before the first step and
         after each."""
-        recording = self.recording
+        timeline = self.timeline
         worker = get_current_worker()
         try:
-            scenario = recorded_scenario(recording.header, recording.log.path)
-            pictures = rebuilt_pictures(scenario, recording.events)
+            scenario = recorded_scenario(timeline.header, timeline.log.path)
+            pictures = rebuilt_pictures(scenario, timeline.events)
             for picture in pictures:
                 if worker.is_cancelled:
                     pictures.close()
@@ -146,7 +146,7 @@ class ReplayApp(ConsoleApp):
 
     def on_map_changed(self, message: MapChanged) -> None:
         self.pictures.append(message.picture)
-        steps = len(self.recording.views[-1].plan)
+        steps = len(self.timeline.views[-1].plan)
         done = len(self.pictures) - 1
         self.map_note = "" if done == steps else f"Rebuilding the map: step {done} of {steps} ..."
         self._show_map()
@@ -159,8 +159,8 @@ class ReplayApp(ConsoleApp):
         self._show(position)
 
     def _show(self, position: int) -> None:
-        recording = self.recording
-        self.view = recording.views[position]
+        timeline = self.timeline
+        self.view = timeline.views[position]
         self.event_log.show([self.lines[i] for i in self.listed if i < position])
         self.status = RunStatus(
             Phase.REPLAY,
@@ -174,8 +174,8 @@ class ReplayApp(ConsoleApp):
 
     def _where(self, position: int) -> str:
         """The status line's message: the position, and what its event was."""
-        size = self.recording.size
-        cut = self.recording.log.truncated_tail
+        size = self.timeline.size
+        cut = self.timeline.log.truncated_tail
         where = f"Event {position} of {size}"
         if position == size and cut:
             return f"{where}, the last: the log's final line was cut off mid-write, left out."
@@ -196,13 +196,13 @@ class ReplayApp(ConsoleApp):
         """The keys that would not move show dimmed at the start and at the end."""
         if action in ("previous_event", "previous_mark", "start") and self.position == 0:
             return None
-        if action in ("next_event", "next_mark", "finish") and self.position == self.recording.size:
+        if action in ("next_event", "next_mark", "finish") and self.position == self.timeline.size:
             return None
         return True
 
     def action_next_event(self) -> None:
         """One event forward."""
-        self.position = min(self.recording.size, self.position + 1)
+        self.position = min(self.timeline.size, self.position + 1)
 
     def action_previous_event(self) -> None:
         """One event back."""
@@ -210,11 +210,11 @@ class ReplayApp(ConsoleApp):
 
     def action_next_mark(self) -> None:
         """To just after the next decision, help request or the end."""
-        self.position = self.recording.next_mark(self.position)
+        self.position = self.timeline.next_mark(self.position)
 
     def action_previous_mark(self) -> None:
         """Back to just after the previous decision or help request, or to the start."""
-        self.position = self.recording.previous_mark(self.position)
+        self.position = self.timeline.previous_mark(self.position)
 
     def action_start(self) -> None:
         """To the start, before any event."""
@@ -222,10 +222,10 @@ class ReplayApp(ConsoleApp):
 
     def action_finish(self) -> None:
         """To the end, after the last event."""
-        self.position = self.recording.size
+        self.position = self.timeline.size
 
 
 def replay_app(log: Path) -> ReplayApp:
     """The replay screen over the session log ``log``; the one way the CLI and the tests
     build it. Raises :class:`UserError` when the log cannot be read."""
-    return ReplayApp(read_recording(log))
+    return ReplayApp(read_timeline(log))

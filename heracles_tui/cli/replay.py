@@ -48,7 +48,7 @@ def replay(
         app = replay_app(log)
         with terminal_reserved():
             app.run()
-        warn_if_unchained(log, app.recording.log.chained)
+        warn_if_unchained(log, app.timeline.log.chained)
         return
     recording = recording_of(read_session_log(log))
     warn_if_unchained(log, recording.chained)

@@ -28,9 +28,9 @@ from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision
 from core.world.outcome import Outcome
 from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
-from heracles_tui.recording import read_recording
 from heracles_tui.replay_app import replay_app
 from heracles_tui.screens.keys import KeysScreen
+from heracles_tui.timeline import read_timeline
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase
 from heracles_tui.worlds import OpenWorld, WorldOpener
@@ -61,7 +61,7 @@ def test_the_committed_fixture_is_what_the_script_records(tmp_path: Path) -> Non
 
 
 def test_jumps_stop_after_decisions_help_requests_and_the_end() -> None:
-    recording = read_recording(FIXTURE)
+    recording = read_timeline(FIXTURE)
     assert recording.size == END
     assert recording.next_mark(0) == BLOCKED
     assert recording.next_mark(BLOCKED) == HALT_ASKED
@@ -191,7 +191,7 @@ def _cut(tmp_path: Path) -> Path:
 async def test_a_cut_last_line_is_reported_in_the_status_line(tmp_path: Path) -> None:
     app = replay_app(_cut(tmp_path))
     async with app.run_test(size=SIZE) as pilot:
-        assert app.recording.size == END - 1
+        assert app.timeline.size == END - 1
         assert app.status.message.startswith(f"Event 0 of {END - 1} (log cut short): the start")
         await pilot.press("right")
         assert app.status.message.startswith(f"Event 1 of {END - 1} (log cut short): ")
@@ -218,13 +218,13 @@ def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
 
 def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
     with pytest.raises(UserError, match=r"damaged.jsonl, line 7: Unknown event type 'gossip'"):
-        read_recording(_damaged(tmp_path, 7, {"type": "gossip"}))
+        read_timeline(_damaged(tmp_path, 7, {"type": "gossip"}))
     with pytest.raises(
         UserError, match=r"line 14: A 'unc' event's 'reason' is 'boredom', where one"
     ):
-        read_recording(_damaged(tmp_path, 14, {"reason": "boredom"}))
+        read_timeline(_damaged(tmp_path, 14, {"reason": "boredom"}))
     with pytest.raises(UserError, match=r"line 1: the recorded mission is not valid"):
-        read_recording(_damaged(tmp_path, 1, {"mission": "none"}))
+        read_timeline(_damaged(tmp_path, 1, {"mission": "none"}))
 
 
 def test_the_cli_reports_a_corrupt_log_with_exit_status_2(tmp_path: Path) -> None:
@@ -265,14 +265,14 @@ def _drawn_symbolic_world(executed: list[str]) -> WorldOpener:
 def test_the_map_is_rebuilt_step_by_step_and_stops_where_the_world_disagrees(
     tmp_path: Path,
 ) -> None:
-    recording = read_recording(FIXTURE)
+    recording = read_timeline(FIXTURE)
     scenario = recorded_scenario(recording.header, FIXTURE)
     executed: list[str] = []
     pictures = list(rebuilt_pictures(scenario, recording.events, _drawn_symbolic_world(executed)))
     steps = [s.text for s in recording.views[-1].plan]
     assert executed == steps and [p.scans for p in pictures] == list(range(len(steps) + 1))
 
-    tampered = read_recording(_damaged(tmp_path, 26, {"type": "blocked", "reason": "rubble"}))
+    tampered = read_timeline(_damaged(tmp_path, 26, {"type": "blocked", "reason": "rubble"}))
     world = _drawn_symbolic_world([])
     with pytest.raises(UserError, match="The map stops at step 3: the log says 'pick up traffic"):
         list(rebuilt_pictures(scenario, tampered.events, world))
@@ -300,7 +300,7 @@ async def test_a_session_in_the_physical_world_gets_its_map_back(tmp_path: Path)
     async with app.run_test(size=(160, 48)) as pilot:
         panel = app.query_one(OccupancyPanel)
         assert panel.picture is None and panel.note.startswith("Rebuilding the map")
-        steps = len(app.recording.views[-1].plan)
+        steps = len(app.timeline.views[-1].plan)
         await until(pilot, lambda: len(app.pictures) == steps + 1, seconds=120)
         assert panel.picture is app.pictures[0] and panel.note == ""
         assert app.pictures[0].robot[:2] == load("city").robot.position

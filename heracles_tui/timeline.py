@@ -1,6 +1,6 @@
-"""A session log read back for replay: its mission, its events and the view after each.
+"""A session log read back for the replay viewer as a timeline: its events and the view after each.
 
-:func:`read_recording` checks the whole log up front (a damaged line is a :class:`UserError`
+:func:`read_timeline` checks the whole log up front (a damaged line is a :class:`UserError`
 naming the file and line), rebuilds the events with :func:`recorded_events`, and folds them
 with :func:`~heracles_tui.run_view.advance`, so that moving to any position is a look-up. Nothing
 here loads a model or opens a world.
@@ -25,7 +25,7 @@ MARKS = (ActionExecuted, ActionBlocked, HelpRequested, MissionEnded)
 
 
 @dataclass(frozen=True, slots=True)
-class Recording:
+class Timeline:
     """A recorded session, folded: ``views[i]`` is the run after its first ``i`` events."""
 
     log: SessionLog
@@ -62,7 +62,7 @@ class Recording:
         return 0
 
 
-def read_recording(path: Path) -> Recording:
+def read_timeline(path: Path) -> Timeline:
     """Read, check and fold the session log at ``path``."""
     log = read_session_log(path)
     header = read_header(log, rebuild=False)
@@ -73,4 +73,4 @@ def read_recording(path: Path) -> Recording:
     for event in events:
         view = advance(view, event)
         views.append(view)
-    return Recording(log, header, dfa, events, tuple(views))
+    return Timeline(log, header, dfa, events, tuple(views))
