@@ -147,6 +147,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         row for row in sweep if any(abs(row["target"] - t) < 1e-9 for t in settings.targets)
     ]
     no_help = _no_help(bench, cases, subsets, settings, report)
+    modes = _subtask_modes(scorer, missions, help_rows, settings, report)
     city, city_bench = _city(scorer, settings, report)
     granularity = _granularity(bench, settings, report)
     spec = [
@@ -166,6 +167,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         "sweep": sweep,
         "no_help": no_help["rows"],
         "no_help_runtime": no_help["runtime"],
+        "subtask_modes": modes,
         "granularity": granularity,
         "spec_length": spec,
         "city": city,
@@ -254,6 +256,33 @@ def _no_help(
         name: statistics.fmean(o.llm_seconds for _, o in found) for name, found in outcomes.items()
     }
     return {"rows": rows, "runtime": runtime}
+
+
+def _subtask_modes(
+    scorer: CachedBackend,
+    missions: Sequence[tuple[str, Mission]],
+    help_rows: Sequence[Mapping[str, Any]],
+    settings: Settings,
+    report: Report,
+) -> list[dict[str, Any]]:
+    """HERACLEs with the oracle user at each target, its sub-tasks padded to T (the paper's
+    runs, table 1's rows) and finished at their goal (the console's default), calibrated the
+    same way on the same validation missions and draws."""
+    finishing = Bench(load("kitchen"), scorer, padded=False)
+    cases = finishing.cases(
+        missions, ("heracles",), lambda d, n: report("finish-at-goal truth", d, n)
+    )
+    subsets = calibration_subsets(
+        len(cases), range(len(cases)), settings.m, settings.draws, settings.seed
+    )
+    scores = [c.nonconformity["heracles"] for c in cases]
+    rows = [{**row, "mode": "padded"} for row in help_rows if row["method"] == "heracles"]
+    for done, target in enumerate(settings.targets):
+        alpha = round(1.0 - target, 12)
+        mean, per_draw = averaged(subsets, scores, alpha, _with_help(finishing, cases, "heracles"))
+        rows.append({**_rates_row("heracles", target, mean, per_draw), "mode": "finish_at_goal"})
+        report("finish-at-goal runs", done + 1, len(settings.targets))
+    return rows
 
 
 def _city(

@@ -64,6 +64,23 @@ def help_table(results: Mapping[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def subtask_modes_table(results: Mapping[str, Any]) -> str:
+    """HERACLEs with its sub-tasks padded to T (the paper's) and finished at their goal."""
+    lines = [
+        "| sub-tasks | 1 - alpha | success | help: missions that asked | "
+        "help: decisions that asked | LLM seconds per plan |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    modes = {"padded": "padded to T (the paper's)", "finish_at_goal": "finished at the goal"}
+    lines.extend(
+        f"| {modes[r['mode']]} | {r['target']:.2f} | {_pct(r['success'])} | "
+        f"{_pct(r['help_mission'])} | {_pct(r['help_step'])} | "
+        f"{r['llm_seconds_per_plan']:.1f} |"
+        for r in results.get("subtask_modes", ())
+    )
+    return "\n".join(lines)
+
+
 def no_help_table(results: Mapping[str, Any]) -> str:
     """Table 2: mission success without help, by difficulty, and model time per plan."""
     lines = [
@@ -173,6 +190,11 @@ def markdown(results: Mapping[str, Any]) -> str:
         "decisions at which it asked. Rates are means over the calibration draws.",
         f"## 1. HERACLEs vs KnowNo with the oracle user{quick}",
         help_table(results),
+        f"## 1b. HERACLEs' sub-tasks padded to T or finished at the goal{quick}",
+        subtask_modes_table(results),
+        "Finished at the goal, a sub-task ends when its predicate holds and the mission when "
+        "the DFA accepts; calibration builds the same shorter sequences, so the guarantee is "
+        "the same theorem over shorter sequences.",
         f"## 2. Without help: mission success by difficulty{quick}",
         no_help_table(results),
         f"## 3. Predicate granularity, 1 - alpha = 0.9{quick}",

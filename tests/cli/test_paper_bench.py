@@ -71,6 +71,12 @@ def test_the_record_has_every_part_with_rates_in_range(
         assert all(_rate(row[key]) for key in ("success", "help_mission", "help_step"))
         assert (row["help_step"] > 0) == (row["help_mission"] > 0)
     assert {(r["method"], r["target"]) for r in results["sweep"]} >= help_rows
+    modes = {(r["mode"], r["target"]): r for r in results["subtask_modes"]}
+    assert set(modes) == {(m, t) for m in ("padded", "finish_at_goal") for t in (0.9, 0.95)}
+    for target in (0.9, 0.95):
+        padded, finishing = modes["padded", target], modes["finish_at_goal", target]
+        assert all(_rate(finishing[key]) for key in ("success", "help_mission", "help_step"))
+        assert finishing["decisions"] <= padded["decisions"], "no idling after the goal"
     formulas = [(r["formula"], r["grouping"], r["predicates"]) for r in results["granularity"]]
     assert formulas == [
         ("phi_1", "1+1+1+1", 4),
@@ -127,7 +133,7 @@ def test_tables_and_figures_are_written_and_labelled_quick(
     _, _, out = runs
     tables = (out / "tables.md").read_text()
     headings = [line for line in tables.splitlines() if line.startswith("#")]
-    assert len(headings) == 7
+    assert len(headings) == 8
     assert all("QUICK" in heading for heading in headings)
     for name in FIGURES:
         width, height = _png_size(out / name)
@@ -140,5 +146,5 @@ def test_a_fully_cached_run_loads_no_model_and_gives_the_same_figures(
     first, second, _ = runs
     assert second["scores"]["model_calls"] == 0
     assert second["runtime"]["model_load_seconds"] is None
-    for key in ("help", "sweep", "no_help", "city", "spec_length"):
+    for key in ("help", "sweep", "no_help", "subtask_modes", "city", "spec_length"):
         assert second[key] == first[key]
