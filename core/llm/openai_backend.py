@@ -1,4 +1,8 @@
-"""Back end 2: an OpenAI-compatible completions server (vLLM, llama.cpp server, Ollama, ...).
+"""Back end 2: an OpenAI-compatible completions server that echoes prompt log-probabilities.
+
+Engines that do: ``heracles serve``, vLLM, and llama-cpp-python's server started with
+``logits_all``; llama.cpp's own ``llama-server`` and Ollama do not (docs/reliability.md,
+"Past one machine", cites the evidence).
 
 Each continuation is scored by one request for ``prompt + continuation`` with ``echo: true``,
 ``logprobs`` and ``max_tokens: 0``; servers that refuse zero new tokens are asked for one,
@@ -6,20 +10,25 @@ which is then ignored. The continuation's tokens are found by the ``text_offset`
 echoed token: a token belongs to the continuation when it ends after the prompt and starts
 before the end of the request text, which is the boundary rule of :mod:`core.llm.backend`.
 This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
-the server's business, so cached and naive sessions are the same here.
+the server's business, so cached and naive sessions are the same here. The requests of one
+decision are sent at once, at most ``concurrency`` in flight, so a server that batches
+(vLLM) scores them together; results keep the order of the options.
 
 Requests have a timeout and are retried a bounded number of times with exponential back-off
-on connection failures, timeouts, 429 and 5xx answers; then a :class:`UserError` says what
-went wrong and what to do.
+on connection failures (refused, reset or dropped), timeouts, 429 and 5xx answers; then a
+:class:`UserError` says what went wrong and what to do.
 """
 
 from __future__ import annotations
 
 import json
+import threading
 import time
 import urllib.error
 import urllib.request
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
+from functools import partial
 from typing import Any
 
 from core.errors import UserError
@@ -27,6 +36,9 @@ from core.llm.backend import ScoringBackend, ScoringSession
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})
+DEFAULT_CONCURRENCY = 8
+"""Requests in flight at once by default: enough to fill a batching server with one
+decision's options, few enough not to swamp a small one."""
 
 
 class OpenAICompletionsBackend(ScoringBackend):
@@ -41,13 +53,20 @@ class OpenAICompletionsBackend(ScoringBackend):
         timeout: float = 60.0,
         retries: int = 2,
         backoff: float = 0.5,
+        concurrency: int = DEFAULT_CONCURRENCY,
     ) -> None:
         """Remember the server; nothing is sent until :meth:`load`.
 
         ``base_url`` ends with the API version, e.g. ``http://127.0.0.1:8000/v1``; ``model`` is
         the server's model id. ``timeout`` is per request in seconds; ``retries`` is how many
         times a failed request is repeated, waiting ``backoff`` seconds, then twice as long.
+        ``concurrency`` is how many requests may be in flight at once (1 sends them in turn).
         """
+        if concurrency < 1:
+            raise UserError(
+                f"The server concurrency must be at least 1 (got {concurrency}); "
+                "use 1 to send requests one after another."
+            )
         self._url = base_url.rstrip("/") + "/completions"
         self._base_url = base_url
         self._model_id = model
@@ -55,6 +74,9 @@ class OpenAICompletionsBackend(ScoringBackend):
         self._timeout = timeout
         self._retries = retries
         self._backoff = backoff
+        self.concurrency = concurrency
+        self._counter = threading.Lock()
+        self._loading = threading.Lock()
         self._max_tokens: int | None = None
         self._load_seconds: float | None = None
         self.requests_sent = 0
@@ -72,21 +94,23 @@ class OpenAICompletionsBackend(ScoringBackend):
     def load(self) -> None:
         """Probe the server once: it must answer, echo the prompt and give log-probabilities.
 
-        The probe also finds out whether the server accepts ``max_tokens: 0``.
+        The probe also finds out whether the server accepts ``max_tokens: 0``. Threads that
+        call this at once wait for the one probe.
         """
-        if self._max_tokens is not None:
-            return
-        start = time.perf_counter()
-        self._max_tokens = 0
-        try:
-            self.echo_logprobs("Robots can", " open doors")
-        except _ZeroTokensRefusedError:
-            self._max_tokens = 1
-            self.echo_logprobs("Robots can", " open doors")
-        except BaseException:
-            self._max_tokens = None
-            raise
-        self._load_seconds = time.perf_counter() - start
+        with self._loading:
+            if self._load_seconds is not None:
+                return
+            start = time.perf_counter()
+            self._max_tokens = 0
+            try:
+                self.echo_logprobs("Robots can", " open doors")
+            except _ZeroTokensRefusedError:
+                self._max_tokens = 1
+                self.echo_logprobs("Robots can", " open doors")
+            except BaseException:
+                self._max_tokens = None
+                raise
+            self._load_seconds = time.perf_counter() - start
 
     def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
         """A session that sends one request per continuation."""
@@ -133,7 +157,8 @@ class OpenAICompletionsBackend(ScoringBackend):
             if attempt:
                 time.sleep(self._backoff * 2 ** (attempt - 1))
             request = urllib.request.Request(self._url, data=data, headers=headers, method="POST")
-            self.requests_sent += 1
+            with self._counter:
+                self.requests_sent += 1
             try:
                 with urllib.request.urlopen(request, timeout=self._timeout) as response:
                     return json.loads(response.read())
@@ -155,6 +180,8 @@ class OpenAICompletionsBackend(ScoringBackend):
                     failure = f"did not answer within {self._timeout:g} s"
                 else:
                     failure = f"could not be reached ({error.reason})"
+            except ConnectionError as error:
+                failure = f"dropped the connection ({error})"
             except json.JSONDecodeError as error:
                 raise UserError(
                     f"The completions server at {self._url} did not answer with JSON ({error}); "
@@ -180,7 +207,8 @@ def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tup
     except (KeyError, IndexError, TypeError) as error:
         raise UserError(
             f"The completions server at {where} returned no log-probabilities. It must support "
-            "`echo: true` with `logprobs` (vLLM, the llama.cpp server, Ollama 0.12.11 or newer)."
+            "`echo: true` with `logprobs` for prompt tokens (vLLM, llama-cpp-python's server "
+            "with logits_all, `heracles serve`; not llama-server or Ollama)."
         ) from error
     selected: list[float] = []
     for token, value, offset in zip(tokens, values, offsets, strict=False):
@@ -208,9 +236,13 @@ class _RemoteSession(ScoringSession):
         self, continuations: Sequence[str], *, suffix: str = ""
     ) -> tuple[tuple[float, ...], ...]:
         context = self._text + suffix
-        results = []
-        for continuation in continuations:
-            logprobs, processed = self._backend.echo_logprobs(context, continuation)
-            results.append(logprobs)
-            self._forwarded += processed
-        return tuple(results)
+        workers = min(self._backend.concurrency, len(continuations))
+        if workers <= 1:
+            answers = [self._backend.echo_logprobs(context, c) for c in continuations]
+        else:
+            with ThreadPoolExecutor(workers, thread_name_prefix="completions") as pool:
+                answers = list(
+                    pool.map(partial(self._backend.echo_logprobs, context), continuations)
+                )
+        self._forwarded += sum(processed for _, processed in answers)
+        return tuple(logprobs for logprobs, _ in answers)

@@ -156,3 +156,93 @@ def test_option_tokens_are_chosen_by_text_offset_and_the_generated_token_is_igno
         assert remote.echo_logprobs("Go to the", " fridge") == ((-3.0, -4.0), 5)
         assert remote.echo_logprobs("Go to the f", "ridge") == ((-3.0, -4.0), 5)
         assert remote.echo_logprobs("Go to the fr", "idge") == ((-4.0,), 5)
+
+
+class _InFlight(BaseHTTPRequestHandler):
+    """Echoes each character as a token with logprob ``-ord(c)/100``, slowly, and records how
+    many requests were being answered at once."""
+
+    lock = threading.Lock()
+    now = 0
+    most = 0
+
+    def do_POST(self) -> None:
+        body = json.loads(self.rfile.read(int(self.headers.get("Content-Length", "0"))))
+        cls = type(self)
+        with cls.lock:
+            cls.now += 1
+            cls.most = max(cls.most, cls.now)
+        time.sleep(0.15)
+        with cls.lock:
+            cls.now -= 1
+        text = body["prompt"]
+        payload = {
+            "choices": [
+                {
+                    "index": 0,
+                    "text": text,
+                    "logprobs": {
+                        "tokens": list(text),
+                        "token_logprobs": [None] + [-ord(c) / 100 for c in text[1:]],
+                        "text_offset": list(range(len(text))),
+                    },
+                }
+            ],
+            "usage": {"prompt_tokens": len(text)},
+        }
+        data = json.dumps(payload).encode()
+        self.send_response(200)
+        self.send_header("Content-Length", str(len(data)))
+        self.end_headers()
+        self.wfile.write(data)
+
+    def log_message(self, format: str, *args: Any) -> None:
+        return
+
+
+def _in_flight_handler() -> type[_InFlight]:
+    return type("Handler", (_InFlight,), {"lock": threading.Lock(), "now": 0, "most": 0})
+
+
+def test_a_decisions_requests_are_in_flight_together_and_come_back_in_option_order() -> None:
+    options = [" open the fridge", " go to the table", " pick up the cup", " idle", " wait"]
+    scores = {}
+    for concurrency in (1, 4):
+        handler = _in_flight_handler()
+        with _serving(ThreadingHTTPServer(("127.0.0.1", 0), handler)) as url:
+            remote = OpenAICompletionsBackend(url, "m", concurrency=concurrency)
+            remote.load()
+            session = remote.open_session("Robot: ")
+            scores[concurrency] = session.continuation_logprobs(options)
+            forwarded = session.tokens_forwarded
+        assert (handler.most > 1) == (concurrency > 1)
+        assert handler.most <= concurrency
+        assert forwarded == sum(len("Robot: " + o) for o in options)
+    assert scores[4] == scores[1]
+    assert scores[1][3] == tuple(-ord(c) / 100 for c in " idle")
+
+
+def test_a_concurrency_below_one_is_a_user_error() -> None:
+    with pytest.raises(UserError, match="at least 1"):
+        OpenAICompletionsBackend("http://127.0.0.1:1/v1", "m", concurrency=0)
+
+
+class _Resetting(BaseHTTPRequestHandler):
+    """Reads the request and closes the connection without an answer, as an overloaded
+    server whose listen queue overflowed does."""
+
+    def do_POST(self) -> None:
+        self.rfile.read(int(self.headers.get("Content-Length", "0")))
+        self.close_connection = True
+        self.connection.shutdown(socket.SHUT_RDWR)
+
+    def log_message(self, format: str, *args: Any) -> None:
+        return
+
+
+def test_a_dropped_connection_is_retried_then_reported() -> None:
+    with _serving(ThreadingHTTPServer(("127.0.0.1", 0), _Resetting)) as url:
+        remote = OpenAICompletionsBackend(url, "m", retries=1, backoff=0.01)
+        with pytest.raises(UserError, match=r"dropped the connection.*2 attempts"):
+            remote.load()
+        assert remote.requests_sent == 2
