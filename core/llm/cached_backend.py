@@ -7,6 +7,11 @@ whole prompt text and the option texts: everything it depends on. A hit returns 
 stay the model's cost); a miss scores through the back end and stores the result. The back
 end is loaded at the first miss, not before, so a fully cached run loads no model.
 
+It may be used from several threads at once (``heracles bench paper --workers``): the
+SQLite connection is shared under a lock, and a key is scored by one thread at a time, so
+two threads that miss the same key make one model call and count one miss, as one thread
+would.
+
 Scores live in one SQLite file. A record that cannot be read back is a miss (and is
 replaced); a file that is not a readable database is moved aside and a new one started, so
 a damaged cache costs time, never a wrong score.
@@ -18,7 +23,8 @@ import hashlib
 import json
 import sqlite3
 import threading
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 
 from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
@@ -135,6 +141,24 @@ class CachedBackend(ScoringBackend):
         self.store = store
         self.hits = 0
         self.misses = 0
+        self._lock = threading.Lock()
+        self._keys: dict[str, threading.Lock] = {}
+
+    @contextmanager
+    def scoring(self, key: str) -> Iterator[None]:
+        """Hold ``key`` so that no other thread scores it meanwhile."""
+        with self._lock:
+            held = self._keys.setdefault(key, threading.Lock())
+        with held:
+            yield
+
+    def count(self, *, hit: bool) -> None:
+        """Count a hit or a miss (from any thread)."""
+        with self._lock:
+            if hit:
+                self.hits += 1
+            else:
+                self.misses += 1
 
     @property
     def model(self) -> str:
@@ -184,11 +208,11 @@ class _Session(ScoringSession):
     def score(self, options: Sequence[str], mode: ScoringMode = DEFAULT_MODE) -> Score:
         """The stored score of this prompt and these options, or the model's, then stored."""
         key = score_key(self.model, mode.name, mode.params(), self._text, options)
-        stored = self._backend.store.get(key)
-        if stored is not None:
-            self._backend.hits += 1
-            return stored
-        self._backend.misses += 1
-        score = self._session().score(options, mode)
-        self._backend.store.put(key, score)
-        return score
+        with self._backend.scoring(key):
+            stored = self._backend.store.get(key)
+            self._backend.count(hit=stored is not None)
+            if stored is not None:
+                return stored
+            score = self._session().score(options, mode)
+            self._backend.store.put(key, score)
+            return score

@@ -1,7 +1,9 @@
 """The on-disk score cache: hits equal the back end's scores, keys cover what scores depend on."""
 
 import sqlite3
+import time
 from collections.abc import Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from core.llm.backend import ScoringSession
@@ -135,3 +137,21 @@ def test_a_file_that_is_not_a_database_is_set_aside(tmp_path: Path) -> None:
         )
         == score
     )
+
+
+class _SlowCounting(CountingBackend):
+    """Takes a while per call, so that threads asking for the same score overlap."""
+
+    def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
+        time.sleep(0.05)
+        return super().open_session(prompt, cached=cached)
+
+
+def test_threads_that_miss_the_same_score_make_one_model_call(tmp_path: Path) -> None:
+    inner = _SlowCounting()
+    cached = CachedBackend(inner, ScoreStore(tmp_path / "scores.sqlite"))
+    prompts = ["Task: fetch the water.\nStep 1:", "Task: fetch the apple.\nStep 1:"] * 6
+    with ThreadPoolExecutor(6) as pool:
+        scores = list(pool.map(lambda p: cached.open_session(p).score(OPTIONS), prompts))
+    assert (inner.calls, cached.misses, cached.hits) == (2, 2, 10)
+    assert scores[2::2] == [scores[0]] * 5 and scores[3::2] == [scores[1]] * 5
