@@ -131,11 +131,14 @@ def delivery_mission(
     return Mission(id=mission_id, formula=formula, predicates=predicates)
 
 
-def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, Any]:
-    """Every experiment, as the record ``results.json`` holds."""
+def run(
+    scorer: CachedBackend, settings: Settings, report: Report, *, workers: int = 1
+) -> dict[str, Any]:
+    """Every experiment, as the record ``results.json`` holds; the ground truth of ``workers``
+    missions is scored at once (:attr:`Bench.workers`), which changes no figure but time."""
     started = time.perf_counter()
     kitchen = load("kitchen")
-    bench = Bench(kitchen, scorer)
+    bench = Bench(kitchen, scorer, workers=workers)
     missions = kitchen_missions(kitchen, settings.counts, settings.seed)
     cases = bench.cases(missions, progress=lambda d, n: report("ground truth", d, n))
     subsets = calibration_subsets(
@@ -147,7 +150,7 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         row for row in sweep if any(abs(row["target"] - t) < 1e-9 for t in settings.targets)
     ]
     no_help = _no_help(bench, cases, subsets, settings, report)
-    city, city_bench = _city(scorer, settings, report)
+    city, city_bench = _city(scorer, settings, report, workers)
     granularity = _granularity(bench, settings, report)
     spec = [
         asdict(spec_length.compare(kitchen, d, delivery_mission(kitchen, f"spec_{d}", f, ds)))
@@ -257,11 +260,11 @@ def _no_help(
 
 
 def _city(
-    scorer: CachedBackend, settings: Settings, report: Report
+    scorer: CachedBackend, settings: Settings, report: Report, workers: int
 ) -> tuple[dict[str, Any], Bench]:
     """HERACLEs with the oracle user where unknown obstacles block some sub-tasks."""
     city = load("city")
-    bench = Bench(city, scorer)
+    bench = Bench(city, scorer, workers=workers)
     missions = feasible_missions(city, settings.city_scenarios, settings.seed)
     cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
     mean, per_draw = _heracles_with_help(bench, cases, settings.city_m, settings)

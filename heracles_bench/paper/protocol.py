@@ -15,6 +15,7 @@ arithmetic on the symbolic executor. The oracle's ground-truth searches are memo
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -125,11 +126,16 @@ def outcome_of(events: Iterable[Event]) -> Outcome:
 class Bench:
     """Runs missions of one scenario with one scorer, remembering what it computed."""
 
-    def __init__(self, scenario: Scenario, scorer: ScoringBackend, *, padded: bool = True) -> None:
+    def __init__(
+        self, scenario: Scenario, scorer: ScoringBackend, *, padded: bool = True, workers: int = 1
+    ) -> None:
         self.scenario = scenario
         self.scorer = scorer
         self.padded = padded
         """HERACLEs sub-tasks of T steps each (the paper's), or finished at their goal."""
+        self.workers = workers
+        """Missions whose ground truth is scored at once, in threads: for a server back end,
+        whose work is done on the server; the cases come back in mission order."""
         self.options = decisions(scenario)
         self.unreachable = unreachable_locations(scenario)
         self.builder = PromptBuilder(scenario, self.options, load_templates(scorer.templates))
@@ -162,12 +168,14 @@ class Bench:
         methods: Sequence[Method] = METHODS,
         progress: Progress | None = None,
     ) -> list[Case]:
-        """:meth:`case` for every mission, reporting progress."""
+        """:meth:`case` for every mission, reporting progress; :attr:`workers` at once."""
         found = []
-        for done, (difficulty, mission) in enumerate(missions):
-            found.append(self.case(difficulty, mission, methods))
-            if progress is not None:
-                progress(done + 1, len(missions))
+        with ThreadPoolExecutor(self.workers, thread_name_prefix="bench") as pool:
+            todo = pool.map(lambda m: self.case(m[0], m[1], methods), missions)
+            for done, case in enumerate(todo):
+                found.append(case)
+                if progress is not None:
+                    progress(done + 1, len(missions))
         return found
 
     def with_help(self, mission: Mission, planner: PlannerName, q_bar: float) -> Outcome:

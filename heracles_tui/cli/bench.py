@@ -13,7 +13,7 @@ from rich.console import Console
 from rich.table import Table
 
 from core.errors import UserError
-from heracles_tui.cli.run import DtypeOption
+from heracles_tui.cli.run import DtypeOption, ServerModelOption
 
 if TYPE_CHECKING:
     from core.llm.scoring_mode import ScoringMode
@@ -365,6 +365,14 @@ def paper_bench_command(
         help="Validation scenarios, split as the paper's 25 easy, 15 medium, 71 hard (fewer "
         "than 111 is labelled a reduced run; at least 21, for 20 calibration sequences).",
     ),
+    workers: int = typer.Option(
+        1,
+        "--workers",
+        min=1,
+        help="Missions scored at once, for a server --model (http://...); the figures do not "
+        "depend on it.",
+    ),
+    server_model: ServerModelOption = "default",
 ) -> None:
     """The paper's experiments on this model: success, help, accuracy, granularity, runtime."""
     from rich.progress import (
@@ -377,12 +385,19 @@ def paper_bench_command(
     )
 
     from core.llm.cached_backend import CachedBackend, ScoreStore
-    from core.llm.choice import backend_for
+    from core.llm.choice import backend_for, is_server
     from core.llm.weights_cache import cache_root
     from heracles_bench.paper import experiment, report
 
+    if workers > 1 and not (model and is_server(model)):
+        raise UserError(
+            f"--workers {workers} needs a server --model (http://.../v1): a local model already "
+            "uses every core for one mission (see --threads), so more workers would only "
+            "contend for them. Leave --workers out, or start `heracles serve` and pass its URL."
+        )
     path = score_cache or cache_root() / "scores" / "scores.sqlite"
-    scorer = CachedBackend(backend_for(model, threads=threads, dtype=dtype), ScoreStore(path))
+    backend = backend_for(model, server_model=server_model, threads=threads, dtype=dtype)
+    scorer = CachedBackend(backend, ScoreStore(path))
     settings = experiment.QUICK if quick else experiment.reduced(scenarios)
     console = Console(stderr=True)
     if quick:
@@ -401,7 +416,7 @@ def paper_bench_command(
                 tasks[phase] = progress.add_task(phase, total=total)
             progress.update(tasks[phase], completed=done, total=total)
 
-        results = experiment.run(scorer, settings, advance)
+        results = experiment.run(scorer, settings, advance, workers=workers)
     written = report.write(results, out)
     typer.echo(report.markdown(results))
     console.print("Wrote " + ", ".join(str(p) for p in written))
