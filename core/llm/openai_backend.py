@@ -1,14 +1,16 @@
 """Back end 2: an OpenAI-compatible completions server that echoes prompt log-probabilities.
 
-Engines that do: ``heracles serve``, vLLM, and llama-cpp-python's server started with
-``logits_all``; llama.cpp's own ``llama-server`` and Ollama do not (docs/reliability.md,
-"Past one machine", cites the evidence).
+Engines that do: ``heracles serve`` and vLLM. llama.cpp's ``llama-server`` and Ollama refuse
+or ignore ``echo``, and llama-cpp-python's server (with ``logits_all``) echoes log-probabilities
+shifted by one token, which are wrong (docs/reliability.md, "Past one machine", has the
+evidence).
 
 Each continuation is scored by one request for ``prompt + continuation`` with ``echo: true``,
-``logprobs`` and ``max_tokens: 0``; servers that refuse zero new tokens are asked for one,
-which is then ignored. The continuation's tokens are found by the ``text_offset`` of each
-echoed token: a token belongs to the continuation when it ends after the prompt and starts
-before the end of the request text, which is the boundary rule of :mod:`core.llm.backend`.
+``logprobs`` and ``max_tokens: 0``; servers that refuse zero new tokens, or take 0 for "no
+limit" (llama-cpp-python), are asked for one, which is then ignored. The continuation's
+tokens are found by the ``text_offset`` of each echoed token: a token belongs to the
+continuation when it ends after the prompt and starts before the end of the request text,
+which is the boundary rule of :mod:`core.llm.backend`.
 This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
 the server's business, so cached and naive sessions are the same here. The requests of one
 decision are sent at once, at most ``concurrency`` in flight, so a server that batches
@@ -94,8 +96,8 @@ class OpenAICompletionsBackend(ScoringBackend):
     def load(self) -> None:
         """Probe the server once: it must answer, echo the prompt and give log-probabilities.
 
-        The probe also finds out whether the server accepts ``max_tokens: 0``. Threads that
-        call this at once wait for the one probe.
+        The probe also finds out whether the server takes ``max_tokens: 0`` as "none".
+        Threads that call this at once wait for the one probe.
         """
         with self._loading:
             if self._load_seconds is not None:
@@ -139,6 +141,9 @@ class OpenAICompletionsBackend(ScoringBackend):
         )
         selected = _continuation_logprobs(answer, len(context), len(text), self._base_url)
         usage = answer.get("usage") if isinstance(answer, dict) else None
+        generated = usage.get("completion_tokens") if isinstance(usage, dict) else None
+        if self._max_tokens == 0 and isinstance(generated, int) and generated > 0:
+            raise _ZeroTokensRefusedError(f"max_tokens 0 generated {generated} tokens")
         processed = usage.get("prompt_tokens") if isinstance(usage, dict) else None
         count = (
             processed
@@ -195,7 +200,7 @@ class OpenAICompletionsBackend(ScoringBackend):
 
 
 class _ZeroTokensRefusedError(Exception):
-    """The server refused ``max_tokens: 0``."""
+    """The server refused ``max_tokens: 0``, or generated tokens all the same."""
 
 
 def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tuple[float, ...]:
@@ -207,8 +212,8 @@ def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tup
     except (KeyError, IndexError, TypeError) as error:
         raise UserError(
             f"The completions server at {where} returned no log-probabilities. It must support "
-            "`echo: true` with `logprobs` for prompt tokens (vLLM, llama-cpp-python's server "
-            "with logits_all, `heracles serve`; not llama-server or Ollama)."
+            "`echo: true` with `logprobs` for prompt tokens (`heracles serve` or vLLM; not "
+            "llama-server or Ollama)."
         ) from error
     selected: list[float] = []
     for token, value, offset in zip(tokens, values, offsets, strict=False):

@@ -7,7 +7,7 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-from typing import Any
+from typing import Any, ClassVar
 
 import pytest
 
@@ -246,3 +246,42 @@ def test_a_dropped_connection_is_retried_then_reported() -> None:
         with pytest.raises(UserError, match=r"dropped the connection.*2 attempts"):
             remote.load()
         assert remote.requests_sent == 2
+
+
+def test_a_server_that_takes_zero_new_tokens_as_no_limit_is_asked_for_one() -> None:
+    """llama-cpp-python generates up to its context for ``max_tokens: 0``."""
+
+    class Unlimited(_InFlight):
+        asked: ClassVar[list[int]] = []
+
+        def do_POST(self) -> None:
+            length = int(self.headers.get("Content-Length", "0"))
+            body = json.loads(self.rfile.read(length))
+            type(self).asked.append(body["max_tokens"])
+            generated = 200 if body["max_tokens"] == 0 else 1
+            text = body["prompt"]
+            payload = {
+                "choices": [
+                    {
+                        "index": 0,
+                        "text": text + " and" * generated,
+                        "logprobs": {
+                            "tokens": list(text),
+                            "token_logprobs": [None] + [-1.0] * (len(text) - 1),
+                            "text_offset": list(range(len(text))),
+                        },
+                    }
+                ],
+                "usage": {"prompt_tokens": len(text), "completion_tokens": generated},
+            }
+            data = json.dumps(payload).encode()
+            self.send_response(200)
+            self.send_header("Content-Length", str(len(data)))
+            self.end_headers()
+            self.wfile.write(data)
+
+    with _serving(ThreadingHTTPServer(("127.0.0.1", 0), Unlimited)) as url:
+        remote = OpenAICompletionsBackend(url, "m")
+        remote.load()
+        remote.open_session("Go ").continuation_logprobs([" on"])
+    assert Unlimited.asked == [0, 1, 1]
