@@ -131,11 +131,14 @@ def delivery_mission(
     return Mission(id=mission_id, formula=formula, predicates=predicates)
 
 
-def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, Any]:
-    """Every experiment, as the record ``results.json`` holds."""
+def run(
+    scorer: CachedBackend, settings: Settings, report: Report, *, workers: int = 1
+) -> dict[str, Any]:
+    """Every experiment, as the record ``results.json`` holds; the ground truth of ``workers``
+    missions is scored at once (:attr:`Bench.workers`), which changes no figure but time."""
     started = time.perf_counter()
     kitchen = load("kitchen")
-    bench = Bench(kitchen, scorer)
+    bench = Bench(kitchen, scorer, workers=workers)
     missions = kitchen_missions(kitchen, settings.counts, settings.seed)
     cases = bench.cases(missions, progress=lambda d, n: report("ground truth", d, n))
     subsets = calibration_subsets(
@@ -147,8 +150,8 @@ def run(scorer: CachedBackend, settings: Settings, report: Report) -> dict[str, 
         row for row in sweep if any(abs(row["target"] - t) < 1e-9 for t in settings.targets)
     ]
     no_help = _no_help(bench, cases, subsets, settings, report)
-    modes = _subtask_modes(scorer, missions, help_rows, settings, report)
-    city, city_bench = _city(scorer, settings, report)
+    modes = _subtask_modes(scorer, missions, help_rows, settings, report, workers=workers)
+    city, city_bench = _city(scorer, settings, report, workers)
     granularity = _granularity(bench, settings, report)
     spec = [
         asdict(spec_length.compare(kitchen, d, delivery_mission(kitchen, f"spec_{d}", f, ds)))
@@ -264,11 +267,13 @@ def _subtask_modes(
     help_rows: Sequence[Mapping[str, Any]],
     settings: Settings,
     report: Report,
+    *,
+    workers: int = 1,
 ) -> list[dict[str, Any]]:
     """HERACLEs with the oracle user at each target, its sub-tasks padded to T (the paper's
     runs, table 1's rows) and finished at their goal (the console's default), calibrated the
     same way on the same validation missions and draws."""
-    finishing = Bench(load("kitchen"), scorer, padded=False)
+    finishing = Bench(load("kitchen"), scorer, padded=False, workers=workers)
     cases = finishing.cases(
         missions, ("heracles",), lambda d, n: report("finish-at-goal truth", d, n)
     )
@@ -286,11 +291,11 @@ def _subtask_modes(
 
 
 def _city(
-    scorer: CachedBackend, settings: Settings, report: Report
+    scorer: CachedBackend, settings: Settings, report: Report, workers: int
 ) -> tuple[dict[str, Any], Bench]:
     """HERACLEs with the oracle user where unknown obstacles block some sub-tasks."""
     city = load("city")
-    bench = Bench(city, scorer)
+    bench = Bench(city, scorer, workers=workers)
     missions = feasible_missions(city, settings.city_scenarios, settings.seed)
     cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
     mean, per_draw = _heracles_with_help(bench, cases, settings.city_m, settings)
