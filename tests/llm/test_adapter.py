@@ -170,5 +170,5 @@ def test_the_adapted_and_the_base_model_never_share_an_identity() -> None:
         digest = prompt_builder(config, scorer).digest
         assert provenance(config, scorer, digest).model == scorer.model
         headers.append(session_header(config, setup, None))
-    assert headers[0]["model"] != headers[1]["model"]
-    assert headers[0]["templates"] != headers[1]["templates"]
+    assert headers[0].model != headers[1].model
+    assert headers[0].templates != headers[1].templates

@@ -223,14 +223,11 @@ def test_heracles_serve_starts_with_its_limits(monkeypatch: pytest.MonkeyPatch) 
     class Loaded(_CharModel):
         model, load_seconds = "tiny-model", 0.0
 
-        def __init__(self, path: object, threads: object) -> None:
-            super().__init__()
-
         def load(self) -> None:
             return None
 
     served: list[Limits] = []
-    monkeypatch.setattr("core.llm.transformers_backend.TransformersBackend", Loaded)
+    monkeypatch.setattr("heracles_tui.cli.serve.local_backend", lambda *_: Loaded())
     monkeypatch.setattr(CompletionsServer, "serve_forever", lambda self: served.append(self.limits))
     result = CliRunner().invoke(app, ["serve", "--port", "0", "--queue", "3"])
     assert result.exit_code == 0, result.output

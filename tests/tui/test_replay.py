@@ -299,7 +299,8 @@ async def test_a_session_in_the_physical_world_gets_its_map_back(tmp_path: Path)
     app = replay_app(physical)
     async with app.run_test(size=(160, 48)) as pilot:
         panel = app.query_one(OccupancyPanel)
-        assert panel.picture is None and panel.note.startswith("Rebuilding the map")
+        if panel.picture is None:  # the rebuild's first picture can beat this look
+            assert panel.note.startswith("Rebuilding the map")
         steps = len(app.timeline.views[-1].plan)
         await until(pilot, lambda: len(app.pictures) == steps + 1, seconds=120)
         assert panel.picture is app.pictures[0] and panel.note == ""
