@@ -24,6 +24,7 @@ from core.llm.openai_backend import OpenAICompletionsBackend
 from core.scenario.loader import load
 from heracles_bench.paper.protocol import Bench, Case, kitchen_missions
 from heracles_tui.cli import app
+from tests.llm.echo_answer import send_echo
 
 
 def _logprob(prefix: str) -> float:
@@ -35,26 +36,7 @@ class _HashedEcho(BaseHTTPRequestHandler):
     def do_POST(self) -> None:
         body = json.loads(self.rfile.read(int(self.headers.get("Content-Length", "0"))))
         text = body["prompt"]
-        logprobs = [None] + [_logprob(text[: i + 1]) for i in range(1, len(text))]
-        payload = {
-            "choices": [
-                {
-                    "index": 0,
-                    "text": text,
-                    "logprobs": {
-                        "tokens": list(text),
-                        "token_logprobs": logprobs,
-                        "text_offset": list(range(len(text))),
-                    },
-                }
-            ],
-            "usage": {"prompt_tokens": len(text)},
-        }
-        data = json.dumps(payload).encode()
-        self.send_response(200)
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        self.wfile.write(data)
+        send_echo(self, text, [None] + [_logprob(text[: i + 1]) for i in range(1, len(text))])
 
     def log_message(self, format: str, *args: Any) -> None:
         return

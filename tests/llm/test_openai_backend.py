@@ -17,6 +17,7 @@ from core.llm.letter_mcqa import LetterMcqa
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.option_likelihood import OptionLikelihood
 from core.llm.transformers_backend import TransformersBackend
+from tests.llm.echo_answer import send_echo
 from tests.llm.kitchen import OPTIONS, PROMPTS
 
 
@@ -176,25 +177,7 @@ class _InFlight(BaseHTTPRequestHandler):
         with cls.lock:
             cls.now -= 1
         text = body["prompt"]
-        payload = {
-            "choices": [
-                {
-                    "index": 0,
-                    "text": text,
-                    "logprobs": {
-                        "tokens": list(text),
-                        "token_logprobs": [None] + [-ord(c) / 100 for c in text[1:]],
-                        "text_offset": list(range(len(text))),
-                    },
-                }
-            ],
-            "usage": {"prompt_tokens": len(text)},
-        }
-        data = json.dumps(payload).encode()
-        self.send_response(200)
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        self.wfile.write(data)
+        send_echo(self, text, [None] + [-ord(c) / 100 for c in text[1:]])
 
     def log_message(self, format: str, *args: Any) -> None:
         return
