@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 import json
 import time
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
 from importlib import resources
 from pathlib import Path
@@ -42,7 +42,7 @@ from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
 from core.truth.distributions import draw
 from core.truth.executor import SymbolicExecutor
-from core.world.decisions import decisions
+from core.world.decisions import Decision, decisions
 from core.world.executor import Executor
 
 
@@ -324,7 +324,7 @@ def build_setup(
             if executor is not None
             else SymbolicExecutor(config.scenario, unreachable=grounded.scenario.unreachable)
         ),
-        prompter=PromptBuilder(config.scenario, options, load_templates(scorer.templates)),
+        prompter=prompt_builder(config, scorer, options),
         scorer=scorer,
         helper=helper,
         calibration=(
@@ -338,10 +338,14 @@ def build_setup(
     )
 
 
-def prompt_builder(config: RunConfig, scorer: ScoringBackend) -> PromptBuilder:
-    """The prompt builder of the configured scenario, on the templates the model wants."""
+def prompt_builder(
+    config: RunConfig, scorer: ScoringBackend, options: Sequence[Decision] | None = None
+) -> PromptBuilder:
+    """The prompt builder of the configured scenario, on the templates the model wants
+    (``options``: the scenario's decisions, when already computed)."""
     scenario = config.scenario
-    return PromptBuilder(scenario, decisions(scenario), load_templates(scorer.templates))
+    chosen = decisions(scenario) if options is None else options
+    return PromptBuilder(scenario, chosen, load_templates(scorer.templates))
 
 
 def _calibration_file(config: RunConfig, calibration: CalibrationFile | None) -> Path | None:

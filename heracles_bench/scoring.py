@@ -26,7 +26,6 @@ from pathlib import Path
 from typing import Any
 
 from core.llm.backend import ScoringBackend
-from core.llm.score import Score
 from core.llm.scoring_mode import ScoringMode
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, load_templates, option_text
@@ -113,7 +112,7 @@ def to_json(benches: Sequence[ScoringBench]) -> dict[str, Any]:
 
 def _apart(bench: ScoringBench, other: ScoringBench) -> float:
     pairs = zip(bench.probabilities, other.probabilities, strict=True)
-    return max(abs(x - y) for a, b in pairs for x, y in zip(a, b, strict=True))
+    return max(_max_gap(a, b) for a, b in pairs)
 
 
 def _path_json(figures: PathFigures) -> dict[str, Any]:
@@ -195,7 +194,7 @@ def run(
             naive = naive_session.score(options, mode)
             naive_times.append(time.perf_counter() - start)
             naive_tokens += naive_session.tokens_forwarded
-            largest = max(largest, _max_diff(cached, naive))
+            largest = max(largest, _max_gap(cached.probabilities, naive.probabilities))
             opened = 0.0
             if k < len(subtask.appended):
                 start = time.perf_counter()
@@ -217,8 +216,9 @@ def run(
     )
 
 
-def _max_diff(a: Score, b: Score) -> float:
-    return max(abs(x - y) for x, y in zip(a.probabilities, b.probabilities, strict=True))
+def _max_gap(a: Sequence[float], b: Sequence[float]) -> float:
+    """The largest difference between two decisions' option probabilities."""
+    return max(abs(x - y) for x, y in zip(a, b, strict=True))
 
 
 def report(benches: Sequence[ScoringBench], load_note: str) -> str:
