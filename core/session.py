@@ -20,6 +20,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from core import __version__
+from core.cache_dir import cache_root
 from core.calibration import CalibrationFile, Provenance, calibrate_missions
 from core.calibration import scenario_digest as digest_of
 from core.choices import HelpPolicy, PlannerName, WorldKind
@@ -29,7 +30,6 @@ from core.events import Event
 from core.grounding import Grounding, ground, ground_scenario
 from core.help import HelpProvider, NoHelp, OracleHelp
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
-from core.llm.weights_cache import cache_root
 from core.ltl.ast import atoms
 from core.ltl.parser import parse
 from core.planners import planner

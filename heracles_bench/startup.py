@@ -31,7 +31,16 @@ COMMANDS: tuple[tuple[str, ...], ...] = (
 )
 """Command lines (after ``heracles``) that need no model."""
 
-HEAVY = ("torch", "transformers", "pybullet", "open3d", "matplotlib", "numpy", "networkx")
+HEAVY = (
+    "torch",
+    "transformers",
+    "pybullet",
+    "open3d",
+    "matplotlib",
+    "numpy",
+    "networkx",
+    "pydantic",
+)
 """Libraries that cost a noticeable part of a second to import."""
 
 _ENTRY = "from heracles_tui.cli import main; main()"

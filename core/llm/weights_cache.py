@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 from pathlib import Path
+
+from core.cache_dir import cache_root
 
 _SAMPLE = 4 * 1024 * 1024
 _CHUNK = 1024 * 1024
@@ -28,12 +29,6 @@ COMPLETE_MARKER = "complete"
 
 class DamagedCacheWarning(UserWarning):
     """A cache entry was damaged and has been rebuilt from its GGUF file."""
-
-
-def cache_root() -> Path:
-    """The HERACLEs cache directory (not created here)."""
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "heracles"
 
 
 def gguf_fingerprint(path: Path) -> str:

@@ -50,14 +50,17 @@ what could have come there.
 
 from __future__ import annotations
 
+import contextlib
 import unicodedata
 from functools import cache
 from pathlib import Path
 from typing import NamedTuple, cast
 
+import lark
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 
+from core.cache_dir import cache_root
 from core.errors import UserError
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.terminal_text import ELLIPSIS, describe, first_unsafe, printable
@@ -303,13 +306,23 @@ def _check_depth(op: Token, depth: int) -> None:
 
 @cache
 def _parser() -> Lark:
-    """The LALR parser, built once on first use (about 50 ms) and shared afterwards."""
+    """The LALR parser, built once on first use and shared afterwards.
+
+    Lark keeps the grammar's analysis in the user's cache directory, checked against a digest
+    of the grammar and the options, so a command line after the first loads the tables
+    instead of building them (about 50 ms, most of ``heracles ltl``'s own work). A missing,
+    stale or unwritable file only costs the build.
+    """
+    cache = cache_root() / f"ltl-parser-lark-{lark.__version__}.cache"
+    with contextlib.suppress(OSError):
+        cache.parent.mkdir(parents=True, exist_ok=True)
     return Lark(
         _GRAMMAR.read_text(encoding="utf-8"),
         parser="lalr",
         lexer="contextual",
         transformer=_ToAst(),
         propagate_positions=False,
+        cache=str(cache),
     )
 
 

@@ -384,9 +384,9 @@ def paper_bench_command(
         TimeElapsedColumn,
     )
 
+    from core.cache_dir import cache_root
     from core.llm.cached_backend import CachedBackend, ScoreStore
     from core.llm.choice import backend_for, is_server
-    from core.llm.weights_cache import cache_root
     from heracles_bench.paper import experiment, report
 
     if workers > 1 and not (model and is_server(model)):

@@ -8,8 +8,10 @@ the times).
 from __future__ import annotations
 
 import inspect
+import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
@@ -20,8 +22,9 @@ from heracles_tui.cli import COMMANDS, app, load_command
 HEAVY = ("torch", "transformers", "pybullet", "open3d", "matplotlib")
 """Needed only by the commands that load a model, run the physics or draw."""
 
-FAST = ("numpy", "networkx")
-"""Not needed to print help or a DFA either; each costs a good part of the 0.3 s budget."""
+FAST = ("numpy", "networkx", "pydantic")
+"""Not needed to print help or a DFA either; each costs a good part of the 0.3 s budget
+(pydantic comes with typer 0.29's argument parsing, hence the pin in pyproject.toml)."""
 
 runner = CliRunner()
 ENTRY = "from heracles_tui.cli import main; main()"
@@ -79,3 +82,38 @@ def test_the_startup_benchmark_times_each_command_and_names_its_heavy_imports() 
     assert all(row.wall_s > 0 and row.cpu_s >= 0 for row in rows)
     assert rows[0].heavy == ()
     assert "numpy" in rows[1].heavy
+
+
+def _parse_in_fresh_process(cache_home: str) -> str:
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from core.ltl.parser import parse; from core.ltl.printer import to_string;"
+            " print(to_string(parse('F a & (!a U b)')))",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        env={**os.environ, "XDG_CACHE_HOME": cache_home},
+    )
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert not result.stderr
+    return result.stdout
+
+
+def test_the_ltl_parser_keeps_its_tables_and_survives_a_damaged_cache(tmp_path: Path) -> None:
+    """The first command line writes the parser's tables to the cache directory, a later one
+    reads them, and a damaged cache file or a cache directory that cannot be made only costs
+    the rebuild, never a wrong parse or an error (lark checks the file against a digest of
+    the grammar)."""
+    expected = _parse_in_fresh_process(str(tmp_path))
+    (cache,) = (tmp_path / "heracles").glob("ltl-parser-*.cache")
+    written = cache.read_bytes()
+    assert _parse_in_fresh_process(str(tmp_path)) == expected
+    for damage in (b"", b"not a digest\n" + written[40:], written[: len(written) // 2]):
+        cache.write_bytes(damage)
+        assert _parse_in_fresh_process(str(tmp_path)) == expected
+    blocked = tmp_path / "not-a-directory"
+    blocked.write_text("a file where the cache directory would go\n")
+    assert _parse_in_fresh_process(str(blocked)) == expected

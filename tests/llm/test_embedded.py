@@ -5,6 +5,7 @@ from pathlib import Path
 
 import pytest
 
+from core import cache_dir
 from core.errors import UserError
 from core.llm import embedded, weights_cache
 from core.llm.transformers_backend import TransformersBackend
@@ -49,9 +50,9 @@ def test_the_cache_lives_under_xdg_cache_home(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
-    assert weights_cache.cache_root() == tmp_path / "heracles"
+    assert cache_dir.cache_root() == tmp_path / "heracles"
     monkeypatch.delenv("XDG_CACHE_HOME")
-    assert weights_cache.cache_root() == Path.home() / ".cache" / "heracles"
+    assert cache_dir.cache_root() == Path.home() / ".cache" / "heracles"
 
 
 def test_cache_entries_change_with_the_file_and_count_once_complete(tmp_path: Path) -> None:
