@@ -41,7 +41,7 @@ import torch
 from core.errors import UserError
 from core.llm import adapter as lora
 from core.llm import dtype as dtypes
-from core.llm import embedded, weights_cache
+from core.llm import embedded, packed_linear, weights_cache
 from core.llm.backend import ScoringBackend, ScoringSession
 
 
@@ -79,6 +79,7 @@ class TransformersBackend(ScoringBackend):
         cache_root: Path | None = None,
         adapter: Path | None = None,
         dtype: str = dtypes.REFERENCE,
+        pack_weights: bool = True,
     ) -> None:
         """Remember what to load; nothing is read until :meth:`load`.
 
@@ -86,11 +87,14 @@ class TransformersBackend(ScoringBackend):
         when available, else ``"cpu"``; ``threads`` sets torch's CPU threads; ``cache_root``
         overrides where dequantised GGUF weights are kept; ``adapter`` is a LoRA adapter
         directory to merge into the weights; ``dtype`` is what the model computes in
-        (:mod:`core.llm.dtype`; ``auto`` is resolved here).
+        (:mod:`core.llm.dtype`; ``auto`` is resolved here). ``pack_weights`` lays bfloat16
+        weights out once for oneDNN on the CPU (:mod:`core.llm.packed_linear`; same scores,
+        a fraction of the time).
         """
         self._path = model_path
         self._adapter = adapter
         self._dtype = dtypes.resolved(dtype)
+        self._pack = pack_weights
         self._name: str | None = None
         self._device_name = device
         self._threads = threads
@@ -191,6 +195,8 @@ class TransformersBackend(ScoringBackend):
             lora.merge(model, self._adapter, self.base_fingerprint())
         if self._dtype != dtypes.REFERENCE:
             model = model.to(getattr(torch, self._dtype))
+        if self._pack and packed_linear.can_pack(model):
+            packed_linear.pack_linears(model)
         model.eval()
         self._model, self._tokenizer = model, tokenizer
         self._load_seconds = time.perf_counter() - start

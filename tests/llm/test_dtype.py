@@ -11,6 +11,7 @@ from core.errors import UserError
 from core.llm import dtype as dtypes
 from core.llm.choice import EMBEDDED, EMBEDDED_BASE, backend_for
 from core.llm.option_likelihood import OptionLikelihood
+from core.llm.packed_linear import PackedLinear
 from core.llm.transformers_backend import TransformersBackend
 from core.replay.recording import Recording, model_backend
 
@@ -63,3 +64,24 @@ def test_bfloat16_scores_lie_close_to_float32(embedded_backend: TransformersBack
     close = half.score(prompt, options, OptionLikelihood()).probabilities
     assert max(abs(a - b) for a, b in zip(full, close, strict=True)) < 0.02
     assert half.model != embedded_backend.model
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not dtypes.native_bf16(), reason="bfloat16 packing pays only on native bf16")
+def test_packed_bfloat16_weights_give_the_same_scores_bit_for_bit() -> None:
+    """Laying the weights out once for oneDNN changes when the layout is made, not the
+    numbers: a whole scoring session, prompt, appended steps and the option trie, agrees
+    exactly with the unpacked bfloat16 model's (so the dtype's identity stays the same)."""
+    prompt = "Task: bring the apple to the table.\nNow: the robot holds nothing.\nStep 1:"
+    options = [" go to the apple", " go to the table", " pick up the apple", " remain idle"]
+    scores = []
+    for pack in (True, False):
+        backend = TransformersBackend(threads=1, dtype="bfloat16", pack_weights=pack)
+        backend.load()
+        model, _ = backend.loaded()
+        assert any(isinstance(m, PackedLinear) for m in model.modules()) == pack
+        session = backend.open_session(prompt)
+        first = session.score(options, OptionLikelihood()).probabilities
+        session.extend(" go to the apple\nThe robot is at the apple.\nStep 2:")
+        scores.append((first, session.score(options, OptionLikelihood()).probabilities))
+    assert scores[0] == scores[1]
