@@ -3,11 +3,9 @@
 A room has a random floor, three to seven places (named from the training vocabulary or by a
 letter), objects on them or inside containers (closed or open), walls around it, a robot that
 often starts where an object lies, and sometimes a place boxed in by obstacles the robot does
-not know about, so that sub-tasks there are blocked and go to Sigma_unc. A share of the rooms
-is a yard like the city: many objects of one or two labels, numbered ("traffic cone 3"),
-heaped on a few places, so that which of them lies where must be read off the environment.
-Every room is reproducible from its seed alone. With ``held_out=True`` the words come from the
-held-out vocabulary instead, which is how :func:`room` also serves evaluation-only rooms.
+not know about, so that sub-tasks there are blocked and go to Sigma_unc. Every room is reproducible
+from its seed alone. With ``held_out=True`` the words come from the held-out vocabulary
+instead, which is how :func:`room` also serves evaluation-only rooms.
 """
 
 from __future__ import annotations
@@ -21,8 +19,6 @@ from core.scenario.model import Scenario
 _PLACE_SIZE = 1.0
 _GAP = 0.9
 """Free floor kept between two places' boxes, so the robot (radius 0.3) passes between."""
-YARD_SHARE = 0.4
-"""Share of rooms whose objects are numbered copies of one or two labels, as in the city."""
 
 
 def room(seed: int, *, held_out: bool = False) -> Scenario:
@@ -43,7 +39,7 @@ def room(seed: int, *, held_out: bool = False) -> Scenario:
         locations.append(
             {"id": location_id, "name": name, "centre": list(centre), "size": [_PLACE_SIZE] * 2}
         )
-    objects = _objects(rng, locations, containers, held_out, yard=rng.random() < YARD_SHARE)
+    objects = _objects(rng, locations, containers, held_out)
     scenario: dict[str, Any] = {
         "name": f"room_{seed}" if not held_out else f"heldout_room_{seed}",
         "description": "A generated room for training the scoring model.",
@@ -126,27 +122,17 @@ def _objects(
     locations: list[dict[str, Any]],
     containers: list[dict[str, Any]],
     held_out: bool,
-    *,
-    yard: bool,
 ) -> list[dict[str, Any]]:
-    """Four to seven objects with unique names; repeated labels are numbered ("cup 2"). In a
-    yard, five to eight objects of one or two labels, on two or three of the places."""
-    if yard:
-        count = rng.randint(5, 8)
-        kinds = rng.sample(list(_part(OBJECTS, held_out)), rng.randint(1, 2))
-        labels = [rng.choice(kinds) for _ in range(count)]
-        heaps = rng.sample(locations, min(len(locations), rng.randint(2, 3)))
-    else:
-        count = rng.randint(4, 7)
-        labels = [rng.choice(_part(OBJECTS, held_out)) for _ in range(count)]
-        heaps = locations
+    """Four to seven objects with unique names; repeated labels are numbered ("cup 2")."""
+    count = rng.randint(4, 7)
+    labels = [rng.choice(_part(OBJECTS, held_out)) for _ in range(count)]
     objects = []
     for index, label in enumerate(labels):
         if labels.count(label) > 1:
             name = f"{label} {labels[: index + 1].count(label)}"
         else:
             name = label if label[:1].isupper() else f"the {label}"
-        place = rng.choice(heaps)
+        place = rng.choice(locations)
         inside = next((c["id"] for c in containers if c["location"] == place["id"]), None)
         spec: dict[str, Any] = {
             "id": f"object_{index}",

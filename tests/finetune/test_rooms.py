@@ -54,20 +54,3 @@ def test_some_rooms_box_a_place_in_with_unknown_obstacles() -> None:
 def test_the_held_out_words_never_occur_among_the_training_words() -> None:
     for words in (OBJECTS, PLACES, LETTERED, CONTAINERS, DELIVERY_PHRASINGS):
         assert not set(words.training) & set(words.held_out)
-
-
-def test_some_rooms_are_yards_of_numbered_copies_on_a_few_places() -> None:
-    """The city's hard part: several "traffic cone N" over few places, where only the
-    environment says which copy lies where. About 40% of rooms are such yards."""
-    yards = []
-    for seed in range(TRAINING.default, TRAINING.default + 40):
-        scenario = rooms.room(seed)
-        labels = {o.label for o in scenario.objects}
-        if len(labels) <= 2 and len(scenario.objects) >= 5:
-            yards.append(scenario)
-    assert 8 <= len(yards) <= 24
-    for scenario in yards:
-        assert len({o.location for o in scenario.objects}) <= 3
-        numbered = [o.name for o in scenario.objects if o.name[-1].isdigit()]
-        assert len(numbered) >= 2
-        assert len({o.name for o in scenario.objects}) == len(scenario.objects)
