@@ -15,9 +15,10 @@ def serve(
     model: LocalModelOption = None,
     host: Annotated[str, typer.Option("--host", help="Address to listen on.")] = "127.0.0.1",
     port: Annotated[int, typer.Option("--port", help="Port (0: any free port).")] = 8000,
-    model_id: Annotated[str, typer.Option("--model-id", help="Model id clients ask for.")] = (
-        "heracles"
-    ),
+    model_id: Annotated[
+        str,
+        typer.Option("--model-id", help="Model id clients ask for (run's --server-model)."),
+    ] = "default",
     threads: ThreadsOption = None,
     dtype: DtypeOption = "float32",
     timeout: Annotated[

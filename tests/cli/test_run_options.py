@@ -229,3 +229,16 @@ def test_the_terminal_prompt_marks_doubtful_decisions_and_confirms_a_final_halt(
     assert answer.decision == _request(True).members[1]
     monkeypatch.setattr(sys, "stdin", io.StringIO("h\n"))
     assert operator.answer(_request(halt_ends_mission=False)).halted
+
+
+def test_serve_answers_the_model_id_that_run_asks_a_server_for() -> None:
+    """`heracles serve` and `heracles run --model URL` work together without naming a model
+    id on either side (before, serve answered "heracles" and run asked for "default": 404)."""
+    import inspect
+
+    from heracles_tui.cli.run import run
+    from heracles_tui.cli.serve import serve
+
+    served = inspect.signature(serve).parameters["model_id"].default
+    asked = inspect.signature(run).parameters["server_model"].default
+    assert served == asked == "default"
