@@ -70,6 +70,13 @@ class ScoringBench:
     """Median seconds of a single-token forward pass of the same model and dtype."""
     probabilities: tuple[tuple[float, ...], ...]
     """The cached path's option probabilities at each decision, to compare dtypes."""
+    openings: tuple[int, ...] = ()
+    """The decisions that open a sub-task (and encode its whole prompt)."""
+
+    @property
+    def slowest_opening_s(self) -> float:
+        """The slowest cached decision that opens a sub-task (its goal: at most 0.4 s)."""
+        return max((self.cached.latencies[i] for i in self.openings), default=0.0)
 
     @property
     def speedup(self) -> float:
@@ -94,6 +101,7 @@ class ScoringBench:
             "dtype": self.dtype,
             "floor_s": self.floor_s,
             "median_ratio_to_floor": self.ratio_to_floor,
+            "subtask_first_decision_s": self.slowest_opening_s,
         }
 
 
@@ -174,6 +182,7 @@ def run(
     probabilities: list[tuple[float, ...]] = []
     naive_times: list[float] = []
     cached_times: list[float] = []
+    openings: list[int] = []
     naive_tokens = cached_tokens = 0
     largest = 0.0
     remaining = max_decisions if max_decisions is not None else sum(len(s.plan) for s in subtasks)
@@ -184,6 +193,7 @@ def run(
         start = time.perf_counter()
         session = backend.open_session(text)
         opened = time.perf_counter() - start
+        openings.append(len(cached_times))
         for k in range(min(len(subtask.plan), remaining)):
             start = time.perf_counter()
             cached = session.score(options, mode)
@@ -213,6 +223,7 @@ def run(
         max_abs_prob_diff=largest,
         floor_s=floor_s,
         probabilities=tuple(probabilities),
+        openings=tuple(openings),
     )
 
 
@@ -253,6 +264,8 @@ def report(benches: Sequence[ScoringBench], load_note: str) -> str:
             f"max |p_cached - p_naive|: {bench.max_abs_prob_diff:.2e}",
             f"floor (one token's forward pass, median): {bench.floor_s * 1e3:.1f} ms; "
             f"a cached decision's median ratio to it: {bench.ratio_to_floor:.2f}x",
+            f"a sub-task's first decision (slowest of {len(bench.openings)}): "
+            f"{bench.slowest_opening_s * 1e3:.0f} ms",
         ]
         if bench is not first:
             lines.append(

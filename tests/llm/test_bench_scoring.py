@@ -50,8 +50,11 @@ def test_the_json_object_has_exactly_the_agreed_fields() -> None:
         "dtype",
         "floor_s",
         "median_ratio_to_floor",
+        "subtask_first_decision_s",
     }
     assert set(record) == figures | {"dtypes"}
+    assert result.openings == (0,)
+    assert record["subtask_first_decision_s"] == result.cached.latencies[0]
     assert record["dtype"] == "float32" and record["floor_s"] == 0.05
     ratios = [latency / 0.05 for latency in result.cached.latencies]
     assert record["median_ratio_to_floor"] == statistics.median(ratios)
