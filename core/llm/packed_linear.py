@@ -11,8 +11,6 @@ scores bit for bit).
 
 from __future__ import annotations
 
-from typing import Any
-
 import torch
 from torch import nn
 
@@ -35,19 +33,16 @@ class PackedLinear(nn.Module):
         return product
 
 
-def can_pack(model: Any) -> bool:
-    """Whether ``model`` computes in bfloat16 on a CPU where oneDNN can take packed weights."""
-    parameter = next(model.parameters())
-    return (
-        parameter.dtype == torch.bfloat16
-        and parameter.device.type == "cpu"
-        and bool(torch.backends.mkldnn.is_available())  # type: ignore[no-untyped-call]
-        and hasattr(torch.ops.mkldnn, "_reorder_linear_weight")
+def available() -> bool:
+    """Whether this PyTorch can hand oneDNN packed weights (a CPU build with oneDNN)."""
+    return bool(torch.backends.mkldnn.is_available()) and hasattr(  # type: ignore[no-untyped-call]
+        torch.ops.mkldnn, "_reorder_linear_weight"
     )
 
 
 def pack_linears(model: nn.Module) -> int:
-    """Replace every ``nn.Linear`` of ``model`` by a :class:`PackedLinear`; how many."""
+    """Replace every ``nn.Linear`` of ``model`` (bfloat16, on the CPU) by a
+    :class:`PackedLinear`; how many."""
     targets = [
         (parent, name, child)
         for parent in model.modules()

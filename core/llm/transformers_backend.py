@@ -195,7 +195,12 @@ class TransformersBackend(ScoringBackend):
             lora.merge(model, self._adapter, self.base_fingerprint())
         if self._dtype != dtypes.REFERENCE:
             model = model.to(getattr(torch, self._dtype))
-        if self._pack and packed_linear.can_pack(model):
+        if (
+            self._pack
+            and self._dtype == "bfloat16"
+            and self._device.type == "cpu"
+            and packed_linear.available()
+        ):
             packed_linear.pack_linears(model)
         model.eval()
         self._model, self._tokenizer = model, tokenizer

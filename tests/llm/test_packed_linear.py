@@ -6,11 +6,9 @@ import pytest
 import torch
 from torch import nn
 
-from core.llm.packed_linear import PackedLinear, can_pack, pack_linears
+from core.llm.packed_linear import PackedLinear, available, pack_linears
 
-pytestmark = pytest.mark.skipif(
-    not torch.backends.mkldnn.is_available(), reason="needs PyTorch built with oneDNN"
-)
+pytestmark = pytest.mark.skipif(not available(), reason="needs PyTorch built with oneDNN")
 
 
 def _model() -> nn.Module:
@@ -23,15 +21,9 @@ def _model() -> nn.Module:
 @pytest.mark.parametrize("shape", [(1, 64), (7, 64), (1, 40, 64), (2, 3, 64)])
 def test_a_packed_model_computes_exactly_what_the_plain_one_does(shape: tuple[int, ...]) -> None:
     plain, packed = _model(), _model()
-    assert can_pack(packed)
     assert pack_linears(packed) == 2
     assert not any(type(m) is nn.Linear for m in packed.modules())
     assert sum(isinstance(m, PackedLinear) for m in packed.modules()) == 2
     x = torch.randn(*shape).to(torch.bfloat16)
     with torch.inference_mode():
         assert torch.equal(plain(x), packed(x))
-
-
-def test_only_bfloat16_models_on_the_cpu_are_packed() -> None:
-    assert not can_pack(nn.Linear(4, 4))
-    assert can_pack(nn.Linear(4, 4).to(torch.bfloat16))
