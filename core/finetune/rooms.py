@@ -19,6 +19,9 @@ from core.scenario.model import Scenario
 _PLACE_SIZE = 1.0
 _GAP = 0.9
 """Free floor kept between two places' boxes, so the robot (radius 0.3) passes between."""
+_MIN_PLACES = 3
+"""A room has at least this many places; when its floor is too small for them (about one
+seed in a thousand), it grows by a metre each way until they fit."""
 
 
 def room(seed: int, *, held_out: bool = False) -> Scenario:
@@ -26,6 +29,9 @@ def room(seed: int, *, held_out: bool = False) -> Scenario:
     rng = random.Random(f"heracles-room/{seed}/{held_out}")
     width, depth = rng.uniform(7.0, 14.0), rng.uniform(6.0, 11.0)
     boxes = _place_boxes(rng, width, depth, rng.randint(3, 7))
+    while len(boxes) < _MIN_PLACES:
+        width, depth = width + 1.0, depth + 1.0
+        boxes = _place_boxes(rng, width, depth, _MIN_PLACES)
     names = _names(rng, len(boxes), held_out)
     n_containers = min(rng.choice((0, 0, 1, 1, 2)), len(boxes) - 2)
     container_names = _pick(rng, CONTAINERS, n_containers, held_out)

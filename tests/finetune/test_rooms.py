@@ -54,3 +54,12 @@ def test_some_rooms_box_a_place_in_with_unknown_obstacles() -> None:
 def test_the_held_out_words_never_occur_among_the_training_words() -> None:
     for words in (OBJECTS, PLACES, LETTERED, CONTAINERS, DELIVERY_PHRASINGS):
         assert not set(words.training) & set(words.held_out)
+
+
+def test_a_floor_too_small_for_three_places_grows_until_they_fit() -> None:
+    """Seeds whose floor first fits only two places (found by the property test above) get
+    a larger floor; the rooms that fit at once are unchanged, so training data stays."""
+    for seed in (100040, 100581, 103209):
+        scenario = rooms.room(seed, held_out=True)
+        assert len(scenario.locations) >= 3
+        assert len(scenario.objects) >= 4
