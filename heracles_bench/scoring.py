@@ -268,9 +268,10 @@ def report(benches: Sequence[ScoringBench], load_note: str) -> str:
             f"{bench.slowest_opening_s * 1e3:.0f} ms",
         ]
         if bench is not first:
+            speed = first.cached.median / bench.cached.median
+            than = f"{speed:.2f}x faster" if speed >= 1 else f"{1 / speed:.2f}x slower"
             lines.append(
                 f"max |p_{bench.dtype} - p_{first.dtype}| (cached): {_apart(bench, first):.2e}; "
-                f"median cached decision {first.cached.median / bench.cached.median:.2f}x "
-                f"faster than {first.dtype}"
+                f"median cached decision {than} than {first.dtype}"
             )
     return "\n".join(lines)

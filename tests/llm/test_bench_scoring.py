@@ -74,6 +74,16 @@ def test_the_json_object_has_exactly_the_agreed_fields() -> None:
     assert f"kitchen mission {scoring.MISSION}" in text
     assert "deterministic-test-scorer" in text
     assert "floor (one token's forward pass, median): 25.0 ms" in text
+    slower = dataclasses.replace(
+        other,
+        cached=dataclasses.replace(
+            other.cached, latencies=tuple(2 * x for x in other.cached.latencies)
+        ),
+    )
+    assert "median cached decision 2.00x slower than float32" in scoring.report(
+        [result, slower], ""
+    )
+    assert "median cached decision 1.00x faster than float32" in text
 
 
 def test_a_bad_model_path_is_a_one_line_error_with_exit_status_2(tmp_path: Path) -> None:
