@@ -395,7 +395,7 @@ def session_header(
         calibration_digest=None if used is None else hashlib.sha256(used.read_bytes()).hexdigest(),
         model=setup.scorer.model,
         mode=DEFAULT_MODE.name,
-        templates=prompt_builder(config, setup.scorer).digest,
+        templates=load_templates(setup.scorer.templates).digest,
         world=config.world,
         padded=config.padded,
         help=HelpPolicy(setup.helper.name),

@@ -52,14 +52,17 @@ class MissionSession:
 
 
 def _calibration(
-    session: MissionSession, gate: DecisionGate, post: Callable[[Message], object]
+    session: MissionSession,
+    gate: DecisionGate,
+    post: Callable[[Message], object],
+    grounding: Grounding,
 ) -> CalibrationFile | None:
     """The run's calibration, read or computed (posting its progress); None without
     prediction sets or when resuming (the log has it)."""
     config, scorer = session.config, session.scorer
     if not config.use_conformal or session.resume is not None:
         return None
-    builder = prompt_builder(config, scorer)
+    builder = prompt_builder(config, scorer, grounding.scenario.decisions)
     found = calibration_source(config, scorer, builder.digest)
     if found is not None:
         post(StageChanged(f"Reading the calibration {found.name}"))
@@ -93,7 +96,7 @@ def drive(
             post(MapChanged(opened.picture()))
         post(StageChanged(f"Loading {scorer.model}"))
         scorer.load()
-        calibration = _calibration(session, gate, post)
+        calibration = _calibration(session, gate, post, grounding)
         if session.resume is None:
             setup = build_setup(
                 config, scorer, helper, calibration, opened.executor, grounding=grounding

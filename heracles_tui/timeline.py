@@ -30,9 +30,9 @@ class Timeline:
 
     log: SessionLog
     header: SessionHeader
+    """What the run was: scenario, mission, planner, model, alpha ..."""
     dfa: Dfa
     """The recorded mission's DFA, built once for the views and the console."""
-    """What the run was: scenario, mission, planner, model, alpha ..."""
     events: tuple[Event, ...]
     views: tuple[RunView, ...]
 
