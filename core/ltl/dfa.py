@@ -37,6 +37,7 @@ for; stepping and running words use the diagrams directly.
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
@@ -104,6 +105,25 @@ class Dfa:
         for letter in trace:
             number = evaluate(roots[number], letter)
         return self.states[number]
+
+    @cached_property
+    def live(self) -> frozenset[str]:
+        """The states from which some word reaches the accepting sink: all but the dead sink.
+
+        A backward search over the diagrams' leaves, so that the planner needs neither the
+        guards nor networkx."""
+        memo: dict[int, frozenset[int]] = {}
+        before: list[set[int]] = [set() for _ in self.roots]
+        for number, root in enumerate(self.roots):
+            for target in self.store.leaves(root, memo):
+                before[target].add(number)
+        reached = {self._numbers[state] for state in self.accepting}
+        queue = deque(reached)
+        while queue:
+            for earlier in before[queue.popleft()] - reached:
+                reached.add(earlier)
+                queue.append(earlier)
+        return frozenset(self.states[number] for number in reached)
 
     def is_accepting(self, state: str) -> bool:
         """Whether ``state`` is the accepting sink: every continuation satisfies the formula."""

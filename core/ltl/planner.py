@@ -26,8 +26,6 @@ from __future__ import annotations
 from collections import deque
 from dataclasses import dataclass
 
-import networkx as nx
-
 from core.ltl.dfa import Dfa
 
 
@@ -81,9 +79,7 @@ class SymbolicPlanner:
 
     def _dead_ends(self) -> dict[str, frozenset[str]]:
         """For every state, the atoms whose letter alone makes acceptance unreachable."""
-        live = set(self.dfa.accepting)
-        for accepting in self.dfa.accepting:
-            live.update(nx.ancestors(self.dfa.graph, accepting))
+        live = self.dfa.live
         return {
             state: frozenset(atom for atom, target in after.items() if target not in live)
             for state, after in self._after.items()

@@ -418,7 +418,7 @@ def mission_truth(
     planner = SymbolicPlanner(dfa)
     q, state, unc = dfa.initial, initial_state(scenario), frozenset[str]()
     steps: list[MissionStep] = []
-    rounds = (len(dfa.aps) + 1) * (dfa.graph.number_of_nodes() + 1)
+    rounds = (len(dfa.aps) + 1) * (len(dfa.states) + 1)
     while not dfa.is_accepting(q) and len(steps) < rounds:
         subtask = planner.plan(q, unc)
         if subtask.next is None:

@@ -104,4 +104,4 @@ def _execute(
 
 def _live(dfa: Dfa) -> frozenset[str]:
     planner = SymbolicPlanner(dfa)
-    return frozenset(q for q in dfa.graph.nodes if planner.plan(q).distance is not None)
+    return frozenset(q for q in dfa.states if planner.plan(q).distance is not None)

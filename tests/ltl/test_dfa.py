@@ -112,6 +112,9 @@ def test_structure(f: Formula) -> None:
     assert len(dfa.accepting) <= 1
     assert all(dfa.graph.nodes[s]["accepting"] == dfa.is_accepting(s) for s in dfa.states)
     assert {dfa.initial} | nx.descendants(dfa.graph, dfa.initial) == set(dfa.states)
+    reaching = {q for q in dfa.states if any(nx.has_path(dfa.graph, q, a) for a in dfa.accepting)}
+    assert dfa.live == reaching
+    assert len(set(dfa.states) - dfa.live) <= 1, "minimal: at most one dead sink"
     step, accepting, _ = dfa_machine(dfa)
     assert classes(dfa.states, step, accepting, alphabet) == len(dfa.states)
 
