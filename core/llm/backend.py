@@ -62,7 +62,8 @@ class ScoringSession(ABC):
         """Append ``text`` to the prompt (a decision, perception feedback, a new line).
 
         Caching back ends encode only the new tokens, when they next score; the result is the
-        same as opening a new session on the whole text.
+        same as opening a new session on the whole text, to within float32's rounding (in
+        bfloat16 the pieces matter more: :mod:`core.llm.transformers_backend`).
         """
         self._text += text
 

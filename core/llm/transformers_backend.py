@@ -15,10 +15,14 @@ the position id it would have in ``prompt + option``. So the pass computes exact
 full forward per option computes, with each prompt token encoded once per sub-task and each
 shared option prefix once per decision.
 
-Across sessions, the backend keeps the cache of the last prompt a session started from: a
-new session begins from a copy of it cut to the tokens the two prompts share. Every prompt of
-a scenario opens with the same system text, environment and worked examples, so a sub-task's
-first decision encodes only what follows them.
+Across sessions, in float32, the backend keeps the cache of the last prompt a session started
+from: a new session begins from a copy of it cut to the tokens the two prompts share. Every
+prompt of a scenario opens with the same system text, environment and worked examples, so a
+sub-task's first decision encodes only what follows them. In bfloat16 every session encodes
+its whole prompt: a key/value cache computed in other pieces moves bfloat16 option
+probabilities by up to 0.03 (float32's by 3e-6), so sharing would make a decision depend on
+what the process scored before it, and a calibration, replay or resumed run would not repeat
+the scores of the run it checks.
 """
 
 from __future__ import annotations
@@ -317,8 +321,10 @@ class TransformersBackend(ScoringBackend):
         return [], self.new_cache()
 
     def remember_opening(self, ids: Sequence[int], cache: Any) -> None:
-        """Keep a copy of a session's first prompt cache for the sessions after it."""
-        self._opening = (list(ids), copy.deepcopy(cache))
+        """Keep a copy of a session's first prompt cache for the sessions after it (in float32
+        only: see the module's docstring)."""
+        if self._dtype == dtypes.REFERENCE:
+            self._opening = (list(ids), copy.deepcopy(cache))
 
     def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
         """Every token of ``text`` with its character offset and log-probability (one pass)."""

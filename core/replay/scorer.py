@@ -129,12 +129,20 @@ class RecordedScorer(ScoringBackend):
 
 
 class _RecordedSession(ScoringSession):
-    """Recorded scores first; then a live session opened on the prompt as it is by then."""
+    """Recorded scores first; then a live session brought to where the recorded run's was.
+
+    Going live, the session's recorded decisions are scored again on the live session, from
+    its first prompt, before the new one: a cached session's state depends on the pieces its
+    prompt was encoded in, and bfloat16 scores move with it (:mod:`core.llm.transformers_backend`),
+    so a resumed run encodes the prompt as the uninterrupted run did.
+    """
 
     def __init__(self, backend: RecordedScorer, prompt: str) -> None:
         super().__init__(backend.model, prompt)
         self._backend = backend
         self._live: ScoringSession | None = None
+        self._opened = prompt
+        self._served: list[tuple[str, tuple[str, ...], ScoringMode]] = []
 
     def extend(self, text: str) -> None:
         super().extend(text)
@@ -145,6 +153,7 @@ class _RecordedSession(ScoringSession):
         if self._live is None:
             recorded = self._backend.take(self.text, options, mode)
             if recorded is not None:
+                self._served.append((self.text, tuple(options), mode))
                 return recorded
         return self._live_session().score(options, mode)
 
@@ -156,7 +165,12 @@ class _RecordedSession(ScoringSession):
 
     def _live_session(self) -> ScoringSession:
         if self._live is None:
-            self._live = self._backend.live_session(self.text)
+            live = self._backend.live_session(self._opened)
+            for text, options, mode in self._served:
+                live.extend(text[len(live.text) :])
+                live.score(options, mode)
+            live.extend(self.text[len(live.text) :])
+            self._live = live
         return self._live
 
 

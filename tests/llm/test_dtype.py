@@ -85,3 +85,18 @@ def test_packed_bfloat16_weights_give_the_same_scores_bit_for_bit() -> None:
         session.extend(" go to the apple\nThe robot is at the apple.\nStep 2:")
         scores.append((first, session.score(options, OptionLikelihood()).probabilities))
     assert scores[0] == scores[1]
+
+
+@pytest.mark.slow
+def test_a_bfloat16_session_scores_the_same_whatever_the_process_scored_before() -> None:
+    """bfloat16 scores move with the pieces a prompt was encoded in, so its sessions share no
+    cache: a decision, a calibration and a replay of it agree exactly in any order."""
+    backend = TransformersBackend(threads=1, dtype="bfloat16")
+    backend.load()
+    room = "The robot is in a kitchen with an apple, a table and a fridge.\n"
+    first = room + "Task: bring the apple to the table.\nStep 1:"
+    other = room + "Task: put the apple in the fridge.\nStep 1:"
+    options = [" go to the apple", " go to the table", " go to the fridge", " remain idle"]
+    before = backend.open_session(first).score(options, OptionLikelihood()).probabilities
+    backend.open_session(other).score(options, OptionLikelihood())
+    assert backend.open_session(first).score(options, OptionLikelihood()).probabilities == before

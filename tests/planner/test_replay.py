@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -9,7 +10,7 @@ import pytest
 
 from core.choices import PlannerName
 from core.errors import UserError
-from core.llm.backend import DEFAULT_MODE
+from core.llm.backend import DEFAULT_MODE, ScoringSession
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify
@@ -19,7 +20,7 @@ from core.session_log import read_session_log
 from core.simulation.physical import PhysicalWorld
 from core.simulation.physical_executor import PhysicalExecutor
 from core.truth.executor import SymbolicExecutor
-from tests.llm.deterministic import DeterministicTestBackend
+from tests.llm.deterministic import NAME, DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
 from tests.planner.scripted import ScriptedBackend
 
@@ -301,3 +302,43 @@ def test_a_physical_world_log_replays_in_a_rebuilt_physical_world(tmp_path: Path
     with PhysicalWorld(kitchen) as world:
         verdict = verify(recording, RecordedScorer(recording), PhysicalExecutor(world))
     assert verdict.matches and verdict.checked == len(records)
+
+
+class _Spy(DeterministicTestBackend):
+    """Records every prompt it opens and every text it scores at."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.calls: list[tuple[str, str]] = []
+
+    def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
+        self.calls.append(("open", prompt))
+        spy, inner = self, super().open_session(prompt)
+
+        class Session(ScoringSession):
+            def continuation_logprobs(
+                self, continuations: Sequence[str], *, suffix: str = ""
+            ) -> tuple[tuple[float, ...], ...]:
+                spy.calls.append(("score", self.text))
+                inner.extend(self.text[len(inner.text) :])
+                return inner.continuation_logprobs(continuations, suffix=suffix)
+
+        return Session(NAME, prompt)
+
+
+def test_going_live_mid_session_first_scores_the_recorded_decisions_again(
+    example_1_log: Path, tmp_path: Path
+) -> None:
+    """A resumed session's cache is built in the pieces the uninterrupted run built it in."""
+    records = lines(example_1_log)
+    first = next(i for i, r in enumerate(records) if r["type"] == "scores")
+    prompt, options = records[first - 1]["prompt"], [" " + o for o in records[first]["options"]]
+    spy = _Spy()
+    scorer = RecordedScorer(_recording(relog(tmp_path / "cut.jsonl", records[: first + 1])), spy)
+    session = scorer.open_session(prompt)
+    session.score(options)
+    assert spy.calls == []
+    session.extend(" go to location A\n")
+    live = session.score(options)
+    assert spy.calls == [("open", prompt), ("score", prompt), ("score", session.text)]
+    assert live.model == NAME
