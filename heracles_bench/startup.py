@@ -28,8 +28,9 @@ COMMANDS: tuple[tuple[str, ...], ...] = (
     ("run", "--help"),
     ("world", "--help"),
     ("demo",),
+    ("scenario", "validate", "kitchen"),
 )
-"""Command lines (after ``heracles``) that need no model."""
+"""Command lines (after ``heracles``) that need no model; the last reads a scenario file."""
 
 HEAVY = (
     "torch",

@@ -18,15 +18,14 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 import typer
 
 from core.choices import HelpPolicy, PlannerName, WorldKind
-from core.help import HelpAnswer, HelpProvider, HelpRequest
-from core.session_log import default_log_path
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
 
     from core.calibration import CalibrationFile
     from core.events import Event
-    from core.scenario.model import Mission, Scenario
+    from core.help import HelpProvider
+    from core.llm.backend import ScoringBackend
     from core.session import RunConfig
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
@@ -202,17 +201,9 @@ def run(
         require_terminal()
     from core.planners import PLANNERS
     from core.scenario.loader import load
-    from core.session import (
-        RunConfig,
-        automatic_helper,
-        build_setup,
-        calibration_for,
-        calibration_source,
-        logged_run,
-        prompt_builder,
-        provenance,
-        select_mission,
-    )
+    from core.session import RunConfig, automatic_helper, provenance, select_mission
+    from core.session_log import default_log_path
+    from heracles_tui.terminal_operator import TerminalOperator
     from heracles_tui.worlds import world_opener
 
     if resume is not None:
@@ -240,20 +231,37 @@ def run(
     automatic = automatic_helper(help_policy, loaded, chosen, planner)
     scorer = backend_for(model, server_model=server_model, dtype=dtype)
     if given is not None:
-        expected = provenance(config, scorer, prompt_builder(config, scorer).digest)
+        from core.prompt.builder import load_templates
+
+        expected = provenance(config, scorer, load_templates(scorer.templates).digest)
         given.check(expected, calibration, alpha)
-    open_world = world_opener(world)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
-        operate(MissionSession(config, scorer, log_path, open_world, automatic))
-    from heracles_tui.event_text import ending_text
+        operate(MissionSession(config, scorer, log_path, world_opener(world), automatic))
+    _headless(config, scorer, automatic or TerminalOperator(loaded, chosen), log_path)
 
-    helper = automatic or TerminalOperator(loaded, chosen)
+
+def _headless(
+    config: RunConfig, scorer: ScoringBackend, helper: HelpProvider, log_path: Path
+) -> None:
+    """The run without the console: progress on stderr, each step on stdout, help asked on
+    the terminal (or answered by the automatic helper)."""
+    from core.planners import PLANNERS
+    from core.session import (
+        build_setup,
+        calibration_for,
+        calibration_source,
+        logged_run,
+        prompt_builder,
+    )
+    from heracles_tui.event_text import ending_text
+    from heracles_tui.worlds import world_opener
+
     err = typer.echo
     err(f"Session log: {log_path}", err=True)
     err(f"Loading {scorer.model} ...", err=True)
-    if PLANNERS[planner].subtask_prompts:
+    if PLANNERS[config.planner].subtask_prompts:
         err(f"Planning sub-task by sub-task: {ending_text(config.padded)}.", err=True)
     scorer.load()
     result = None
@@ -261,19 +269,24 @@ def run(
         builder = prompt_builder(config, scorer)
         found = calibration_source(config, scorer, builder.digest)
         if found is None:
-            err(f"Calibrating on {m} missions drawn from {distribution!r} ...", err=True)
+            err(
+                f"Calibrating on {config.calibration_m} missions drawn from "
+                f"{config.distribution!r} ...",
+                err=True,
+            )
         else:
             err(f"Reading the calibration file {found} ...", err=True)
         result = calibration_for(config, scorer, builder)
-        source = "" if found is None or calibration is not None else f" (read from {found})"
+        given = config.calibration is not None
+        source = "" if found is None or given else f" (read from {found})"
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
             f"{result.calibration.threshold:.4f}{source}.",
             err=True,
         )
-    if world is WorldKind.PHYSICAL:
+    if config.world is WorldKind.PHYSICAL:
         err("Building the pybullet world ...", err=True)
-    with open_world(loaded) as opened, log_named_on_exit(log_path):
+    with world_opener(config.world)(config.scenario) as opened, log_named_on_exit(log_path):
         setup = build_setup(config, scorer, helper, result, opened.executor)
         start = time.perf_counter()
         ended = _print_run(logged_run(config, setup, log_path, result))
@@ -339,6 +352,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     from core.replay.recording import model_backend
     from core.replay.resume import resumable, resume
     from core.session import automatic_helper
+    from heracles_tui.terminal_operator import TerminalOperator
     from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
@@ -473,55 +487,3 @@ def describe(event: Event, before: RunView) -> str:
         UncChanged,
     )
     return log_line(event, before).plain if isinstance(event, shown) else ""
-
-
-class TerminalOperator(HelpProvider):
-    """The operator at a plain terminal: picks a decision from the set by number, or halts.
-
-    With an empty set, every decision is offered, best first. Each row says why it may be
-    wrong, as the console does; a halt that ends the mission is asked about first.
-    """
-
-    name = "operator"
-
-    def __init__(self, scenario: Scenario, mission: Mission) -> None:
-        from core.world.decisions import decisions
-
-        self._scenario = scenario
-        self._predicates = dict(mission.predicates)
-        self._options = decisions(scenario)
-
-    def answer(self, request: HelpRequest) -> HelpAnswer:
-        """Show the set with scores and read a choice from standard input."""
-        from heracles_tui.event_text import on_screen
-        from heracles_tui.offer import halt_text, rows
-
-        start = time.perf_counter()
-        why = "no decision is confident enough" if not request.members else "the LLM is unsure"
-        print(f"\nHelp needed for {request.subtask_text!r}, step {request.k + 1}: {why}.")
-        offered = [
-            r for r in rows(request, self._scenario, self._predicates, self._options) if r.number
-        ]
-        for row in offered:
-            marker = "" if row.member else "  (outside the set)"
-            doubt = f"  ! {on_screen(row.caution)}" if row.caution else ""
-            print(f"  {row.number}. {row.text}  {row.score:.3f}{marker}{doubt}")
-        print(f"h: {halt_text(request)}")
-        while True:
-            print("Choose a number, or h to halt: ", end="", flush=True)
-            line = sys.stdin.readline()
-            if not line or (line.strip().lower() == "h" and self._halt_confirmed(request)):
-                return HelpAnswer(None, self.name, time.perf_counter() - start)
-            if line.strip().isdigit() and 1 <= int(line) <= len(offered):
-                chosen = offered[int(line) - 1].index
-                return HelpAnswer(chosen, self.name, time.perf_counter() - start)
-            if line.strip().lower() != "h":
-                print(f"Please type a number from 1 to {len(offered)}, or h.")
-
-    def _halt_confirmed(self, request: HelpRequest) -> bool:
-        """Whether to halt: at once, or, when a halt ends the mission, after a yes."""
-        if not request.halt_ends_mission:
-            return True
-        print("Halting ends the mission: no other sub-task is left. Halt? [y/N] ", end="")
-        line = sys.stdin.readline()
-        return not line or line.strip().lower() in ("y", "yes")

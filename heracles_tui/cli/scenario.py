@@ -5,17 +5,16 @@ from __future__ import annotations
 import json
 import sys
 import warnings
+from typing import TYPE_CHECKING
 
 import typer
 
-from core.scenario.loader import OperatorJudgedWarning, load
-from core.scenario.model import Scenario
-from core.scenario.schema import schema_text
 from core.terminal_text import printable
-from core.truth.distributions import DISTRIBUTIONS, Draw, draw
-from core.truth.ground_truth import Feasibility, MissionTruth, mission_truth
-from core.truth.reachability import unreachable_locations
-from core.world.decisions import decisions as decision_set
+
+if TYPE_CHECKING:
+    from core.scenario.model import Scenario
+    from core.truth.distributions import Draw
+    from core.truth.ground_truth import MissionTruth
 
 scenario_app = typer.Typer(
     name="scenario",
@@ -28,6 +27,10 @@ JSON = typer.Option(False, "--json", help="Print JSON instead of text.")
 
 
 def _load(source: str) -> Scenario:
+    """The scenario, its operator-judged warnings on stderr. (The scenario model and the
+    planning code are imported in the commands, so that help starts at once.)"""
+    from core.scenario.loader import OperatorJudgedWarning, load
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", OperatorJudgedWarning)
         scenario = load(source)
@@ -44,6 +47,9 @@ def validate(file: str = FILE) -> None:
     robot are included (the city's location C), which is how a scenario author spots a
     place walled in by mistake.
     """
+    from core.truth.reachability import unreachable_locations
+    from core.world.decisions import decisions as decision_set
+
     scenario = _load(file)
     blocked = ", ".join(sorted(unreachable_locations(scenario))) or "none"
     typer.echo(
@@ -58,6 +64,8 @@ def validate(file: str = FILE) -> None:
 @scenario_app.command()
 def decisions(file: str = FILE, as_json: bool = JSON) -> None:
     """List the decision set S in its stable order, with the texts the LLM scores."""
+    from core.world.decisions import decisions as decision_set
+
     found = decision_set(_load(file))
     if as_json:
         rows = [
@@ -73,6 +81,8 @@ def decisions(file: str = FILE, as_json: bool = JSON) -> None:
 @scenario_app.command()
 def schema() -> None:
     """Print the JSON Schema of scenario files (checked in as scenarios/scenario.schema.json)."""
+    from core.scenario.schema import schema_text
+
     typer.echo(schema_text(), nl=False)
 
 
@@ -81,7 +91,9 @@ def missions(
     file: str = FILE,
     *,
     distribution: str = typer.Option(
-        "paper", "--distribution", help=f"One of: {', '.join(DISTRIBUTIONS)}."
+        "paper",
+        "--distribution",
+        help="paper (the paper's mix of easy, medium and hard missions), easy, medium or hard.",
     ),
     n: int = typer.Option(10, "--n", min=1, help="How many missions to print."),
     seed: int = typer.Option(0, "--seed", help="Seed; with the index it fixes each sample."),
@@ -91,6 +103,8 @@ def missions(
     as_json: bool = JSON,
 ) -> None:
     """Sample missions from a distribution, each with its count of feasible sequences."""
+    from core.truth.distributions import draw
+
     drawn = draw(_load(file), distribution, seed, n, unique_only=unique_only)
     if as_json:
         typer.echo(json.dumps([_draw_json(d) for d in drawn], indent=2))
@@ -128,6 +142,8 @@ def ground_truth(
     as_json: bool = JSON,
 ) -> None:
     """The ground-truth plan of a mission along the symbolic planner's sub-tasks."""
+    from core.truth.ground_truth import Feasibility, mission_truth
+
     scenario = _load(file)
     spec = scenario.mission(mission)
     truth = mission_truth(scenario, spec)

@@ -7,7 +7,6 @@ from pathlib import Path
 import typer
 
 from core.errors import UserError
-from core.simulation.grid import FREE, OCCUPIED, UNKNOWN
 
 SCENARIO = typer.Argument(
     ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
@@ -22,6 +21,7 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
     """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
     # Imported here: the physics and mapping libraries take a second to load.
     from core.scenario.loader import load
+    from core.simulation.grid import FREE, OCCUPIED, UNKNOWN
     from core.simulation.physical import PhysicalWorld
     from core.simulation.snapshot import draw_png
     from core.world.outcome import Blocked
@@ -39,11 +39,9 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
         picture = physical.picture()
     draw_png(picture, snapshot)
     cells = picture.grid.cells
-    share = {name: 100.0 * float((cells == value).mean()) for name, value in _STATES.items()}
+    states = {"free": FREE, "occupied": OCCUPIED, "unknown": UNKNOWN}
+    share = {name: 100.0 * float((cells == value).mean()) for name, value in states.items()}
     typer.echo(
         f"wrote {snapshot}: {picture.scans} depth scans; map "
         + ", ".join(f"{value:.0f}% {name}" for name, value in share.items())
     )
-
-
-_STATES = {"free": FREE, "occupied": OCCUPIED, "unknown": UNKNOWN}

@@ -22,7 +22,8 @@ from core.world.outcome import Done
 from core.world.state import initial_state
 from core.world.symbolic import apply
 from heracles_tui.cli import app
-from heracles_tui.cli.run import TerminalOperator, log_named_on_exit, named_predicates
+from heracles_tui.cli.run import log_named_on_exit, named_predicates
+from heracles_tui.terminal_operator import TerminalOperator
 from tests.planner.scripted import ScriptedBackend
 from tests.tui.console import APPLE, APPLE_TASK, session
 

@@ -47,7 +47,13 @@ def _imported(*arguments: str) -> set[str]:
 
 @pytest.mark.parametrize(
     "arguments",
-    [("--help",), ("ltl", "dfa", "F a"), ("ltl", "dfa", "F a & F b", "--json")],
+    [
+        ("--help",),
+        ("ltl", "dfa", "F a"),
+        ("ltl", "dfa", "F a & F b", "--json"),
+        ("ltl", "next", "F a & F b"),
+        *((name, "--help") for name in ("run", "scenario", "world", "bench", "replay")),
+    ],
 )
 def test_help_and_a_dfa_import_nothing_heavy(arguments: tuple[str, ...]) -> None:
     imported = _imported(*arguments)
@@ -60,6 +66,14 @@ def test_the_help_listing_summarises_each_command_as_its_own_help_does() -> None
         real = load_command(name)
         text = inspect.cleandoc(real.short_help or real.help or "").split("\n\n")[0]
         assert command.summary == text.replace("\n", " "), name
+
+
+def test_the_missions_help_names_every_distribution() -> None:
+    from core.truth.distributions import DISTRIBUTIONS
+
+    result = runner.invoke(app, ["scenario", "missions", "--help"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert all(name in result.stdout for name in DISTRIBUTIONS)
 
 
 def test_every_command_is_listed_and_runs() -> None:
@@ -77,11 +91,14 @@ def test_a_mistyped_command_gets_a_suggestion() -> None:
 
 
 def test_the_startup_benchmark_times_each_command_and_names_its_heavy_imports() -> None:
-    rows = startup.measure(1, (("--help",), ("scenario", "--help")))
-    assert [row.command for row in rows] == ["heracles --help", "heracles scenario --help"]
+    rows = startup.measure(1, (("--help",), ("scenario", "validate", "kitchen")))
+    assert [row.command for row in rows] == [
+        "heracles --help",
+        "heracles scenario validate kitchen",
+    ]
     assert all(row.wall_s > 0 and row.cpu_s >= 0 for row in rows)
     assert rows[0].heavy == ()
-    assert "numpy" in rows[1].heavy
+    assert "pydantic" in rows[1].heavy, "a scenario is read with the scenario model"
 
 
 def _parse_in_fresh_process(cache_home: str) -> str:
