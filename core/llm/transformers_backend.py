@@ -15,14 +15,15 @@ the position id it would have in ``prompt + option``. So the pass computes exact
 full forward per option computes, with each prompt token encoded once per sub-task and each
 shared option prefix once per decision.
 
-Across sessions, in float32, the backend keeps the cache of the last prompt a session started
-from: a new session begins from a copy of it cut to the tokens the two prompts share. Every
-prompt of a scenario opens with the same system text, environment and worked examples, so a
-sub-task's first decision encodes only what follows them. In bfloat16 every session encodes
-its whole prompt: a key/value cache computed in other pieces moves bfloat16 option
-probabilities by up to 0.03 (float32's by 3e-6), so sharing would make a decision depend on
-what the process scored before it, and a calibration, replay or resumed run would not repeat
-the scores of the run it checks.
+Across sessions, the backend keeps the cache of the last prompt a session started from: a new
+session begins from a copy of it cut to the tokens the two prompts share. Every prompt of a
+scenario opens with the same system text and environment, so a sub-task's first decision
+encodes only what follows them. The cache is shared in whole paragraphs: an opening prompt is
+encoded paragraph by paragraph (up to each token that holds a blank line), each in a pass of
+its own, then the rest with the option trie, so the pieces a prompt is encoded in depend on
+the prompt alone, never on what the process scored before. That matters: a cache encoded in
+other pieces moves bfloat16 option probabilities by up to 0.03 (float32's by 3e-6), and a
+calibration, a replay or a resumed run must repeat the scores of the run it checks.
 """
 
 from __future__ import annotations
@@ -109,6 +110,8 @@ class TransformersBackend(ScoringBackend):
         self._load_seconds: float | None = None
         self._origin = ""
         self._opening: tuple[list[int], Any] | None = None
+        self._token_text: dict[int, str] = {}
+        """The text of each token met in an opening prompt, to find its paragraphs."""
         """The tokens of the last prompt a session started from, and their key/value cache."""
 
     @property
@@ -308,11 +311,12 @@ class TransformersBackend(ScoringBackend):
 
     def shared_opening(self, ids: Sequence[int]) -> tuple[list[int], Any]:
         """A cache to start a session on ``ids`` from: a copy of the last opening prompt's,
-        cut to the tokens it shares with ``ids`` (never all of them, so the last position
-        is computed afresh), with those tokens; nothing shared gives an empty cache."""
+        cut to the whole paragraphs it shares with ``ids`` (:meth:`paragraph_ends`), with
+        those tokens; nothing shared gives an empty cache."""
         if self._opening is not None:
             known, cache = self._opening
-            shared = min(common_prefix_length(known, ids), len(ids) - 1)
+            common = common_prefix_length(known, ids)
+            shared = max((end for end in self.paragraph_ends(ids) if end <= common), default=0)
             if shared > 0:
                 start = copy.deepcopy(cache)
                 if shared < len(known):
@@ -321,10 +325,31 @@ class TransformersBackend(ScoringBackend):
         return [], self.new_cache()
 
     def remember_opening(self, ids: Sequence[int], cache: Any) -> None:
-        """Keep a copy of a session's first prompt cache for the sessions after it (in float32
-        only: see the module's docstring)."""
-        if self._dtype == dtypes.REFERENCE:
-            self._opening = (list(ids), copy.deepcopy(cache))
+        """Keep a copy of a session's first prompt cache, cut to its paragraphs (the part
+        encoded apart from the option trie), for the sessions after it."""
+        kept = max(self.paragraph_ends(ids), default=0)
+        if kept == 0:
+            return
+        start = copy.deepcopy(cache)
+        if kept < len(ids):
+            start.crop(kept - len(ids))
+        self._opening = (list(ids[:kept]), start)
+
+    def paragraph_ends(self, ids: Sequence[int]) -> list[int]:
+        """Where an opening prompt's paragraphs end: the positions after each run of newline
+        tokens that holds a blank line, before the last token (which is encoded with the
+        option trie)."""
+        ends, before = [], ""
+        for position, token in enumerate(ids[:-1], start=1):
+            text = self._token_text.get(token)
+            if text is None:
+                text = self._token_text[token] = self._tokenizer.decode([token])
+            if text.endswith("\n") and (before + text).endswith("\n\n"):
+                if ends and ends[-1] == position - 1:
+                    ends.pop()
+                ends.append(position)
+            before = text
+        return ends
 
     def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
         """Every token of ``text`` with its character offset and log-probability (one pass)."""
@@ -503,6 +528,12 @@ class _CachedSession(ScoringSession):
         opening = not self._ids
         if opening:
             self._ids, self._cache = self._backend.shared_opening(ids)
+            for end in self._backend.paragraph_ends(ids):
+                if end > len(self._ids):
+                    block = ids[len(self._ids) : end]
+                    self._backend.forward(block, cache=self._cache, logits_to_keep=1)
+                    self._forwarded += len(block)
+                    self._ids = ids[:end]
         if ids == self._ids:
             new: list[int] = []
         else:

@@ -88,15 +88,20 @@ def test_packed_bfloat16_weights_give_the_same_scores_bit_for_bit() -> None:
 
 
 @pytest.mark.slow
-def test_a_bfloat16_session_scores_the_same_whatever_the_process_scored_before() -> None:
-    """bfloat16 scores move with the pieces a prompt was encoded in, so its sessions share no
-    cache: a decision, a calibration and a replay of it agree exactly in any order."""
-    backend = TransformersBackend(threads=1, dtype="bfloat16")
+@pytest.mark.parametrize("dtype", dtypes.DTYPES)
+def test_a_session_scores_the_same_whatever_the_process_scored_before(dtype: str) -> None:
+    """Scores move with the pieces a prompt was encoded in (bfloat16's by up to 0.03), so an
+    opening prompt is encoded in blocks that depend on it alone, and a decision, a
+    calibration and a replay of it agree exactly in any order."""
+    backend = TransformersBackend(threads=1, dtype=dtype)
     backend.load()
-    room = "The robot is in a kitchen with an apple, a table and a fridge.\n"
+    room = "The robot is in a kitchen with an apple, a table and a fridge.\n\n"
     first = room + "Task: bring the apple to the table.\nStep 1:"
     other = room + "Task: put the apple in the fridge.\nStep 1:"
     options = [" go to the apple", " go to the table", " go to the fridge", " remain idle"]
-    before = backend.open_session(first).score(options, OptionLikelihood()).probabilities
+    fresh = backend.open_session(first)
+    before = fresh.score(options, OptionLikelihood()).probabilities
     backend.open_session(other).score(options, OptionLikelihood())
-    assert backend.open_session(first).score(options, OptionLikelihood()).probabilities == before
+    again = backend.open_session(first)
+    assert again.score(options, OptionLikelihood()).probabilities == before
+    assert again.tokens_forwarded < fresh.tokens_forwarded, "the room's paragraph is shared"

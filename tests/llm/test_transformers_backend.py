@@ -80,6 +80,25 @@ def test_a_new_session_starts_from_the_preamble_an_earlier_one_encoded(
     assert second.tokens_forwarded + 300 < len(embedded_backend.encode(prompt))
 
 
+@pytest.mark.parametrize(
+    ("text", "paragraphs"),
+    [
+        ("One line.\nStep 1:", []),
+        ("Rules.\n\nTask: x\nStep 1:", ["Rules.\n\n"]),
+        ("A:\n\nB\n\n\n\nC: d", ["A:\n\n", "A:\n\nB\n\n\n\n"]),
+        ("Ends in a blank line.\n\n", []),
+    ],
+)
+def test_an_opening_prompt_is_cut_after_each_blank_line_but_its_last_token(
+    embedded_backend: TransformersBackend, text: str, paragraphs: list[str]
+) -> None:
+    """The pieces an opening prompt is encoded in, which depend on the prompt alone."""
+    ids = embedded_backend.encode(text)
+    ends = embedded_backend.paragraph_ends(ids)
+    tokenizer = embedded_backend.loaded()[1]
+    assert [tokenizer.decode(ids[:end]) for end in ends] == paragraphs
+
+
 def test_letter_mode_cached_equals_naive_and_leaves_the_prompt_alone(
     embedded_backend: TransformersBackend,
 ) -> None:
