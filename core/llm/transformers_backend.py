@@ -339,7 +339,8 @@ class TransformersBackend(ScoringBackend):
         """Where an opening prompt's paragraphs end: the positions after each run of newline
         tokens that holds a blank line, before the last token (which is encoded with the
         option trie)."""
-        ends, before = [], ""
+        ends: list[int] = []
+        before = ""
         for position, token in enumerate(ids[:-1], start=1):
             text = self._token_text.get(token)
             if text is None:
