@@ -40,22 +40,28 @@ check: install
 test: check
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# Trains the default model's adapter (about 56 minutes on two shared CPU cores; docs/finetune.md)
+# Trains the default model's adapter (about 40 minutes on two shared CPU cores; docs/finetune.md)
 # and ships it: the package's adapter is replaced by the new one.
 ADAPTER_OUT := out/adapter
 adapter: install
-	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1300 --rooms 150 --minutes 58 --threads 1
+	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1250 --rooms 150 --minutes 58 --threads 1
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
 
 # The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
-# so that make run starts without calibrating; run again after make adapter.
+# in both dtypes (--dtype auto picks either), so that make run starts without calibrating;
+# run again after make adapter.
 CALIBRATIONS := scenarios/calibrations
 calibrations: install
 	mkdir -p $(CALIBRATIONS)
-	for s in kitchen city; do \
-		$(BIN)/heracles calibrate $$s --out $(CALIBRATIONS)/$$s-heracles.json || exit 1; \
-		$(BIN)/heracles calibrate $$s --pad-to-horizon --out $(CALIBRATIONS)/$$s-heracles-padded.json || exit 1; \
-		$(BIN)/heracles calibrate $$s --planner knowno --out $(CALIBRATIONS)/$$s-knowno.json || exit 1; \
+	rm -f $(CALIBRATIONS)/*.json
+	export OMP_NUM_THREADS=1; for d in float32 bfloat16; do \
+		if [ $$d = float32 ]; then tag=; else tag=-$$d; fi; \
+		for s in kitchen city; do \
+			out=$(CALIBRATIONS)/$$s$$tag; \
+			$(BIN)/heracles calibrate $$s --dtype $$d --out $$out-heracles.json || exit 1; \
+			$(BIN)/heracles calibrate $$s --dtype $$d --pad-to-horizon --out $$out-heracles-padded.json || exit 1; \
+			$(BIN)/heracles calibrate $$s --dtype $$d --planner knowno --out $$out-knowno.json || exit 1; \
+		done; \
 	done
 
 format: install

@@ -99,7 +99,7 @@ class Recipe:
     rooms: int = 150
     seed: int = TRAINING.default
     mission_share: float = 0.25
-    shipped_share: float = 0.25
+    shipped_share: float = 0.3
     opening_share: float = OPENING_SHARE
 
     def __post_init__(self) -> None:
@@ -176,6 +176,12 @@ def training_walks(recipe: Recipe, templates: PromptTemplates) -> tuple[Walk, ..
     return tuple(walks)
 
 
+ROOM_DRAWS = 60
+"""Draws a room gets to yield a walk before the stream moves on. Most of the city's draws have
+no plan (its debris cuts location C off); redrawing in the same room keeps its share of the
+walks at what :attr:`Recipe.shipped_share` names instead of a third of it."""
+
+
 def _stream(
     rng: random.Random,
     recipe: Recipe,
@@ -183,38 +189,55 @@ def _stream(
     generated: Sequence[_Room],
     excluded: frozenset[split.MissionKey],
 ) -> Iterator[Walk]:
-    """Walks of random missions (at most 200 draws a walk asked for); missions an evaluation
-    draw holds are skipped."""
+    """Walks of random missions: a room and a difficulty, then draws in that room until one
+    yields a walk (at most :data:`ROOM_DRAWS`); missions an evaluation draw holds are skipped."""
     difficulties = [d for d, _ in DIFFICULTY_MIX]
     weights = [w for _, w in DIFFICULTY_MIX]
-    for index in range(200 * recipe.walks):
+    index = 0
+    for _ in range(4 * recipe.walks):
         room = rng.choice(shipped) if rng.random() < recipe.shipped_share else rng.choice(generated)
         difficulty = rng.choices(difficulties, weights)[0]
-        try:
-            drawn = sample(
-                room.scenario,
-                difficulty,
-                recipe.seed,
-                index,
-                phrasings=DELIVERY_PHRASINGS.training,
-            ).mission
-        except UserError:
-            continue
-        if split.mission_key(room.scenario.name, drawn) in excluded:
-            continue
-        if rng.random() < recipe.opening_share:
-            drawn = with_opening(room.scenario, drawn, rng, OPENING_PHRASINGS.training)
-        method: Method = "knowno" if rng.random() < recipe.mission_share else "heracles"
-        padded = method == "heracles" and rng.random() < 0.5
-        walks = mission_walks(
-            room.scenario,
-            drawn,
-            room.builder,
-            method=method,
-            padded=padded,
-            unreachable=room.unreachable,
-        )
-        if method == "heracles" and walks:
-            yield rng.choice(walks)
-        else:
-            yield from walks
+        for _ in range(ROOM_DRAWS):
+            index += 1
+            walks = _drawn_walks(
+                rng, recipe, room, difficulty=difficulty, index=index, excluded=excluded
+            )
+            if walks:
+                yield from walks
+                break
+
+
+def _drawn_walks(
+    rng: random.Random,
+    recipe: Recipe,
+    room: _Room,
+    *,
+    difficulty: str,
+    index: int,
+    excluded: frozenset[split.MissionKey],
+) -> tuple[Walk, ...]:
+    """The walks of draw ``index`` in ``room``: one sub-task walk of the mission, or all of its
+    whole-mission walks; none when the draw fails, has no plan or is an evaluation mission."""
+    try:
+        drawn = sample(
+            room.scenario, difficulty, recipe.seed, index, phrasings=DELIVERY_PHRASINGS.training
+        ).mission
+    except UserError:
+        return ()
+    if split.mission_key(room.scenario.name, drawn) in excluded:
+        return ()
+    if rng.random() < recipe.opening_share:
+        drawn = with_opening(room.scenario, drawn, rng, OPENING_PHRASINGS.training)
+    method: Method = "knowno" if rng.random() < recipe.mission_share else "heracles"
+    padded = method == "heracles" and rng.random() < 0.5
+    walks = mission_walks(
+        room.scenario,
+        drawn,
+        room.builder,
+        method=method,
+        padded=padded,
+        unreachable=room.unreachable,
+    )
+    if method == "heracles" and walks:
+        return (rng.choice(walks),)
+    return walks

@@ -18,7 +18,7 @@ from pathlib import Path
 from core.errors import UserError
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
-from core.llm.dtype import REFERENCE
+from core.llm.dtype import AUTO
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.transformers_backend import TransformersBackend
 
@@ -36,12 +36,12 @@ def backend_for(
     *,
     server_model: str = "default",
     threads: int | None = None,
-    dtype: str = REFERENCE,
+    dtype: str = AUTO,
 ) -> ScoringBackend:
     """The back end for ``model``, computing in ``dtype`` (:mod:`core.llm.dtype`; a server
     computes in its own); nothing is loaded yet."""
     if model is not None and is_server(model):
-        if dtype != REFERENCE:
+        if dtype != AUTO:
             raise UserError(
                 f"--dtype {dtype} applies to local models; a server ({model}) computes in the "
                 "dtype it was started with. Leave --dtype out."

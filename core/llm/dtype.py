@@ -1,12 +1,13 @@
 """The number type a local model computes in, and the machine's support for bfloat16.
 
-float32 is the reference: every shipped calibration and log was made with it. bfloat16
-halves the bytes streamed from memory for each token, which is what a decision on the CPU
-waits for, and runs natively on CPUs with AMX or AVX-512 bf16 and on most GPUs; its scores
-differ from float32's in the third decimal, so the dtype is part of the model's identity
-(:attr:`core.llm.transformers_backend.TransformersBackend.model`) and a calibration or log
-made with one never passes for the other. ``auto`` picks bfloat16 where it runs natively
-and float32 elsewhere.
+float32 is the reference, which the library's back ends compute in unless told otherwise.
+bfloat16 halves the bytes streamed from memory for each token, which is what a decision on
+the CPU waits for, and runs natively on CPUs with AMX or AVX-512 bf16 and on most GPUs; its
+scores differ from float32's in the third decimal, so the dtype is part of the model's
+identity (:attr:`core.llm.transformers_backend.TransformersBackend.model`) and a calibration
+or log made with one never passes for the other. ``auto``, the command line's default, picks
+bfloat16 where it runs natively and float32 elsewhere; the default model's calibrations ship
+in both dtypes (``make calibrations``), so either way a run starts without calibrating.
 """
 
 from __future__ import annotations

@@ -235,7 +235,7 @@ def accuracy_bench_command(
     model: str | None = typer.Option(
         None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
     ),
-    dtype: DtypeOption = "float32",
+    dtype: DtypeOption = "auto",
     templates: Annotated[
         Path | None,
         typer.Option("--templates", help="Prompt template directory (default: the model's)."),
@@ -309,8 +309,8 @@ def scoring(
         list[str] | None,
         typer.Option(
             "--dtype",
-            help="A dtype to measure (repeat for several; default: float32 and bfloat16). The "
-            "first one's figures are the JSON's top level.",
+            help="A dtype to measure (repeat for several; default: both, the one auto picks "
+            "first). The first one's figures are the JSON's top level.",
         ),
     ] = None,
 ) -> None:
@@ -318,11 +318,12 @@ def scoring(
     one token's forward pass, for each dtype, in one run."""
     import torch
 
-    from core.llm.dtype import DTYPES
+    from core.llm.dtype import AUTO, DTYPES, resolved
     from heracles_bench import scoring as bench
 
+    default = resolved(AUTO)
     benches, notes = [], []
-    for dtype in dtypes or DTYPES:
+    for dtype in dtypes or sorted(DTYPES, key=lambda d: d != default):
         backend = local_backend(model, threads, dtype)
         backend.load()
         benches.append(bench.measure(backend, _scoring_mode(mode), decisions))
@@ -345,7 +346,7 @@ def paper_bench_command(
     model: str | None = typer.Option(
         None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
     ),
-    dtype: DtypeOption = "float32",
+    dtype: DtypeOption = "auto",
     out: Annotated[
         Path, typer.Option("--out", help="Directory for the tables, figures and results.json.")
     ] = Path("paper-results"),

@@ -50,9 +50,9 @@ DtypeOption = Annotated[
     str,
     typer.Option(
         "--dtype",
-        help="What a local model computes in: float32 (the reference, which the shipped "
-        "calibrations were made with), bfloat16 (faster on CPUs with AMX or AVX-512 bf16; "
-        "calibrates anew), or auto (bfloat16 where it runs natively).",
+        help="What a local model computes in: auto (the default: bfloat16 where the CPU runs "
+        "it natively, else float32), float32 (the reference) or bfloat16 (about twice as "
+        "fast on CPUs with AMX or AVX-512 bf16). Calibrations ship in both.",
     ),
 ]
 ServerModelOption = Annotated[
@@ -82,7 +82,7 @@ def calibrate(
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
-    dtype: DtypeOption = "float32",
+    dtype: DtypeOption = "auto",
     seed: Annotated[int, typer.Option("--seed")] = 0,
     pad_to_horizon: PadOption = False,
 ) -> None:
@@ -162,7 +162,7 @@ def run(
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
-    dtype: DtypeOption = "float32",
+    dtype: DtypeOption = "auto",
     log: Annotated[
         Path | None, typer.Option("--log", help="Session log to write (JSON Lines).")
     ] = None,

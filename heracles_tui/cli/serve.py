@@ -20,7 +20,7 @@ def serve(
         typer.Option("--model-id", help="Model id clients ask for (run's --server-model)."),
     ] = "default",
     threads: ThreadsOption = None,
-    dtype: DtypeOption = "float32",
+    dtype: DtypeOption = "auto",
     timeout: Annotated[
         float,
         typer.Option("--timeout", min=0.1, help="Seconds a request may take, waiting included."),

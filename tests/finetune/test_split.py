@@ -42,6 +42,9 @@ def _evaluated() -> list[tuple[str, Mission]]:
         for seed, n in ((seeds.ACCURACY.default, 50), (seeds.TUNING.default, 3)):
             drawn = draw(kitchen, difficulty, seed, n, unique_only=True)
             found += [("kitchen", d.sample.mission) for d in drawn]
+    for difficulty, n in (("easy", 40), ("medium", 5), ("hard", 5)):
+        drawn = draw(city, difficulty, seeds.ACCURACY.default, n, unique_only=True)
+        found += [("city", d.sample.mission) for d in drawn]
     found += [("kitchen", m) for _, m in kitchen_missions(kitchen, FULL.counts, FULL.seed)]
     found += [("city", m) for _, m in feasible_missions(city, FULL.city_scenarios, FULL.seed)]
     return found
@@ -110,3 +113,10 @@ def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> 
 def test_a_training_seed_outside_its_range_is_refused() -> None:
     with pytest.raises(UserError, match="training range"):
         Recipe(seed=seeds.CALIBRATION.default)
+
+
+def test_each_shipped_room_gets_its_share_of_the_walks(walks: tuple[Walk, ...]) -> None:
+    """Most city draws have no plan; the stream redraws in the room instead of moving on, so
+    the city is not starved (a share of 0.6 over two rooms names about 45 of 150 walks each)."""
+    for name in ("kitchen", "city"):
+        assert sum(w.scenario == name for w in walks) >= 0.2 * len(walks), name

@@ -93,7 +93,7 @@ def test_a_written_adapter_loads_changes_scores_and_names_itself(
     settings = train.Settings(learning_rate=2e-3, warmup=1, checkpoint_every=100)
     peft_model, _ = train.train(_fresh(embedded_backend), sequences, settings, tmp_path)
     write_adapter(tmp_path, peft_model, embedded_backend, settings, TEMPLATES)
-    adapted = backend_for(str(tmp_path), threads=1)
+    adapted = backend_for(str(tmp_path), threads=1, dtype="float32")
     assert isinstance(adapted, TransformersBackend)
     assert adapted.templates == tmp_path / adapter.TEMPLATES
     assert adapted.model != embedded_backend.model and "adapter" in adapted.model

@@ -31,7 +31,11 @@ def test_the_dtype_is_part_of_the_model_identity() -> None:
         backend_for(m, dtype=d).model for m in (EMBEDDED, EMBEDDED_BASE) for d in dtypes.DTYPES
     }
     assert len(names) == 4, "no two (model, dtype) pairs share a name"
-    assert backend_for(EMBEDDED_BASE).model == TransformersBackend(None).model, "float32 is plain"
+    plain = backend_for(EMBEDDED_BASE, dtype="float32").model
+    assert plain == TransformersBackend(None).model, "float32 is plain"
+    default = backend_for(EMBEDDED)
+    assert isinstance(default, TransformersBackend)
+    assert default.dtype == dtypes.resolved("auto"), "the default is auto"
     assert backend_for(EMBEDDED, dtype="bfloat16").model.endswith(" (bfloat16)")
 
 

@@ -87,10 +87,12 @@ def test_pred_that_the_world_cannot_judge_is_refused(
         select_mission(kitchen, None, formula, named)
 
 
+@pytest.mark.parametrize("dtype", ["float32", "bfloat16"])
 @pytest.mark.parametrize("padded", [False, True])
 def test_the_default_model_reads_the_shipped_calibration_without_scoring(
-    padded: bool, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    padded: bool, dtype: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
+    """In either dtype, which ``--dtype auto`` picks by the CPU."""
     from core.llm.choice import backend_for
     from core.session import (
         RunConfig,
@@ -100,7 +102,7 @@ def test_the_default_model_reads_the_shipped_calibration_without_scoring(
     )
 
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-    scorer = backend_for(None)  # not loaded: computing a calibration would fail
+    scorer = backend_for(None, dtype=dtype)  # not loaded: computing a calibration would fail
     for name in ("kitchen", "city"):
         scenario = load(SCENARIOS / f"{name}.yaml")
         config = RunConfig(scenario=scenario, mission=scenario.missions[0], padded=padded)
