@@ -143,20 +143,7 @@ class PromptBuilder:
             belief = state.belief(container.id)
             if belief is not None:
                 notes.append(f"{_capital(container.name)} is {belief.value}.")
-        return self._fill("status", status=" ".join(notes), here=self._here(state)).rstrip("\n")
-
-    def _here(self, state: SymbolicState) -> str:
-        """What lies where the robot stands ("Here: the pen (in the drawer), the cup."), for
-        templates that say it: a sub-task that starts where its object lies then needs no
-        search of the whole prompt for where that object is."""
-        found = []
-        for obj, place in state.places:
-            if place is not None and state.robot is not None and place.location == state.robot:
-                name = self._scenario.object(obj).name
-                if place.container is not None:
-                    name += f" (in {self._scenario.container(place.container).name})"
-                found.append(name)
-        return f"Here: {', '.join(found)}." if found else "Nothing is here."
+        return self._fill("status", status=" ".join(notes)).rstrip("\n")
 
     def _moved(self, obj: str, state: SymbolicState) -> bool:
         spec = self._scenario.object(obj)

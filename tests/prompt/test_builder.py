@@ -143,21 +143,3 @@ def test_unknown_placeholder_is_a_user_error(tmp_path: Path, kitchen: Scenario) 
     (copy / "system.txt").write_text("Actions: $actions and $nonsense\n")
     with pytest.raises(UserError, match=r"system\.txt uses a placeholder that is not available"):
         PromptBuilder(kitchen, decisions(kitchen), load_templates(copy))
-
-
-def test_templates_may_say_what_lies_where_the_robot_stands(
-    tmp_path: Path, kitchen: Scenario
-) -> None:
-    """The adapted model's templates name what is here, so that a sub-task that starts where
-    its object lies ("the water bottle (in the fridge)") is answered from the last line."""
-    shipped = Path(__file__).parents[2] / "core" / "prompt" / "templates"
-    copy = tmp_path / "templates"
-    shutil.copytree(shipped, copy)
-    (copy / "status.txt").write_text("Now: $status $here\nStep 1:\n")
-    builder = PromptBuilder(kitchen, decisions(kitchen), load_templates(copy))
-    start = initial_state(kitchen)
-    assert builder.subtask_prompt(start, WATER, []).endswith("Nothing is here.\nStep 1:")
-    *_, (_, _, _, at_fridge) = _walk(kitchen, start, ["go to the fridge"])
-    prompt = builder.subtask_prompt(at_fridge, WATER, [])
-    assert prompt.endswith("Here: the water bottle (in the fridge).\nStep 1:"), prompt[-200:]
-    assert "Here:" not in _builder(kitchen).subtask_prompt(at_fridge, WATER, []), "base unchanged"
