@@ -110,9 +110,9 @@ class TransformersBackend(ScoringBackend):
         self._load_seconds: float | None = None
         self._origin = ""
         self._opening: tuple[list[int], Any] | None = None
+        """The paragraphs of the last prompt a session started from, and their key/value cache."""
         self._token_text: dict[int, str] = {}
         """The text of each token met in an opening prompt, to find its paragraphs."""
-        """The tokens of the last prompt a session started from, and their key/value cache."""
 
     @property
     def base_model(self) -> str:
