@@ -309,14 +309,14 @@ class TransformersBackend(ScoringBackend):
         self._require_loaded()
         return DynamicCache(config=self._model.config)
 
-    def shared_opening(self, ids: Sequence[int]) -> tuple[list[int], Any]:
+    def shared_opening(self, ids: Sequence[int], ends: Sequence[int]) -> tuple[list[int], Any]:
         """A cache to start a session on ``ids`` from: a copy of the last opening prompt's,
-        cut to the whole paragraphs it shares with ``ids`` (:meth:`paragraph_ends`), with
-        those tokens; nothing shared gives an empty cache."""
+        cut to the whole paragraphs it shares with ``ids`` (``ends``: :meth:`paragraph_ends`
+        of ``ids``), with those tokens; nothing shared gives an empty cache."""
         if self._opening is not None:
             known, cache = self._opening
             common = common_prefix_length(known, ids)
-            shared = max((end for end in self.paragraph_ends(ids) if end <= common), default=0)
+            shared = max((end for end in ends if end <= common), default=0)
             if shared > 0:
                 start = copy.deepcopy(cache)
                 if shared < len(known):
@@ -325,15 +325,9 @@ class TransformersBackend(ScoringBackend):
         return [], self.new_cache()
 
     def remember_opening(self, ids: Sequence[int], cache: Any) -> None:
-        """Keep a copy of a session's first prompt cache, cut to its paragraphs (the part
-        encoded apart from the option trie), for the sessions after it."""
-        kept = max(self.paragraph_ends(ids), default=0)
-        if kept == 0:
-            return
-        start = copy.deepcopy(cache)
-        if kept < len(ids):
-            start.crop(kept - len(ids))
-        self._opening = (list(ids[:kept]), start)
+        """Keep a copy of the cache of a session's opening paragraphs (the part of its first
+        prompt encoded apart from the option trie), for the sessions after it."""
+        self._opening = (list(ids), copy.deepcopy(cache))
 
     def paragraph_ends(self, ids: Sequence[int]) -> list[int]:
         """Where an opening prompt's paragraphs end: the positions after each run of newline
@@ -526,15 +520,8 @@ class _CachedSession(ScoringSession):
         """
         if not ids:
             raise UserError("The prompt is empty; scoring needs some context before the options.")
-        opening = not self._ids
-        if opening:
-            self._ids, self._cache = self._backend.shared_opening(ids)
-            for end in self._backend.paragraph_ends(ids):
-                if end > len(self._ids):
-                    block = ids[len(self._ids) : end]
-                    self._backend.forward(block, cache=self._cache, logits_to_keep=1)
-                    self._forwarded += len(block)
-                    self._ids = ids[:end]
+        if not self._ids:
+            self._open(ids)
         if ids == self._ids:
             new: list[int] = []
         else:
@@ -546,8 +533,6 @@ class _CachedSession(ScoringSession):
                 self._last = self._backend.forward(new, cache=self._cache, logits_to_keep=1)[-1]
                 self._forwarded += len(new)
                 self._ids = ids
-            if opening:
-                self._backend.remember_opening(self._ids, self._cache)
             return self._last, torch.empty(0)
         rows = len(new) + size
         mask = torch.zeros(rows, keep + rows, dtype=torch.bool)
@@ -570,9 +555,22 @@ class _CachedSession(ScoringSession):
         if new:
             self._last = logprobs[0]
         self._ids = ids
-        if opening:
-            self._backend.remember_opening(self._ids, self._cache)
         return self._last, logprobs[1:] if new else logprobs
+
+    def _open(self, ids: list[int]) -> None:
+        """Start the cache of an opening prompt: the paragraphs it shares with the last
+        opening, then each further paragraph in a pass of its own, kept for the sessions
+        after it; the rest is left to the pass with the option trie."""
+        ends = self._backend.paragraph_ends(ids)
+        self._ids, self._cache = self._backend.shared_opening(ids, ends)
+        for end in ends:
+            if end > len(self._ids):
+                block = ids[len(self._ids) : end]
+                self._backend.forward(block, cache=self._cache, logits_to_keep=1)
+                self._forwarded += len(block)
+                self._ids = ids[:end]
+        if self._ids:
+            self._backend.remember_opening(self._ids, self._cache)
 
 
 class _Trie:
