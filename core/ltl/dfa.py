@@ -37,8 +37,7 @@ for; stepping and running words use the diagrams directly.
 
 from __future__ import annotations
 
-from collections import deque
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
@@ -113,17 +112,9 @@ class Dfa:
         A backward search over the diagrams' leaves, so that the planner needs neither the
         guards nor networkx."""
         memo: dict[int, frozenset[int]] = {}
-        before: list[set[int]] = [set() for _ in self.roots]
-        for number, root in enumerate(self.roots):
-            for target in self.store.leaves(root, memo):
-                before[target].add(number)
-        reached = {self._numbers[state] for state in self.accepting}
-        queue = deque(reached)
-        while queue:
-            for earlier in before[queue.popleft()] - reached:
-                reached.add(earlier)
-                queue.append(earlier)
-        return frozenset(self.states[number] for number in reached)
+        successors = [self.store.leaves(root, memo) for root in self.roots]
+        accepting = {self._numbers[state] for state in self.accepting}
+        return frozenset(self.states[number] for number in _reaching(successors, accepting))
 
     def is_accepting(self, state: str) -> bool:
         """Whether ``state`` is the accepting sink: every continuation satisfies the formula."""
@@ -192,7 +183,7 @@ def build_dfa(
     order = _sinks_first(explored.successors)
     if order is None:
         good = _good(explored)
-        blocks = _refine(explored, good, _reaching(explored, good))
+        blocks = _refine(explored, good, _reaching(explored.successors, good))
     else:
         good, blocks = _merge(explored, order)
     return _quotient(explored, blocks, good, residuals)
@@ -369,10 +360,11 @@ def _good(explored: _Explored) -> set[int]:
     return good
 
 
-def _reaching(explored: _Explored, targets: set[int]) -> set[int]:
-    """States from which some path reaches ``targets``."""
-    predecessors: list[set[int]] = [set() for _ in explored.successors]
-    for state, after in enumerate(explored.successors):
+def _reaching(successors: Sequence[frozenset[int]], targets: set[int]) -> set[int]:
+    """States from which some path reaches ``targets``, state ``i`` moving to
+    ``successors[i]``."""
+    predecessors: list[set[int]] = [set() for _ in successors]
+    for state, after in enumerate(successors):
         for target in after:
             predecessors[target].add(state)
     reached = set(targets)

@@ -42,7 +42,7 @@ def test_the_merge_finds_the_same_classes_as_moore(f: Formula) -> None:
     assert order is not None
     good, blocks = _merge(explored, order)
     assert good == _good(explored)
-    moore = _refine(explored, good, _reaching(explored, good))
+    moore = _refine(explored, good, _reaching(explored.successors, good))
     assert _partition(blocks) == _partition(moore)
 
 
