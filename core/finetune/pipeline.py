@@ -63,7 +63,7 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
     model, tokenizer = base.loaded()
     say(f"Making {job.recipe.walks} training walks over {job.recipe.rooms} rooms ...")
     walks = training_walks(job.recipe, templates)
-    encoded = [train.encode(tokenizer, w) for w in walks]
+    encoded = [train.encode(tokenizer, w, job.settings.first_weight) for w in walks]
     sequences = [s for s in encoded if s is not None]
     tokens = sum(len(s.ids) for s in sequences)
     say(f"{len(sequences)} walks, {tokens} tokens; training ...")

@@ -2,7 +2,9 @@
 
 One walk is one sequence: a single forward and backward pass covers all its decisions, and
 the loss is the mean cross-entropy of the decision tokens only (each option's text after
-"Step k:", the tokens the scorer scores). LoRA adapters (peft) sit on the attention and MLP
+"Step k:", the tokens the scorer scores), each walk's first decision weighted above the rest
+(:attr:`Settings.first_weight`). Logits are computed at those positions only, which spares
+the vocabulary projection of every other token. LoRA adapters (peft) sit on the attention and MLP
 projections of the upper layers only, so the backward pass stops half-way down the model.
 
 The loop runs under Hugging Face Accelerate: on a 2-core CPU as it is, and unchanged on one
@@ -47,6 +49,14 @@ class Settings:
     warmup: int = 20
     final_lr_share: float = 0.1
     """The learning rate falls linearly to this share of its peak by the last step."""
+    first_weight: float = 4.0
+    """Loss weight of each walk's first decision's tokens, against 1 for every other decision.
+
+    The first decision of a sub-task is the one that reads the task and the state (go to the
+    object, or pick it up or open its container where the robot already stands); the rest
+    mostly follow from the decision before. With equal weights the adapter fitted its own
+    training walks' later steps and still put p = 0.17 on a first "pick up" (mean over 45 of
+    them), and those first steps set the conformal threshold."""
     seed: int = 0
     checkpoint_every: int = 50
     minutes: float | None = None
@@ -55,15 +65,11 @@ class Settings:
 
 @dataclass(frozen=True, slots=True)
 class TokenWalk:
-    """A walk as token ids, with the label of every position (-100: no loss there)."""
+    """A walk as token ids, and the positions the loss is taken on with their weights."""
 
     ids: tuple[int, ...]
-    labels: tuple[int, ...]
-
-    @property
-    def targets(self) -> int:
-        """How many tokens the loss is taken on."""
-        return sum(1 for label in self.labels if label != -100)
+    targets: tuple[tuple[int, float], ...]
+    """``(position, weight)`` of every decision token, in order."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,8 +94,9 @@ class Result:
     seconds: float
 
 
-def encode(tokenizer: Any, walk: Walk) -> TokenWalk | None:
-    """The walk's tokens, with labels on the tokens that make up its decisions.
+def encode(tokenizer: Any, walk: Walk, first_weight: float = 1.0) -> TokenWalk | None:
+    """The walk's tokens, and the tokens that make up its decisions, the first decision's
+    weighted ``first_weight``.
 
     Each decision's span must start and end on token boundaries, as it does when the scorer
     scores the option after the prompt; a walk where one does not is returned as None.
@@ -97,15 +104,15 @@ def encode(tokenizer: Any, walk: Walk) -> TokenWalk | None:
     encoded = tokenizer(walk.text, return_offsets_mapping=True)
     ids: list[int] = encoded["input_ids"]
     offsets: list[tuple[int, int]] = encoded["offset_mapping"]
-    labels = [-100] * len(ids)
     starts = {start: i for i, (start, _) in enumerate(offsets)}
     ends = {end: i for i, (_, end) in enumerate(offsets)}
-    for start, end in walk.targets:
+    targets: list[tuple[int, float]] = []
+    for index, (start, end) in enumerate(walk.targets):
         if start not in starts or end not in ends or starts[start] == 0:
             return None
-        for position in range(starts[start], ends[end] + 1):
-            labels[position] = ids[position]
-    return TokenWalk(tuple(ids), tuple(labels))
+        weight = first_weight if index == 0 else 1.0
+        targets.extend((position, weight) for position in range(starts[start], ends[end] + 1))
+    return TokenWalk(tuple(ids), tuple(targets))
 
 
 def lora_config(settings: Settings, layers: int) -> Any:
@@ -190,13 +197,22 @@ def _shape(settings: Settings, total: int) -> Callable[[int], float]:
     return share
 
 
+def walk_loss(model: Any, sequence: TokenWalk, device: Any = "cpu") -> torch.Tensor:
+    """The weighted mean cross-entropy of a walk's decision tokens, each predicted from the
+    position before it; logits are computed at those positions only."""
+    ids = torch.tensor([sequence.ids], device=device)
+    positions = torch.tensor([p for p, _ in sequence.targets], device=device)
+    weights = torch.tensor([w for _, w in sequence.targets], device=device)
+    logits = model(input_ids=ids, logits_to_keep=positions - 1).logits[0]
+    losses = torch.nn.functional.cross_entropy(logits.float(), ids[0, positions], reduction="none")
+    return (losses * weights).sum() / weights.sum()
+
+
 def _step(
     accelerator: Any, model: Any, optimizer: Any, schedule: Any, sequence: TokenWalk
 ) -> float:
-    ids = torch.tensor([sequence.ids], device=accelerator.device)
-    labels = torch.tensor([sequence.labels], device=accelerator.device)
     with accelerator.autocast():
-        loss = model(input_ids=ids, labels=labels).loss
+        loss = walk_loss(model, sequence, accelerator.device)
     accelerator.backward(loss)
     optimizer.step()
     schedule.step()
@@ -209,7 +225,7 @@ def _data_fingerprint(sequences: Sequence[TokenWalk], settings: Settings) -> str
     every sequence."""
     digest = hashlib.sha256(json.dumps(asdict(settings) | {"minutes": None}).encode())
     for sequence in sequences:
-        digest.update(json.dumps([sequence.ids, sequence.labels]).encode())
+        digest.update(json.dumps([sequence.ids, sequence.targets]).encode())
     return digest.hexdigest()
 
 

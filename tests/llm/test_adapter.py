@@ -43,7 +43,7 @@ def test_the_labels_are_the_tokens_the_scorer_scores(
     (walk,) = training_walks(Recipe(walks=1, rooms=1), load_templates(TEMPLATES))
     encoded = train.encode(tokenizer, walk)
     assert encoded is not None
-    labelled = [t for t in encoded.labels if t != -100]
+    labelled = [encoded.ids[position] for position, _ in encoded.targets]
     expected: list[int] = []
     for start, end in walk.targets:
         _, (tokens,) = embedded_backend.continuation_tokens(
@@ -52,6 +52,30 @@ def test_the_labels_are_the_tokens_the_scorer_scores(
         assert tokens is not None
         expected += tokens
     assert labelled == expected
+
+
+def test_the_first_decision_weighs_more_and_equal_weights_give_the_library_loss(
+    embedded_backend: TransformersBackend,
+) -> None:
+    model, tokenizer = embedded_backend.loaded()
+    (walk,) = training_walks(Recipe(walks=1, rooms=1), load_templates(TEMPLATES))
+    plain, weighted = train.encode(tokenizer, walk), train.encode(tokenizer, walk, 4.0)
+    assert plain is not None and weighted is not None
+    _, (first,) = embedded_backend.continuation_tokens(
+        walk.text[: walk.targets[0][0]], [walk.text[slice(*walk.targets[0])]]
+    )
+    assert first is not None and len(walk.targets) > 1
+    weights = [w for _, w in weighted.targets]
+    assert weights == [4.0] * len(first) + [1.0] * (len(weights) - len(first))
+    labels = [-100] * len(plain.ids)
+    for position, _ in plain.targets:
+        labels[position] = plain.ids[position]
+    with torch.no_grad():
+        library = model(input_ids=torch.tensor([plain.ids]), labels=torch.tensor([labels])).loss
+        ours = train.walk_loss(model, plain)
+        heavier = train.walk_loss(model, weighted)
+    assert abs(float(ours) - float(library)) < 1e-4
+    assert abs(float(heavier) - float(ours)) > 1e-4
 
 
 def _fresh(backend: TransformersBackend) -> object:
