@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -33,9 +34,20 @@ def _figure() -> Figure:
 
 def _title(results: Mapping[str, Any], text: str, scenarios: str | None = None) -> str:
     quick = "QUICK run, a pipeline test, not a result: " if results["quick"] else ""
-    model = results["model"].split()[0]
     counted = scenarios or f"{results['validation_scenarios']} scenarios"
-    return f"{text}\n{quick}{counted}, {model}"
+    return f"{text}\n{quick}{counted}, {model_label(results['model'])}"
+
+
+def model_label(model: str) -> str:
+    """The model as a figure's title names it: its first word, then its adapter and dtype when
+    it has them, so that figures of the pre-trained and the adapted model never look alike."""
+    adapter = re.search(r"\+ adapter (\w{8})", model)
+    dtype = re.search(r"\((bfloat16|float32)\)$", model)
+    return (
+        model.split(maxsplit=1)[0]
+        + (f" + adapter {adapter[1]}" if adapter else "")
+        + (f" ({dtype[1]})" if dtype else "")
+    )
 
 
 def success_plot(results: Mapping[str, Any], path: Path) -> Path:

@@ -95,3 +95,14 @@ def test_a_reduced_run_keeps_the_papers_proportions_and_says_it_is_reduced(n: in
     results = {"quick": False, "model": "m", "validation_scenarios": sum(counts.values())}
     results |= {"calibration_draws": settings.draws, "calibration_m": settings.m}
     assert banner(results).startswith("Full run" if n >= 111 else f"Reduced run ({n} of")
+
+
+def test_a_figure_names_the_adapter_and_dtype_of_its_model() -> None:
+    from heracles_bench.paper.plots import model_label
+
+    adapted = "SmolLM2-135M-Instruct Q4_1 (embedded) + adapter d595c275550cd63c (bfloat16)"
+    assert model_label(adapted) == "SmolLM2-135M-Instruct + adapter d595c275 (bfloat16)"
+    assert model_label("SmolLM2-135M-Instruct Q4_1 (embedded) (float32)") == (
+        "SmolLM2-135M-Instruct (float32)"
+    )
+    assert model_label("http://gpu:8000/v1 llama-3-8b") == "http://gpu:8000/v1"
