@@ -36,6 +36,12 @@ def finetune(
     learning_rate: Annotated[float, typer.Option("--lr", min=1e-7, help="Peak learning rate.")] = (
         3e-4
     ),
+    first_weight: Annotated[
+        float,
+        typer.Option(
+            "--first-weight", min=0.1, help="Loss weight of each walk's first decision (others 1)."
+        ),
+    ] = 4.0,
     mission_share: Annotated[
         float,
         typer.Option("--mission-share", min=0.0, max=1.0, help="Share of whole-mission walks."),
@@ -85,6 +91,7 @@ def finetune(
             lora_alpha=2 * rank,
             first_layer=first_layer,
             learning_rate=learning_rate,
+            first_weight=first_weight,
             seed=seed,
             minutes=minutes,
         ),
