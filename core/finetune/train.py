@@ -2,8 +2,8 @@
 
 One walk is one sequence: a single forward and backward pass covers all its decisions, and
 the loss is the mean cross-entropy of the decision tokens only (each option's text after
-"Step k:", the tokens the scorer scores), each walk's first decision weighted above the rest
-(:attr:`Settings.first_weight`). Logits are computed at those positions only, which spares
+"Step k:", the tokens the scorer scores), each walk's first decision weighted as
+:attr:`Settings.first_weight` says. Logits are computed at those positions only, which spares
 the vocabulary projection of every other token. LoRA adapters (peft) sit on the attention and MLP
 projections of the upper layers only, so the backward pass stops half-way down the model.
 
@@ -49,14 +49,13 @@ class Settings:
     warmup: int = 20
     final_lr_share: float = 0.1
     """The learning rate falls linearly to this share of its peak by the last step."""
-    first_weight: float = 4.0
+    first_weight: float = 1.0
     """Loss weight of each walk's first decision's tokens, against 1 for every other decision.
 
-    The first decision of a sub-task is the one that reads the task and the state (go to the
-    object, or pick it up or open its container where the robot already stands); the rest
-    mostly follow from the decision before. With equal weights the adapter fitted its own
-    training walks' later steps and still put p = 0.17 on a first "pick up" (mean over 45 of
-    them), and those first steps set the conformal threshold."""
+    The first decision of a sub-task is the one that reads the task and the state; the rest
+    mostly follow from the decision before. Weighted 4 it made the adapter surer of its first
+    "go to" steps and left its first "pick up" steps at the class prior (docs/finetune.md),
+    so the shipped recipe keeps 1."""
     seed: int = 0
     checkpoint_every: int = 50
     minutes: float | None = None

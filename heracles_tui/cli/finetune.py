@@ -41,7 +41,7 @@ def finetune(
         typer.Option(
             "--first-weight", min=0.1, help="Loss weight of each walk's first decision (others 1)."
         ),
-    ] = 4.0,
+    ] = 1.0,
     mission_share: Annotated[
         float,
         typer.Option("--mission-share", min=0.0, max=1.0, help="Share of whole-mission walks."),
