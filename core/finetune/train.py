@@ -1,11 +1,12 @@
 """LoRA fine-tuning of the scoring model on training walks, on the CPU or any accelerator.
 
 One walk is one sequence: a single forward and backward pass covers all its decisions, and
-the loss is the mean cross-entropy of the decision tokens only (each option's text after
-"Step k:", the tokens the scorer scores), each walk's first decision weighted as
-:attr:`Settings.first_weight` says. Logits are computed at those positions only, which spares
-the vocabulary projection of every other token. LoRA adapters (peft) sit on the attention and MLP
-projections of the upper layers only, so the backward pass stops half-way down the model.
+the loss is the weighted mean cross-entropy of the decision tokens only (each option's text
+after "Step k:", the tokens the scorer scores; the first decision weighted as
+:attr:`Settings.first_weight` says). Logits are computed at those positions only, which
+spares the vocabulary projection of every other token. LoRA adapters (peft) sit on the
+attention and MLP projections of the upper layers only, so the backward pass stops half-way
+down the model.
 
 The loop runs under Hugging Face Accelerate: on a 2-core CPU as it is, and unchanged on one
 GPU or several with ``accelerate launch``. bf16 autocast is used where the CPU (or GPU) has
