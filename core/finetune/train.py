@@ -54,9 +54,9 @@ class Settings:
     """Loss weight of each walk's first decision's tokens, against 1 for every other decision.
 
     The first decision of a sub-task is the one that reads the task and the state; the rest
-    mostly follow from the decision before. Weighted 4 it made the adapter surer of its first
-    "go to" steps and left its first "pick up" steps at the class prior (docs/finetune.md),
-    so the shipped recipe keeps 1."""
+    mostly follow from the decision before. Weighted 4 (over 1,600 walks) it made the adapter
+    surer of its first "go to" steps and left its first "pick up" steps at the class prior
+    (docs/finetune.md), so the shipped recipe keeps 1."""
     seed: int = 0
     checkpoint_every: int = 50
     minutes: float | None = None
