@@ -40,7 +40,7 @@ check: install
 test: check
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# Trains the default model's adapter (about 40 minutes on two shared CPU cores; docs/finetune.md)
+# Trains the default model's adapter (about 55 minutes on two shared CPU cores; docs/finetune.md)
 # and ships it: the package's adapter is replaced by the new one.
 ADAPTER_OUT := out/adapter
 adapter: install

@@ -44,9 +44,10 @@ class Settings:
 
     rank: int = 16
     lora_alpha: int = 32
-    first_layer: int = 15
-    """LoRA on this layer and the ones above it."""
-    learning_rate: float = 3e-4
+    first_layer: int = 0
+    """LoRA on this layer and the ones above it. Every layer: with LoRA on the upper half only,
+    the adapter never learned to act where the robot stands (docs/finetune.md)."""
+    learning_rate: float = 1e-3
     warmup: int = 20
     final_lr_share: float = 0.1
     """The learning rate falls linearly to this share of its peak by the last step."""

@@ -26,7 +26,7 @@ from string import Template
 from core.errors import UserError
 from core.scenario.model import Scenario, Skill
 from core.world.decisions import Decision
-from core.world.state import SymbolicState, initial_state
+from core.world.state import Place, SymbolicState, initial_state
 from core.world.symbolic import where_is
 
 PARTS = ("system", "environment", "example", "subtask", "mission", "status")
@@ -124,6 +124,8 @@ class PromptBuilder:
         return f"{option_text(decision)}\n{lines}Step {k + 2}:"
 
     def _status(self, state: SymbolicState) -> str:
+        """Part D's state line: ``$status`` names the objects moved so far, ``$full_status``
+        every object, marking those at the robot's place (for the adapter's templates)."""
         if state.robot is None:
             where = "The robot is at its start position"
         else:
@@ -133,17 +135,36 @@ class PromptBuilder:
             if state.holding is not None
             else "holds nothing"
         )
-        notes = [f"{where} and {held}."]
-        notes.extend(
+        robot = f"{where} and {held}."
+        moved = [
             where_is(self._scenario, state, obj)
             for obj, place in state.places
             if place is not None and self._moved(obj, state)
-        )
+        ]
+        every = [
+            self._with_robot(state, obj, place) for obj, place in state.places if place is not None
+        ]
+        beliefs = []
         for container in self._scenario.containers:
             belief = state.belief(container.id)
             if belief is not None:
-                notes.append(f"{_capital(container.name)} is {belief.value}.")
-        return self._fill("status", status=" ".join(notes)).rstrip("\n")
+                beliefs.append(f"{_capital(container.name)} is {belief.value}.")
+        return self._fill(
+            "status",
+            status=" ".join([robot, *moved, *beliefs]),
+            full_status=" ".join([robot, *every, *beliefs]),
+        ).rstrip("\n")
+
+    def _with_robot(self, state: SymbolicState, obj: str, place: Place) -> str:
+        """Where ``obj`` is, and whether that is where the robot stands.
+
+        The adapted model reads the place it must go to from this sentence; the mark lets
+        the same lookup tell it that it is there already (docs/finetune.md)."""
+        sentence = where_is(self._scenario, state, obj)
+        if place.location != state.robot:
+            return sentence
+        mark = "with the robot" if place.container is None else "at the robot's place"
+        return f"{sentence[:-1]}, {mark}."
 
     def _moved(self, obj: str, state: SymbolicState) -> bool:
         spec = self._scenario.object(obj)

@@ -32,9 +32,9 @@ def finetune(
     rank: Annotated[int, typer.Option("--rank", min=1, help="LoRA rank r.")] = 16,
     first_layer: Annotated[
         int, typer.Option("--first-layer", min=0, help="LoRA on this layer and above.")
-    ] = 15,
+    ] = 0,
     learning_rate: Annotated[float, typer.Option("--lr", min=1e-7, help="Peak learning rate.")] = (
-        3e-4
+        1e-3
     ),
     first_weight: Annotated[
         float,

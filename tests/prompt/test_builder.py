@@ -114,6 +114,23 @@ def test_a_later_subtask_starts_from_the_current_status(kitchen: Scenario) -> No
     )
 
 
+def test_the_full_status_marks_what_lies_where_the_robot_stands(kitchen: Scenario) -> None:
+    adapted = Path(__file__).parents[2] / "core" / "llm" / "adapted" / "templates"
+    builder = PromptBuilder(kitchen, decisions(kitchen), load_templates(adapted))
+    plan = ["go to the table", "pick up Coke can 2", "go to the fridge", "put down"]
+    *_, (_, _, _, after) = _walk(kitchen, initial_state(kitchen), plan)
+    prompt = builder.subtask_prompt(after, "Deliver the apple to location A", [])
+    assert prompt.endswith(
+        "Now: The robot is at the fridge and holds nothing. Coke can 1 is at the counter. "
+        "Coke can 2 is at the fridge, with the robot. "
+        "The water bottle is in the fridge, at the robot's place. The pen is in the drawer. "
+        "The tin can is at the shelf. The apple is at the table. The fridge is closed.\nStep 1:"
+    )
+    start = builder.subtask_prompt(initial_state(kitchen), WATER, [])
+    assert "with the robot" not in start
+    assert "at the robot's place" not in start
+
+
 def test_the_mission_prompt_replaces_the_task(kitchen: Scenario) -> None:
     prompt = _builder(kitchen).mission_prompt(
         initial_state(kitchen), "Eventually complete the task 'x'."
