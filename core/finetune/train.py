@@ -5,8 +5,9 @@ the loss is the weighted mean cross-entropy of the decision tokens only (each op
 after "Step k:", the tokens the scorer scores; the first decision weighted as
 :attr:`Settings.first_weight` says). Logits are computed at those positions only, which
 spares the vocabulary projection of every other token. LoRA adapters (peft) sit on the
-attention and MLP projections of the upper layers only, so the backward pass stops half-way
-down the model.
+attention and MLP projections of every layer from :attr:`Settings.first_layer` up (by default
+all of them: on the upper half only, which let the backward pass stop half-way down, the
+adapter never learned to act where the robot stands).
 
 The loop runs under Hugging Face Accelerate: on a 2-core CPU as it is, and unchanged on one
 GPU or several with ``accelerate launch``. bf16 autocast is used where the CPU (or GPU) has
