@@ -86,7 +86,8 @@ def help_plot(results: Mapping[str, Any], path: Path) -> Path:
     """Both help rates of both methods against the target 1 - alpha, one panel per rate.
 
     KnowNo is drawn first with large markers and HERACLEs over it with small ones, so both
-    stay visible where they coincide (often at 100%).
+    stay visible where they coincide (often at 100%); the legend sits below the panels, where
+    it covers neither line.
     """
     figure = Figure(figsize=(9.6, 4.4), dpi=110, layout="constrained")
     FigureCanvasAgg(figure)
@@ -107,8 +108,8 @@ def help_plot(results: Mapping[str, Any], path: Path) -> Path:
         axes.set_xlabel("target mission success 1 - alpha")
         axes.set_ylim(0.0, 1.05)
         axes.grid(alpha=0.3)
-        axes.legend(loc="lower right")
     panels[0].set_ylabel("help rate (mean over draws)")
+    figure.legend(*panels[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     figure.suptitle(_title(results, "Help with the oracle user"))
     figure.savefig(path)
     return path
