@@ -160,11 +160,13 @@ class PromptBuilder:
 
         The adapted model reads the place it must go to from this sentence; the mark lets
         the same lookup tell it that it is there already (docs/finetune.md)."""
-        sentence = where_is(self._scenario, state, obj)
-        if place.location != state.robot:
-            return sentence
-        mark = "with the robot" if place.container is None else "at the robot's place"
-        return f"{sentence[:-1]}, {mark}."
+        sentence = where_is(self._scenario, state, obj)[:-1]
+        belief = None if place.container is None else state.belief(place.container)
+        if belief is not None:
+            sentence += f", which is {belief.value}"
+        if place.location == state.robot:
+            sentence += ", with the robot" if place.container is None else ", at the robot's place"
+        return sentence + "."
 
     def _moved(self, obj: str, state: SymbolicState) -> bool:
         spec = self._scenario.object(obj)
