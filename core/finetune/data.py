@@ -10,7 +10,10 @@ The recipe draws missions from the easy / medium / hard distributions over gener
 (:mod:`core.finetune.rooms`) and over the shipped kitchen and city, with the training
 phrasings, and walks them in both prompt styles: HERACLEs' sub-task prompts (padded to T as
 the paper's runs go, and cut at the goal as the console's runs go) and the whole-mission
-prompts of KnowNo and SayCan. Missions that an evaluation draw contains are dropped
+prompts of KnowNo and SayCan. Some sub-task walks hold a slip: one decision the world refuses
+(its preconditions fail, so it is a no-op whose perception says why), untrained, and the
+ground-truth plan after it, so the adapter learns to recover from a refusal, which no
+ground-truth plan contains. Missions that an evaluation draw contains are dropped
 (:mod:`core.finetune.split`).
 """
 
@@ -24,18 +27,25 @@ from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
-from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts
+from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts, walk_plan
 from core.scenario.loader import load
-from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario
+from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario, Skill
 from core.seeds import TRAINING
 from core.truth.distributions import sample
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
-from core.world.decisions import decisions
+from core.world.decisions import Decision, decisions
+from core.world.outcome import Blocked
+from core.world.state import SymbolicState
+from core.world.symbolic import apply
 
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
 OPENING_SHARE = 0.3
 """Share of drawn missions with one delivery replaced by opening a closed container."""
+SLIP_SHARE = 0.15
+"""Share of sub-task walks with a slip (a refused decision) before one of their steps."""
+GRAB_SHARE = 0.6
+"""Share of sub-task walks that open a container with the slip of picking up what lies in it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,35 +65,78 @@ class Walk:
 
 
 def walk_of(
-    scenario: str, mission: split.MissionKey, method: Method, padded: bool, plan: PromptedPlan
+    scenario: str,
+    mission: split.MissionKey,
+    method: Method,
+    padded: bool,
+    plan: PromptedPlan,
+    *,
+    untrained: int | None = None,
 ) -> Walk:
-    """The walk of one prompted plan: prompt, then each option and what it appends."""
+    """The walk of one prompted plan: prompt, then each option and what it appends; the loss
+    is taken on every decision but ``untrained`` (a slip's index)."""
     text, targets = plan.prompt, []
     for k, decision in enumerate(plan.plan):
         option = option_text(decision)
-        targets.append((len(text), len(text) + len(option)))
+        if k != untrained:
+            targets.append((len(text), len(text) + len(option)))
         text += plan.appended[k] if k < len(plan.appended) else option
     return Walk(scenario, mission, method, padded, text, tuple(targets))
 
 
-def mission_walks(
+def slipped(
     scenario: Scenario,
-    mission: Mission,
     builder: PromptBuilder,
+    options: Sequence[Decision],
+    padded: PromptedPlan,
+    cut: PromptedPlan,
     *,
-    method: Method,
-    padded: bool,
-    unreachable: frozenset[str],
-) -> tuple[Walk, ...]:
-    """The walks of one mission in one prompt style; none when it has no ground-truth plan."""
-    truth = mission_truth(scenario, mission, unreachable=unreachable)
-    if not truth.accepted:
-        return ()
-    plans = ground_truth_prompts(
-        scenario, mission, builder, method=method, truth=truth, padded=padded
-    )
-    key = split.mission_key(scenario.name, mission)
-    return tuple(walk_of(scenario.name, key, method, padded, p) for p in plans if p.plan)
+    rng: random.Random,
+    keep_padding: bool,
+    slip_share: float,
+    grab_share: float,
+) -> tuple[PromptedPlan, int] | None:
+    """A sub-task's plan with a slip inserted before one of its steps, and the slip's index;
+    None when no slip is drawn, the horizon leaves no step to spare or nothing is refused.
+
+    ``padded`` and ``cut`` are the same sub-task's plan padded to T and cut at its goal. The
+    slip takes one of the padding's idle steps, so the sub-task still ends within T. Where
+    the plan opens a container, the slip is (in ``grab_share`` of the walks) picking up what
+    lies in it, the error the adapter made on hard missions (docs/finetune.md); otherwise (in
+    ``slip_share`` of the walks) any decision refused on the way.
+    """
+    horizon, length = len(padded.plan), len(cut.plan)
+    if length >= horizon:
+        return None
+    candidates: list[tuple[int, Decision]] = []
+    grabs: list[tuple[int, Decision]] = []
+    state = cut.start
+    for k, step in enumerate(cut.plan):
+        refused = [d for d in options if isinstance(apply(scenario, state, d), Blocked)]
+        candidates.extend((k, d) for d in refused)
+        if step.skill is Skill.OPEN:
+            grabs.extend((k, d) for d in refused if _lies_in(state, d, step.argument))
+        outcome = apply(scenario, state, step)
+        assert not isinstance(outcome, Blocked), "ground-truth plans only use applicable decisions"
+        state = outcome.state
+    if grabs and rng.random() < grab_share:
+        k, slip = rng.choice(grabs)
+    elif candidates and rng.random() < slip_share:
+        k, slip = rng.choice(candidates)
+    else:
+        return None
+    plan = padded.plan if keep_padding else cut.plan
+    inserted = (*plan[:k], slip, *plan[k:])[: horizon if keep_padding else length + 1]
+    prompted, _ = walk_plan(scenario, builder, cut.prompt, inserted, cut.start)
+    return prompted, k
+
+
+def _lies_in(state: SymbolicState, decision: Decision, container: str | None) -> bool:
+    """Whether ``decision`` picks up an object inside ``container``."""
+    if decision.skill is not Skill.PICK_UP or decision.argument is None:
+        return False
+    place = state.place_of(decision.argument)
+    return place is not None and place.container == container
 
 
 @dataclass(frozen=True, slots=True)
@@ -101,6 +154,8 @@ class Recipe:
     mission_share: float = 0.25
     shipped_share: float = 0.3
     opening_share: float = OPENING_SHARE
+    slip_share: float = SLIP_SHARE
+    grab_share: float = GRAB_SHARE
 
     def __post_init__(self) -> None:
         if self.seed not in TRAINING:
@@ -120,6 +175,8 @@ class Recipe:
             "mission_share": self.mission_share,
             "shipped_share": self.shipped_share,
             "opening_share": self.opening_share,
+            "slip_share": self.slip_share,
+            "grab_share": self.grab_share,
             "difficulty_mix": dict(DIFFICULTY_MIX),
             "phrasings": len(DELIVERY_PHRASINGS.training),
             "opening_phrasings": len(OPENING_PHRASINGS.training),
@@ -154,7 +211,8 @@ class _Room:
 
     def __init__(self, scenario: Scenario, templates: PromptTemplates) -> None:
         self.scenario = scenario
-        self.builder = PromptBuilder(scenario, decisions(scenario), templates)
+        self.options = decisions(scenario)
+        self.builder = PromptBuilder(scenario, self.options, templates)
         self.unreachable = unreachable_locations(scenario)
 
 
@@ -228,16 +286,34 @@ def _drawn_walks(
         return ()
     if rng.random() < recipe.opening_share:
         drawn = with_opening(room.scenario, drawn, rng, OPENING_PHRASINGS.training)
-    method: Method = "knowno" if rng.random() < recipe.mission_share else "heracles"
-    padded = method == "heracles" and rng.random() < 0.5
-    walks = mission_walks(
+    truth = mission_truth(room.scenario, drawn, unreachable=room.unreachable)
+    if not truth.accepted:
+        return ()
+    key = split.mission_key(room.scenario.name, drawn)
+    if rng.random() < recipe.mission_share:
+        plans = ground_truth_prompts(
+            room.scenario, drawn, room.builder, method="knowno", truth=truth, padded=False
+        )
+        return tuple(walk_of(room.scenario.name, key, "knowno", False, p) for p in plans if p.plan)
+    keep_padding = rng.random() < 0.5
+    both = [
+        ground_truth_prompts(room.scenario, drawn, room.builder, truth=truth, padded=padded)
+        for padded in (True, False)
+    ]
+    pairs = [(padded, cut) for padded, cut in zip(*both, strict=True) if cut.plan]
+    if not pairs:
+        return ()
+    padded, cut = rng.choice(pairs)
+    found = slipped(
         room.scenario,
-        drawn,
         room.builder,
-        method=method,
-        padded=padded,
-        unreachable=room.unreachable,
+        room.options,
+        padded,
+        cut,
+        rng=rng,
+        keep_padding=keep_padding,
+        slip_share=recipe.slip_share,
+        grab_share=recipe.grab_share,
     )
-    if method == "heracles" and walks:
-        return (rng.choice(walks),)
-    return walks
+    plan, untrained = found if found is not None else (padded if keep_padding else cut, None)
+    return (walk_of(room.scenario.name, key, "heracles", keep_padding, plan, untrained=untrained),)

@@ -24,9 +24,8 @@ from core.prompt.builder import PromptBuilder
 from core.scenario.model import Mission, Scenario
 from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
-from core.world.outcome import Done
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import apply
+from core.world.symbolic import attempt
 
 Method = Literal["heracles", "knowno"]
 """Sub-task prompts (HERACLEs) or the whole mission in one prompt (KnowNo, SayCan)."""
@@ -34,13 +33,15 @@ Method = Literal["heracles", "knowno"]
 
 @dataclass(frozen=True, slots=True)
 class PromptedPlan:
-    """A first prompt, the ground-truth decisions taken from it, and what each one appends.
+    """A first prompt, the state it was built in, the decisions taken from it, and what each
+    one appends.
 
     ``appended[k]`` follows ``plan[k]``; the last decision appends nothing, so there is one
     entry fewer than there are decisions.
     """
 
     prompt: str
+    start: SymbolicState
     plan: tuple[Decision, ...]
     appended: tuple[str, ...]
 
@@ -73,7 +74,9 @@ def ground_truth_prompts(
         plan = tuple(
             d for step in truth.steps if step.executed for d in step.executed[: step.truth.length]
         )
-        prompted, _ = _walk(scenario, builder, builder.mission_prompt(state, english), plan, state)
+        prompted, _ = walk_plan(
+            scenario, builder, builder.mission_prompt(state, english), plan, state
+        )
         return (prompted,)
     walked: list[PromptedPlan] = []
     for step in truth.steps:
@@ -82,26 +85,27 @@ def ground_truth_prompts(
             task = mission.predicates[step.truth.target].text
             prompt = builder.subtask_prompt(state, task, texts)
             plan = step.executed if padded else step.executed[: step.truth.length]
-            prompted, state = _walk(scenario, builder, prompt, plan, state)
+            prompted, state = walk_plan(scenario, builder, prompt, plan, state)
             walked.append(prompted)
     return tuple(walked)
 
 
-def _walk(
+def walk_plan(
     scenario: Scenario,
     builder: PromptBuilder,
     prompt: str,
     plan: tuple[Decision, ...],
     state: SymbolicState,
 ) -> tuple[PromptedPlan, SymbolicState]:
-    """Apply the plan from ``state``; the text each step appends, and the state after."""
+    """Carry the plan out from ``state`` as a world would (a decision whose preconditions fail
+    is a no-op with the reason as its perception); the text each step appends, and the state
+    after."""
     appended = []
+    start = state
     for k, decision in enumerate(plan):
-        outcome = apply(scenario, state, decision)
-        if not isinstance(outcome, Done):
-            raise AssertionError("ground-truth plans only use applicable decisions")
+        outcome = attempt(scenario, state, decision)
         if k + 1 < len(plan):
             step = builder.step_text(k, decision, outcome.perception, state, outcome.state)
             appended.append(step)
         state = outcome.state
-    return PromptedPlan(prompt, plan, tuple(appended)), state
+    return PromptedPlan(prompt, start, plan, tuple(appended)), state

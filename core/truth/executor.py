@@ -12,9 +12,9 @@ from core.scenario.model import Scenario
 from core.truth.reachability import blocked_reason, unreachable_locations
 from core.world.decisions import Decision
 from core.world.executor import Executor
-from core.world.outcome import Blocked, Done, Outcome
+from core.world.outcome import Blocked, Outcome
 from core.world.state import SymbolicState, initial_state
-from core.world.symbolic import apply
+from core.world.symbolic import attempt
 
 
 class SymbolicExecutor(Executor):
@@ -47,8 +47,6 @@ class SymbolicExecutor(Executor):
         reason = blocked_reason(self._scenario, decision, self._unreachable)
         if reason is not None:
             return Blocked(reason)
-        outcome = apply(self._scenario, self._state, decision)
-        if isinstance(outcome, Done):
-            self._state = outcome.state
-            return outcome
-        return Done(self._state, outcome.reason)
+        outcome = attempt(self._scenario, self._state, decision)
+        self._state = outcome.state
+        return outcome

@@ -34,6 +34,13 @@ def apply(scenario: Scenario, state: SymbolicState, decision: Decision) -> Outco
             return Done(state, "")
 
 
+def attempt(scenario: Scenario, state: SymbolicState, decision: Decision) -> Done:
+    """``decision`` as a world carries it out: applied, or, when its preconditions fail, a
+    no-op whose perception is the reason (the robot tried and nothing changed)."""
+    outcome = apply(scenario, state, decision)
+    return outcome if isinstance(outcome, Done) else Done(state, outcome.reason)
+
+
 def events(
     predicates: Mapping[str, Predicate], before: SymbolicState, after: SymbolicState
 ) -> frozenset[str]:
