@@ -156,10 +156,12 @@ class PromptBuilder:
         ).rstrip("\n")
 
     def _with_robot(self, state: SymbolicState, obj: str, place: Place) -> str:
-        """Where ``obj`` is, and whether that is where the robot stands.
+        """Where ``obj`` is, whether its container is open as far as the robot knows, and
+        whether that is where the robot stands.
 
         The adapted model reads the place it must go to from this sentence; the mark lets
-        the same lookup tell it that it is there already (docs/finetune.md)."""
+        the same lookup tell it that it is there already, and the container's state whether
+        to open it first (docs/finetune.md)."""
         sentence = where_is(self._scenario, state, obj)[:-1]
         belief = None if place.container is None else state.belief(place.container)
         if belief is not None:
