@@ -1,7 +1,8 @@
 """Training the scoring model for this job: LoRA adapters on the embedded base model.
 
 :mod:`core.finetune.rooms` generates rooms, :mod:`core.finetune.data` the walks along their
-ground-truth plans, :mod:`core.finetune.split` keeps evaluation missions out, and
-:mod:`core.finetune.train` trains and writes the adapter with its manifest. The trained
+ground-truth plans as :mod:`core.finetune.recipe` says, :mod:`core.finetune.split` keeps
+evaluation missions out, and :mod:`core.finetune.train` trains (as
+:mod:`core.finetune.settings` says) and writes the adapter with its manifest. The trained
 adapter ships in :mod:`core.llm.adapted` and is loaded by the transformers back end.
 """

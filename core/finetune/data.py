@@ -25,12 +25,12 @@ from dataclasses import dataclass
 
 from core.errors import UserError
 from core.finetune import rooms, split
+from core.finetune.recipe import DIFFICULTY_MIX, Recipe
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
 from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts, walk_plan
 from core.scenario.loader import load
 from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario, Skill
-from core.seeds import TRAINING
 from core.truth.distributions import sample
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
@@ -38,14 +38,6 @@ from core.world.decisions import Decision, decisions
 from core.world.outcome import Blocked
 from core.world.state import SymbolicState
 from core.world.symbolic import apply
-
-DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
-OPENING_SHARE = 0.3
-"""Share of drawn missions with one delivery replaced by opening a closed container."""
-SLIP_SHARE = 0.15
-"""Share of sub-task walks with a slip (a refused decision) before one of their steps."""
-GRAB_SHARE = 0.6
-"""Share of sub-task walks that open a container with the slip of picking up what lies in it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,50 +129,6 @@ def _lies_in(state: SymbolicState, decision: Decision, container: str | None) ->
         return False
     place = state.place_of(decision.argument)
     return place is not None and place.container == container
-
-
-@dataclass(frozen=True, slots=True)
-class Recipe:
-    """What training data to make: how many walks, from how many rooms, in which styles.
-
-    ``mission_share`` is the share of walks in the whole-mission style; the sub-task walks
-    are split evenly between padded and cut at the goal. ``shipped_share`` is the share of
-    missions drawn over the kitchen and the city rather than generated rooms.
-    """
-
-    walks: int = 1200
-    rooms: int = 150
-    seed: int = TRAINING.default
-    mission_share: float = 0.25
-    shipped_share: float = 0.3
-    opening_share: float = OPENING_SHARE
-    slip_share: float = SLIP_SHARE
-    grab_share: float = GRAB_SHARE
-
-    def __post_init__(self) -> None:
-        if self.seed not in TRAINING:
-            raise UserError(
-                f"The training seed {self.seed} lies outside the training range "
-                f"[{TRAINING.start}, {TRAINING.stop}) (core/seeds.py); pick one inside it."
-            )
-        if self.walks < 1 or self.rooms < 1:
-            raise UserError("Training needs at least one walk and one room.")
-
-    def as_json(self) -> dict[str, object]:
-        """The recipe as recorded in the adapter's manifest."""
-        return {
-            "walks": self.walks,
-            "rooms": self.rooms,
-            "seed": self.seed,
-            "mission_share": self.mission_share,
-            "shipped_share": self.shipped_share,
-            "opening_share": self.opening_share,
-            "slip_share": self.slip_share,
-            "grab_share": self.grab_share,
-            "difficulty_mix": dict(DIFFICULTY_MIX),
-            "phrasings": len(DELIVERY_PHRASINGS.training),
-            "opening_phrasings": len(OPENING_PHRASINGS.training),
-        }
 
 
 def with_opening(

@@ -22,8 +22,10 @@ from typing import Any
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.finetune import rooms, train
-from core.finetune.data import Recipe, training_walks, with_opening
+from core.finetune.data import training_walks, with_opening
 from core.finetune.manifest import Manifest
+from core.finetune.recipe import Recipe
+from core.finetune.settings import Settings
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
 from core.llm.dtype import native_bf16
@@ -40,7 +42,7 @@ class Job:
 
     out: Path
     recipe: Recipe
-    settings: train.Settings
+    settings: Settings
     templates: Path
     """The templates to train with (copied into the adapter)."""
     resume: bool = False
@@ -101,7 +103,7 @@ def write_adapter(
     out: Path,
     peft_model: Any,
     base: TransformersBackend,
-    settings: train.Settings,
+    settings: Settings,
     templates: Path,
 ) -> None:
     """The LoRA tensors (keyed by module path), the config and a copy of the templates."""

@@ -9,19 +9,26 @@ from typing import Annotated
 
 import typer
 
+from core.finetune.recipe import Recipe
+from core.finetune.settings import Settings
 from core.seeds import TRAINING
+
+RECIPE, SETTINGS = Recipe(), Settings()
+"""The defaults the options show: the shipped recipe's and settings'."""
 
 
 def finetune(
     out: Annotated[
         Path, typer.Option("--out", help="Directory the adapter, manifest and checkpoint go to.")
     ] = Path("out/adapter"),
-    walks: Annotated[int, typer.Option("--walks", min=1, help="Training walks (steps).")] = 1200,
-    rooms: Annotated[int, typer.Option("--rooms", min=1, help="Generated rooms.")] = 150,
+    walks: Annotated[int, typer.Option("--walks", min=1, help="Training walks (steps).")] = (
+        RECIPE.walks
+    ),
+    rooms: Annotated[int, typer.Option("--rooms", min=1, help="Generated rooms.")] = RECIPE.rooms,
     seed: Annotated[
         int,
         typer.Option("--seed", help=f"Training seed, in [{TRAINING.start}, {TRAINING.stop})."),
-    ] = TRAINING.default,
+    ] = RECIPE.seed,
     minutes: Annotated[
         float | None,
         typer.Option("--minutes", min=0.1, help="Stop after this much training time."),
@@ -29,23 +36,23 @@ def finetune(
     resume: Annotated[
         bool, typer.Option("--resume", help="Continue from the checkpoint in --out.")
     ] = False,
-    rank: Annotated[int, typer.Option("--rank", min=1, help="LoRA rank r.")] = 16,
+    rank: Annotated[int, typer.Option("--rank", min=1, help="LoRA rank r.")] = SETTINGS.rank,
     first_layer: Annotated[
         int, typer.Option("--first-layer", min=0, help="LoRA on this layer and above.")
-    ] = 0,
+    ] = SETTINGS.first_layer,
     learning_rate: Annotated[float, typer.Option("--lr", min=1e-7, help="Peak learning rate.")] = (
-        1e-3
+        SETTINGS.learning_rate
     ),
     first_weight: Annotated[
         float,
         typer.Option(
             "--first-weight", min=0.1, help="Loss weight of each walk's first decision (others 1)."
         ),
-    ] = 1.0,
+    ] = SETTINGS.first_weight,
     mission_share: Annotated[
         float,
         typer.Option("--mission-share", min=0.0, max=1.0, help="Share of whole-mission walks."),
-    ] = 0.25,
+    ] = RECIPE.mission_share,
     templates: Annotated[
         Path | None,
         typer.Option("--templates", help="Templates to train with (default: the adapter's)."),
@@ -72,11 +79,9 @@ def finetune(
         TimeRemainingColumn,
     )
 
-    from core.finetune.data import Recipe
     from core.finetune.pipeline import Job
     from core.finetune.pipeline import finetune as run_job
     from core.finetune.train import Progress as Step
-    from core.finetune.train import Settings
     from core.llm import adapter
 
     if threads is not None:

@@ -7,7 +7,8 @@ import pytest
 from core import seeds
 from core.errors import UserError
 from core.finetune import rooms, split
-from core.finetune.data import Recipe, Walk, training_walks
+from core.finetune.data import Walk, training_walks
+from core.finetune.recipe import Recipe
 from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
 from core.llm import adapter
 from core.prompt.builder import load_templates

@@ -14,9 +14,10 @@ import torch
 
 from core.errors import UserError
 from core.finetune import train
-from core.finetune.data import Recipe, training_walks
+from core.finetune.data import training_walks
 from core.finetune.manifest import Manifest
 from core.finetune.pipeline import write_adapter
+from core.finetune.recipe import Recipe
 from core.llm import adapter
 from core.llm.choice import EMBEDDED_BASE, backend_for
 from core.llm.transformers_backend import TransformersBackend

@@ -1,0 +1,65 @@
+"""What training data to make: the recipe of :mod:`core.finetune.data`, without its machinery.
+
+Kept apart from the data and from torch so that ``heracles finetune`` shows these defaults
+without importing either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from core.errors import UserError
+from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
+from core.seeds import TRAINING
+
+DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
+OPENING_SHARE = 0.3
+"""Share of drawn missions with one delivery replaced by opening a closed container."""
+SLIP_SHARE = 0.15
+"""Share of sub-task walks with a slip (a refused decision) before one of their steps."""
+GRAB_SHARE = 0.6
+"""Share of sub-task walks that open a container with the slip of picking up what lies in it."""
+
+
+@dataclass(frozen=True, slots=True)
+class Recipe:
+    """What training data to make: how many walks, from how many rooms, in which styles.
+
+    ``mission_share`` is the share of walks in the whole-mission style; the sub-task walks
+    are split evenly between padded and cut at the goal. ``shipped_share`` is the share of
+    missions drawn over the kitchen and the city rather than generated rooms.
+    """
+
+    walks: int = 1250
+    rooms: int = 150
+    seed: int = TRAINING.default
+    mission_share: float = 0.25
+    shipped_share: float = 0.3
+    opening_share: float = OPENING_SHARE
+    slip_share: float = SLIP_SHARE
+    grab_share: float = GRAB_SHARE
+
+    def __post_init__(self) -> None:
+        if self.seed not in TRAINING:
+            raise UserError(
+                f"The training seed {self.seed} lies outside the training range "
+                f"[{TRAINING.start}, {TRAINING.stop}) (core/seeds.py); pick one inside it."
+            )
+        if self.walks < 1 or self.rooms < 1:
+            raise UserError("Training needs at least one walk and one room.")
+
+    def as_json(self) -> dict[str, object]:
+        """The recipe as recorded in the adapter's manifest."""
+        return {
+            "walks": self.walks,
+            "rooms": self.rooms,
+            "seed": self.seed,
+            "mission_share": self.mission_share,
+            "shipped_share": self.shipped_share,
+            "opening_share": self.opening_share,
+            "slip_share": self.slip_share,
+            "grab_share": self.grab_share,
+            "difficulty_mix": dict(DIFFICULTY_MIX),
+            "phrasings": len(DELIVERY_PHRASINGS.training),
+            "opening_phrasings": len(OPENING_PHRASINGS.training),
+        }
