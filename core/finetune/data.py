@@ -222,8 +222,10 @@ def _drawn_walks(
     index: int,
     excluded: frozenset[split.MissionKey],
 ) -> tuple[Walk, ...]:
-    """The walks of draw ``index`` in ``room``: one sub-task walk of the mission, or all of its
-    whole-mission walks; none when the draw fails, has no plan or is an evaluation mission."""
+    """The walks of draw ``index`` in ``room``: one sub-task walk of the mission (and its twin
+    with a slip, when one is drawn: the slip never takes the place of the clean walk's
+    decision), or all of its whole-mission walks; none when the draw fails, has no plan or is
+    an evaluation mission."""
     try:
         drawn = sample(
             room.scenario, difficulty, recipe.seed, index, phrasings=DELIVERY_PHRASINGS.training
@@ -263,5 +265,10 @@ def _drawn_walks(
         slip_share=recipe.slip_share,
         grab_share=recipe.grab_share,
     )
-    plan, untrained = found if found is not None else (padded if keep_padding else cut, None)
-    return (walk_of(room.scenario.name, key, "heracles", keep_padding, plan, untrained=untrained),)
+    walk = walk_of(
+        room.scenario.name, key, "heracles", keep_padding, padded if keep_padding else cut
+    )
+    if found is None:
+        return (walk,)
+    plan, slip = found
+    return (walk, walk_of(room.scenario.name, key, "heracles", keep_padding, plan, untrained=slip))

@@ -15,10 +15,11 @@ from core.seeds import TRAINING
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
 OPENING_SHARE = 0.3
 """Share of drawn missions with one delivery replaced by opening a closed container."""
-SLIP_SHARE = 0.15
-"""Share of sub-task walks with a slip (a refused decision) before one of their steps."""
-GRAB_SHARE = 0.6
-"""Share of sub-task walks that open a container with the slip of picking up what lies in it."""
+SLIP_SHARE = 0.1
+"""Share of sub-task walks that also enter with a slip (a refused decision) before a step."""
+GRAB_SHARE = 0.5
+"""Share of sub-task walks that open a container and also enter with the slip of picking up
+what lies in it."""
 
 
 @dataclass(frozen=True, slots=True)

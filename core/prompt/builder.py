@@ -156,19 +156,15 @@ class PromptBuilder:
         ).rstrip("\n")
 
     def _with_robot(self, state: SymbolicState, obj: str, place: Place) -> str:
-        """Where ``obj`` is, whether its container is open as far as the robot knows, and
-        whether that is where the robot stands.
+        """Where ``obj`` is, and whether that is where the robot stands.
 
         The adapted model reads the place it must go to from this sentence; the mark lets
-        the same lookup tell it that it is there already, and the container's state whether
-        to open it first (docs/finetune.md)."""
-        sentence = where_is(self._scenario, state, obj)[:-1]
-        belief = None if place.container is None else state.belief(place.container)
-        if belief is not None:
-            sentence += f", which is {belief.value}"
-        if place.location == state.robot:
-            sentence += ", with the robot" if place.container is None else ", at the robot's place"
-        return sentence + "."
+        the same lookup tell it that it is there already (docs/finetune.md)."""
+        sentence = where_is(self._scenario, state, obj)
+        if place.location != state.robot:
+            return sentence
+        mark = "with the robot" if place.container is None else "at the robot's place"
+        return f"{sentence[:-1]}, {mark}."
 
     def _moved(self, obj: str, state: SymbolicState) -> bool:
         spec = self._scenario.object(obj)

@@ -123,8 +123,7 @@ def test_the_full_status_marks_what_lies_where_the_robot_stands(kitchen: Scenari
     assert prompt.endswith(
         "Now: The robot is at the fridge and holds nothing. Coke can 1 is at the counter. "
         "Coke can 2 is at the fridge, with the robot. "
-        "The water bottle is in the fridge, which is closed, at the robot's place. "
-        "The pen is in the drawer. "
+        "The water bottle is in the fridge, at the robot's place. The pen is in the drawer. "
         "The tin can is at the shelf. The apple is at the table. The fridge is closed.\nStep 1:"
     )
     start = builder.subtask_prompt(initial_state(kitchen), WATER, [])
