@@ -10,10 +10,10 @@ The recipe draws missions from the easy / medium / hard distributions over gener
 (:mod:`core.finetune.rooms`) and over the shipped kitchen and city, with the training
 phrasings, and walks them in both prompt styles: HERACLEs' sub-task prompts (padded to T as
 the paper's runs go, and cut at the goal as the console's runs go) and the whole-mission
-prompts of KnowNo and SayCan. Some sub-task walks hold a slip: one decision the world refuses
-(its preconditions fail, so it is a no-op whose perception says why), untrained, and the
-ground-truth plan after it, so the adapter learns to recover from a refusal, which no
-ground-truth plan contains. Missions that an evaluation draw contains are dropped
+prompts of KnowNo and SayCan. Some sub-task walks also enter as a twin with a slip: one
+decision the world refuses (its preconditions fail, so it is a no-op whose perception says
+why), untrained, and the ground-truth plan after it, so the adapter learns to recover from a
+refusal, which no ground-truth plan contains. Missions that an evaluation draw contains are dropped
 (:mod:`core.finetune.split`).
 """
 
