@@ -32,22 +32,36 @@ def _plans(kitchen: Scenario, mission: str) -> tuple[PromptBuilder, PromptedPlan
     return builder, padded, cut
 
 
-@pytest.mark.parametrize("keep_padding", [True, False])
-def test_the_grab_slip_is_refused_untrained_and_the_plan_goes_on_after_it(
-    kitchen: Scenario, keep_padding: bool
-) -> None:
-    builder, padded, cut = _plans(kitchen, "water_bottle_to_B")
-    found = slipped(
+def _slip(
+    kitchen: Scenario,
+    plans: tuple[PromptBuilder, PromptedPlan, PromptedPlan],
+    *,
+    seed: int,
+    keep_padding: bool,
+    slip_share: float,
+    grab_share: float,
+) -> tuple[PromptedPlan, int] | None:
+    builder, padded, cut = plans
+    return slipped(
         kitchen,
         builder,
         decisions(kitchen),
         padded,
         cut,
-        rng=random.Random(0),
+        rng=random.Random(seed),
         keep_padding=keep_padding,
-        slip_share=0.0,
-        grab_share=1.0,
+        slip_share=slip_share,
+        grab_share=grab_share,
     )
+
+
+@pytest.mark.parametrize("keep_padding", [True, False])
+def test_the_grab_slip_is_refused_untrained_and_the_plan_goes_on_after_it(
+    kitchen: Scenario, keep_padding: bool
+) -> None:
+    plans = _plans(kitchen, "water_bottle_to_B")
+    _, padded, cut = plans
+    found = _slip(kitchen, plans, seed=0, keep_padding=keep_padding, slip_share=0.0, grab_share=1.0)
     assert found is not None
     plan, k = found
     texts = [d.text for d in plan.plan]
@@ -73,50 +87,19 @@ def test_the_grab_slip_is_refused_untrained_and_the_plan_goes_on_after_it(
 
 
 def test_no_slip_is_drawn_at_zero_shares_or_without_a_step_to_spare(kitchen: Scenario) -> None:
-    builder, padded, cut = _plans(kitchen, "water_bottle_to_B")
-    options = decisions(kitchen)
-    rng = random.Random(0)
-    none = slipped(
-        kitchen,
-        builder,
-        options,
-        padded,
-        cut,
-        rng=rng,
-        keep_padding=True,
-        slip_share=0.0,
-        grab_share=0.0,
-    )
-    assert none is None
-    full = PromptedPlan(cut.prompt, cut.start, cut.plan, cut.appended)
-    tight = slipped(
-        kitchen,
-        builder,
-        options,
-        full,
-        cut,
-        rng=rng,
-        keep_padding=True,
-        slip_share=1.0,
-        grab_share=1.0,
-    )
+    plans = _plans(kitchen, "water_bottle_to_B")
+    builder, _, cut = plans
+    assert _slip(kitchen, plans, seed=0, keep_padding=True, slip_share=0.0, grab_share=0.0) is None
+    no_spare = (builder, cut, cut)
+    tight = _slip(kitchen, no_spare, seed=0, keep_padding=True, slip_share=1.0, grab_share=1.0)
     assert tight is None
 
 
 def test_any_slip_is_a_decision_the_world_refuses(kitchen: Scenario) -> None:
-    builder, padded, cut = _plans(kitchen, "apple_to_A")
+    plans = _plans(kitchen, "apple_to_A")
+    _, _, cut = plans
     for seed in range(20):
-        found = slipped(
-            kitchen,
-            builder,
-            decisions(kitchen),
-            padded,
-            cut,
-            rng=random.Random(seed),
-            keep_padding=False,
-            slip_share=1.0,
-            grab_share=0.0,
-        )
+        found = _slip(kitchen, plans, seed=seed, keep_padding=False, slip_share=1.0, grab_share=0.0)
         assert found is not None
         plan, k = found
         before = plan.appended[k - 1] if k else plan.prompt
