@@ -9,7 +9,7 @@ on the path, not one per edge.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Hashable, Iterator
+from collections.abc import Hashable, Iterator
 from dataclasses import dataclass
 from typing import Generic, TypeAlias, TypeVar
 
@@ -27,6 +27,8 @@ class Branch(Generic[Leaf]):
 
 
 DecisionTree: TypeAlias = Branch[Leaf] | Leaf
+"""A tree: a :class:`Branch`, or a leaf. A leaf is never a :class:`Branch` itself (leaves are
+state names or numbers), which is what lets ``isinstance(tree, Branch)`` tell nodes apart."""
 
 
 def branch(atom: str, low: DecisionTree[Leaf], high: DecisionTree[Leaf]) -> DecisionTree[Leaf]:
@@ -41,13 +43,6 @@ def evaluate(tree: DecisionTree[Leaf], letter: frozenset[str]) -> Leaf:
     return tree
 
 
-def relabel(tree: DecisionTree[Leaf], label: Callable[[Leaf], Other]) -> DecisionTree[Other]:
-    """The reduced tree with every leaf replaced by ``label(leaf)``."""
-    if isinstance(tree, Branch):
-        return branch(tree.atom, relabel(tree.low, label), relabel(tree.high, label))
-    return label(tree)
-
-
 Cube = tuple[tuple[str, bool], ...]
 
 
@@ -57,7 +52,8 @@ def paths(tree: DecisionTree[Leaf], prefix: Cube = ()) -> Iterator[tuple[Cube, L
     The cubes are pairwise disjoint and together cover every letter.
     """
     if isinstance(tree, Branch):
-        yield from paths(tree.low, (*prefix, (tree.atom, False)))
-        yield from paths(tree.high, (*prefix, (tree.atom, True)))
+        node: Branch[Leaf] = tree
+        yield from paths(node.low, (*prefix, (node.atom, False)))
+        yield from paths(node.high, (*prefix, (node.atom, True)))
     else:
         yield prefix, tree
