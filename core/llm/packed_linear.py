@@ -11,6 +11,8 @@ scores bit for bit).
 
 from __future__ import annotations
 
+from functools import cache
+
 import torch
 from torch import nn
 
@@ -33,11 +35,21 @@ class PackedLinear(nn.Module):
         return product
 
 
+@cache
 def available() -> bool:
-    """Whether this PyTorch can hand oneDNN packed weights (a CPU build with oneDNN)."""
-    return bool(torch.backends.mkldnn.is_available()) and hasattr(  # type: ignore[no-untyped-call]
-        torch.ops.mkldnn, "_reorder_linear_weight"
-    )
+    """Whether this PyTorch and this CPU can hand oneDNN packed bfloat16 weights: a build with
+    oneDNN, on a CPU whose bf16 path oneDNN supports (AVX-512 or AVX-NE-CONVERT; an AVX2-only
+    CPU refuses the reorder). Tried once on a tiny layer, since neither is visible otherwise."""
+    if not (
+        torch.backends.mkldnn.is_available()  # type: ignore[no-untyped-call]
+        and hasattr(torch.ops.mkldnn, "_reorder_linear_weight")
+    ):
+        return False
+    try:
+        PackedLinear(nn.Linear(8, 8, dtype=torch.bfloat16))
+    except RuntimeError:
+        return False
+    return True
 
 
 def pack_linears(model: nn.Module) -> int:

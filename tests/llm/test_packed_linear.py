@@ -8,7 +8,10 @@ from torch import nn
 
 from core.llm.packed_linear import PackedLinear, available, pack_linears
 
-pytestmark = pytest.mark.skipif(not available(), reason="needs PyTorch built with oneDNN")
+pytestmark = pytest.mark.skipif(
+    not available(),
+    reason="needs oneDNN's bfloat16 path (a PyTorch with oneDNN, a CPU with AVX-512)",
+)
 
 
 def _model() -> nn.Module:
