@@ -117,8 +117,10 @@ def subtask_truth(
     The search first uses only the decisions that touch the goal's objects, places and
     containers (a step on anything else can only lengthen a plan), deepening on a lower
     bound of the decisions left, which keeps a grouped goal of several deliveries
-    tractable; when that finds no plan within the horizon, the search over every decision
-    decides. A property test checks the two against an unpruned search.
+    tractable; when that finds no plan within the horizon, none exists within it, and the
+    search over every decision decides what lies past it (with ``past_horizon=False`` nothing
+    is searched past it: a grouped goal's horizon of 28 made that search the slowest part of
+    drawing calibration missions). A property test checks the two against an unpruned search.
     """
     predicate = predicates.get(target)
     goal = None if predicate is None else predicate.goal
@@ -134,7 +136,11 @@ def subtask_truth(
     touching = _touching(scenario, goal.conditions, state)
     focused = [d for d in usable if (d.skill, d.argument) in touching]
     found = search.within_horizon(focused, lambda s: _lower_bound(scenario, goal.conditions, s))
-    return found if found is not None else search.run(usable, search_limit, past_horizon)
+    if found is not None:
+        return found
+    if not past_horizon:
+        return SubTaskTruth(target, unsafe, Feasibility.UNDECIDED, None, ())
+    return search.run(usable, search_limit, past_horizon)
 
 
 _Target = tuple[Skill, str | None]
