@@ -35,6 +35,8 @@ from core.errors import UserError
 from core.ltl.ast import Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
 from core.ltl.printer import to_string
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
+from core.truth import predicate_kinds
+from core.truth.predicate_kinds import DELIVERIES, Kind, Mix, Phrasings
 from core.truth.reachability import unreachable_locations
 from core.truth.sequences import SequenceCount, count_sequences
 
@@ -52,16 +54,36 @@ DISTRIBUTIONS: dict[str, tuple[tuple[Category, float], ...]] = {
     "easy": ((Category.EASY, 1.0),),
     "medium": ((Category.MEDIUM, 1.0),),
     "hard": ((Category.HARD, 1.0),),
+    "mixed": ((Category.EASY, 0.2), (Category.MEDIUM, 0.1), (Category.HARD, 0.7)),
+    **{name: ((Category.HARD, 1.0),) for name in ("phi_1", "phi_2", "phi_3", "phi_4")},
 }
-"""Named distributions: the paper's mix, and each difficulty on its own."""
+"""Named distributions: the paper's mix, each difficulty on its own, the paper's mix over
+every kind of predicate (``mixed``), and the granularity formulas."""
 
-PHRASINGS = (
-    "Deliver {object} to {place}",
-    "Move {object} to {place}",
-    "Bring {object} to {place}",
-    "Take {object} to {place}",
-)
+PHRASINGS = predicate_kinds.DEFAULT.deliver
 """Ways of saying a delivery; the predicate text is one of these, chosen per predicate."""
+
+KIND_MIXES: dict[str, Mix] = {
+    "mixed": (
+        (Kind.DELIVER, 0.5),
+        (Kind.GROUP, 0.2),
+        (Kind.OPEN, 0.1),
+        (Kind.AT, 0.1),
+        (Kind.HOLDING, 0.1),
+    ),
+}
+"""Distributions whose predicates are not all single deliveries; every other one draws
+deliveries only (:data:`~core.truth.predicate_kinds.DELIVERIES`)."""
+
+GRANULARITY: dict[str, tuple[int, ...]] = {
+    "phi_1": (1, 1, 1, 1),
+    "phi_2": (2, 1, 1),
+    "phi_3": (3, 1),
+    "phi_4": (4,),
+}
+"""The paper's granularity formulas (Table 3): four deliveries, grouped into predicates
+1+1+1+1 up to 4, ``F pi1 & ... & F pik``. Sample ``index`` of each delivers the same four
+objects to the same places, so the four formulas compare like with like."""
 
 HARD_SIZES = (4, 5, 6)
 
@@ -84,14 +106,17 @@ def sample(
     seed: int,
     index: int,
     *,
-    phrasings: Sequence[str] = PHRASINGS,
+    phrasings: Phrasings = predicate_kinds.DEFAULT,
+    kinds: Mix | None = None,
 ) -> MissionSample:
     """Draw sample ``index`` of ``distribution`` over ``scenario`` with ``seed``.
 
-    ``phrasings`` are the delivery texts to choose from, with ``{object}``, ``{place}`` and
-    optionally ``{source}`` (where the object starts: its container, else its location).
+    ``phrasings`` are the texts to choose from for each kind of predicate; ``kinds`` the mix
+    of kinds (default: the distribution's own, :data:`KIND_MIXES`, else deliveries only).
     """
     weights = _weights(distribution)
+    if distribution in GRANULARITY:
+        return _grouped(scenario, distribution, seed, index, phrasings)
     rng = random.Random(_seed(scenario.name, distribution, seed, index))
     categories = [category for category, _ in weights]
     category = rng.choices(categories, weights=[w for _, w in weights])[0]
@@ -104,11 +129,8 @@ def sample(
             "distinct objects elsewhere; add objects or locations."
         )
     atoms = tuple(f"pi{i}" for i in range(1, size + 1))
-    chosen = rng.sample(objects, size)
-    predicates = {
-        atom: _delivery(scenario, rng, obj, phrasings)
-        for atom, obj in zip(atoms, chosen, strict=True)
-    }
+    mix = kinds if kinds is not None else KIND_MIXES.get(distribution, DELIVERIES)
+    predicates = predicate_kinds.predicates(scenario, rng, atoms, mix, phrasings)
     mission = Mission(
         id=f"{distribution}_{seed}_{index}",
         formula=to_string(build(rng, atoms)),
@@ -189,21 +211,46 @@ def _partial(rng: random.Random, p: Sequence[str]) -> Formula:
     return _and(*(_eventually(a) for a in p), *orderings)
 
 
-def _delivery(
-    scenario: Scenario, rng: random.Random, obj: str, phrasings: Sequence[str]
-) -> Predicate:
-    spec = scenario.object(obj)
-    place = rng.choice([loc for loc in scenario.locations if loc.id != spec.location])
-    source = (
-        scenario.container(spec.inside).name
-        if spec.inside is not None
-        else scenario.location(spec.location).name
+def _grouped(
+    scenario: Scenario, distribution: str, seed: int, index: int, phrasings: Phrasings
+) -> MissionSample:
+    """Sample ``index`` of a granularity formula: four deliveries in its grouping."""
+    rng = random.Random(f"{scenario.name}/granularity/{seed}/{index}")
+    if len(scenario.objects) < 4 or len(scenario.locations) < 2:
+        raise UserError(
+            f"Scenario {scenario.name!r} has {len(scenario.objects)} objects and "
+            f"{len(scenario.locations)} locations, but the granularity missions deliver four "
+            "distinct objects elsewhere; add objects or locations."
+        )
+    todo = [
+        (obj.id, rng.choice([loc.id for loc in scenario.locations if loc.id != obj.location]))
+        for obj in rng.sample(list(scenario.objects), 4)
+    ]
+    predicates: dict[str, Predicate] = {}
+    for i, size in enumerate(GRANULARITY[distribution], start=1):
+        group, todo = todo[:size], todo[size:]
+        goals = tuple(Goal(deliver=Deliver(object=obj, to=to)) for obj, to in group)
+        parts = [
+            f"{scenario.object(obj).name} to {scenario.location(to).name}" for obj, to in group
+        ]
+        predicates[f"pi{i}"] = Predicate(
+            text=(
+                f"Deliver {parts[0]}"
+                if size == 1
+                else predicate_kinds.sentence(
+                    phrasings.group[0], deliveries=predicate_kinds.listed(parts)
+                )
+            ),
+            goal=goals[0] if size == 1 else Goal(all=goals),
+            horizon=scenario.horizon * size,
+        )
+    mission = Mission(
+        id=f"{distribution}_{seed}_{index}",
+        formula=" & ".join(f"F {name}" for name in predicates),
+        predicates=predicates,
+        description=f"granularity mission {distribution} (four deliveries)",
     )
-    text = rng.choice(phrasings).format(object=spec.name, place=place.name, source=source)
-    return Predicate(
-        text=text[:1].upper() + text[1:],
-        goal=Goal(deliver=Deliver(object=obj, to=place.id)),
-    )
+    return MissionSample(distribution, seed, index, Category.HARD, distribution, mission)
 
 
 def _eventually(atom: str) -> Formula:
@@ -242,16 +289,25 @@ def draw(
     *,
     unique_only: bool = False,
     max_tries: int | None = None,
-    phrasings: Sequence[str] = PHRASINGS,
+    phrasings: Phrasings = predicate_kinds.DEFAULT,
 ) -> tuple[Draw, ...]:
     """Samples ``0, 1, ...`` with their sequence counts; only unique ones if asked.
 
     With ``unique_only``, samples are drawn until ``n`` have exactly one sub-task sequence
     and one shortest plan per sub-task (kept with their own index, so each stays
     reproducible); a :class:`UserError` says so if ``max_tries`` (default ``50 n + 100``)
-    samples do not give enough.
+    samples do not give enough. Over a distribution with grouped predicates
+    (:data:`KIND_MIXES`), whose deliveries may go in either order, one sub-task sequence is
+    enough: the canonical plan (the first in decision order) is the ground truth, the one the
+    adapter is trained on, and the guarantee covers it as it covers a unique plan. The
+    granularity formulas have no unique sequence at all, so they refuse ``unique_only``.
     """
     _weights(distribution)
+    if unique_only and distribution in GRANULARITY:
+        raise UserError(
+            f"The {distribution!r} missions can be done in any order, so none has a unique "
+            "sub-task sequence; draw them without asking for unique plans."
+        )
     tries = 50 * n + 100 if max_tries is None else max_tries
     unreachable = unreachable_locations(scenario)
     kept: list[Draw] = []
@@ -260,7 +316,8 @@ def draw(
             break
         drawn = sample(scenario, distribution, seed, index, phrasings=phrasings)
         sequences = count_sequences(scenario, drawn.mission, unreachable=unreachable)
-        if sequences.unique or not unique_only:
+        unique = sequences.unique or (distribution in KIND_MIXES and sequences.count == 1)
+        if unique or not unique_only:
             kept.append(Draw(drawn, sequences))
     if len(kept) < n:
         raise UserError(

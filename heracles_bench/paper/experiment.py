@@ -22,7 +22,8 @@ from core.ltl.planner import SymbolicPlanner
 from core.prompt.walk import Method
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
-from heracles_bench.paper import granularity, spec_length
+from core.truth.distributions import GRANULARITY, sample
+from heracles_bench.paper import spec_length
 from heracles_bench.paper.protocol import (
     DIFFICULTIES,
     METHODS,
@@ -315,12 +316,11 @@ def _city(
 
 def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[str, Any]]:
     """Table 3: HERACLEs' help on the same deliveries cut into coarser and coarser predicates."""
-    todo = granularity.deliveries(bench.scenario, settings.granularity_missions, settings.seed)
     rows = []
-    for done, (formula, grouping) in enumerate(granularity.GROUPINGS):
+    for done, (formula, grouping) in enumerate(GRANULARITY.items()):
         missions = [
-            (formula, granularity.grouped_mission(bench.scenario, f"{formula}_{i}", d, grouping))
-            for i, d in enumerate(todo)
+            (formula, sample(bench.scenario, formula, settings.seed, i).mission)
+            for i in range(settings.granularity_missions)
         ]
         cases = bench.cases(missions, ("heracles",), partial(report, f"{formula} ground truth"))
         mean, per_draw = _heracles_with_help(bench, cases, settings.m, settings)
@@ -337,7 +337,7 @@ def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[
                 "help_mission_sd": statistics.pstdev(r.help_mission for r in per_draw),
             }
         )
-        report("granularity", done + 1, len(granularity.GROUPINGS))
+        report("granularity", done + 1, len(GRANULARITY))
     return rows
 
 

@@ -93,7 +93,8 @@ def missions(
     distribution: str = typer.Option(
         "paper",
         "--distribution",
-        help="paper (the paper's mix of easy, medium and hard missions), easy, medium or hard.",
+        help="paper (the paper's mix of easy, medium and hard missions), easy, medium, hard, "
+        "mixed (the paper's mix with predicates of every kind) or phi_1-phi_4 (granularity).",
     ),
     n: int = typer.Option(10, "--n", min=1, help="How many missions to print."),
     seed: int = typer.Option(0, "--seed", help="Seed; with the index it fixes each sample."),
