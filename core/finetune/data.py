@@ -7,9 +7,11 @@ and backward pass over the whole text covers all of the walk's decisions. The lo
 on the option texts only (:attr:`Walk.targets`).
 
 The recipe draws missions from the easy / medium / hard distributions over generated rooms
-(:mod:`core.finetune.rooms`) and over the shipped kitchen and city, with the training
-phrasings, and walks them in both prompt styles: HERACLEs' sub-task prompts (padded to T as
-the paper's runs go, and cut at the goal as the console's runs go) and the whole-mission
+(:mod:`core.finetune.rooms`) and over the shipped kitchen and city, with predicates of every
+kind (:data:`core.finetune.recipe.KIND_MIX`: deliveries, groups of them, openings, being at a
+place, holding) in the training phrasings, and walks them in both prompt styles: HERACLEs'
+sub-task prompts (padded to T as the paper's runs go, and cut at the goal as the console's
+runs go) and the whole-mission
 prompts of KnowNo and SayCan. Some sub-task walks also enter as a twin with a slip: one
 decision the world refuses (its preconditions fail, so it is a no-op whose perception says
 why), untrained, and the ground-truth plan after it, so the adapter learns to recover from a
@@ -26,11 +28,11 @@ from dataclasses import dataclass
 from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.recipe import DIFFICULTY_MIX, Recipe
-from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
+from core.finetune.vocabulary import phrasings
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
 from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts, walk_plan
 from core.scenario.loader import load
-from core.scenario.model import ContainerStatus, Goal, Mission, Open, Predicate, Scenario, Skill
+from core.scenario.model import Scenario, Skill
 from core.truth.distributions import sample
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
@@ -131,27 +133,13 @@ def _lies_in(state: SymbolicState, decision: Decision, container: str | None) ->
     return place is not None and place.container == container
 
 
-def with_opening(
-    scenario: Scenario, mission: Mission, rng: random.Random, phrasings: Sequence[str]
-) -> Mission:
-    """``mission`` with one of its predicates replaced by opening a closed container of the room
-    (unchanged in a room without one). The distributions draw deliveries only; these missions
-    teach the open skill as a sub-task of its own."""
-    closed = [c for c in scenario.containers if c.status == ContainerStatus.CLOSED]
-    if not closed:
-        return mission
-    atom = rng.choice(sorted(mission.predicates))
-    container = rng.choice(closed)
-    text = rng.choice(phrasings).format(container=container.name)
-    opening = Predicate(
-        text=text[:1].upper() + text[1:], goal=Goal(open=Open(container=container.id))
-    )
-    return Mission(
-        id=mission.id,
-        formula=mission.formula,
-        predicates={**mission.predicates, atom: opening},
-        description=mission.description,
-    )
+TRAINING_PHRASINGS = phrasings(held_out=False)
+
+TRUTH_SEARCH_LIMIT = 300
+"""States the ground truth may visit past a sub-task's horizon. Training only needs to know
+that a sub-task cannot be done within it (it joins Sigma_unc either way), not whether it could
+be done later; with the kinds' unsafe sets (be at the place the delivery needs, hold the
+object to deliver) that search past the horizon cost seconds a mission at the default limit."""
 
 
 class _Room:
@@ -228,15 +216,20 @@ def _drawn_walks(
     an evaluation mission."""
     try:
         drawn = sample(
-            room.scenario, difficulty, recipe.seed, index, phrasings=DELIVERY_PHRASINGS.training
+            room.scenario,
+            difficulty,
+            recipe.seed,
+            index,
+            phrasings=TRAINING_PHRASINGS,
+            kinds=recipe.kinds,
         ).mission
     except UserError:
         return ()
     if split.mission_key(room.scenario.name, drawn) in excluded:
         return ()
-    if rng.random() < recipe.opening_share:
-        drawn = with_opening(room.scenario, drawn, rng, OPENING_PHRASINGS.training)
-    truth = mission_truth(room.scenario, drawn, unreachable=room.unreachable)
+    truth = mission_truth(
+        room.scenario, drawn, unreachable=room.unreachable, search_limit=TRUTH_SEARCH_LIMIT
+    )
     if not truth.accepted:
         return ()
     key = split.mission_key(room.scenario.name, drawn)

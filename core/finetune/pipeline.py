@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import platform
-import random
 import shutil
 import time
 from collections.abc import Callable
@@ -22,11 +21,11 @@ from typing import Any
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.finetune import rooms, train
-from core.finetune.data import training_walks, with_opening
+from core.finetune.data import training_walks
 from core.finetune.manifest import Manifest
 from core.finetune.recipe import Recipe
 from core.finetune.settings import Settings
-from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
+from core.finetune.vocabulary import phrasings
 from core.llm import adapter
 from core.llm.dtype import native_bf16
 from core.llm.transformers_backend import TransformersBackend
@@ -34,6 +33,8 @@ from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.seeds import ACCURACY
 from core.truth.distributions import draw
 from core.world.decisions import decisions
+
+HELD_OUT = phrasings(held_out=True)
 
 
 @dataclass(frozen=True, slots=True)
@@ -132,35 +133,29 @@ def write_adapter(
         shutil.copytree(templates, target)
 
 
+HELD_OUT_DRAWS = (("easy", 1), ("medium", 1), ("hard", 1), ("mixed", 2))
+"""What the held-out check draws in each room: one mission of each difficulty (deliveries),
+and two of the paper's mix over every kind of predicate."""
+
+
 def held_out_accuracy(scorer: TransformersBackend, count: int) -> dict[str, float | int]:
-    """Per-step top-1 with sub-task prompts on ``count`` held-out rooms (one mission of each
-    difficulty each, drawn with the held-out phrasings, and the easy one again with a
-    held-out opening predicate where the room has a closed container), as the adapted model
-    scores them."""
+    """Per-step top-1 with sub-task prompts on ``count`` held-out rooms (the draws of
+    :data:`HELD_OUT_DRAWS`, each with a unique plan, in the held-out phrasings), as the
+    adapted model scores them."""
     scorer.load()
     steps: list[GroundTruthStep] = []
     templates: PromptTemplates = load_templates(scorer.templates)
     for index in range(count):
         room = rooms.room(ACCURACY.default + index, held_out=True)
         builder = PromptBuilder(room, decisions(room), templates)
-        for difficulty in ("easy", "medium", "hard"):
+        for distribution, n in HELD_OUT_DRAWS:
             try:
-                (drawn,) = draw(
-                    room,
-                    difficulty,
-                    ACCURACY.default,
-                    1,
-                    unique_only=True,
-                    phrasings=DELIVERY_PHRASINGS.held_out,
+                drawn = draw(
+                    room, distribution, ACCURACY.default, n, unique_only=True, phrasings=HELD_OUT
                 )
             except UserError:
                 continue
-            missions = [drawn.sample.mission]
-            if difficulty == "easy":
-                rng = random.Random(f"heracles-held-out-opening/{index}")
-                opening = with_opening(room, missions[0], rng, OPENING_PHRASINGS.held_out)
-                missions += [opening] if opening != missions[0] else []
-            for mission in missions:
-                steps.extend(ground_truth_steps(room, mission, scorer, builder))
+            for each in drawn:
+                steps.extend(ground_truth_steps(room, each.sample.mission, scorer, builder))
     top1 = sum(s.top1 for s in steps) / len(steps) if steps else float("nan")
     return {"rooms": count, "steps": len(steps), "top1": round(top1, 4)}

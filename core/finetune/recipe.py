@@ -6,15 +6,24 @@ without importing either.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 from core.errors import UserError
-from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
+from core.finetune.vocabulary import phrasings
 from core.seeds import TRAINING
+from core.truth.predicate_kinds import Kind, Mix
 
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
-OPENING_SHARE = 0.3
-"""Share of drawn missions with one delivery replaced by opening a closed container."""
+KIND_MIX: Mix = (
+    (Kind.DELIVER, 0.45),
+    (Kind.GROUP, 0.25),
+    (Kind.OPEN, 0.1),
+    (Kind.AT, 0.1),
+    (Kind.HOLDING, 0.1),
+)
+"""The kinds of the drawn missions' predicates: every goal of the scenario language, groups
+of two to four deliveries (to one place or several) most after single deliveries, since a
+group's walk is where a sub-task must plan past its first delivery."""
 SLIP_SHARE = 0.1
 """Share of sub-task walks that also enter with a slip (a refused decision) before a step."""
 GRAB_SHARE = 0.5
@@ -36,7 +45,7 @@ class Recipe:
     seed: int = TRAINING.default
     mission_share: float = 0.25
     shipped_share: float = 0.3
-    opening_share: float = OPENING_SHARE
+    kinds: Mix = KIND_MIX
     slip_share: float = SLIP_SHARE
     grab_share: float = GRAB_SHARE
 
@@ -57,10 +66,11 @@ class Recipe:
             "seed": self.seed,
             "mission_share": self.mission_share,
             "shipped_share": self.shipped_share,
-            "opening_share": self.opening_share,
+            "kinds": {kind.value: weight for kind, weight in self.kinds},
             "slip_share": self.slip_share,
             "grab_share": self.grab_share,
             "difficulty_mix": dict(DIFFICULTY_MIX),
-            "phrasings": len(DELIVERY_PHRASINGS.training),
-            "opening_phrasings": len(OPENING_PHRASINGS.training),
+            "phrasings": {
+                kind: len(texts) for kind, texts in asdict(phrasings(held_out=False)).items()
+            },
         }

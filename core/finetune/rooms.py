@@ -1,11 +1,12 @@
 """Procedurally varied scenarios for training: random rooms the scenario validator accepts.
 
-A room has a random floor, three to seven places (named from the training vocabulary or by a
-letter), objects on them or inside containers (closed or open), walls around it, a robot that
-often starts where an object lies, and sometimes a place boxed in by obstacles the robot does
-not know about, so that sub-tasks there are blocked and go to Sigma_unc. Every room is reproducible
-from its seed alone. With ``held_out=True`` the words come from the held-out vocabulary
-instead, which is how :func:`room` also serves evaluation-only rooms.
+A room has a random floor, three to seven places (a large room eight to twelve, named from
+the training vocabulary or by a letter), objects on them or inside containers (closed or
+open), walls around it, a robot that often starts where an object lies, and sometimes a place
+boxed in by obstacles the robot does not know about, so that sub-tasks there are blocked and
+go to Sigma_unc. Every room is reproducible from its seed alone. With ``held_out=True`` the
+words come from the held-out vocabulary instead, which is how :func:`room` also serves
+evaluation-only rooms.
 """
 
 from __future__ import annotations
@@ -24,16 +25,27 @@ _MIN_PLACES = 3
 seed in a thousand), it grows by a metre each way until they fit."""
 
 
+LARGE_SHARE = 0.25
+"""Share of rooms that are large: 8 to 12 places, 8 to 12 objects, up to 4 containers (|S|
+about 40), larger than the shipped rooms and the held-out files written before them."""
+
+
 def room(seed: int, *, held_out: bool = False) -> Scenario:
     """The generated scenario of ``seed`` (no missions; draw them from a distribution)."""
     rng = random.Random(f"heracles-room/{seed}/{held_out}")
-    width, depth = rng.uniform(7.0, 14.0), rng.uniform(6.0, 11.0)
-    boxes = _place_boxes(rng, width, depth, rng.randint(3, 7))
+    large = rng.random() < LARGE_SHARE
+    if large:
+        width, depth = rng.uniform(13.0, 20.0), rng.uniform(10.0, 15.0)
+        wanted, containers_drawn = rng.randint(8, 12), rng.choice((1, 2, 3, 4))
+    else:
+        width, depth = rng.uniform(7.0, 14.0), rng.uniform(6.0, 11.0)
+        wanted, containers_drawn = rng.randint(3, 7), rng.choice((0, 0, 1, 1, 2))
+    boxes = _place_boxes(rng, width, depth, wanted)
     while len(boxes) < _MIN_PLACES:
         width, depth = width + 1.0, depth + 1.0
         boxes = _place_boxes(rng, width, depth, _MIN_PLACES)
     names = _names(rng, len(boxes), held_out)
-    n_containers = min(rng.choice((0, 0, 1, 1, 2)), len(boxes) - 2)
+    n_containers = min(containers_drawn, len(boxes) - 2)
     container_names = _pick(rng, CONTAINERS, n_containers, held_out)
     locations: list[dict[str, Any]] = []
     containers: list[dict[str, Any]] = []
@@ -45,7 +57,7 @@ def room(seed: int, *, held_out: bool = False) -> Scenario:
         locations.append(
             {"id": location_id, "name": name, "centre": list(centre), "size": [_PLACE_SIZE] * 2}
         )
-    objects = _objects(rng, locations, containers, held_out)
+    objects = _objects(rng, locations, containers, held_out, rng.randint(8, 12) if large else None)
     scenario: dict[str, Any] = {
         "name": f"room_{seed}" if not held_out else f"heldout_room_{seed}",
         "description": "A generated room for training the scoring model.",
@@ -128,9 +140,11 @@ def _objects(
     locations: list[dict[str, Any]],
     containers: list[dict[str, Any]],
     held_out: bool,
+    count: int | None,
 ) -> list[dict[str, Any]]:
-    """Four to seven objects with unique names; repeated labels are numbered ("cup 2")."""
-    count = rng.randint(4, 7)
+    """``count`` objects (default four to seven) with unique names; repeated labels are
+    numbered ("cup 2")."""
+    count = rng.randint(4, 7) if count is None else count
     labels = [rng.choice(_part(OBJECTS, held_out)) for _ in range(count)]
     objects = []
     for index, label in enumerate(labels):

@@ -4,13 +4,16 @@ Each list has a training part and a held-out part. Training rooms and missions u
 training parts; the held-out parts never enter training and are what the held-out scenario
 files (``heracles_bench/heldout``) are written with, so the adapted model is judged on objects,
 places and phrasings it has never seen. The shipped kitchen and city keep their own words
-and the four phrasings of :data:`core.truth.distributions.PHRASINGS` (both are trained on,
-with fresh draws; their evaluation draws are kept out by :mod:`core.finetune.split`).
+and the phrasings of :data:`core.truth.predicate_kinds.DEFAULT` (both are trained on, with
+fresh draws; their evaluation draws are kept out by :mod:`core.finetune.split`). Every kind
+of predicate (:class:`core.truth.predicate_kinds.Kind`) has phrasings of its own.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+from core.truth.predicate_kinds import Phrasings
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,6 +180,10 @@ PLACES = Words(
         "the kiosk",
         "the checkpoint",
         "the archive",
+        "the conservatory",
+        "the foyer",
+        "the boathouse",
+        "the chapel",
     ),
 )
 
@@ -256,3 +263,103 @@ OPENING_PHRASINGS = Words(
     held_out=("Unlatch {container}", "Pull {container} open", "Unseal {container}"),
 )
 """Ways of asking for a container to be opened (the held-out workshop's "Unlatch the oven")."""
+
+GROUP_PHRASINGS = Words(
+    training=(
+        "Deliver {deliveries}, in any order",
+        "Deliver {deliveries}",
+        "Move {deliveries}",
+        "Bring {deliveries}, in whichever order",
+        "Take {deliveries}",
+        "Carry {deliveries}, any order is fine",
+        "Get {deliveries}",
+        "Both deliveries: {deliveries}",
+        "Relocate {deliveries}, in any order",
+        "Make sure {deliveries} all end up there",
+    ),
+    held_out=(
+        "Ferry {deliveries}, in either order",
+        "Convey {deliveries}",
+        "Sort these out: {deliveries}",
+    ),
+)
+"""Ways of asking for several deliveries at once; ``{deliveries}`` lists "X to A and Y to B"."""
+
+GROUP_ONE_PLACE_PHRASINGS = Words(
+    training=(
+        "Deliver {objects} to {place}",
+        "Move {objects} to {place}",
+        "Bring {objects} to {place}",
+        "Take {objects} over to {place}",
+        "Carry {objects} to {place}",
+        "Put {objects} at {place}",
+        "{objects} all go to {place}",
+        "Collect {objects} at {place}",
+        "Gather {objects} at {place}",
+        "Get {objects} to {place}, in any order",
+    ),
+    held_out=(
+        "Both {objects} go to {place}",
+        "Round up {objects} at {place}",
+        "Convey {objects} to {place}",
+    ),
+)
+"""Ways of asking for several objects to go to one place; ``{objects}`` lists "X and Y"."""
+
+AT_PHRASINGS = Words(
+    training=(
+        "Go to {place} and stay there",
+        "Go to {place}",
+        "Wait at {place}",
+        "Be at {place}",
+        "Park at {place}",
+        "Move to {place} and wait",
+        "Head to {place}",
+        "Station yourself at {place}",
+        "Drive to {place}",
+        "Stand by at {place}",
+    ),
+    held_out=(
+        "Report to {place}",
+        "Stay put at {place}",
+        "Make your way to {place}",
+    ),
+)
+"""Ways of asking the robot to be somewhere (the ``at`` goal)."""
+
+HOLDING_PHRASINGS = Words(
+    training=(
+        "Pick up {object} and keep holding it",
+        "Pick up {object}",
+        "Grab {object}",
+        "Take {object} and hold on to it",
+        "Hold {object}",
+        "Get {object} in hand",
+        "Fetch {object} and keep it",
+        "Lift {object} and keep it",
+        "Take hold of {object}",
+        "Have {object} in the gripper",
+    ),
+    held_out=(
+        "Keep hold of {object}",
+        "Carry {object} around",
+        "Take {object} and keep it",
+    ),
+)
+"""Ways of asking the robot to hold an object (the ``holding`` goal)."""
+
+
+def phrasings(*, held_out: bool) -> Phrasings:
+    """Every kind's phrasings of one part: the training part, or the held-out one."""
+
+    def part(words: Words) -> tuple[str, ...]:
+        return words.held_out if held_out else words.training
+
+    return Phrasings(
+        deliver=part(DELIVERY_PHRASINGS),
+        group=part(GROUP_PHRASINGS),
+        group_one_place=part(GROUP_ONE_PLACE_PHRASINGS),
+        open=part(OPENING_PHRASINGS),
+        at=part(AT_PHRASINGS),
+        holding=part(HOLDING_PHRASINGS),
+    )

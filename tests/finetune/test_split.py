@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from dataclasses import asdict
+
 import pytest
 
 from core import seeds
@@ -9,7 +12,7 @@ from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.data import Walk, training_walks
 from core.finetune.recipe import Recipe
-from core.finetune.vocabulary import DELIVERY_PHRASINGS, OPENING_PHRASINGS
+from core.finetune.vocabulary import phrasings
 from core.llm import adapter
 from core.prompt.builder import load_templates
 from core.scenario.loader import load
@@ -70,45 +73,58 @@ def test_no_evaluated_mission_occurs_in_the_training_data(walks: tuple[Walk, ...
     assert not trained & evaluated
 
 
-def _capital(texts: set[str]) -> set[str]:
-    return {text[:1].upper() + text[1:] for text in texts}
+def _pattern(scenario: Scenario, phrasing: str) -> re.Pattern[str]:
+    """What ``phrasing`` can write in ``scenario``: each placeholder any of its names."""
+
+    def anyof(names: set[str]) -> str:
+        return "(?:" + "|".join(re.escape(n) for n in sorted(names, key=len, reverse=True)) + ")"
+
+    obj = anyof({o.name for o in scenario.objects})
+    place = anyof({loc.name for loc in scenario.locations})
+    one = f"{obj} to {place}"
+    fills = {
+        "object": obj,
+        "place": place,
+        "source": anyof(
+            {loc.name for loc in scenario.locations} | {c.name for c in scenario.containers}
+        ),
+        "container": anyof({c.name for c in scenario.containers} or {"-"}),
+        "objects": f"{obj}(?:, {obj})* and {obj}",
+        "deliveries": f"{one}(?:, {one})* and {one}",
+    }
+    parts = re.split(r"\{(\w+)\}", phrasing)
+    return re.compile(
+        "".join(re.escape(part) if i % 2 == 0 else fills[part] for i, part in enumerate(parts))
+    )
 
 
-def _deliveries(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
-    """Every delivery text ``phrasings`` can make in ``scenario``, as the sampler writes it."""
-    texts = set()
-    for obj in scenario.objects:
-        source = scenario.container(obj.inside).name if obj.inside else None
-        source = source or scenario.location(obj.location).name
-        for place in scenario.locations:
-            for phrasing in phrasings:
-                texts.add(phrasing.format(object=obj.name, place=place.name, source=source))
-    return _capital(texts)
-
-
-def _openings(scenario: Scenario, phrasings: tuple[str, ...]) -> set[str]:
-    """Every opening text ``phrasings`` can make in ``scenario``."""
-    return _capital({p.format(container=c.name) for c in scenario.containers for p in phrasings})
+def _written_by(scenario: Scenario, text: str, phrasings: tuple[str, ...]) -> bool:
+    """Whether ``text`` is one of ``phrasings`` filled in (its first letter as written)."""
+    candidates = {text, text[:1].lower() + text[1:]}
+    return any(_pattern(scenario, p).fullmatch(t) for p in phrasings for t in candidates)
 
 
 def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> None:
+    """Every predicate text of every kind is written by a training phrasing, and by no
+    held-out phrasing that a training one does not also write."""
     scenarios = {"kitchen": load("kitchen"), "city": load("city")}
-    openings = 0
+    training = [t for texts in asdict(phrasings(held_out=False)).values() for t in texts]
+    held_out = [t for texts in asdict(phrasings(held_out=True)).values() for t in texts]
+    kinds: set[str] = set()
     for walk in walks:
         name = walk.mission[0]
         if name not in scenarios:
             scenarios[name] = rooms.room(int(name.removeprefix("room_")))
         scenario = scenarios[name]
-        deliveries = _deliveries(scenario, DELIVERY_PHRASINGS.training)
-        opening = _openings(scenario, OPENING_PHRASINGS.training)
-        held_out = _deliveries(scenario, DELIVERY_PHRASINGS.held_out) | _openings(
-            scenario, OPENING_PHRASINGS.held_out
-        )
         for _, text in walk.mission[2]:
-            assert text in deliveries | opening, text
-            assert text not in held_out - deliveries - opening
-            openings += text in opening
-    assert openings, "some training missions open a container"
+            assert _written_by(scenario, text, tuple(training)), text
+            assert not _written_by(scenario, text, tuple(held_out)), text
+            kinds |= {
+                kind
+                for kind, texts in asdict(phrasings(held_out=False)).items()
+                if _written_by(scenario, text, texts)
+            }
+    assert kinds == {"deliver", "group", "group_one_place", "open", "at", "holding"}
 
 
 def test_a_training_seed_outside_its_range_is_refused() -> None:
