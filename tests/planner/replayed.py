@@ -50,6 +50,16 @@ def record(
     return [event.to_record() for event in logged_run(config, setup, log, None)]
 
 
+def cut_short(log: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
+    """The log as a kill would leave it: ``lines_kept`` lines, then ``partial`` bytes of the
+    next one (a write cut short)."""
+    kept = log.read_bytes().split(b"\n")
+    out.write_bytes(
+        b"".join(line + b"\n" for line in kept[:lines_kept]) + kept[lines_kept][:partial]
+    )
+    return out
+
+
 def untimed(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Records without their timings, which no re-run repeats."""
     return [{k: v for k, v in r.items() if k not in ("seconds", "started")} for r in records]

@@ -14,18 +14,8 @@ from core.scenario.model import Scenario
 from core.session import automatic_helper
 from core.truth.executor import SymbolicExecutor
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.planner.replayed import lines, relog, untimed
+from tests.planner.replayed import cut_short, lines, relog, untimed
 from tests.planner.scripted import ScriptedBackend
-
-
-def _killed(log: Path, out: Path, lines_kept: int, partial: int = 0) -> Path:
-    """The log as a kill would leave it: ``lines_kept`` lines, then ``partial`` bytes of the
-    next one (a write cut short)."""
-    kept = log.read_bytes().split(b"\n")
-    out.write_bytes(
-        b"".join(line + b"\n" for line in kept[:lines_kept]) + kept[lines_kept][:partial]
-    )
-    return out
 
 
 def _resume(recording: Recording, city: Scenario) -> list[Event]:
@@ -59,7 +49,7 @@ def test_a_killed_run_resumes_to_the_uninterrupted_result(
     log ends as the uninterrupted run's, with the events already logged replayed, not
     rewritten."""
     kept = _line(example_1_log, where) - 1
-    killed = _killed(example_1_log, tmp_path / "killed.jsonl", kept, partial)
+    killed = cut_short(example_1_log, tmp_path / "killed.jsonl", kept, partial)
     recording = resumable(killed)
     assert recording.truncated_tail is (partial > 0)
     events = _resume(recording, city)
@@ -75,7 +65,7 @@ def test_a_finished_log_is_not_resumed(example_1_log: Path) -> None:
 def test_another_model_cannot_continue_the_run(
     example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    recording = resumable(_killed(example_1_log, tmp_path / "killed.jsonl", 10))
+    recording = resumable(cut_short(example_1_log, tmp_path / "killed.jsonl", 10))
     helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
     assert helper is not None
     other = ScriptedBackend({})
@@ -86,7 +76,7 @@ def test_another_model_cannot_continue_the_run(
 def test_a_prefix_that_re_runs_differently_is_refused(
     example_1_log: Path, city: Scenario, tmp_path: Path
 ) -> None:
-    killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "action") + 1)
+    killed = cut_short(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "action") + 1)
     records = lines(killed)
     action = _line(example_1_log, "action")
     records[action - 1]["perception"] = "Edited. " + records[action - 1]["perception"]
@@ -100,7 +90,7 @@ def test_a_prefix_that_re_runs_differently_is_refused(
 def test_a_killed_log_edited_afterwards_is_not_resumed(example_1_log: Path, tmp_path: Path) -> None:
     """Editing the header by hand breaks the chain at line 1; an edit that re-computes the
     chain still contradicts the recorded help answers. Either way nothing is appended."""
-    killed = _killed(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "unc"))
+    killed = cut_short(example_1_log, tmp_path / "killed.jsonl", _line(example_1_log, "unc"))
     text = killed.read_text().splitlines()
     text[0] = text[0].replace('"help": "oracle"', '"help": "operator"')
     killed.write_text("\n".join(text) + "\n")
