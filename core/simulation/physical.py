@@ -328,10 +328,16 @@ class PhysicalWorld:
         return True
 
     def _no_path_reason(self, location: Location) -> str:
+        """Why no path leads to ``location``, naming the obstacles found, nearest first.
+
+        Ties are broken by id: ``discovered`` is a set of strings, whose order changes from
+        one process to the next (hash salting), and the city boxes location C in with four
+        cars at one distance; a reason that varied would break resume and replay.
+        """
         live = self._require()
         seen = sorted(
             live.discovered,
-            key=lambda oid: _distance(location, self._obstacle(oid)),
+            key=lambda oid: (_distance(location, self._obstacle(oid)), oid),
         )
         found = f" (obstacles found on the way: {', '.join(seen)})" if seen else ""
         return (
