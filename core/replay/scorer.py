@@ -17,6 +17,7 @@ from core.events import PromptBuilt, Scored
 from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
 from core.llm.score import Score
 from core.llm.scoring_mode import ScoringMode
+from core.replay.difference import text_difference
 from core.replay.recording import Recording
 
 
@@ -89,8 +90,8 @@ class RecordedScorer(ScoringBackend):
         where = f"{self._recording.path}, line {recorded.line}"
         if prompt != recorded.prompt:
             raise DivergenceError(
-                f"{where}: the re-run scores another prompt than the log recorded (they first "
-                f"differ at character {_first_difference(prompt, recorded.prompt)})."
+                f"{where}: the re-run scores another prompt than the log recorded "
+                f"({text_difference(recorded.prompt, prompt)})."
             )
         asked = tuple(option.strip() for option in options)
         if asked != recorded.score.options:
@@ -172,10 +173,3 @@ class _RecordedSession(ScoringSession):
             live.extend(self.text[len(live.text) :])
             self._live = live
         return self._live
-
-
-def _first_difference(a: str, b: str) -> int:
-    """The index of the first character where ``a`` and ``b`` differ."""
-    return next(
-        (i for i, (x, y) in enumerate(zip(a, b, strict=False)) if x != y), min(len(a), len(b))
-    )

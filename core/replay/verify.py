@@ -17,6 +17,7 @@ from typing import Any
 from core.events import Event
 from core.help import HelpProvider, ReplayHelp
 from core.llm.backend import ScoringBackend
+from core.replay.difference import text_difference
 from core.replay.recording import Recording
 from core.replay.scorer import DivergenceError
 from core.runner import Setup
@@ -117,10 +118,10 @@ def compare(recorded: dict[str, Any], event: Event) -> str | None:
             if at is not None:
                 field, mine, theirs = f"{key}[{at}]", mine[at], theirs[at]
         if not _same(mine, theirs):
-            return (
-                f"the re-run's {fresh['type']!r} event differs in {field!r}: the log has "
-                f"{_short(mine)}, the re-run {_short(theirs)}."
-            )
+            where = f"the re-run's {fresh['type']!r} event differs in {field!r}"
+            if isinstance(mine, str) and isinstance(theirs, str):
+                return f"{where}: {text_difference(mine, theirs)}."
+            return f"{where}: the log has {_short(mine)}, the re-run {_short(theirs)}."
     return None
 
 
@@ -136,6 +137,6 @@ def _same(a: Any, b: Any) -> bool:
 
 
 def _short(value: Any, limit: int = 80) -> str:
-    """A value as JSON, cut to ``limit`` characters."""
+    """A value that is not a text (a list, a number) as JSON, cut to ``limit`` characters."""
     text = json.dumps(value, ensure_ascii=False)
     return text if len(text) <= limit else text[: limit - 3] + "..."

@@ -128,8 +128,10 @@ def test_a_recorded_score_for_another_prompt_is_a_divergence(example_1_log: Path
     recording = _recording(example_1_log)
     scorer = RecordedScorer(recording)
     session = scorer.open_session("Another prompt altogether.")
+    line = _line_of(example_1_log, "scores")
     with pytest.raises(
-        DivergenceError, match=rf"line {_line_of(example_1_log, 'scores')}: .*another"
+        DivergenceError,
+        match=rf'line {line}: .*another .*character 1 .*the re-run "Another prompt altogether."',
     ):
         session.score([" go to location A"])
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -85,6 +86,28 @@ def test_a_prefix_that_re_runs_differently_is_refused(
     with pytest.raises(UserError, match=rf"Cannot resume: .*line {action}: .*'perception'"):
         _resume(resumable(killed), city)
     assert killed.read_bytes() == before, "a refused resume appends nothing"
+
+
+def test_a_refused_resume_shows_where_the_two_texts_first_differ(
+    example_1_log: Path, city: Scenario, tmp_path: Path
+) -> None:
+    """A prompt edited near its end: the message shows both texts around the first
+    differing character, not their first words, which are the same."""
+    line = _line(example_1_log, "prompt")
+    killed = cut_short(example_1_log, tmp_path / "killed.jsonl", line + 1)
+    records = lines(killed)
+    prompt = records[line - 1]["prompt"]
+    at = len(prompt) - 20
+    edited = prompt[:at] + "#" + prompt[at + 1 :]
+    records[line - 1]["prompt"] = edited
+    relog(killed, records)
+    with pytest.raises(UserError) as refused:
+        _resume(resumable(killed), city)
+    message = str(refused.value)
+    assert f"line {line}: the re-run's 'prompt' event differs in 'prompt': they first " in message
+    assert f"differ at character {at + 1} (counting from 1)" in message
+    assert json.dumps(edited[at - 10 : at + 10])[1:-1] in message
+    assert json.dumps(prompt[at - 10 : at + 10])[1:-1] in message
 
 
 def test_a_killed_log_edited_afterwards_is_not_resumed(example_1_log: Path, tmp_path: Path) -> None:
