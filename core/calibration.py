@@ -26,6 +26,7 @@ from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any, get_args
 
+from core import atomic_file
 from core.conformal import Calibration, calibrate, inconsistency, sequence_nonconformity
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
@@ -152,7 +153,7 @@ class CalibrationFile:
             )
 
     def save(self, path: Path) -> None:
-        """Write the file as JSON (refusing to overwrite is the caller's choice)."""
+        """Write the file as JSON, atomically (refusing to overwrite is the caller's choice)."""
         record: dict[str, Any] = {
             "version": FILE_VERSION,
             "alpha": self.calibration.alpha,
@@ -166,7 +167,7 @@ class CalibrationFile:
             "missions": list(self.missions),
             "scores": [list(s) for s in self.scores],
         }
-        path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        atomic_file.write_text(path, json.dumps(record, indent=1) + "\n")
 
     @classmethod
     def read(cls, path: Path) -> CalibrationFile:

@@ -13,6 +13,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
+from core import atomic_file
 from core.errors import UserError
 from core.llm.adapter import MANIFEST
 
@@ -45,7 +46,7 @@ class Manifest:
     def write(self, directory: Path) -> None:
         """Write ``manifest.json`` into ``directory``."""
         record = {"version": VERSION, **asdict(self)}
-        (directory / MANIFEST).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+        atomic_file.write_text(directory / MANIFEST, json.dumps(record, indent=1) + "\n")
 
     @classmethod
     def read(cls, directory: Path) -> Manifest:

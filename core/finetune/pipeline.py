@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from core import atomic_file
 from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.finetune import rooms, train
@@ -116,7 +117,8 @@ def write_adapter(
         key.removeprefix(prefix): value.detach().float().contiguous()
         for key, value in state.items()
     }
-    save_file(tensors, str(out / adapter.TENSORS))
+    with atomic_file.replacing(out / adapter.TENSORS) as temporary:
+        save_file(tensors, str(temporary))
     adapter.write_config(
         out,
         adapter.AdapterConfig(

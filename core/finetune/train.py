@@ -22,7 +22,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import os
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass
@@ -31,6 +30,7 @@ from typing import Any
 
 import torch
 
+from core import atomic_file
 from core.errors import UserError
 from core.finetune.data import Walk
 from core.finetune.settings import Settings
@@ -220,12 +220,10 @@ def _save_checkpoint(  # noqa: PLR0917 (what a checkpoint holds)
         "schedule": schedule.state_dict(),
         "rng": torch.get_rng_state(),
     }
-    staging = directory / "state.pt.partial"
-    torch.save(state, staging)
-    os.replace(staging, directory / "state.pt")
+    with atomic_file.replacing(directory / "state.pt") as temporary:
+        torch.save(state, temporary)
     meta = {"step": step, "fingerprint": fingerprint}
-    (directory / "meta.json.partial").write_text(json.dumps(meta), encoding="utf-8")
-    os.replace(directory / "meta.json.partial", directory / "meta.json")
+    atomic_file.write_text(directory / "meta.json", json.dumps(meta))
 
 
 def _load_checkpoint(out: Path, fingerprint: str, model: Any, optimizer: Any, schedule: Any) -> int:

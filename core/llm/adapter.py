@@ -21,6 +21,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from core import atomic_file
 from core.errors import UserError
 
 TENSORS = "adapter.safetensors"
@@ -79,7 +80,7 @@ def write_config(directory: Path, config: AdapterConfig) -> None:
         "base": config.base,
         "base_fingerprint": config.base_fingerprint,
     }
-    (directory / CONFIG).write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    atomic_file.write_text(directory / CONFIG, json.dumps(record, indent=1) + "\n")
 
 
 def digest(directory: Path) -> str:

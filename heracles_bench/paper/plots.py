@@ -10,6 +10,8 @@ from typing import Any
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from core import atomic_file
+
 COLOURS = {
     "heracles": "#1f77b4",
     "knowno": "#d62728",
@@ -78,7 +80,7 @@ def success_plot(results: Mapping[str, Any], path: Path) -> Path:
     axes.grid(alpha=0.3)
     axes.legend(loc="lower right")
     axes.set_title(_title(results, "Mission success with the oracle user"))
-    figure.savefig(path)
+    _save(figure, path)
     return path
 
 
@@ -111,7 +113,7 @@ def help_plot(results: Mapping[str, Any], path: Path) -> Path:
     panels[0].set_ylabel("help rate (mean over draws)")
     figure.legend(*panels[0].get_legend_handles_labels(), loc="outside lower center", ncols=2)
     figure.suptitle(_title(results, "Help with the oracle user"))
-    figure.savefig(path)
+    _save(figure, path)
     return path
 
 
@@ -137,7 +139,7 @@ def accuracy_plot(results: Mapping[str, Any], path: Path) -> Path:
     axes.grid(alpha=0.3, axis="y")
     axes.legend(loc="upper right", fontsize="small")
     axes.set_title(_title(results, "Planning accuracy without help"))
-    figure.savefig(path)
+    _save(figure, path)
     return path
 
 
@@ -162,7 +164,7 @@ def granularity_plot(results: Mapping[str, Any], path: Path) -> Path:
     axes.legend(loc="upper center", ncols=2, fontsize="small")
     missions = f"{rows[0]['missions'] if rows else 0} missions per formula"
     axes.set_title(_title(results, "Help as predicates group more deliveries", missions))
-    figure.savefig(path)
+    _save(figure, path)
     return path
 
 
@@ -174,6 +176,12 @@ def draw_all(results: Mapping[str, Any], out: Path) -> list[Path]:
         accuracy_plot(results, out / "accuracy_no_help.png"),
         granularity_plot(results, out / "granularity.png"),
     ]
+
+
+def _save(figure: Figure, path: Path) -> None:
+    """Write the figure atomically, in the format its file name's suffix names."""
+    with atomic_file.replacing(path) as temporary:
+        figure.savefig(temporary, format=path.suffix.removeprefix("."))
 
 
 def _target(row: Mapping[str, Any]) -> float:

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from core import atomic_file
 from heracles_bench.paper.plots import draw_all
 
 NAMES = {
@@ -215,7 +216,7 @@ def write(results: Mapping[str, Any], out: Path) -> list[Path]:
     """``results.json``, ``tables.md`` and the figures into ``out``; the paths written."""
     out.mkdir(parents=True, exist_ok=True)
     written = [out / "results.json", out / "tables.md"]
-    written[0].write_text(json.dumps(results, indent=1) + "\n", encoding="utf-8")
-    written[1].write_text(markdown(results), encoding="utf-8")
+    atomic_file.write_text(written[0], json.dumps(results, indent=1) + "\n")
+    atomic_file.write_text(written[1], markdown(results))
     written.extend(draw_all(results, out))
     return written

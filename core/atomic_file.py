@@ -1,0 +1,64 @@
+"""Files written whole or not at all: every file HERACLEs writes goes through here.
+
+The content goes to a temporary file in the target's folder (``.NAME.<random>.partial``),
+which is flushed and fsynced and then renamed over the target with :func:`os.replace`; the
+folder is fsynced after the rename. A reader therefore sees the old file or the new one,
+never a half-written one: a kill, an error or a full disk (ENOSPC) mid-write leaves the old
+file as it was, and the temporary file is removed (a ``kill -9`` can leave one behind; it is
+never read). The rename replaces a symbolic link at the target, never the file it points to.
+
+With ``exclusive=True`` the file is moved into place only if nothing is at the target yet,
+not even a dangling symbolic link (it is hard-linked there, which fails on any existing
+name, and so never overwrites a file that appeared while it was being written): for files
+that must not replace another, such as the calibration written next to a session log.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+TEMPORARY_SUFFIX = ".partial"
+
+
+@contextmanager
+def replacing(path: Path, *, exclusive: bool = False) -> Iterator[Path]:
+    """A temporary path next to ``path`` for the block to write to (by name, for libraries
+    that save to a file name); when the block ends, that file is made durable and becomes
+    ``path``. On any error the temporary file is removed and ``path`` is left as it was.
+
+    Raises FileExistsError when ``exclusive`` and something is at ``path`` already.
+    """
+    temporary = path.with_name(f".{path.name}.{secrets.token_hex(6)}{TEMPORARY_SUFFIX}")
+    try:
+        yield temporary
+        _fsync(temporary, os.O_RDONLY)
+        if exclusive:
+            os.link(temporary, path)
+        else:
+            os.replace(temporary, path)
+        _fsync(path.parent, os.O_RDONLY | os.O_DIRECTORY)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def write_bytes(path: Path, data: bytes, *, exclusive: bool = False) -> None:
+    """Write ``data`` to ``path`` atomically (see the module's docstring)."""
+    with replacing(path, exclusive=exclusive) as temporary, temporary.open("xb") as stream:
+        stream.write(data)
+
+
+def write_text(path: Path, text: str, *, exclusive: bool = False) -> None:
+    """Write ``text`` to ``path`` atomically as UTF-8 (see the module's docstring)."""
+    write_bytes(path, text.encode("utf-8"), exclusive=exclusive)
+
+
+def _fsync(path: Path, flags: int) -> None:
+    descriptor = os.open(path, flags)
+    try:
+        os.fsync(descriptor)
+    finally:
+        os.close(descriptor)

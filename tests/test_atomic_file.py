@@ -1,0 +1,134 @@
+"""Files are written whole or not at all: a write that fails half way (a full disk) leaves
+the old file as it was and no temporary file; an exclusive write never replaces anything."""
+
+from __future__ import annotations
+
+import errno
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from core import atomic_file
+from core.calibration import CalibrationFile, Provenance
+from core.conformal import calibrate
+from core.llm import adapter
+
+FULL = OSError(errno.ENOSPC, "No space left on device")
+
+
+class _FullDisk:
+    """A file opened for writing on a disk that fills up: it writes half of what it is given,
+    then fails as the operating system does."""
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+
+    def write(self, data: Any) -> int:
+        self._stream.write(data[: len(data) // 2])
+        self._stream.flush()
+        raise FULL
+
+    def __enter__(self) -> _FullDisk:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stream.close()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
+@pytest.fixture
+def full_disk(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every file opened for writing from here on fills the disk half way through."""
+    real = Path.open
+
+    def opened(self: Path, mode: str = "r", *args: Any, **kwargs: Any) -> Any:
+        stream = real(self, mode, *args, **kwargs)
+        return _FullDisk(stream) if set(mode) & set("wxa") else stream
+
+    monkeypatch.setattr(Path, "open", opened)
+
+
+def _calibration(seed: int) -> CalibrationFile:
+    return CalibrationFile(
+        calibration=calibrate([0.1, 0.2, 0.3], 0.25),
+        provenance=Provenance("heracles", "m", "option_likelihood", "t", "kitchen", "0" * 64),
+        distribution="paper",
+        seed=seed,
+        missions=("a", "b", "c"),
+        scores=((0.9,), (0.8, 0.95), (0.7,)),
+    )
+
+
+def _adapter_config(rank: int) -> adapter.AdapterConfig:
+    return adapter.AdapterConfig(rank=rank, alpha=16, base="base", base_fingerprint="f")
+
+
+WRITERS: dict[str, tuple[str, Callable[[Path, int], None]]] = {
+    "calibration": ("c.json", lambda path, n: _calibration(n).save(path)),
+    "adapter config": (
+        adapter.CONFIG,
+        lambda path, n: adapter.write_config(path.parent, _adapter_config(n)),
+    ),
+}
+
+
+@pytest.mark.parametrize("writer", WRITERS.values(), ids=WRITERS.keys())
+def test_a_write_that_fills_the_disk_leaves_the_old_file(
+    tmp_path: Path, request: pytest.FixtureRequest, writer: tuple[str, Any]
+) -> None:
+    name, write = writer
+    path = tmp_path / name
+    write(path, 1)
+    old = path.read_bytes()
+    request.getfixturevalue("full_disk")
+    with pytest.raises(OSError, match="No space left"):
+        write(path, 2)
+    assert path.read_bytes() == old
+    assert os.listdir(tmp_path) == [name]
+
+
+def test_a_failed_rename_leaves_the_old_file_and_no_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = tmp_path / "results.json"
+    atomic_file.write_text(path, "old")
+
+    def fail(*_: object) -> None:
+        raise FULL
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OSError, match="No space left"):
+        atomic_file.write_text(path, "new")
+    with pytest.raises(OSError, match="No space left"), atomic_file.replacing(path) as temporary:
+        temporary.write_text("written by a library, by name")
+    assert path.read_text() == "old" and os.listdir(tmp_path) == ["results.json"]
+
+
+def test_a_replacing_write_replaces_a_symbolic_link_not_its_target(tmp_path: Path) -> None:
+    target, link = tmp_path / "target", tmp_path / "link"
+    target.write_text("keep")
+    link.symlink_to(target)
+    atomic_file.write_text(link, "new")
+    assert target.read_text() == "keep" and not link.is_symlink() and link.read_text() == "new"
+
+
+@pytest.mark.parametrize("occupant", ["file", "symbolic link", "dangling symbolic link"])
+def test_an_exclusive_write_replaces_nothing(tmp_path: Path, occupant: str) -> None:
+    target, path = tmp_path / "target", tmp_path / "new.json"
+    if occupant == "file":
+        path.write_text("keep")
+    else:
+        path.symlink_to(target)
+        if occupant == "symbolic link":
+            target.write_text("keep")
+    with pytest.raises(FileExistsError):
+        atomic_file.write_text(path, "new", exclusive=True)
+    kept = {"new.json", "target"} if occupant == "symbolic link" else {"new.json"}
+    assert set(os.listdir(tmp_path)) == kept
+    assert path.is_symlink() == (occupant != "file")
+    assert not path.exists() or path.read_text() == "keep"
