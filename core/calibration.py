@@ -152,8 +152,10 @@ class CalibrationFile:
                 f"pass --alpha {made} or calibrate again."
             )
 
-    def save(self, path: Path) -> None:
-        """Write the file as JSON, atomically (refusing to overwrite is the caller's choice)."""
+    def save(self, path: Path, *, new: bool = False) -> None:
+        """Write the file as JSON, atomically; ``new``: refuse to replace whatever is at
+        ``path`` (a file or symbolic link that appeared there since the caller checked it
+        with :func:`check_new_file`), which is left as it is."""
         record: dict[str, Any] = {
             "version": FILE_VERSION,
             "alpha": self.calibration.alpha,
@@ -167,7 +169,13 @@ class CalibrationFile:
             "missions": list(self.missions),
             "scores": [list(s) for s in self.scores],
         }
-        atomic_file.write_text(path, json.dumps(record, indent=1) + "\n")
+        try:
+            atomic_file.write_text(path, json.dumps(record, indent=1) + "\n", exclusive=new)
+        except FileExistsError:
+            raise UserError(
+                f"{path}: {_occupant(path)} appeared there while calibrating; a calibration "
+                "never replaces one, so this one was not written. Move it away and run again."
+            ) from None
 
     @classmethod
     def read(cls, path: Path) -> CalibrationFile:
@@ -245,6 +253,26 @@ class CalibrationFile:
         if not math.isclose(threshold, c.threshold, abs_tol=1e-12):
             return f"threshold = {threshold}, but 1 - q_bar = {c.threshold}"
         return None
+
+
+def check_new_file(path: Path, remedy: str) -> None:
+    """Refuse, before any work, a path where a new calibration file cannot go: something is
+    there already (writing would lose that file, or through a symbolic link the file it points
+    to), or its folder is missing. ``remedy`` ends the sentence: what the user can do."""
+    if path.is_symlink() or path.exists():
+        raise UserError(
+            f"{path}: {_occupant(path)} is there already, and a calibration never replaces "
+            f"one; {remedy}"
+        )
+    if not path.parent.is_dir():
+        raise UserError(f"{path}: the folder {path.parent} does not exist; create it first.")
+
+
+def _occupant(path: Path) -> str:
+    """What is at ``path``, as the subject of a sentence."""
+    if path.is_symlink():
+        return "a symbolic link"
+    return "a folder" if path.is_dir() else "a file"
 
 
 def _provenance(record: dict[str, Any]) -> dict[str, Any]:

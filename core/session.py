@@ -57,6 +57,7 @@ class RunConfig:
     calibration: Path | None = None
     """A calibration file to use; None calibrates first (and saves to ``calibration_out``)."""
     calibration_out: Path | None = None
+    """Where a calibration made or reused for this run is written; never over another file."""
     calibration_m: int = 20
     distribution: str = "paper"
     seed: int = 0
@@ -217,7 +218,7 @@ def calibration_for(
         nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
         result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
         if config.calibration_out is not None:
-            result.save(config.calibration_out)
+            result.save(config.calibration_out, new=True)
         return result
     cached = _cache_path(config, expected)
     drawn = draw(
@@ -246,7 +247,7 @@ def calibration_for(
         cached.parent.mkdir(parents=True, exist_ok=True)
         result.save(cached)
     if config.calibration_out is not None:
-        result.save(config.calibration_out)
+        result.save(config.calibration_out, new=True)
     return result
 
 

@@ -89,14 +89,11 @@ def calibrate(
     """Score M sample missions along their ground truth and save q_bar and the scores."""
     from rich.progress import Progress
 
-    from core.errors import UserError
+    from core.calibration import check_new_file
     from core.scenario.loader import load
     from core.session import RunConfig, calibration_for, prompt_builder, select_mission
 
-    if out.exists():
-        raise UserError(f"{out} exists already; choose another --out or remove it first.")
-    if not out.parent.is_dir():
-        raise UserError(f"{out}: the folder {out.parent} does not exist; create it first.")
+    check_new_file(out, "choose another --out or remove it first.")
     loaded = load(scenario)
     config = RunConfig(
         scenario=loaded,
@@ -296,9 +293,10 @@ def _headless(
 def check_before_loading(config: RunConfig, log: Path | None = None) -> CalibrationFile | None:
     """Refuse every argument and file that can be checked before the model's code is even
     imported (torch alone takes seconds), let alone the model loaded: alpha, the
-    distribution's name, ``log``, and the calibration file's ranges and q_bar. The file,
-    when the run uses one, is returned for the caller to check against the model's name."""
-    from core.calibration import CalibrationFile
+    distribution's name, ``log`` and the calibration the run writes next to it, and the
+    calibration file's ranges and q_bar. The file, when the run uses one, is returned for the
+    caller to check against the model's name."""
+    from core.calibration import CalibrationFile, check_new_file
     from core.conformal import check_alpha
     from core.errors import UserError
     from core.session_log import check_new_log
@@ -312,6 +310,12 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
         )
     if log is not None:
         check_new_log(log)
+        if config.calibration_out is not None and config.use_conformal:
+            check_new_file(
+                config.calibration_out,
+                f"the run writes its calibration there, next to its log {log.name}; choose "
+                "another --log file, or move that one away.",
+            )
     if config.calibration is None or not config.use_conformal:
         return None
     return CalibrationFile.read(config.calibration)

@@ -99,14 +99,40 @@ def test_run_refuses_bad_arguments_and_files_before_loading_the_model(
     assert re.search(message, str(error)), str(error)
 
 
+@pytest.mark.parametrize("occupant", ["file", "symbolic link"])
+def test_run_refuses_a_file_where_it_would_write_its_calibration(
+    scorer: ScriptedBackend, tmp_path: Path, occupant: str
+) -> None:
+    """The calibration goes next to the log, as NAME.calibration.json: a file already there,
+    or a symbolic link (whose target the write would replace), is refused and left as it is,
+    and the run starts no log."""
+    target = tmp_path / "precious.json"
+    target.write_text("precious")
+    there = tmp_path / "run.calibration.json"
+    if occupant == "file":
+        target.rename(there)
+    else:
+        there.symlink_to(target)
+    _, _, error = _run(
+        "run", "kitchen", "--headless", "--world", "symbolic", "--log", str(tmp_path / "run.jsonl")
+    )
+    assert isinstance(error, UserError), error
+    assert f"{there}: a {occupant} is there already" in str(error)
+    assert "choose another --log file, or move that one away." in str(error)
+    assert there.read_text() == "precious" and there.is_symlink() == (occupant != "file")
+    assert not (tmp_path / "run.jsonl").exists()
+
+
 def test_calibrate_refuses_bad_arguments_before_loading_the_model(
     scorer: ScriptedBackend, tmp_path: Path
 ) -> None:
     out = str(tmp_path / "c.json")
+    (tmp_path / "link.json").symlink_to(tmp_path / "nowhere.json")
     for args, message in [
         (["--alpha", "0"], "alpha must lie strictly between 0 and 1"),
         (["--distribution", "nope"], "no such mission distribution"),
         (["--out", str(tmp_path / "no" / "c.json")], "does not exist; create it first"),
+        (["--out", str(tmp_path / "link.json")], "a symbolic link is there already"),
     ]:
         _, _, error = _run("calibrate", "kitchen", "--out", out, *args)
         assert isinstance(error, UserError) and message in str(error), error

@@ -171,6 +171,21 @@ def test_a_calibration_file_round_trips(tmp_path: Path, kitchen: Scenario) -> No
     assert CalibrationFile.read(path) == original
 
 
+@pytest.mark.parametrize("occupant", ["file", "symbolic link"])
+def test_a_new_calibration_file_replaces_nothing_that_appeared_meanwhile(
+    tmp_path: Path, kitchen: Scenario, occupant: str
+) -> None:
+    target, path = tmp_path / "target.json", tmp_path / "run.calibration.json"
+    target.write_text("precious")
+    if occupant == "file":
+        target.rename(path)
+    else:
+        path.symlink_to(target)
+    with pytest.raises(UserError, match=f"a {occupant} appeared there while calibrating"):
+        _file(kitchen).save(path, new=True)
+    assert path.read_text() == "precious" and path.is_symlink() == (occupant != "file")
+
+
 def test_a_file_for_another_set_up_is_refused_with_the_differences(
     tmp_path: Path, kitchen: Scenario
 ) -> None:
