@@ -33,7 +33,6 @@ import copy
 import io
 import os
 import shutil
-import tempfile
 import time
 import warnings
 from collections.abc import Sequence
@@ -219,6 +218,7 @@ class TransformersBackend(ScoringBackend):
         from safetensors import SafetensorError
 
         entry = weights_cache.entry_for(path, self._cache_root)
+        weights_cache.remove_stale_staging(entry.parent)
         if weights_cache.is_complete(entry):
             problem = weights_cache.damage(entry)
             if problem is None:
@@ -411,8 +411,7 @@ def _save_entry(entry: Path, model: Any, tokenizer: Any) -> None:
     if hasattr(config, "quantization_config"):
         del config.quantization_config
     try:
-        entry.parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(prefix=entry.name + ".", dir=entry.parent))
+        staging = weights_cache.new_staging(entry)
     except OSError:
         return
     try:

@@ -12,19 +12,37 @@ file cut short by a full disk, overwritten or removed) is found before transform
 over it: :func:`damage` says what is wrong, and the back end rebuilds the entry from the GGUF
 file, with a :class:`DamagedCacheWarning`. Markers written before they listed files hold
 ``ok``; such an entry is used as it is, and rebuilt if it fails to load.
+
+An entry is written in a staging folder beside it, named after the writing process, and
+renamed into place when whole. A start killed meanwhile leaves its staging folder behind,
+as large as the model; every later start removes the staging folders whose writer is gone
+(:func:`remove_stale_staging`).
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import os
+import re
+import shutil
+import tempfile
+import time
 from pathlib import Path
 
+from core import atomic_file
 from core.cache_dir import cache_root
 
 _SAMPLE = 4 * 1024 * 1024
 _CHUNK = 1024 * 1024
 COMPLETE_MARKER = "complete"
+_STAGING = re.compile(r"\.staging-(?P<pid>\d+)-[a-z0-9_]{8}\Z")
+"""A staging folder's name ends so: its writer's process id, then mkdtemp's random part."""
+_UNNAMED_STAGING = re.compile(r"-[0-9a-f]{16}\.[a-z0-9_]{8}\Z")
+"""The staging folders of versions before staging folders named their writer."""
+UNNAMED_STAGING_AGE = 3600.0
+"""Seconds after which an unnamed staging folder left unchanged counts as abandoned (a
+rebuild takes well under a minute)."""
 
 
 class DamagedCacheWarning(UserWarning):
@@ -54,6 +72,51 @@ def is_complete(entry: Path) -> bool:
     return (entry / COMPLETE_MARKER).is_file()
 
 
+def new_staging(entry: Path) -> Path:
+    """A new empty folder beside ``entry`` to write it in, named after this process so that
+    a later start can tell whether its writer still runs (OSError: the cache is not
+    writable)."""
+    entry.parent.mkdir(parents=True, exist_ok=True)
+    prefix = f"{entry.name}.staging-{os.getpid()}-"
+    return Path(tempfile.mkdtemp(prefix=prefix, dir=entry.parent))
+
+
+def remove_stale_staging(models: Path) -> None:
+    """Remove the staging folders in ``models`` whose writer is gone: the process it names
+    has ended, or (an unnamed one) it has not changed for :data:`UNNAMED_STAGING_AGE`. A
+    folder that cannot be removed is left for a later start."""
+    try:
+        folders = [item for item in models.iterdir() if item.is_dir() and not item.is_symlink()]
+    except OSError:
+        return
+    for folder in folders:
+        if _abandoned(folder):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def _abandoned(folder: Path) -> bool:
+    named = _STAGING.search(folder.name)
+    if named is not None:
+        return not _running(int(named["pid"]))
+    if _UNNAMED_STAGING.search(folder.name) is None:
+        return False
+    try:
+        return time.time() - folder.stat().st_mtime > UNNAMED_STAGING_AGE
+    except OSError:
+        return False
+
+
+def _running(pid: int) -> bool:
+    """Whether a process with this id exists (signal 0 checks without sending anything)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # another user's process
+    return True
+
+
 def write_marker(staging: Path) -> None:
     """Mark a fully written entry complete, listing each of its files' size and digest."""
     files = {
@@ -61,7 +124,7 @@ def write_marker(staging: Path) -> None:
         for item in sorted(staging.iterdir())
         if item.is_file() and item.name != COMPLETE_MARKER
     }
-    (staging / COMPLETE_MARKER).write_text(json.dumps({"files": files}, indent=1) + "\n")
+    atomic_file.write_text(staging / COMPLETE_MARKER, json.dumps({"files": files}, indent=1) + "\n")
 
 
 def damage(entry: Path) -> str | None:

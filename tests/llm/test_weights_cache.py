@@ -3,6 +3,8 @@ rebuilt from its GGUF file with a warning instead of failing every later start."
 
 from __future__ import annotations
 
+import os
+import time
 from pathlib import Path
 from typing import Any
 
@@ -108,3 +110,35 @@ def test_an_entry_that_fails_to_load_is_rebuilt(loads: list[str], tmp_path: Path
     with pytest.warns(DamagedCacheWarning, match=r"it does not load: Error while deserializing"):
         assert _start(gguf, tmp_path).origin == "gguf"
     assert damage(entry) is None and loads == ["gguf", "cache", "cache", "gguf", "cache"]
+
+
+GONE = 2**22 + 1
+"""A process id above the kernel's limit (PID_MAX_LIMIT), so no process has it."""
+
+
+def test_a_start_removes_staging_folders_whose_writer_is_gone(
+    loads: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A start killed while writing an entry leaves its staging folder (as large as the
+    model); the next start removes it, and the older unnamed ones untouched for an hour,
+    but not a folder a running writer is filling."""
+    gguf = tmp_path / "tiny.gguf"
+    gguf.write_bytes(b"GGUF" + b"\0" * 100)
+    entry = weights_cache.entry_for(gguf, tmp_path)
+    with monkeypatch.context() as killed:
+        killed.setattr(weights_cache.os, "getpid", lambda: GONE)
+        abandoned = weights_cache.new_staging(entry)
+    (abandoned / "model.safetensors").write_bytes(b"w" * 1000)
+    running = weights_cache.new_staging(entry)
+    old, recent = (
+        entry.with_name(entry.name + ".k3x_9abc"),
+        entry.with_name(entry.name + ".a1b2c3d4"),
+    )
+    for unnamed in (old, recent):
+        unnamed.mkdir()
+    hours_ago = time.time() - 2 * weights_cache.UNNAMED_STAGING_AGE
+    os.utime(old, (hours_ago, hours_ago))
+    _start(gguf, tmp_path)
+    assert sorted(p.name for p in entry.parent.iterdir()) == sorted(
+        [entry.name, running.name, recent.name]
+    )
