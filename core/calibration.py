@@ -173,8 +173,9 @@ class CalibrationFile:
             atomic_file.write_text(path, json.dumps(record, indent=1) + "\n", exclusive=new)
         except FileExistsError:
             raise UserError(
-                f"{path}: {_occupant(path)} appeared there while calibrating; a calibration "
-                "never replaces one, so this one was not written. Move it away and run again."
+                f"{path}: {_occupant(path)} appeared there since the run started; a "
+                "calibration never replaces one, so this one was not written. Move it away "
+                "and run again."
             ) from None
 
     @classmethod

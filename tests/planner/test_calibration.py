@@ -181,7 +181,7 @@ def test_a_new_calibration_file_replaces_nothing_that_appeared_meanwhile(
         target.rename(path)
     else:
         path.symlink_to(target)
-    with pytest.raises(UserError, match=f"a {occupant} appeared there while calibrating"):
+    with pytest.raises(UserError, match=f"a {occupant} appeared there since the run started"):
         _file(kitchen).save(path, new=True)
     assert path.read_text() == "precious" and path.is_symlink() == (occupant != "file")
 
