@@ -27,8 +27,16 @@ class WorldKind(StrEnum):
 
 
 class HelpPolicy(StrEnum):
-    """Who answers help requests: the operator, the ground-truth oracle, or nobody."""
+    """Who answers help requests (:mod:`core.help`).
+
+    ``operator``: a person at the console or terminal; ``oracle``: the paper's evaluation
+    user, the ground truth picked from the prediction set (a halt when the set misses it);
+    ``expert``: an operator who knows the answer, the ground truth picked from every
+    decision (a halt only when no decision is correct); ``none``: nobody, the robot takes
+    its top-scored decision.
+    """
 
     OPERATOR = "operator"
     ORACLE = "oracle"
+    EXPERT = "expert"
     NONE = "none"

@@ -1,10 +1,13 @@
 """Help providers: who answers when the prediction set is not a single decision.
 
 The runner hands a :class:`HelpRequest` to a provider and waits for a :class:`HelpAnswer`:
-a decision from the set, or a halt (no decision in the set is right). Providers:
+a decision (from the set, or any decision for a provider that sees them all), or a halt.
+Providers:
 
 - :class:`OracleHelp`, the paper's evaluation user: knows the ground truth, picks it when
   it is in the set, halts otherwise;
+- :class:`ExpertHelp`, an operator who knows the answer: the oracle's ground truth over
+  every decision, so it also answers from an empty set or outside a set that misses it;
 - :class:`NoHelp`: never helps, the robot takes its top-scored decision;
 - :class:`ReplayHelp`: answers from a recorded session, in order;
 - the operator, a person at a terminal or in the TUI, lives in ``heracles_tui`` since it
@@ -129,11 +132,34 @@ class OracleHelp(HelpProvider):
         return frozenset(i for i, d in enumerate(self._options) if d in firsts)
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
-        """The first correct decision in the set, or a halt."""
+        """The decision :meth:`choose` makes among the correct ones, or a halt."""
         start = time.perf_counter()
-        correct = self.correct(request)
-        chosen = next((i for i in request.members if i in correct), None)
+        chosen = self.choose(request, self.correct(request))
         return HelpAnswer(chosen, self.name, time.perf_counter() - start)
+
+    def choose(self, request: HelpRequest, correct: frozenset[int]) -> int | None:
+        """The first correct decision in the set; None (a halt) when the set holds none."""
+        return next((i for i in request.members if i in correct), None)
+
+
+class ExpertHelp(OracleHelp):
+    """An operator who knows the answer and sees every decision, as a person at the console.
+
+    Judges decisions as :class:`OracleHelp` does, and answers as it does when the set holds
+    a correct decision; otherwise (an empty set, or one that misses the truth) it picks the
+    correct decision the model scored highest, wherever it is. It halts only when no
+    decision at all is correct: the sub-task is infeasible on the true map, or too few
+    steps are left for it.
+    """
+
+    name = "expert"
+
+    def choose(self, request: HelpRequest, correct: frozenset[int]) -> int | None:
+        """The oracle's choice from the set, else the best-scored correct decision of all."""
+        inside = super().choose(request, correct)
+        if inside is not None or not correct:
+            return inside
+        return max(sorted(correct), key=lambda i: request.probabilities[i])
 
 
 class ReplayHelp(HelpProvider):
@@ -151,7 +177,8 @@ class ReplayHelp(HelpProvider):
         self._then = then
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
-        """The next recorded answer; it must fit the request (any decision fits an empty set)."""
+        """The next recorded answer; it must fit the request: a decision of the set, or any
+        decision for an empty set or from :class:`ExpertHelp`, who sees every decision."""
         if self._next >= len(self._answers):
             if self._then is not None:
                 return self._then.answer(request)
@@ -165,6 +192,7 @@ class ReplayHelp(HelpProvider):
         if (
             recorded.decision is not None
             and request.members
+            and recorded.who != ExpertHelp.name
             and (recorded.decision not in request.members)
         ):
             raise UserError(

@@ -28,7 +28,7 @@ from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
 from core.grounding import Grounding, ground, ground_scenario
-from core.help import HelpProvider, NoHelp, OracleHelp
+from core.help import ExpertHelp, HelpProvider, NoHelp, OracleHelp
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.ltl.ast import atoms
 from core.ltl.parser import parse
@@ -363,11 +363,10 @@ def automatic_helper(
     """
     if policy == HelpPolicy.NONE or not planner(name).conformal:
         return NoHelp()
-    if policy == HelpPolicy.ORACLE:
+    if policy in (HelpPolicy.ORACLE, HelpPolicy.EXPERT):
+        knowing = ExpertHelp if policy == HelpPolicy.EXPERT else OracleHelp
         grounded = ground_scenario(scenario)
-        return OracleHelp(
-            scenario, dict(mission.predicates), grounded.decisions, grounded.unreachable
-        )
+        return knowing(scenario, dict(mission.predicates), grounded.decisions, grounded.unreachable)
     return None
 
 

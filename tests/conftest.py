@@ -1,7 +1,8 @@
 """Test-wide settings and fixtures.
 
 No hypothesis deadlines, since these machines are shared and noisy. The replay, resume and
-replay-command tests share one recorded run of the paper's Example 1.
+replay-command tests share one recorded run of the paper's Example 1, and one run that the
+expert helped from outside every prediction set.
 """
 
 from pathlib import Path
@@ -9,10 +10,11 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
+from core.choices import HelpPolicy
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.planner.replayed import SCENARIOS, record
+from tests.planner.replayed import SCENARIOS, TORN, record, torn_scorer
 
 settings.register_profile("heracles", deadline=None)
 settings.load_profile("heracles")
@@ -29,4 +31,14 @@ def example_1_log(city: Scenario, tmp_path_factory: pytest.TempPathFactory) -> P
     blocked cones); tests copy it before changing it."""
     log = tmp_path_factory.mktemp("recorded") / "example_1.jsonl"
     record(log, city, "example_1", DeterministicTestBackend())
+    return log
+
+
+@pytest.fixture(scope="session")
+def expert_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The kitchen's apple_to_A run to its end with the expert helping, the scorer torn
+    between two wrong decisions at every step, so every answer is from outside the set."""
+    log = tmp_path_factory.mktemp("recorded") / "apple_to_A_expert.jsonl"
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    record(log, kitchen, "apple_to_A", torn_scorer(), calibration=TORN, policy=HelpPolicy.EXPERT)
     return log

@@ -158,7 +158,15 @@ def run(
         Path | None,
         typer.Option("--calibration", help="Calibration file (default: calibrate first)."),
     ] = None,
-    help_policy: Annotated[HelpPolicy, typer.Option("--help-policy")] = HelpPolicy.OPERATOR,
+    help_policy: Annotated[
+        HelpPolicy,
+        typer.Option(
+            "--help-policy",
+            help="Who answers help requests: operator (you), oracle (the ground truth if the "
+            "prediction set holds it, else a halt), expert (the ground truth from every "
+            "decision, a halt only when none is right), none (the top-scored decision).",
+        ),
+    ] = HelpPolicy.OPERATOR,
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",

@@ -89,6 +89,12 @@ def test_an_older_log_without_the_chain_replays_with_a_warning(
     assert "warning: " in output and "changes made to it after the run cannot be detected" in output
 
 
+def test_an_expert_session_replays_on_its_recorded_scores(expert_log: Path) -> None:
+    code, output, _ = _replay(str(expert_log), "--recorded")
+    assert code == 0, output
+    assert f"Replay matches: {len(lines(expert_log)) - 1} events checked" in output
+
+
 def test_the_shipped_fixture_log_replays_on_its_recorded_scores() -> None:
     from tests.tui.recorded import FIXTURE
 

@@ -128,6 +128,30 @@ def test_a_headless_run_says_it_reads_the_calibration_file(
     assert "Calibrating" not in output
 
 
+@pytest.mark.parametrize(("policy", "success"), [("oracle", False), ("expert", True)])
+def test_help_policy_expert_answers_from_outside_the_set_and_its_log_replays(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, policy: str, success: bool
+) -> None:
+    """At the first step the LLM is torn between two wrong decisions: the oracle halts and
+    the mission fails; the expert answers "go to the table" from outside the set, and the
+    log it leaves (header ``"help": "expert"``) replays on its recorded scores."""
+    torn = [["go to the shelf", "go to the counter"]]
+    chosen = ScriptedBackend({APPLE_TASK: torn + APPLE[1:]})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    log = tmp_path / "run.jsonl"
+    code, output, error = _run(
+        "run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic",
+        "--help-policy", policy, "--calibration", str(_calibration(tmp_path)), "--log", str(log),
+    )  # fmt: skip
+    assert code == (0 if success else 1), (output, error)
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert records[0]["help"] == policy
+    (answer,) = [r for r in records if r["type"] == "help_answer"]
+    assert answer["who"] == policy and (answer["decision"] is not None) is success
+    code, output, error = _run("replay", str(log), "--recorded")
+    assert code == 0 and "Replay matches" in output, (output, error)
+
+
 def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) -> None:
     """Importing torch alone takes seconds; a bad --alpha or calibration file must not wait
     for it."""

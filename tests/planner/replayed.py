@@ -16,10 +16,21 @@ from core.session import RunConfig, automatic_helper, build_setup, logged_run
 from core.session_log import CHAIN, SessionLogWriter
 from core.truth.executor import SymbolicExecutor
 from core.world.executor import Executor
+from tests.planner.scripted import ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
 WIDE = Calibration(alpha=0.1, nonconformity=(1.0,), q_bar=1.0)
 """q_bar = 1: every set is every decision, so the oracle answers at every step."""
+TORN = Calibration(alpha=0.1, nonconformity=(0.7,) * 9, q_bar=0.7)
+"""Nine scores of 0.7 give q_bar = 0.7 at alpha = 0.1 (threshold 0.3): the two decisions a
+scorer is torn between form the set, the others stay out."""
+
+
+def torn_scorer() -> ScriptedBackend:
+    """A scorer torn between two wrong decisions at every step of delivering the apple to
+    location A, so that every set misses the truth and the expert answers from outside it."""
+    torn = ["go to the shelf", "go to the counter"]
+    return ScriptedBackend({"Deliver the apple to location A": [torn] * 20})
 
 
 def record(
@@ -34,8 +45,10 @@ def record(
     world: WorldKind = WorldKind.SYMBOLIC,
     planner: PlannerName = PlannerName.HERACLES,
     padded: bool = True,
+    policy: HelpPolicy = HelpPolicy.ORACLE,
 ) -> list[dict[str, Any]]:
-    """Run ``mission`` (the oracle helping) and log it to ``log``; its event records."""
+    """Run ``mission`` (the oracle helping, or the helper of ``policy``) and log it to
+    ``log``; its event records."""
     config = RunConfig(
         scenario=scenario,
         mission=scenario.mission(mission),
@@ -43,7 +56,7 @@ def record(
         planner=planner,
         padded=padded,
     )
-    helper = helper or automatic_helper(HelpPolicy.ORACLE, scenario, config.mission, planner)
+    helper = helper or automatic_helper(policy, scenario, config.mission, planner)
     assert helper is not None
     executor = executor or SymbolicExecutor(scenario)
     setup = replace(build_setup(config, scorer, helper, None, executor), calibration=calibration)

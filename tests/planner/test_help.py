@@ -1,4 +1,5 @@
-"""Help providers: the oracle knows the ground truth, none takes the top, replay repeats."""
+"""Help providers: the oracle and the expert know the ground truth, none takes the top,
+replay repeats."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import pytest
 
 from core.errors import UserError
 from core.events import HelpReason
-from core.help import HelpAnswer, HelpRequest, NoHelp, OracleHelp, ReplayHelp
+from core.help import ExpertHelp, HelpAnswer, HelpRequest, NoHelp, OracleHelp, ReplayHelp
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.truth.executor import SymbolicExecutor
@@ -56,8 +57,8 @@ def _request(
     )
 
 
-def _oracle(scenario: Scenario, mission: str) -> OracleHelp:
-    return OracleHelp(
+def _oracle(scenario: Scenario, mission: str, kind: type[OracleHelp] = OracleHelp) -> OracleHelp:
+    return kind(
         scenario,
         dict(scenario.mission(mission).predicates),
         decisions(scenario),
@@ -103,6 +104,38 @@ def test_oracle_never_sends_the_robot_where_the_true_map_blocks(city: Scenario) 
     assert request.options[oracle.answer(request).decision or 0] == "go to location B"
 
 
+@pytest.mark.parametrize("members", [[], ["go to the table"], ["go to the table", "put down"]])
+def test_the_expert_answers_the_truth_from_outside_a_set_that_misses_it(
+    kitchen: Scenario, members: list[str]
+) -> None:
+    """Where the oracle halts (an empty set, or one without the truth), the expert, who sees
+    every decision, answers with the ground truth."""
+    request = _request(kitchen, initial_state(kitchen), members)
+    assert _oracle(kitchen, "water_bottle_to_B").answer(request).halted
+    answer = _oracle(kitchen, "water_bottle_to_B", ExpertHelp).answer(request)
+    assert request.options[answer.decision or 0] == "go to the fridge"
+    assert answer.who == "expert"
+
+
+def test_the_expert_answers_as_the_oracle_when_the_set_holds_the_truth(kitchen: Scenario) -> None:
+    request = _request(
+        kitchen, initial_state(kitchen), ["go to the table", "remain idle"], completed=True
+    )
+    oracle = _oracle(kitchen, "apple_to_A")
+    expert = _oracle(kitchen, "apple_to_A", ExpertHelp)
+    assert expert.answer(request).decision == oracle.answer(request).decision is not None
+
+
+def test_the_expert_halts_only_when_no_decision_is_correct(
+    kitchen: Scenario, city: Scenario
+) -> None:
+    expert = _oracle(kitchen, "water_bottle_to_B", ExpertHelp)
+    too_late = _request(kitchen, initial_state(kitchen), [], remaining=3)
+    assert expert.answer(too_late).halted
+    boxed_in = _request(city, initial_state(city), [])  # pi1: cone 1 is boxed in by the cars
+    assert _oracle(city, "example_1", ExpertHelp).answer(boxed_in).halted
+
+
 def test_no_help_takes_the_top_score_even_from_an_empty_set(kitchen: Scenario) -> None:
     request = _request(kitchen, initial_state(kitchen), [])
     probabilities = [0.01] * len(request.options)
@@ -122,6 +155,16 @@ def test_replay_repeats_answers_and_refuses_a_mismatch(kitchen: Scenario) -> Non
     wrong = ReplayHelp([HelpAnswer(0, "operator", 1.0)])
     with pytest.raises(UserError, match="not in this run's prediction set"):
         wrong.answer(request)
+
+
+def test_replay_accepts_an_expert_answer_from_outside_the_set(kitchen: Scenario) -> None:
+    """The expert sees every decision, so its recorded answer need not be in the set."""
+    request = _request(kitchen, initial_state(kitchen), ["go to the table", "go to the shelf"])
+    fridge = request.options.index("go to the fridge")
+    expert = HelpAnswer(fridge, "expert", 0.0)
+    assert ReplayHelp([expert]).answer(request) == expert
+    with pytest.raises(UserError, match="not in this run's prediction set"):
+        ReplayHelp([HelpAnswer(fridge, "oracle", 0.0)]).answer(request)
 
 
 def test_symbolic_executor_blocks_unreachable_places_and_reports_failures(

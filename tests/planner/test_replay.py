@@ -304,6 +304,23 @@ def test_a_physical_world_log_replays_in_a_rebuilt_physical_world(tmp_path: Path
     assert verdict.matches and verdict.checked == len(records)
 
 
+def test_an_expert_session_replays_its_answers_from_outside_the_sets(expert_log: Path) -> None:
+    """The expert answered from outside every (non-empty) set; the replay accepts those
+    answers as recorded and re-runs the mission to its success."""
+    recording = _recording(expert_log)
+    assert recording.help_policy == "expert"
+    records = recording.records
+    asked = [r for r in records if r["type"] == "help_requested"]
+    answered = [r for r in records if r["type"] == "help_answer"]
+    assert len(asked) == len(answered) == recording.config.scenario.horizon
+    for request, answer in zip(asked, answered, strict=True):
+        assert len(request["members"]) == 2 and answer["decision"] not in request["members"]
+    assert records[-1]["type"] == "mission_end" and records[-1]["success"]
+    executor = SymbolicExecutor(recording.config.scenario)
+    verdict = verify(recording, RecordedScorer(recording), executor)
+    assert verdict.matches and verdict.finished and verdict.checked == len(records)
+
+
 class _Spy(DeterministicTestBackend):
     """Records every prompt it opens and every text it scores at."""
 

@@ -14,7 +14,7 @@ from core.scenario.model import Scenario
 from core.session import automatic_helper
 from core.truth.executor import SymbolicExecutor
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.planner.replayed import lines, relog, untimed
+from tests.planner.replayed import lines, relog, torn_scorer, untimed
 from tests.planner.scripted import ScriptedBackend
 
 
@@ -65,6 +65,25 @@ def test_a_killed_run_resumes_to_the_uninterrupted_result(
     events = _resume(recording, city)
     assert len(events) == len(lines(example_1_log)) - 1
     assert untimed(lines(killed)) == untimed(lines(example_1_log))
+
+
+@pytest.mark.parametrize("answers_kept", [1, 4])
+def test_a_killed_expert_session_resumes_to_the_uninterrupted_result(
+    expert_log: Path, tmp_path: Path, answers_kept: int
+) -> None:
+    """The replayed prefix accepts the expert's answers from outside the sets, and the
+    expert goes on answering live to the same log as the uninterrupted run."""
+    answers = [i for i, r in enumerate(lines(expert_log)) if r["type"] == "help_answer"]
+    killed = _killed(expert_log, tmp_path / "killed.jsonl", answers[answers_kept - 1] + 1)
+    recording = resumable(killed)
+    assert recording.help_policy == "expert"
+    config = recording.config
+    helper = automatic_helper(recording.help_policy, config.scenario, config.mission, "heracles")
+    assert helper is not None and helper.name == "expert"
+    executor = SymbolicExecutor(config.scenario)
+    events = list(resume(recording, torn_scorer(), helper, executor))
+    assert len(events) == len(lines(expert_log)) - 1
+    assert untimed(lines(killed)) == untimed(lines(expert_log))
 
 
 def test_a_finished_log_is_not_resumed(example_1_log: Path) -> None:

@@ -22,7 +22,7 @@ from core.events import (
     UncReason,
 )
 from core.grounding import ground_mission
-from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp, OracleHelp
+from core.help import ExpertHelp, HelpAnswer, HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
@@ -30,7 +30,7 @@ from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Predicate, Scenario
 from core.truth.executor import SymbolicExecutor
-from core.world.decisions import decisions
+from core.world.decisions import by_text, decisions
 from tests.planner.scripted import Script, ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -309,6 +309,32 @@ def test_knowno_with_an_empty_set_asks_and_a_halt_ends_the_mission(kitchen: Scen
     end = events[-1]
     assert isinstance(end, MissionEnded) and not end.success and end.steps == 0
     assert "halted and cannot go on" in end.reason
+
+
+@pytest.mark.parametrize("unsure", [[], ["go to the shelf", "go to the counter"]])
+def test_the_expert_rescues_a_mission_whose_set_misses_the_truth(
+    kitchen: Scenario, unsure: list[str]
+) -> None:
+    """An empty set (or one of two wrong decisions) at the first step: the oracle halts and
+    the one-sub-task mission fails; the expert answers "go to the table" from outside the
+    set and the mission succeeds."""
+    mission = kitchen.mission("apple_to_A")
+    predicates = dict(mission.predicates)
+    script = {"Deliver the apple to location A": [unsure, *APPLE[1:]]}
+    options = decisions(kitchen)
+    unreachable = SymbolicExecutor(kitchen).unreachable
+    halted = _run(kitchen, mission.formula, predicates, script)
+    end = halted[-1]
+    assert isinstance(end, MissionEnded) and not end.success
+    expert = ExpertHelp(kitchen, predicates, options, unreachable)
+    events = _run(kitchen, mission.formula, predicates, script, helper=expert)
+    (asked,) = _of(events, HelpRequested)
+    assert set(asked.members) == {options.index(by_text(kitchen, t)) for t in unsure}
+    (answered,) = _of(events, HelpAnswered)
+    assert answered.who == "expert" and answered.decision not in asked.members
+    assert [e.text for e in _of(events, ActionExecuted)][:4] == [a[0] for a in APPLE]
+    end = events[-1]
+    assert isinstance(end, MissionEnded) and end.success and end.help_requests == 1
 
 
 def test_sigma_unc_drops_halts_but_keeps_blocks_once_a_subtask_completes(city: Scenario) -> None:

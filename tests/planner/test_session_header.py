@@ -46,7 +46,7 @@ def test_a_field_this_version_does_not_know_is_refused(tmp_path: Path) -> None:
         ),
         (
             {"help": "a friend"},
-            "the header's 'help' is 'a friend', not one of operator, oracle, none",
+            "the header's 'help' is 'a friend', not one of operator, oracle, expert, none",
         ),
         ({"q_bar": "0.7"}, "the header's 'q_bar' is '0.7', not a number"),
         ({"nonconformity": "0.1"}, "the header's 'nonconformity' is not a list of scores"),
