@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass, replace
 from functools import partial
 from typing import Any
 
-from core.choices import PlannerName
+from core.choices import HelpPolicy, PlannerName
 from core.conformal import calibrate
 from core.llm.cached_backend import CachedBackend
 from core.ltl.dfa import build_dfa
@@ -28,6 +28,7 @@ from heracles_bench.paper.protocol import (
     METHODS,
     Bench,
     Case,
+    Knowing,
     feasible_missions,
     kitchen_missions,
 )
@@ -149,6 +150,7 @@ def run(
     help_rows = [
         row for row in sweep if any(abs(row["target"] - t) < 1e-9 for t in settings.targets)
     ]
+    expert = _expert(bench, cases, subsets, settings, report)
     no_help = _no_help(bench, cases, subsets, settings, report)
     modes = _subtask_modes(scorer, missions, help_rows, settings, report, workers=workers)
     city, city_bench = _city(scorer, settings, report, workers)
@@ -168,6 +170,7 @@ def run(
         "difficulties": {d: sum(c.difficulty == d for c in cases) for d in DIFFICULTIES},
         "help": help_rows,
         "sweep": sweep,
+        "expert_help": expert,
         "no_help": no_help["rows"],
         "no_help_runtime": no_help["runtime"],
         "subtask_modes": modes,
@@ -190,6 +193,8 @@ def _rates_row(
         "help_mission": mean.help_mission,
         "help_step": mean.help_step,
         "success_sd": statistics.pstdev(r.success for r in per_draw),
+        "rescued_by_help": mean.rescued_by_help,
+        "missions": mean.missions,
         "decisions": mean.decisions,
         "llm_seconds_per_plan": mean.llm_seconds,
     }
@@ -216,6 +221,27 @@ def _sweep(
             )
             rows.append(_rates_row(method, level, mean, per_draw))
             report("runs with help", len(rows), total)
+    return rows
+
+
+def _expert(
+    bench: Bench,
+    cases: Sequence[Case],
+    subsets: Sequence[Sequence[Sequence[int]]],
+    settings: Settings,
+    report: Report,
+) -> list[dict[str, Any]]:
+    """HERACLEs at each target with the operator who knows the answer (the ``expert`` help
+    policy) instead of the oracle user: the same validation scenarios, draws and sets, but
+    every request answered with the ground truth from all decisions, so that a set which
+    misses it (or is empty) no longer means a halt."""
+    scores = [c.nonconformity["heracles"] for c in cases]
+    helped = _with_help(bench, cases, "heracles", HelpPolicy.EXPERT)
+    rows = []
+    for done, target in enumerate(settings.targets):
+        mean, per_draw = averaged(subsets, scores, round(1.0 - target, 12), helped)
+        rows.append(_rates_row("heracles", target, mean, per_draw))
+        report("runs with the knowing operator", done + 1, len(settings.targets))
     return rows
 
 
@@ -352,10 +378,11 @@ def _heracles_with_help(
 
 
 def _with_help(
-    bench: Bench, cases: Sequence[Case], method: Method
+    bench: Bench, cases: Sequence[Case], method: Method, policy: Knowing = HelpPolicy.ORACLE
 ) -> Callable[[int, float], Outcome]:
-    """Case ``i``'s run with the oracle user at threshold ``q``, as :func:`averaged` wants."""
-    return lambda i, q: bench.with_help(cases[i].mission, PlannerName(method), q)
+    """Case ``i``'s run with the oracle user (or ``policy``) at threshold ``q``, as
+    :func:`averaged` wants."""
+    return lambda i, q: bench.with_help(cases[i].mission, PlannerName(method), q, policy)
 
 
 def _runtime(

@@ -7,9 +7,10 @@ HERACLEs, the whole mission for KnowNo); the minimum over its steps gives its
 non-conformity score, and the scenarios' scores are the calibration pool
 (:func:`heracles_bench.paper.rates.calibration_subsets`).
 
-A run with the oracle user depends on its calibration only through q_bar, so runs are
-memoised on (scenario, planner, q_bar); with the score cache the repeated runs are cheap
-arithmetic on the symbolic executor. The oracle's ground-truth searches are memoised too.
+A run with the oracle user (or the operator who knows the answer, :class:`ExpertHelp`)
+depends on its calibration only through q_bar, so runs are memoised on (scenario, planner,
+q_bar, help policy); with the score cache the repeated runs are cheap arithmetic on the
+symbolic executor. The helpers' ground-truth searches are memoised too.
 """
 
 from __future__ import annotations
@@ -17,15 +18,15 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import Any, Literal
 
 from core.calibration import ground_truth_scores
-from core.choices import PlannerName
+from core.choices import HelpPolicy, PlannerName
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.grounding import Grounding, ground_mission, ground_scenario
-from core.help import HelpProvider, HelpRequest, NoHelp, OracleHelp
+from core.help import ExpertHelp, HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.backend import ScoringBackend
 from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
@@ -44,6 +45,9 @@ METHODS: tuple[Method, ...] = ("heracles", "knowno")
 
 Progress = Callable[[int, int], None]
 """Called with (done, total) as work advances."""
+
+Knowing = Literal[HelpPolicy.ORACLE, HelpPolicy.EXPERT]
+"""The help policies the runs with help use: both know the ground truth."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -109,6 +113,10 @@ class _MemoOracle(OracleHelp):
         return self._known[key]
 
 
+class _MemoExpert(_MemoOracle, ExpertHelp):
+    """The operator who knows the answer, with its ground-truth searches remembered."""
+
+
 def outcome_of(events: Iterable[Event]) -> Outcome:
     """Count a run's decisions, help requests and model time, and whether it succeeded."""
     decisions_made, seconds, set_aside = 0, 0.0, False
@@ -142,8 +150,8 @@ class Bench:
             scenario, self.grounded.decisions, load_templates(scorer.templates)
         )
         self._setups: dict[tuple[str, PlannerName], Setup] = {}
-        self._oracles: dict[str, _MemoOracle] = {}
-        self._runs: dict[tuple[str, PlannerName, float], Outcome] = {}
+        self._oracles: dict[tuple[str, Knowing], _MemoOracle] = {}
+        self._runs: dict[tuple[str, PlannerName, float, Knowing], Outcome] = {}
         self.seconds: dict[str, float] = {}
         """The model time of each distinct prompt's score in the runs, for the runtime table."""
 
@@ -180,16 +188,24 @@ class Bench:
                     progress(done + 1, len(missions))
         return found
 
-    def with_help(self, mission: Mission, planner: PlannerName, q_bar: float) -> Outcome:
-        """The run with the oracle user at threshold ``q_bar`` (memoised).
+    def with_help(
+        self,
+        mission: Mission,
+        planner: PlannerName,
+        q_bar: float,
+        policy: Knowing = HelpPolicy.ORACLE,
+    ) -> Outcome:
+        """The run at threshold ``q_bar`` (memoised), helped by the oracle user or, with
+        ``policy`` expert, by the operator who knows the answer.
 
         The runner reads only q_bar from a calibration, so the one built here carries no
         scores and no level; the caller's draw decided q_bar.
         """
-        key = (mission.id, planner, q_bar)
+        key = (mission.id, planner, q_bar, policy)
         if key not in self._runs:
             calibration = Calibration(alpha=0.0, nonconformity=(), q_bar=q_bar)
-            self._runs[key] = self.run(mission, planner, calibration, self._oracle(mission))
+            helper = self._oracle(mission, policy)
+            self._runs[key] = self.run(mission, planner, calibration, helper)
         return self._runs[key]
 
     def without_help(
@@ -229,12 +245,15 @@ class Bench:
             self._setups[key] = replace(setup, prompter=self.builder)
         return self._setups[key]
 
-    def _oracle(self, mission: Mission) -> _MemoOracle:
-        if mission.id not in self._oracles:
-            self._oracles[mission.id] = _MemoOracle(
+    def _oracle(self, mission: Mission, policy: Knowing) -> _MemoOracle:
+        """The mission's memoising helper of ``policy``: oracle or expert."""
+        key = (mission.id, policy)
+        if key not in self._oracles:
+            knowing = _MemoExpert if policy is HelpPolicy.EXPERT else _MemoOracle
+            self._oracles[key] = knowing(
                 self.scenario,
                 dict(mission.predicates),
                 self.grounded.decisions,
                 self.grounded.unreachable,
             )
-        return self._oracles[mission.id]
+        return self._oracles[key]

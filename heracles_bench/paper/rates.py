@@ -48,6 +48,11 @@ class Outcome:
         """Set a sub-task aside and still succeeded: the symbolic planner's alternative."""
         return self.set_aside and self.success
 
+    @property
+    def rescued_by_help(self) -> bool:
+        """Asked for help and succeeded: a help answer got the mission through."""
+        return self.asked and self.success
+
 
 @dataclass(frozen=True, slots=True)
 class Rates:
@@ -60,6 +65,8 @@ class Rates:
     decisions: int
     rescued: float = 0.0
     """Share of runs that set a sub-task aside and still succeeded."""
+    rescued_by_help: float = 0.0
+    """Share of runs that asked for help and succeeded."""
     llm_seconds: float = 0.0
     """Mean model time per run."""
 
@@ -77,6 +84,7 @@ def rates(outcomes: Sequence[Outcome]) -> Rates:
         missions=len(outcomes),
         decisions=decisions,
         rescued=sum(o.rescued for o in outcomes) / len(outcomes),
+        rescued_by_help=sum(o.rescued_by_help for o in outcomes) / len(outcomes),
         llm_seconds=statistics.fmean(o.llm_seconds for o in outcomes),
     )
 
@@ -92,6 +100,7 @@ def mean_rates(per_draw: Sequence[Rates]) -> Rates:
         missions=round(statistics.fmean(r.missions for r in per_draw)),
         decisions=round(statistics.fmean(r.decisions for r in per_draw)),
         rescued=statistics.fmean(r.rescued for r in per_draw),
+        rescued_by_help=statistics.fmean(r.rescued_by_help for r in per_draw),
         llm_seconds=statistics.fmean(r.llm_seconds for r in per_draw),
     )
 

@@ -64,6 +64,34 @@ def help_table(results: Mapping[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _rescued(row: Mapping[str, Any]) -> str:
+    """The share of missions that asked for help and succeeded, and their mean count."""
+    share = row.get("rescued_by_help")
+    if share is None:
+        return "n/a"
+    return f"{share:.1%} ({share * row['missions']:.1f} of {row['missions']})"
+
+
+def expert_table(results: Mapping[str, Any]) -> str:
+    """HERACLEs helped by the oracle user (from the set) and by the operator who knows the
+    answer (from every decision), on the same scenarios, draws and sets."""
+    lines = [
+        "| 1 - alpha | success, oracle user | rescued by help, oracle user | success, operator "
+        "who knows the answer | help: missions that asked | help: decisions that asked | "
+        "rescued by help |",
+        "|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    oracle = {r["target"]: r for r in results["help"] if r["method"] == "heracles"}
+    for r in results.get("expert_help", ()):
+        paper = oracle[r["target"]]
+        lines.append(
+            f"| {r['target']:.2f} | {_pct(paper['success'])} | {_rescued(paper)} | "
+            f"{_pct(r['success'])} | {_pct(r['help_mission'])} | {_pct(r['help_step'])} | "
+            f"{_rescued(r)} |"
+        )
+    return "\n".join(lines)
+
+
 def subtask_modes_table(results: Mapping[str, Any]) -> str:
     """HERACLEs with its sub-tasks padded to T (the paper's) and finished at their goal."""
     lines = [
@@ -195,6 +223,13 @@ def markdown(results: Mapping[str, Any]) -> str:
         "Finished at the goal, a sub-task ends when its predicate holds and the mission when "
         "the DFA accepts; calibration builds the same shorter sequences, so the guarantee is "
         "the same theorem over shorter sequences.",
+        f"## 1c. HERACLEs with an operator who knows the answer{quick}",
+        expert_table(results),
+        "The oracle user (the paper's) picks the ground truth only from the prediction set and "
+        "halts when the set misses it or is empty; the operator who knows the answer (help "
+        "policy `expert`) sees every decision, as a person at the console does, and halts "
+        "only when no decision is correct. *Rescued by help*: missions that asked for help at "
+        "least once and succeeded (mean share over draws, and the mean count).",
         f"## 2. Without help: mission success by difficulty{quick}",
         no_help_table(results),
         f"## 3. Predicate granularity, 1 - alpha = 0.9{quick}",

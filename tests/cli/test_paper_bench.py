@@ -67,9 +67,13 @@ def test_the_record_has_every_part_with_rates_in_range(
     assert isinstance(results["calibration_draws"], int) and results["calibration_draws"] > 0
     help_rows = {(r["method"], r["target"]) for r in results["help"]}
     assert help_rows == {(m, t) for m in ("heracles", "knowno") for t in (0.9, 0.95)}
-    for row in [*results["help"], *results["sweep"], results["city"]]:
+    for row in [*results["help"], *results["sweep"], *results["expert_help"], results["city"]]:
         assert all(_rate(row[key]) for key in ("success", "help_mission", "help_step"))
         assert (row["help_step"] > 0) == (row["help_mission"] > 0)
+    assert [r["target"] for r in results["expert_help"]] == [0.9, 0.95]
+    for row in [*results["help"], *results["expert_help"]]:
+        assert row["missions"] == results["validation_scenarios"]
+        assert row["rescued_by_help"] <= min(row["success"], row["help_mission"]) + 1e-12
     assert {(r["method"], r["target"]) for r in results["sweep"]} >= help_rows
     modes = {(r["mode"], r["target"]): r for r in results["subtask_modes"]}
     assert set(modes) == {(m, t) for m in ("padded", "finish_at_goal") for t in (0.9, 0.95)}
@@ -133,7 +137,7 @@ def test_tables_and_figures_are_written_and_labelled_quick(
     _, _, out = runs
     tables = (out / "tables.md").read_text()
     headings = [line for line in tables.splitlines() if line.startswith("#")]
-    assert len(headings) == 8
+    assert len(headings) == 9
     assert all("QUICK" in heading for heading in headings)
     for name in FIGURES:
         width, height = _png_size(out / name)
@@ -146,5 +150,5 @@ def test_a_fully_cached_run_loads_no_model_and_gives_the_same_figures(
     first, second, _ = runs
     assert second["scores"]["model_calls"] == 0
     assert second["runtime"]["model_load_seconds"] is None
-    for key in ("help", "sweep", "no_help", "subtask_modes", "city", "spec_length"):
+    for key in ("help", "sweep", "expert_help", "no_help", "subtask_modes", "city", "spec_length"):
         assert second[key] == first[key]

@@ -3,12 +3,13 @@
 from hypothesis import given
 from hypothesis import strategies as st
 
+from core.choices import HelpPolicy
 from core.conformal import Calibration
 from core.scenario.loader import load
 from heracles_bench.paper import spec_length
 from heracles_bench.paper.experiment import FULL, SPEC_MISSIONS, delivery_mission, reduced
 from heracles_bench.paper.protocol import Bench
-from heracles_bench.paper.report import banner
+from heracles_bench.paper.report import banner, expert_table
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.scripted import ScriptedBackend
 
@@ -41,6 +42,16 @@ def test_an_empty_set_halts_and_sets_the_sub_task_aside() -> None:
     assert not outcome.success
     assert outcome.set_aside and not outcome.rescued
     assert outcome.help_requests == outcome.decisions == 1
+
+
+def test_with_empty_sets_the_expert_answers_every_decision_and_rescues_the_mission() -> None:
+    """Where the oracle halts at the first empty set, the expert answers from every decision."""
+    bench = Bench(KITCHEN, DeterministicTestBackend())
+    outcome = bench.with_help(APPLE, "heracles", 0.0, HelpPolicy.EXPERT)
+    assert outcome.success and outcome.rescued_by_help and not outcome.set_aside
+    assert outcome.help_requests == outcome.decisions == KITCHEN.horizon
+    assert bench.with_help(APPLE, "heracles", 0.0, HelpPolicy.EXPERT) is outcome
+    assert not bench.with_help(APPLE, "heracles", 0.0).success
 
 
 def test_without_help_nobody_is_asked() -> None:
@@ -106,3 +117,22 @@ def test_a_figure_names_the_adapter_and_dtype_of_its_model() -> None:
         "SmolLM2-135M-Instruct (float32)"
     )
     assert model_label("http://gpu:8000/v1 llama-3-8b") == "http://gpu:8000/v1"
+
+
+def test_the_expert_table_puts_both_help_users_side_by_side() -> None:
+    def row(success: float, rescued: float, method: str = "heracles") -> dict[str, object]:
+        return {
+            "method": method,
+            "target": 0.9,
+            "success": success,
+            "help_mission": 0.1,
+            "help_step": 0.02,
+            "rescued_by_help": rescued,
+            "missions": 111,
+        }
+
+    results = {"help": [row(0.903, 0.0), row(0.5, 0.0, "knowno")], "expert_help": [row(1.0, 0.097)]}
+    lines = expert_table(results).splitlines()
+    assert lines[2:] == [
+        "| 0.90 | 90.3% | 0.0% (0.0 of 111) | 100.0% | 10.0% | 2.0% | 9.7% (10.8 of 111) |"
+    ]

@@ -36,6 +36,14 @@ def test_a_rescue_is_a_set_aside_sub_task_in_a_mission_that_still_succeeded() ->
     assert found.rescued == pytest.approx(1 / 3)
 
 
+def test_a_rescue_by_help_is_a_mission_that_asked_and_succeeded() -> None:
+    found = rates(
+        [_outcome(True, 7, 2), _outcome(False, 7, 2), _outcome(True, 7, 0), _outcome(True, 7, 1)]
+    )
+    assert found.rescued_by_help == pytest.approx(2 / 4)
+    assert mean_rates([found, rates([_outcome(True, 7, 0)])]).rescued_by_help == 0.25
+
+
 def test_an_outcome_cannot_ask_more_often_than_it_decides() -> None:
     with pytest.raises(ValueError, match="at most once per decision"):
         _outcome(True, 3, 4)
