@@ -26,6 +26,7 @@ from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
 from typing import Any, get_args
 
+from core.bounded_read import digest_into, read_bytes
 from core.conformal import Calibration, calibrate, inconsistency, sequence_nonconformity
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
@@ -37,6 +38,10 @@ from core.truth.ground_truth import MissionTruth
 from core.world.decisions import decisions
 
 FILE_VERSION = 1
+
+MAX_CALIBRATION_BYTES = 64 * 1024 * 1024
+"""The largest calibration file read; one of 20 missions is a few kilobytes, so this holds
+many times the largest ``--m``."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -262,15 +267,23 @@ def _provenance(record: dict[str, Any]) -> dict[str, Any]:
     return found
 
 
+_CALIBRATION_ADVICE = "Give the path of a file that heracles calibrate wrote."
+
+
+def file_digest(path: Path) -> str:
+    """The SHA-256 of a calibration file's bytes, read in chunks, refused as
+    :meth:`CalibrationFile.read` refuses a file that is not one."""
+    hashed = hashlib.sha256()
+    digest_into(hashed, path, "calibration file", MAX_CALIBRATION_BYTES, _CALIBRATION_ADVICE)
+    return hashed.hexdigest()
+
+
 def _calibration_record(path: Path) -> dict[str, Any]:
     """The JSON object in a calibration file of this version."""
+    data = read_bytes(path, "calibration file", MAX_CALIBRATION_BYTES, _CALIBRATION_ADVICE)
     try:
-        record = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise UserError(f"{path}: no such calibration file.") from None
-    except IsADirectoryError:
-        raise UserError(f"{path}: a directory, not a calibration file.") from None
-    except (OSError, ValueError, RecursionError) as error:
+        record = json.loads(data)
+    except (ValueError, RecursionError) as error:
         raise UserError(f"{path}: not a calibration file ({str(error)[:200]}).") from None
     if not isinstance(record, dict) or record.get("version") != FILE_VERSION:
         raise UserError(

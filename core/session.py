@@ -21,7 +21,7 @@ from pydantic import ValidationError
 
 from core import __version__
 from core.cache_dir import cache_root
-from core.calibration import CalibrationFile, Provenance, calibrate_missions
+from core.calibration import CalibrationFile, Provenance, calibrate_missions, file_digest
 from core.calibration import scenario_digest as digest_of
 from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
@@ -392,7 +392,7 @@ def session_header(
         q_bar=None if conformal is None else conformal.q_bar,
         nonconformity=None if conformal is None else conformal.nonconformity,
         calibration=None if used is None else str(used),
-        calibration_digest=None if used is None else hashlib.sha256(used.read_bytes()).hexdigest(),
+        calibration_digest=None if used is None else file_digest(used),
         model=setup.scorer.model,
         mode=DEFAULT_MODE.name,
         templates=load_templates(setup.scorer.templates).digest,

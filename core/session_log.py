@@ -29,6 +29,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, Any, Self
 
+from core.bounded_read import read_bytes
 from core.errors import UserError
 
 SCHEMA_VERSION = 2
@@ -40,6 +41,10 @@ UNCHAINED_WARNING = (
     "this log was written before session logs were hash-chained (schema version 1), so "
     "changes made to it after the run cannot be detected."
 )
+
+MAX_LOG_BYTES = 256 * 1024 * 1024
+"""The largest session log read: 256 MiB, thousands of times what a run of a mission writes
+(its header holds the scenario; each decision adds a line of about a kilobyte)."""
 
 Record = dict[str, Any]
 _CHAIN_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})"\}\Z')
@@ -160,14 +165,9 @@ def chain_value(previous: str, body: bytes) -> str:
 
 def read_session_log(path: Path) -> SessionLog:
     """Read and check a log; a cut last line is dropped and reported, not an error."""
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise UserError(f"{path}: no such session log.") from None
-    except IsADirectoryError:
-        raise UserError(f"{path}: a directory, not a session log.") from None
-    except OSError as error:
-        raise UserError(f"{path}: cannot read the session log ({error.strerror}).") from None
+    data = read_bytes(
+        path, "session log", MAX_LOG_BYTES, "Give the path of a log that heracles run wrote."
+    )
     lines = data.split(b"\n")
     complete_tail = lines[-1] == b""
     if complete_tail:

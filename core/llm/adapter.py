@@ -21,12 +21,23 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from core.bounded_read import digest_into, read_bytes
 from core.errors import UserError
 
 TENSORS = "adapter.safetensors"
 CONFIG = "adapter.json"
 MANIFEST = "manifest.json"
 TEMPLATES = "templates"
+
+MAX_TENSORS_BYTES = 1024 * 1024 * 1024
+"""The largest ``adapter.safetensors`` read; the shipped one is 20 MB, and an adapter of the
+embedded model is smaller than the model itself."""
+MAX_CONFIG_BYTES = 1024 * 1024
+"""The largest ``adapter.json`` or template read; the shipped ones are under 1 kB."""
+
+
+def _advice(directory: Path) -> str:
+    return f"Copy the whole adapter directory {directory} that `heracles finetune --out` wrote."
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,20 +65,21 @@ def shipped() -> Path:
 def read_config(directory: Path) -> AdapterConfig:
     """The adapter's config; a missing or malformed one is a clear error."""
     path = directory / CONFIG
+    if not path.exists():
+        raise UserError(
+            f"{directory} is not an adapter directory: it has no {CONFIG}. Pass the directory "
+            "`heracles finetune --out` wrote."
+        )
+    data = read_bytes(path, "adapter config", MAX_CONFIG_BYTES, _advice(directory))
     try:
-        record = json.loads(path.read_text(encoding="utf-8"))
+        record = json.loads(data)
         return AdapterConfig(
             rank=int(record["rank"]),
             alpha=int(record["alpha"]),
             base=str(record["base"]),
             base_fingerprint=str(record["base_fingerprint"]),
         )
-    except FileNotFoundError:
-        raise UserError(
-            f"{directory} is not an adapter directory: it has no {CONFIG}. Pass the directory "
-            "`heracles finetune --out` wrote."
-        ) from None
-    except (OSError, ValueError, KeyError, TypeError) as error:
+    except (ValueError, KeyError, TypeError) as error:
         raise UserError(f"{path}: not an adapter config ({error}).") from None
 
 
@@ -83,19 +95,24 @@ def write_config(directory: Path, config: AdapterConfig) -> None:
 
 
 def digest(directory: Path) -> str:
-    """SHA-256 over the adapter's tensors, config and templates: its identity."""
+    """SHA-256 over the adapter's tensors, config and templates: its identity. Each file is
+    streamed into the digest, so a huge one costs a refusal, not its size in memory."""
     hashed = hashlib.sha256()
-    files = [directory / TENSORS, directory / CONFIG]
-    files.extend(sorted((directory / TEMPLATES).glob("*.txt")))
-    for path in files:
-        try:
-            data = path.read_bytes()
-        except OSError:
+    files = [(directory / TENSORS, "adapter's tensors file", MAX_TENSORS_BYTES)]
+    files.append((directory / CONFIG, "adapter config", MAX_CONFIG_BYTES))
+    files.extend(
+        (path, "prompt template", MAX_CONFIG_BYTES)
+        for path in sorted((directory / TEMPLATES).glob("*.txt"))
+    )
+    for path, what, limit in files:
+        if not path.exists():
             raise UserError(
                 f"{path}: missing from the adapter directory {directory}; copy the whole "
                 "directory `heracles finetune --out` wrote."
-            ) from None
-        hashed.update(path.name.encode() + b"\0" + data + b"\0")
+            )
+        hashed.update(path.name.encode() + b"\0")
+        digest_into(hashed, path, what, limit, _advice(directory))
+        hashed.update(b"\0")
     return hashed.hexdigest()
 
 
@@ -112,7 +129,7 @@ def merge(model: Any, directory: Path, base_fingerprint: str) -> None:
     """
     import torch
     from safetensors import SafetensorError
-    from safetensors.torch import load_file
+    from safetensors.torch import load
 
     config = read_config(directory)
     if config.base_fingerprint != base_fingerprint:
@@ -121,10 +138,12 @@ def merge(model: Any, directory: Path, base_fingerprint: str) -> None:
             f"fingerprint {config.base_fingerprint[:12]}), not this one "
             f"({base_fingerprint[:12]}); train one for this model with heracles finetune."
         )
+    path = directory / TENSORS
+    data = read_bytes(path, "adapter's tensors file", MAX_TENSORS_BYTES, _advice(directory))
     try:
-        tensors = load_file(str(directory / TENSORS))
-    except (OSError, SafetensorError) as error:
-        raise UserError(f"{directory / TENSORS}: cannot read the adapter ({error}).") from None
+        tensors = load(data)
+    except SafetensorError as error:
+        raise UserError(f"{path}: cannot read the adapter ({error}).") from None
     pairs = sorted({key.rsplit(".lora_", 1)[0] for key in tensors})
     with torch.no_grad():
         for module_path in pairs:
@@ -134,7 +153,7 @@ def merge(model: Any, directory: Path, base_fingerprint: str) -> None:
                 b = tensors[f"{module_path}.lora_B.weight"].float()
             except (AttributeError, KeyError):
                 raise UserError(
-                    f"{directory / TENSORS}: the adapter names {module_path}, which this model "
+                    f"{path}: the adapter names {module_path}, which this model "
                     "has no LoRA pair for; it was made for another architecture."
                 ) from None
             delta = (b @ a) * config.scaling

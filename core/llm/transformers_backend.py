@@ -43,11 +43,41 @@ from typing import Any
 
 import torch
 
+from core.bounded_read import check_regular
 from core.errors import UserError
 from core.llm import adapter as lora
 from core.llm import dtype as dtypes
 from core.llm import embedded, packed_linear, weights_cache
 from core.llm.backend import ScoringBackend, ScoringSession
+
+MAX_WEIGHTS_BYTES = 1 << 40
+"""The largest file of a local model (a weights shard, a GGUF file): 1 TiB."""
+MAX_METADATA_BYTES = 256 * 1024 * 1024
+"""The largest config, tokenizer or vocabulary file (``*.json``, ``*.txt``, ``*.model``) of a
+local model; the largest tokenizers are tens of megabytes."""
+_METADATA = (".json", ".txt", ".model")
+_MODEL_ADVICE = (
+    "Pass --model with a local Hugging Face model directory (config.json and weights) or a "
+    ".gguf file."
+)
+
+
+def check_model_files(path: Path) -> None:
+    """Refuse a model path, or a file of a model directory, that transformers could not
+    read in bounded time and memory: a FIFO, a device, a socket, or a file past its size
+    limit (:mod:`core.bounded_read`). Nothing is read."""
+    if not path.exists():
+        return
+    for item in sorted(path.iterdir()) if path.is_dir() else [path]:
+        if item.is_dir():
+            continue
+        metadata = item.suffix in _METADATA
+        check_regular(
+            item,
+            "model file",
+            MAX_METADATA_BYTES if metadata else MAX_WEIGHTS_BYTES,
+            _MODEL_ADVICE,
+        )
 
 
 @dataclass(frozen=True)
@@ -143,6 +173,7 @@ class TransformersBackend(ScoringBackend):
     def base_fingerprint(self) -> str:
         """A digest of the base model's weights file (size, head and tail)."""
         path = embedded.embedded_model_path() if self._path is None else self._path
+        check_model_files(path)
         if path.is_dir():
             files = sorted(path.glob("*.safetensors")) or sorted(path.glob("*.bin"))
             return "+".join(weights_cache.gguf_fingerprint(f) for f in files) or "no-weights"
@@ -182,21 +213,17 @@ class TransformersBackend(ScoringBackend):
         self._device = torch.device(
             self._device_name or ("cuda" if torch.cuda.is_available() else "cpu")
         )
+        check_model_files(path)
         if path.is_file() and path.suffix == ".gguf":
             model, tokenizer = self._load_gguf(path)
         elif path.is_dir():
             if not (path / "config.json").is_file():
-                raise UserError(
-                    f"The model directory {path} has no config.json. Pass --model with a local "
-                    "Hugging Face model directory (config.json and weights) or a .gguf file."
-                )
+                raise UserError(f"The model directory {path} has no config.json. {_MODEL_ADVICE}")
             model, tokenizer = _load_pretrained(path, {}, self._device)
             self._origin = "directory"
         else:
             raise UserError(
-                f"The model path {path} is neither a .gguf file nor a directory. Pass --model "
-                "with a local Hugging Face model directory (config.json and weights) or a "
-                ".gguf file."
+                f"The model path {path} is neither a .gguf file nor a directory. {_MODEL_ADVICE}"
             )
         if self._adapter is not None:
             lora.merge(model, self._adapter, self.base_fingerprint())

@@ -25,6 +25,7 @@ from pydantic import BaseModel, ValidationError
 from yaml.nodes import CollectionNode, MappingNode, Node, ScalarNode, SequenceNode
 
 import scenarios
+from core.bounded_read import read_bytes
 from core.errors import UserError
 from core.scenario.model import FieldPath, Scenario, ScenarioReferenceError
 from core.terminal_text import clip, describe
@@ -55,6 +56,8 @@ def load(source: str | Path) -> Scenario:
             f"{clip(str(path))} is a directory, not a scenario file; give the path of a YAML "
             "file (or the name of a shipped scenario: " + ", ".join(scenarios.names()) + ")."
         )
+    if path.exists():
+        return loads(_read(path), filename=str(path))  # refused: a FIFO, a device, a socket
     raise UserError(
         f"There is no scenario file {str(source)!r}; give the path of a YAML file or the name "
         f"of a shipped scenario ({', '.join(scenarios.names())})."
@@ -62,24 +65,21 @@ def load(source: str | Path) -> Scenario:
 
 
 def _read(path: Path) -> str:
-    """The text of the file at ``path``: at most ``MAX_FILE_BYTES`` of UTF-8."""
-    shown = clip(str(path))
-    try:
-        with path.open("rb") as stream:
-            data = stream.read(MAX_FILE_BYTES + 1)
-    except OSError as error:
-        raise UserError(f"{shown}: cannot read the scenario file ({error.strerror}).") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise UserError(
-            f"{shown} is larger than {MAX_FILE_BYTES:,} bytes; a scenario file is a few "
-            "kilobytes of YAML. Check that this is the file you meant."
-        )
+    """The text of the file at ``path``: a regular file of at most ``MAX_FILE_BYTES`` of
+    UTF-8."""
+    data = read_bytes(
+        path,
+        "scenario file",
+        MAX_FILE_BYTES,
+        "Give the path of a YAML file, or the name of a shipped scenario "
+        f"({', '.join(scenarios.names())}).",
+    )
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
         raise UserError(
-            f"{shown}, line {line}: this is not UTF-8 text (byte {error.start + 1} is "
+            f"{clip(str(path))}, line {line}: this is not UTF-8 text (byte {error.start + 1} is "
             f"0x{data[error.start]:02x}); a scenario file is YAML text. Check that this is the "
             "file you meant, or save it as UTF-8."
         ) from None
