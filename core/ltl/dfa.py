@@ -50,7 +50,7 @@ from core.ltl.diagrams import Diagrams
 from core.ltl.guards import guards
 from core.ltl.printer import to_string
 from core.ltl.progression import Term, canonical, from_formula, to_formula
-from core.ltl.residuals import FALSE, TRUE, Residuals
+from core.ltl.residuals import FALSE, TRUE, Residuals, TooManyResidualsError
 
 if TYPE_CHECKING:
     import networkx as nx
@@ -60,6 +60,23 @@ DEFAULT_MAX_STATES = 5000
 
 DEFAULT_MAX_APS = 12
 """Distinct atoms allowed in one formula; guards are simplified over at most this many."""
+
+MAX_STATES = 100_000
+"""The largest ``max_states`` accepted (``--max-states``)."""
+
+MAX_APS = 64
+"""The largest ``max_aps`` accepted (``--max-aps``)."""
+
+RESIDUALS_PER_STATE = 32
+"""Residual formulas that may be numbered while building, per state ``max_states`` allows.
+
+A state's transition diagram is built by combining its elements' diagrams, and every leaf
+of every partial combination is a numbered residual; ``F a0 & ... & F a29`` numbers 2^30 of
+them for its initial state alone. So the construction stops once ``RESIDUALS_PER_STATE *
+max_states`` residuals are numbered: within seconds at the default bound. Wide conjunctions
+number about one residual per state, and ``F (a0 & X b0) & ... & F (a6 & X b6)`` (2,187
+states) 64 per state, which still builds within the default bound's 160,000.
+"""
 
 
 class AutomatonTooLargeError(UserError):
@@ -177,16 +194,25 @@ def build_dfa(
             "split the mission into smaller formulas or raise the limit (max_aps, "
             "--max-aps on the command line)."
         )
-    residuals = Residuals(Diagrams(aps))
-    start = residuals.number(canonical(from_formula(to_nnf(formula))))
-    explored = _explore(residuals, start, max_states)
-    order = _sinks_first(explored.successors)
-    if order is None:
-        good = _good(explored)
-        blocks = _refine(explored, good, _reaching(explored.successors, good))
-    else:
-        good, blocks = _merge(explored, order)
-    return _quotient(explored, blocks, good, residuals)
+    budget = RESIDUALS_PER_STATE * max(max_states, 1)
+    residuals = Residuals(Diagrams(aps), limit=budget)
+    try:
+        start = residuals.number(canonical(from_formula(to_nnf(formula))))
+        explored = _explore(residuals, start, max_states)
+        order = _sinks_first(explored.successors)
+        if order is None:
+            good = _good(explored)
+            blocks = _refine(explored, good, _reaching(explored.successors, good))
+        else:
+            good, blocks = _merge(explored, order)
+        return _quotient(explored, blocks, good, residuals)
+    except TooManyResidualsError:
+        raise AutomatonTooLargeError(
+            f"The automaton of this formula is too large to build within max_states = "
+            f"{max_states}: its construction met more than {budget:,} intermediate formulas "
+            f"({RESIDUALS_PER_STATE} per state allowed) before finishing; simplify the "
+            "formula or raise the bound (max_states, --max-states on the command line)."
+        ) from None
 
 
 def atom_order(formula: Formula) -> tuple[str, ...]:

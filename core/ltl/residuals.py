@@ -43,11 +43,22 @@ FALSE = 1
 """The number of the residual ``false`` (no clause)."""
 
 
-class Residuals:
-    """Numbered elements and residuals of one formula, with their transition diagrams."""
+class TooManyResidualsError(Exception):
+    """More residuals were numbered than the :class:`Residuals` store's ``limit``."""
 
-    def __init__(self, store: Diagrams) -> None:
+
+class Residuals:
+    """Numbered elements and residuals of one formula, with their transition diagrams.
+
+    ``limit`` bounds how many residuals may be numbered (those of the states and those met
+    while combining their elements' diagrams): the diagram of one state may have ``2^|AP|``
+    leaves, all numbered before any of them is a state, so the automaton's size is checked
+    here, as it grows, rather than only once each state is complete.
+    """
+
+    def __init__(self, store: Diagrams, limit: int | None = None) -> None:
         self.store = store
+        self._limit = limit
         self.clauses: list[Clauses] = [frozenset((frozenset(),)), frozenset()]
         """The clauses of each residual, by number."""
         self._numbers: dict[Clauses, int] = {clauses: i for i, clauses in enumerate(self.clauses)}
@@ -104,6 +115,8 @@ class Residuals:
     def _intern(self, clauses: Clauses) -> int:
         found = self._numbers.get(clauses)
         if found is None:
+            if self._limit is not None and len(self.clauses) >= self._limit:
+                raise TooManyResidualsError
             found = self._numbers[clauses] = len(self.clauses)
             self.clauses.append(clauses)
         return found

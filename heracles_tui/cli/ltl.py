@@ -11,7 +11,7 @@ import json
 import typer
 
 from core.errors import UserError
-from core.ltl.dfa import DEFAULT_MAX_APS, DEFAULT_MAX_STATES, Dfa, build_dfa
+from core.ltl.dfa import DEFAULT_MAX_APS, DEFAULT_MAX_STATES, MAX_APS, MAX_STATES, Dfa, build_dfa
 from core.ltl.printer import atom_to_string, to_string
 
 ltl_app = typer.Typer(
@@ -23,10 +23,14 @@ ltl_app = typer.Typer(
 _FORMULA = typer.Argument(..., help="A co-safe LTL formula, e.g. 'F \"deliver the coke\" & F b'.")
 _JSON = typer.Option(False, "--json", help="Print JSON instead of a table.")
 _MAX_STATES = typer.Option(
-    DEFAULT_MAX_STATES, "--max-states", min=1, help="Give up past this many states."
+    DEFAULT_MAX_STATES,
+    "--max-states",
+    min=1,
+    max=MAX_STATES,
+    help="Give up past this many states.",
 )
 _MAX_APS = typer.Option(
-    DEFAULT_MAX_APS, "--max-aps", min=0, help="Refuse formulas with more atoms."
+    DEFAULT_MAX_APS, "--max-aps", min=0, max=MAX_APS, help="Refuse formulas with more atoms."
 )
 
 

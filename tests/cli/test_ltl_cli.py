@@ -16,6 +16,7 @@ import pytest
 from typer.testing import CliRunner
 
 from core.errors import UserError
+from core.ltl.dfa import MAX_APS, MAX_STATES
 from core.ltl.examples import EXAMPLE_1
 from core.ltl.parser import parse
 from heracles_tui.cli import app
@@ -126,6 +127,15 @@ def test_bad_input_is_a_user_error(args: list[str], message: str) -> None:
     result = runner.invoke(app, args)
     assert isinstance(result.exception, UserError)
     assert message in result.exception.message
+
+
+@pytest.mark.parametrize(
+    ("option", "value"), [("--max-aps", str(MAX_APS + 1)), ("--max-states", str(MAX_STATES + 1))]
+)
+def test_the_bounds_have_upper_bounds_themselves(option: str, value: str) -> None:
+    result = runner.invoke(app, ["ltl", "dfa", "F a", option, value])
+    assert result.exit_code == 2
+    assert f"Invalid value for '{option}': {value} is not in the range" in result.output
 
 
 @pytest.mark.parametrize(

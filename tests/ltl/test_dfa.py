@@ -178,6 +178,22 @@ def test_the_atom_bound_names_the_count_and_the_option() -> None:
         build_dfa(formula(text), max_aps=3)
 
 
+@pytest.mark.timeout(20)
+def test_the_state_bound_holds_while_the_first_states_transitions_are_built() -> None:
+    """``F p0 & ... & F p19``'s initial state alone has 2^20 successors, all numbered before
+    any becomes a state: the bound must stop the construction inside that state, in
+    milliseconds, not after seconds and gigabytes."""
+    text = " & ".join(f"F p{i}" for i in range(20))
+    with pytest.raises(AutomatonTooLargeError, match=r"within max_states = 100:.*--max-states"):
+        build_dfa(formula(text), max_states=100, max_aps=20)
+
+
+@settings(max_examples=100)
+@given(cosafe_formulas(("a", "b", "c", "d"), 5))
+def test_the_construction_budget_never_refuses_a_small_formula(f: Formula) -> None:
+    assert build_dfa(f).initial == "0"
+
+
 @pytest.mark.parametrize("bound", [0, 1])
 def test_a_bound_below_two_states_refuses_even_eventually(bound: int) -> None:
     with pytest.raises(AutomatonTooLargeError, match=f"more than {bound} states"):
