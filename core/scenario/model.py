@@ -13,6 +13,7 @@ the loader can point at the right line of the file.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from enum import StrEnum
 from typing import Annotated, Literal, TypeVar
@@ -20,10 +21,9 @@ from typing import Annotated, Literal, TypeVar
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
-    PositiveFloat,
-    PositiveInt,
     StringConstraints,
     model_validator,
 )
@@ -31,6 +31,7 @@ from pydantic import (
 from core.errors import UserError
 from core.ltl.ast import atoms
 from core.ltl.cosafe import check_cosafe
+from core.ltl.dfa import DEFAULT_MAX_APS
 from core.ltl.parser import parse
 from core.terminal_text import unsafe_reason
 
@@ -65,8 +66,42 @@ Prose = Annotated[str, AfterValidator(_prose)]
 Identifier = Annotated[str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$")]
 """An id as written in files and formulas: a letter or underscore, then letters, digits, ``_``."""
 
-Point = tuple[float, float]
-Size = tuple[PositiveFloat, PositiveFloat]
+MAX_METRES = 1000.0
+"""The largest floor side, box size, height or robot radius, in metres."""
+
+MIN_RADIUS = 0.01
+"""The smallest robot radius, in metres: the reachability grid's cells are half of it."""
+
+MAX_GRID_CELLS = 250_000
+"""The most cells the floor may have on the reachability grid (cells half the robot's radius
+on a side, :mod:`core.truth.reachability`), which every check of paths builds; the city has
+10,800. Past it, checking the scenario alone would take minutes and gigabytes."""
+
+MAX_HORIZON = 100
+"""The most decisions a sub-task may get (the paper's T is 7)."""
+
+
+def _not_a_boolean(value: object) -> object:
+    if isinstance(value, bool):
+        raise ValueError("expected a number, not true or false")
+    return value
+
+
+Finite = Annotated[float, Field(allow_inf_nan=False), BeforeValidator(_not_a_boolean)]
+"""A finite number: a position in metres (whether it lies on the floor is checked with the
+rest of the geometry), or an angle. Text YAML reads as a string is taken as a number when it
+is one (PyYAML reads ``1e3``, without a dot, as text); ``true`` is not 1."""
+
+Metres = Annotated[
+    float, Field(allow_inf_nan=False, gt=0, le=MAX_METRES), BeforeValidator(_not_a_boolean)
+]
+"""A length in metres: finite, positive and at most :data:`MAX_METRES`."""
+
+Horizon = Annotated[int, Field(strict=True, gt=0, le=MAX_HORIZON)]
+"""Decisions per sub-task: a whole number (``true`` is not 1) from 1 to :data:`MAX_HORIZON`."""
+
+Point = tuple[Finite, Finite]
+Size = tuple[Metres, Metres]
 FieldPath = tuple[str | int, ...]
 
 
@@ -142,7 +177,7 @@ class Container(Region):
     location: Identifier = Field(description="Id of the location the robot uses it from.")
     opening: Literal["door", "drawer"] = Field(description="How it opens: hinged door or slide.")
     status: ContainerStatus = Field(description="True status; the robot's belief starts unknown.")
-    height: PositiveFloat = 1.0
+    height: Metres = 1.0
 
 
 class Solid(Region):
@@ -150,7 +185,7 @@ class Solid(Region):
 
     id: Identifier
     label: Line = Field(min_length=1)
-    height: PositiveFloat = 1.0
+    height: Metres = 1.0
 
 
 class Obstacle(Solid):
@@ -163,8 +198,10 @@ class Robot(_Frozen):
     """The mobile manipulator: start pose and footprint radius (the map inflation)."""
 
     position: Point = Field(description="Start (x, y); the location containing it is the start.")
-    heading: float = Field(default=0.0, description="Start yaw in radians.")
-    radius: PositiveFloat = Field(default=0.3, description="Footprint radius in metres.")
+    heading: Finite = Field(default=0.0, description="Start yaw in radians.")
+    radius: Metres = Field(
+        default=0.3, ge=MIN_RADIUS, description="Footprint radius in metres, at least 1 cm."
+    )
 
 
 class Skill(StrEnum):
@@ -248,7 +285,7 @@ class Predicate(_Frozen):
     goal: Goal | None = Field(
         default=None, description="Machine-checkable goal; without one, the operator judges."
     )
-    horizon: PositiveInt | None = Field(
+    horizon: Horizon | None = Field(
         default=None,
         description="Decisions T_n for this sub-task (default: the scenario's horizon).",
     )
@@ -290,7 +327,7 @@ class Scenario(_Frozen):
     obstacles: tuple[Obstacle, ...] = ()
     robot: Robot
     skills: tuple[Skill, ...] = Field(min_length=1)
-    horizon: PositiveInt = Field(default=7, description="Decisions per sub-task (paper: T = 7).")
+    horizon: Horizon = Field(default=7, description="Decisions per sub-task (paper: T = 7).")
     missions: tuple[Mission, ...] = ()
 
     @model_validator(mode="after")
@@ -430,6 +467,18 @@ def _geometry_problems(scenario: Scenario) -> list[tuple[FieldPath, str]]:
                         "locations must not overlap",
                     )
                 )
+    resolution = scenario.robot.radius / 2
+    cells = math.ceil(width / resolution) * math.ceil(depth / resolution)
+    if cells > MAX_GRID_CELLS:
+        problems.append(
+            (
+                ("floor", "size"),
+                f"a floor of {width:g} x {depth:g} m has {cells:,} cells of half the robot's "
+                f"radius ({resolution:g} m) on a side, more than the {MAX_GRID_CELLS:,} a "
+                "scenario may have (the city has 10,800); make the floor smaller or the "
+                "robot's radius larger",
+            )
+        )
     x, y = scenario.robot.position
     if not (0 <= x <= width and 0 <= y <= depth):
         problems.append((("robot", "position"), f"the robot's start position {off_floor}"))
@@ -481,6 +530,15 @@ def _mission_problems(
     except UserError as error:
         return [((*here, "formula"), error.message)]
     used = atoms(formula)
+    if len(used) > DEFAULT_MAX_APS:
+        return [
+            (
+                (*here, "formula"),
+                f"the formula has {len(used)} distinct atoms, more than the {DEFAULT_MAX_APS} "
+                "a mission may have (its automaton can double in size with each atom); split "
+                "the mission into smaller ones",
+            )
+        ]
     problems: list[tuple[FieldPath, str]] = [
         (
             (*here, "formula"),
