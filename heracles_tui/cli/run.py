@@ -61,6 +61,12 @@ ServerModelOption = Annotated[
 AlphaOption = Annotated[
     float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
 ]
+MAX_CALIBRATION_MISSIONS = 10_000
+"""The largest --m: the paper calibrates on 20 missions; 10,000 take hours to score."""
+MOption = Annotated[
+    int,
+    typer.Option("--m", min=1, max=MAX_CALIBRATION_MISSIONS, help="Calibration missions M."),
+]
 PadOption = Annotated[
     bool,
     typer.Option(
@@ -77,7 +83,7 @@ def calibrate(
     distribution: Annotated[str, typer.Option("--distribution", help="Mission distribution D.")] = (
         "paper"
     ),
-    m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
+    m: MOption = 20,
     alpha: AlphaOption = 0.1,
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
     model: ModelOption = None,
@@ -170,7 +176,7 @@ def run(
         bool, typer.Option("--headless", help="No TUI: print steps and a summary.")
     ] = False,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the calibration draw.")] = 0,
-    m: Annotated[int, typer.Option("--m", min=1, help="Calibration missions M.")] = 20,
+    m: MOption = 20,
     distribution: Annotated[
         str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
     ] = "paper",

@@ -95,7 +95,7 @@ def missions(
         "--distribution",
         help="paper (the paper's mix of easy, medium and hard missions), easy, medium or hard.",
     ),
-    n: int = typer.Option(10, "--n", min=1, help="How many missions to print."),
+    n: int = typer.Option(10, "--n", min=1, max=10_000, help="How many missions to print."),
     seed: int = typer.Option(0, "--seed", help="Seed; with the index it fixes each sample."),
     unique_only: bool = typer.Option(
         False, "--unique-only", help="Keep only missions with a unique feasible plan."

@@ -99,6 +99,13 @@ def test_run_refuses_bad_arguments_and_files_before_loading_the_model(
     assert re.search(message, str(error)), str(error)
 
 
+@pytest.mark.parametrize("command", [["run", "--headless"], ["calibrate", "--out", "c.json"]])
+def test_m_has_an_upper_bound(command: list[str]) -> None:
+    code, output, _ = _run(*command, "--m", "10001")
+    assert code == 2
+    assert "Invalid value for '--m': 10001 is not in the range 1<=x<=10000" in output
+
+
 def test_calibrate_refuses_bad_arguments_before_loading_the_model(
     scorer: ScriptedBackend, tmp_path: Path
 ) -> None:
