@@ -123,6 +123,13 @@ def test_run_refuses_a_file_where_it_would_write_its_calibration(
     assert not (tmp_path / "run.jsonl").exists()
 
 
+@pytest.mark.parametrize("command", [["run", "--headless"], ["calibrate", "--out", "c.json"]])
+def test_m_has_an_upper_bound(command: list[str]) -> None:
+    code, output, _ = _run(*command, "--m", "10001")
+    assert code == 2
+    assert "Invalid value for '--m': 10001 is not in the range 1<=x<=10000" in output
+
+
 def test_calibrate_refuses_bad_arguments_before_loading_the_model(
     scorer: ScriptedBackend, tmp_path: Path
 ) -> None:
