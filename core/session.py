@@ -205,6 +205,8 @@ def calibration_for(
     neither reads nor writes that cache. Calibrations of the default model on the shipped
     scenarios ship with the package (``scenarios/calibrations``, made by ``make
     calibrations``) and serve as a first cache entry, checked like any calibration file.
+    When computing, ``progress`` hears (missions scored, M): (0, M) before the draw, so a
+    front end shows the count from the start, then after each mission.
     """
     expected = provenance(config, scorer, builder.digest)
     if config.calibration is not None:
@@ -220,6 +222,8 @@ def calibration_for(
             result.save(config.calibration_out)
         return result
     cached = _cache_path(config, expected)
+    if progress is not None:
+        progress(0, config.calibration_m)  # the first mission takes a while: say it began
     drawn = draw(
         config.scenario, config.distribution, config.seed, config.calibration_m, unique_only=True
     )

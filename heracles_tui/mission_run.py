@@ -66,8 +66,6 @@ def _calibration(
     found = calibration_source(config, scorer, builder.digest)
     if found is not None:
         post(StageChanged(f"Reading the calibration {found.name}"))
-    else:
-        post(StageChanged("Calibrating", 0, config.calibration_m))
 
     def progress(done: int, count: int) -> None:
         if gate.closed:
