@@ -100,8 +100,9 @@ class OperatorApp(ConsoleApp):
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
-        self._stage: tuple[str, float] | None = None
-        """The countable stage under way (calibrating) and when it began."""
+        self._stage: tuple[StageChanged, float] | None = None
+        """The countable stage under way (calibrating), as last reported, and when it
+        began: its clock ticks every second, not only when a mission is done."""
 
     def begin(self) -> None:
         self.set_interval(1.0, self._tick)
@@ -116,13 +117,21 @@ class OperatorApp(ConsoleApp):
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
+        if not message.total:
+            self._stage = None
+        elif self._stage is None or self._stage[0].stage != message.stage:
+            self._stage = (message, self.clock())
+        else:
+            self._stage = (message, self._stage[1])
+        self.status = self._stage_status(message)
+
+    def _stage_status(self, message: StageChanged) -> RunStatus:
+        """The status line of a preparation stage, with its clock when it is countable."""
         timings = ""
-        if message.total:
-            if self._stage is None or self._stage[0] != message.stage:
-                self._stage = (message.stage, self.clock())
+        if message.total and self._stage is not None:
             elapsed = self.clock() - self._stage[1]
             timings = stage_timings(message.done or 0, message.total, elapsed)
-        self.status = RunStatus(
+        return RunStatus(
             Phase.LOADING, f"{message.stage} ...", message.done, message.total, timings
         )
 
@@ -186,7 +195,10 @@ class OperatorApp(ConsoleApp):
         )
 
     def _tick(self) -> None:
-        if self.view.end is None and self._started is not None:
+        if self._started is None:
+            if self._stage is not None and self.status.phase is Phase.LOADING:
+                self.status = self._stage_status(self._stage[0])
+        elif self.view.end is None:
             self.status = replace(self.status, timings=self._timings())
 
     def on_map_changed(self, message: MapChanged) -> None:
