@@ -40,3 +40,11 @@ class HelpPolicy(StrEnum):
     ORACLE = "oracle"
     EXPERT = "expert"
     NONE = "none"
+
+
+DEFAULT_DISTRIBUTION = "mixed"
+"""The mission distribution (:mod:`core.truth.distributions`) a run and ``heracles calibrate``
+calibrate on unless told otherwise: the paper's mix of difficulties over every kind of
+predicate, so that the guarantee covers the kinds an operator's missions use (calibrated on
+single deliveries alone, a grouped mission could idle confidently after its first delivery
+and never ask)."""

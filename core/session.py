@@ -23,7 +23,7 @@ from core import __version__
 from core.cache_dir import cache_root
 from core.calibration import CalibrationFile, Provenance, calibrate_missions, file_digest
 from core.calibration import scenario_digest as digest_of
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
@@ -59,7 +59,7 @@ class RunConfig:
     calibration_out: Path | None = None
     """Where a calibration made or reused for this run is written; never over another file."""
     calibration_m: int = 20
-    distribution: str = "paper"
+    distribution: str = DEFAULT_DISTRIBUTION
     seed: int = 0
     use_conformal: bool = True
     """False: no prediction sets at all (the "without help" variants)."""

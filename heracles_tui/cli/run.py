@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -80,9 +80,9 @@ PadOption = Annotated[
 def calibrate(
     scenario: ScenarioArgument,
     out: Annotated[Path, typer.Option("--out", help="Calibration file to write (JSON).")],
-    distribution: Annotated[str, typer.Option("--distribution", help="Mission distribution D.")] = (
-        "paper"
-    ),
+    distribution: Annotated[
+        str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
+    ] = DEFAULT_DISTRIBUTION,
     m: MOption = 20,
     alpha: AlphaOption = 0.1,
     planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
@@ -184,7 +184,7 @@ def run(
     m: MOption = 20,
     distribution: Annotated[
         str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
-    ] = "paper",
+    ] = DEFAULT_DISTRIBUTION,
     world: Annotated[
         WorldKind,
         typer.Option(
