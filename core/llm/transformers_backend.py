@@ -101,6 +101,18 @@ def common_prefix_length(left: Sequence[int], right: Sequence[int]) -> int:
     return count
 
 
+def default_threads() -> int:
+    """torch's CPU threads unless told otherwise: ``OMP_NUM_THREADS`` when set, else one core
+    fewer than the machine has (at least one). torch's own default, every core, left the
+    console's calibration waiting on a core the console itself, the world or another process
+    held: on a 2-core machine three missions took 175-254 s against 15-20 s with one thread
+    (docs/benchmarks/scoring.md)."""
+    told = os.environ.get("OMP_NUM_THREADS", "")
+    if told.isdigit() and int(told) > 0:
+        return int(told)
+    return max(1, (os.cpu_count() or 1) - 1)
+
+
 class TransformersBackend(ScoringBackend):
     """A local model scored with transformers; see the module docstring."""
 
@@ -118,7 +130,8 @@ class TransformersBackend(ScoringBackend):
         """Remember what to load; nothing is read until :meth:`load`.
 
         ``model_path`` is ``None`` for the embedded model. ``device`` defaults to ``"cuda"``
-        when available, else ``"cpu"``; ``threads`` sets torch's CPU threads; ``cache_root``
+        when available, else ``"cpu"``; ``threads`` sets torch's CPU threads (default:
+        :func:`default_threads`); ``cache_root``
         overrides where dequantised GGUF weights are kept; ``adapter`` is a LoRA adapter
         directory to merge into the weights; ``dtype`` is what the model computes in
         (:mod:`core.llm.dtype`; ``auto`` is resolved here). ``pack_weights`` lays bfloat16
@@ -207,8 +220,7 @@ class TransformersBackend(ScoringBackend):
         path = embedded.embedded_model_path() if self._path is None else self._path
         os.environ["HF_HUB_OFFLINE"] = "1"
         os.environ.setdefault("TRANSFORMERS_VERBOSITY", "error")
-        if self._threads is not None:
-            torch.set_num_threads(self._threads)
+        torch.set_num_threads(self._threads or default_threads())
         self._device = torch.device(
             self._device_name or ("cuda" if torch.cuda.is_available() else "cpu")
         )
