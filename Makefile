@@ -59,14 +59,16 @@ adapter: install
 	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1250 --rooms 150 --minutes 58 --threads 1
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
 
-# The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
+# The default model's calibration draws on the shipped scenarios (M = 20, mixed, seed 0),
 # in both dtypes (--dtype auto picks either), so that make run starts without calibrating;
-# run again after make adapter.
+# run again after make adapter. DTYPES=float32 makes the float32 ones only: on a CPU without
+# native bf16 (AVX2 only) bfloat16 scoring is slow, and a bf16 machine calibrates on first use.
 CALIBRATIONS := scenarios/calibrations
+DTYPES ?= float32 bfloat16
 calibrations: install
 	mkdir -p $(CALIBRATIONS)
 	rm -f $(CALIBRATIONS)/*.json
-	export OMP_NUM_THREADS=1; for d in float32 bfloat16; do \
+	export OMP_NUM_THREADS=1; for d in $(DTYPES); do \
 		if [ $$d = float32 ]; then tag=; else tag=-$$d; fi; \
 		for s in kitchen city; do \
 			out=$(CALIBRATIONS)/$$s$$tag; \
