@@ -11,7 +11,7 @@ from __future__ import annotations
 import dataclasses
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from typing import Any, ClassVar
@@ -196,6 +196,12 @@ EVENT_TYPES: dict[str, type[Event]] = {
     )
 }
 """Every event class by its log ``type``."""
+
+
+def reaches_end(events: Sequence[Event]) -> bool:
+    """Whether a run's events go on to the mission's end (its last event is MissionEnded),
+    so there is nothing left to resume."""
+    return bool(events) and isinstance(events[-1], MissionEnded)
 
 
 def event_from_record(record: Mapping[str, Any]) -> Event:

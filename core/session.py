@@ -37,7 +37,7 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.runner import Run, Setup
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
-from core.session_header import SessionHeader
+from core.session_header import STARTED_FORMAT, SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
 from core.truth.distributions import draw
@@ -404,7 +404,7 @@ def session_header(
         padded=config.padded,
         help=HelpPolicy(setup.helper.name),
         seed=config.seed,
-        started=time.strftime("%Y-%m-%dT%H:%M:%S%z"),
+        started=time.strftime(STARTED_FORMAT),
     )
 
 

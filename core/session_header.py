@@ -40,6 +40,9 @@ def _finite(value: Any) -> float:
 
 Finite = Annotated[float, BeforeValidator(_finite)]
 
+STARTED_FORMAT = "%Y-%m-%dT%H:%M:%S%z"
+"""How a header writes when its run started: local time with its UTC offset."""
+
 
 class SessionHeader(BaseModel):
     """Everything a replay needs to rebuild a run without guessing."""
@@ -69,6 +72,7 @@ class SessionHeader(BaseModel):
     help: HelpPolicy
     seed: StrictInt
     started: StrictStr = ""
+    """When the run started, in :data:`STARTED_FORMAT` (empty in logs older than the field)."""
 
     def record(self) -> dict[str, Any]:
         """The header as the log's first line holds it (the log writer adds its version)."""

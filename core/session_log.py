@@ -150,10 +150,16 @@ def _exists(path: Path) -> UserError:
     )
 
 
-def default_log_path(scenario: str, mission: str) -> Path:
-    """A new log's path under ``$XDG_STATE_HOME/heracles/sessions`` (created if missing)."""
+def sessions_folder() -> Path:
+    """Where runs write their logs by default: ``$XDG_STATE_HOME/heracles/sessions``, or
+    ``~/.local/state/heracles/sessions`` (not created here, so listing it creates nothing)."""
     base = os.environ.get("XDG_STATE_HOME") or str(Path.home() / ".local" / "state")
-    folder = Path(base) / "heracles" / "sessions"
+    return Path(base) / "heracles" / "sessions"
+
+
+def default_log_path(scenario: str, mission: str) -> Path:
+    """A new log's path in :func:`sessions_folder` (created if missing)."""
+    folder = sessions_folder()
     folder.mkdir(parents=True, exist_ok=True)
     return folder / f"{scenario}-{mission}-{time.strftime('%Y%m%d-%H%M%S')}.jsonl"
 

@@ -17,7 +17,7 @@ from pathlib import Path
 from core.choices import HelpPolicy
 from core.conformal import Calibration
 from core.errors import UserError
-from core.events import Event, HelpAnswered, MissionEnded, Scored, event_from_record
+from core.events import Event, HelpAnswered, Scored, event_from_record, reaches_end
 from core.help import HelpAnswer
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
@@ -54,7 +54,7 @@ class Recording:
     @property
     def finished(self) -> bool:
         """Whether the log reaches the mission's end."""
-        return bool(self.events) and isinstance(self.events[-1], MissionEnded)
+        return reaches_end(self.events)
 
     def line(self, index: int) -> int:
         """The log line of event ``index``."""

@@ -63,6 +63,11 @@ COMMANDS: dict[str, Command] = {
         "decision); with --verify or --recorded, re-run it and check that every event "
         "matches.",
     ),
+    "sessions": Command(
+        "heracles_tui.cli.sessions:sessions",
+        "List session logs, newest first: scenario, mission, start, steps, help requests and "
+        "whether the run finished or can be resumed.",
+    ),
     "scenario": Command(
         "heracles_tui.cli.scenario:scenario_app",
         "Check scenario files, list their decisions, sample missions, compute ground truth.",
