@@ -291,6 +291,10 @@ class Predicate(_Frozen):
     )
 
 
+DIFFICULTIES = ("easy", "medium", "hard")
+"""The paper's classes of missions, which a mission's description may start with."""
+
+
 class Mission(_Frozen):
     """An LTL-NL mission: a co-safe formula over predicate names, and the predicates."""
 
@@ -298,6 +302,15 @@ class Mission(_Frozen):
     formula: str = Field(min_length=1, description='Co-safe LTL, e.g. "F pi1 & (!pi1 U pi2)".')
     predicates: dict[Identifier, Predicate]
     description: Prose = ""
+
+    @property
+    def difficulty(self) -> str | None:
+        """The difficulty the description states by starting with it and a semicolon
+        ("Medium; the paper's Fig. 5 mission"), lower case; None if it states none. (Not a
+        field of its own: that would change the digest of every scenario already logged.)"""
+        first, semicolon, _ = self.description.partition(";")
+        word = first.strip().lower()
+        return word if semicolon and word in DIFFICULTIES else None
 
     @property
     def operator_judged(self) -> tuple[str, ...]:

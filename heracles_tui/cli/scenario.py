@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
+from core.errors import UserError
 from core.terminal_text import printable
 
 if TYPE_CHECKING:
@@ -90,23 +91,37 @@ def schema() -> None:
 def missions(
     file: str = FILE,
     *,
-    distribution: str = typer.Option(
-        "paper",
+    distribution: str | None = typer.Option(
+        None,
         "--distribution",
-        help="paper (the paper's mix of easy, medium and hard missions), easy, medium, hard, "
-        "mixed (the paper's mix with predicates of every kind) or phi_1-phi_4 (granularity).",
+        help="Sample missions from a distribution instead of listing the file's own: paper "
+        "(the paper's mix of easy, medium and hard missions), easy, medium, hard, mixed (the "
+        "paper's mix with predicates of every kind) or phi_1, phi_2, phi_3, phi_4 "
+        "(granularity).",
     ),
-    n: int = typer.Option(10, "--n", min=1, max=10_000, help="How many missions to print."),
+    n: int = typer.Option(
+        10, "--n", min=1, max=10_000, help="How many missions to sample (with --distribution)."
+    ),
     seed: int = typer.Option(0, "--seed", help="Seed; with the index it fixes each sample."),
     unique_only: bool = typer.Option(
-        False, "--unique-only", help="Keep only missions with a unique feasible plan."
+        False, "--unique-only", help="Sample only missions with a unique feasible plan."
     ),
     as_json: bool = JSON,
 ) -> None:
-    """Sample missions from a distribution, each with its count of feasible sequences."""
+    """List the file's missions (id, difficulty, formula, description, predicates); with
+    --distribution, sample missions instead, each with its count of feasible sequences."""
     from core.truth.distributions import draw
 
-    drawn = draw(_load(file), distribution, seed, n, unique_only=unique_only)
+    scenario = _load(file)
+    if distribution is None:
+        if unique_only:
+            raise UserError(
+                "--unique-only keeps sampled missions only; pass --distribution too, or leave "
+                "--unique-only out to list the file's own missions."
+            )
+        _own_missions(file, scenario, as_json)
+        return
+    drawn = draw(scenario, distribution, seed, n, unique_only=unique_only)
     if as_json:
         typer.echo(json.dumps([_draw_json(d) for d in drawn], indent=2))
         return
@@ -119,6 +134,31 @@ def missions(
             f"{printable(sample.mission.formula)}"
         )
         for name, predicate in sample.mission.predicates.items():
+            typer.echo(f"        {name}: {printable(predicate.text)}")
+
+
+def _own_missions(file: str, scenario: Scenario, as_json: bool) -> None:
+    """Print the missions the scenario file states, in its order."""
+    from core.scenario.model import DIFFICULTIES
+
+    if as_json:
+        rows = [
+            {"difficulty": m.difficulty, "mission": m.model_dump(mode="json")}
+            for m in scenario.missions
+        ]
+        typer.echo(json.dumps(rows, indent=2))
+        return
+    if not scenario.missions:
+        typer.echo(f"{file}: the scenario states no missions; pass --distribution to sample some.")
+        return
+    width = max(len(m.id) for m in scenario.missions)
+    column = max(map(len, DIFFICULTIES))
+    for mission in scenario.missions:
+        difficulty = (mission.difficulty or "").ljust(column)
+        typer.echo(f"{mission.id.ljust(width)}  {difficulty}  {printable(mission.formula)}")
+        if mission.description:
+            typer.echo(f"        {printable(mission.description)}")
+        for name, predicate in mission.predicates.items():
             typer.echo(f"        {name}: {printable(predicate.text)}")
 
 

@@ -97,6 +97,29 @@ def test_ground_truth_of_an_unknown_mission_names_the_known_ones() -> None:
     assert "no mission 'nope'; its missions are: example_1" in str(result.exception)
 
 
+def test_missions_without_a_distribution_lists_the_files_own() -> None:
+    from core.scenario.loader import load
+
+    kitchen = load("kitchen")
+    result = RUNNER.invoke(app, ["scenario", "missions", "kitchen"])
+    assert result.exit_code == 0, result.output
+    heads = [line.split() for line in result.output.splitlines() if not line.startswith(" ")]
+    assert [head[0] for head in heads] == [m.id for m in kitchen.missions]
+    assert heads[0][1:3] == ["medium", "F"], "the difficulty its description states"
+    assert heads[2][1:3] == ["F", "pi1"], "water_bottle_to_B states none: left blank"
+    assert "        Medium; the paper's Example 1 in the kitchen" in result.output
+    assert "        pi4: Deliver the apple to location A" in result.output
+    rows = json.loads(RUNNER.invoke(app, ["scenario", "missions", "kitchen", "--json"]).output)
+    assert [row["mission"]["id"] for row in rows] == [m.id for m in kitchen.missions]
+    assert [row["difficulty"] for row in rows][:3] == ["medium", "easy", None]
+
+
+def test_unique_only_without_a_distribution_is_refused() -> None:
+    result = RUNNER.invoke(app, ["scenario", "missions", "kitchen", "--unique-only"])
+    assert result.exit_code != 0
+    assert "pass --distribution too" in str(result.exception)
+
+
 def test_missions_samples_with_uniqueness() -> None:
     args = ["scenario", "missions", "kitchen", "--distribution", "medium", "--n", "4"]
     rows = json.loads(RUNNER.invoke(app, [*args, "--seed", "3", "--unique-only", "--json"]).output)

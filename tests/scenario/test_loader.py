@@ -387,3 +387,20 @@ def test_control_characters_in_texts_are_refused_at_their_line(
 def test_a_description_may_span_lines() -> None:
     text = KITCHEN.replace("description: A kitchen", "description: |\n  Two\n  lines. A kitchen", 1)
     assert "\n" in _load_text(text).description
+
+
+@pytest.mark.parametrize(
+    ("description", "difficulty"),
+    [
+        ("Medium; the paper's Fig. 5 mission.", "medium"),
+        ("  HARD ; four deliveries", "hard"),
+        ("Easy formula, but the fridge must be opened first; then the bottle.", None),
+        ("Tricky; not one of the paper's classes.", None),
+        ("", None),
+    ],
+)
+def test_a_mission_states_its_difficulty_by_starting_its_description_with_it(
+    description: str, difficulty: str | None
+) -> None:
+    mission = load("kitchen").missions[0].model_copy(update={"description": description})
+    assert mission.difficulty == difficulty
