@@ -159,7 +159,12 @@ def run(
     alpha: AlphaOption = 0.1,
     calibration: Annotated[
         Path | None,
-        typer.Option("--calibration", help="Calibration file (default: calibrate first)."),
+        typer.Option(
+            "--calibration",
+            help="Calibration file to read (default: the one cached or shipped for this "
+            "model, scenario and draw of --distribution, --seed and --m; only if there is "
+            "none, calibrate on that draw first and cache it).",
+        ),
     ] = None,
     help_policy: Annotated[
         HelpPolicy,

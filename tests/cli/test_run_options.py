@@ -300,3 +300,13 @@ def test_serve_answers_the_model_id_that_run_asks_a_server_for() -> None:
     served = inspect.signature(serve).parameters["model_id"].default
     asked = inspect.signature(run).parameters["server_model"].default
     assert served == asked == "default"
+
+
+def test_the_calibration_help_tells_the_real_default() -> None:
+    """A run reads a cached or shipped calibration before it calibrates anything."""
+    result = CliRunner().invoke(app, ["run", "--help"], env={"COLUMNS": "400"})
+    assert result.exit_code == 0, result.output
+    line = next(line for line in result.output.splitlines() if "--calibration " in line)
+    assert "default: calibrate first" not in line
+    assert "(default: the one cached or shipped for this model, scenario and draw" in line
+    assert "only if there is none, calibrate on that draw first and cache it" in line
