@@ -52,14 +52,14 @@ check: install
 test: check
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# Trains the default model's adapter (about 55 minutes on two shared CPU cores; docs/finetune.md)
-# and ships it: the package's adapter is replaced by the new one.
+# Trains the default model's adapter (about 55 minutes on two CPU cores with AMX, longer
+# without; docs/finetune.md) and ships it: the package's adapter is replaced by the new one.
 ADAPTER_OUT := out/adapter
 adapter: install
 	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1250 --rooms 150 --minutes 58 --threads 1
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
 
-# The default model's calibration draws on the shipped scenarios (M = 20, mixed, seed 0),
+# The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
 # in both dtypes (--dtype auto picks either), so that make run starts without calibrating;
 # run again after make adapter. DTYPES=float32 makes the float32 ones only: on a CPU without
 # native bf16 (AVX2 only) bfloat16 scoring is slow, and a bf16 machine calibrates on first use.

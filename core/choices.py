@@ -42,9 +42,10 @@ class HelpPolicy(StrEnum):
     NONE = "none"
 
 
-DEFAULT_DISTRIBUTION = "mixed"
+DEFAULT_DISTRIBUTION = "paper"
 """The mission distribution (:mod:`core.truth.distributions`) a run and ``heracles calibrate``
-calibrate on unless told otherwise: the paper's mix of difficulties over every kind of
-predicate, so that the guarantee covers the kinds an operator's missions use (calibrated on
-single deliveries alone, a grouped mission could idle confidently after its first delivery
-and never ask)."""
+calibrate on unless told otherwise: the paper's, single deliveries. ``mixed`` (every kind of
+predicate) is what a mission with groups, ``at`` or ``holding`` goals should be calibrated on,
+since the guarantee covers only the kinds the calibration draws hold; it is not the default
+yet because the shipped adapter is unsure of those kinds, so its threshold would ask at almost
+every step of every mission (docs/finetune.md, session 11)."""
