@@ -170,10 +170,12 @@ def training_walks(recipe: Recipe, templates: PromptTemplates) -> tuple[Walk, ..
     return tuple(walks)
 
 
-ROOM_DRAWS = 60
+ROOM_DRAWS = 200
 """Draws a room gets to yield a walk before the stream moves on. Most of the city's draws have
-no plan (its debris cuts location C off); redrawing in the same room keeps its share of the
-walks at what :attr:`Recipe.shipped_share` names instead of a third of it."""
+no plan (its debris cuts location C off, and a mixed draw's "be at" goals often clash with its
+order); redrawing in the same room keeps its share of the walks at what
+:attr:`Recipe.shipped_share` names instead of a fraction of it (60 draws left it 29 walks of
+150 at a share of 0.6, against 44 with 200; adapter ba04 was made with 60)."""
 
 
 def _stream(
