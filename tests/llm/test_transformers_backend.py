@@ -109,7 +109,9 @@ def test_letter_mode_cached_equals_naive_and_leaves_the_prompt_alone(
     assert fast.token_counts == (1,) * 17
     assert cached.text == PROMPTS[1]
     again = cached.score(OPTIONS)
-    assert _max_diff(again, embedded_backend.open_session(PROMPTS[1]).score(OPTIONS)) < 1e-6
+    # A cache the letter mode had changed would move scores by tenths; float32 kernels of
+    # other batch shapes differ by a few 1e-6 on an AVX2-only CPU (2.3e-6 seen here).
+    assert _max_diff(again, embedded_backend.open_session(PROMPTS[1]).score(OPTIONS)) < 1e-5
 
 
 def test_an_option_that_merges_with_the_prompt_end_is_scored_like_the_naive_path(
