@@ -2,9 +2,10 @@
 
 A room has a random floor, three to seven places (a large room eight to twelve, named from
 the training vocabulary or by a letter), objects on them or inside containers (closed or
-open), walls around it, a robot that often starts where an object lies, and sometimes a place
-boxed in by obstacles the robot does not know about, so that sub-tasks there are blocked and
-go to Sigma_unc. Every room is reproducible from its seed alone. With ``held_out=True`` the
+open; a container stands at a place named after it or at one with a name of its own), walls
+around it, a robot that often starts where an object lies, and sometimes a place boxed in by
+obstacles the robot does not know about, so that sub-tasks there are blocked and go to
+Sigma_unc. Every room is reproducible from its seed alone. With ``held_out=True`` the
 words come from the held-out vocabulary instead, which is how :func:`room` also serves
 evaluation-only rooms.
 """
@@ -30,6 +31,12 @@ LARGE_SHARE = 0.25
 about 40), larger than the shipped rooms and the held-out files written before them."""
 
 
+NAMED_PLACE_SHARE = 0.35
+"""Share of containers that stand at a place of its own name (the mailbox at the mailroom)
+rather than at a place named after them (the fridge), so the prompt's "in the mailbox at the
+mailroom" is what sends the robot there."""
+
+
 def room(seed: int, *, held_out: bool = False) -> Scenario:
     """The generated scenario of ``seed`` (no missions; draw them from a distribution)."""
     rng = random.Random(f"heracles-room/{seed}/{held_out}")
@@ -51,9 +58,11 @@ def room(seed: int, *, held_out: bool = False) -> Scenario:
     containers: list[dict[str, Any]] = []
     for index, (centre, place_name) in enumerate(zip(boxes, names, strict=True)):
         location_id = f"place_{index}"
-        name = container_names[index] if index < n_containers else place_name
+        name = place_name
         if index < n_containers:
-            containers.append(_container(rng, index, location_id, name, centre, depth))
+            container = container_names[index]
+            containers.append(_container(rng, index, location_id, container, centre, depth))
+            name = place_name if rng.random() < NAMED_PLACE_SHARE else container
         locations.append(
             {"id": location_id, "name": name, "centre": list(centre), "size": [_PLACE_SIZE] * 2}
         )

@@ -59,14 +59,22 @@ def events(
 
 
 def where_is(scenario: Scenario, state: SymbolicState, obj: str) -> str:
-    """A sentence saying where ``obj`` is now, e.g. "The pen is in the drawer."."""
+    """A sentence saying where ``obj`` is now, e.g. "The pen is in the drawer.".
+
+    A container at a place of another name says where it stands ("The ledger is in the
+    mailbox at the mailroom."): the robot goes to places, and a prompt that named only the
+    container left the model to guess which place holds it.
+    """
     name = scenario.object(obj).name
     place = state.place_of(obj)
     if place is None:
         return f"The robot holds {name}."
+    at = scenario.location(place.location).name
     if place.container is not None:
-        return _capital(f"{name} is in {scenario.container(place.container).name}.")
-    return _capital(f"{name} is at {scenario.location(place.location).name}.")
+        container = scenario.container(place.container).name
+        standing = "" if at == container else f" at {at}"
+        return _capital(f"{name} is in {container}{standing}.")
+    return _capital(f"{name} is at {at}.")
 
 
 def _go_to(scenario: Scenario, state: SymbolicState, location: str) -> Outcome:

@@ -63,3 +63,13 @@ def test_a_floor_too_small_for_three_places_grows_until_they_fit() -> None:
         scenario = rooms.room(seed, held_out=True)
         assert len(scenario.locations) >= 3
         assert len(scenario.objects) >= 4
+
+
+def test_some_containers_stand_at_a_place_with_a_name_of_its_own() -> None:
+    pairs = [
+        (c.name, generated.location(c.location).name)
+        for generated in (rooms.room(seed) for seed in range(100_000, 100_060))
+        for c in generated.containers
+    ]
+    apart = [p for p in pairs if p[0] != p[1]]
+    assert 0.2 < len(apart) / len(pairs) < 0.6
