@@ -271,6 +271,9 @@ class _Search:
             return SubTaskTruth(target, unsafe, status, None, ())
         order = decisions(self.scenario)
         plans = _shortest_plans(self.state, found.parents, found.finishing, order)
+        goal = self.predicates[target].goal
+        if goal is not None and len(goal.conditions) > 1:
+            plans = _in_written_order(self.scenario, self.state, goal.conditions, plans)
         if level > horizon:
             return SubTaskTruth(target, unsafe, Feasibility.BEYOND_HORIZON, level, plans)
         padding = (idle(self.scenario),) * (horizon - level)
@@ -351,6 +354,32 @@ def _cut_off(
         case Open(container=container):
             used_from = scenario.container(container).location
             return container not in state.open and used_from in unreachable
+
+
+def _in_written_order(
+    scenario: Scenario,
+    start: SymbolicState,
+    parts: tuple[Condition, ...],
+    plans: tuple[tuple[Decision, ...], ...],
+) -> tuple[tuple[Decision, ...], ...]:
+    """The plans, those that complete a goal's parts in the order they are written first.
+
+    Any order completes a group; the canonical plan, which calibration and training label as
+    the truth, takes its parts as the operator wrote them ("the headset, the kettle and the
+    clipboard": the headset first), an order the prompt shows, rather than the order of the
+    decision list. Plans that tie keep their decision order (the sort is stable).
+    """
+
+    def completion(plan: tuple[Decision, ...]) -> list[int]:
+        state, done = start, list[int]()
+        for decision in plan:
+            outcome = apply(scenario, state, decision)
+            assert isinstance(outcome, Done), "shortest plans only use applicable decisions"
+            state = outcome.state
+            done.extend(i for i, c in enumerate(parts) if i not in done and holds(c, state))
+        return done
+
+    return tuple(sorted(plans, key=completion))
 
 
 def _shortest_plans(

@@ -292,3 +292,22 @@ def test_four_deliveries_in_one_predicate_are_planned_in_any_order() -> None:
         assert all(
             (place := here.place_of(o)) is not None and place.location == to for o, to in deliveries
         )
+
+
+@pytest.mark.parametrize("order", [("apple", "coke_2", "tin_can"), ("tin_can", "apple", "coke_2")])
+def test_the_canonical_plan_of_a_group_takes_its_parts_in_the_order_written(
+    order: tuple[str, str, str],
+) -> None:
+    group = Predicate(
+        text="t",
+        goal=Goal(all=tuple(Goal(deliver=Deliver(object=o, to="location_A")) for o in order)),
+        horizon=21,
+    )
+    truth = subtask_truth(KITCHEN, {"g": group}, initial_state(KITCHEN), "g")
+    picked = [d.argument for d in truth.canonical if d.text.startswith("pick up")]
+    assert tuple(picked) == order
+    assert len(truth.plans) > 1
+    assert {tuple(d.argument for d in p if d.text.startswith("pick up")) for p in truth.plans} >= {
+        order,
+        order[::-1],
+    }
