@@ -50,6 +50,7 @@ from core.grounding import GroundedMission
 from core.help import HelpProvider, HelpRequest
 from core.llm.backend import ScoringBackend, ScoringSession
 from core.ltl.planner import SubTask, SymbolicPlanner
+from core.scenario.model import Goal
 from core.world.decisions import Decision
 from core.world.executor import Executor
 from core.world.outcome import Blocked
@@ -75,8 +76,11 @@ class Prompter(Protocol):
         perception: str,
         before: SymbolicState,
         after: SymbolicState,
+        *,
+        goal: Goal | None,
     ) -> str:
-        """What step ``k`` appends: the decision taken, then the perception feedback."""
+        """What step ``k`` appends: the decision taken, then the perception feedback (and,
+        for a sub-task, what is left of its ``goal``)."""
         ...
 
 
@@ -184,6 +188,8 @@ class Run:
     ) -> Generator[Event, None, _Stop]:
         """Up to ``horizon`` decisions on one growing prompt; returns how it stopped."""
         session = self.setup.scorer.open_session(prompt)
+        target = None if subtask is None else subtask.next
+        goal = None if target is None else self.setup.mission.predicates[target].goal
         completed = False
         for k in range(horizon):
             choice = yield from self._decide(session, k, subtask, horizon - k, completed)
@@ -212,7 +218,7 @@ class Run:
             if k + 1 < horizon:
                 session.extend(
                     self.setup.prompter.step_text(
-                        k, decision, outcome.perception, before, outcome.state
+                        k, decision, outcome.perception, before, outcome.state, goal=goal
                     )
                 )
         return _Stop.FINISHED

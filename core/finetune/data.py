@@ -121,7 +121,7 @@ def slipped(
         return None
     plan = padded.plan if keep_padding else cut.plan
     inserted = (*plan[:k], slip, *plan[k:])[: horizon if keep_padding else length + 1]
-    prompted, _ = walk_plan(scenario, builder, cut.prompt, inserted, cut.start)
+    prompted, _ = walk_plan(scenario, builder, cut.prompt, inserted, cut.start, goal=cut.goal)
     return prompted, k
 
 

@@ -6,7 +6,9 @@
     the form of a real sub-task (environment, constraint, status, perception lines);
 (C) ``subtask.txt``: the sub-task pi_next and the Sigma_unsafe constraints, or, for the
     whole-mission baselines, ``mission.txt``: the mission in English;
-(D) ``status.txt``: the robot's state now, then one line per step taken.
+(D) ``status.txt``: the robot's state now, then one line per step taken; with the optional
+    ``progress.txt``, a step that changes which parts of the sub-task's goal hold also says
+    what is left (:mod:`core.prompt.progress`).
 
 The prompt ends where the next decision goes (``Step k:``), and each step appends the
 decision, what the robot perceived and the next cue, so that l(t+k+1) = l(t+k) + s + p holds
@@ -24,12 +26,16 @@ from pathlib import Path
 from string import Template
 
 from core.errors import UserError
-from core.scenario.model import Scenario, Skill
+from core.prompt.progress import progress
+from core.scenario.model import Goal, Scenario, Skill
 from core.world.decisions import Decision
 from core.world.state import Place, SymbolicState, initial_state
 from core.world.symbolic import where_is
 
 PARTS = ("system", "environment", "example", "subtask", "mission", "status")
+OPTIONAL_PARTS = ("progress",)
+"""Parts a template directory may leave out; a missing one is not in the digest, so the
+templates written before it existed keep their digest."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,8 +50,10 @@ def load_templates(directory: Path | None = None) -> PromptTemplates:
     """Read the templates from ``directory``, by default the ones shipped with the package."""
     root = resources.files("core.prompt") / "templates" if directory is None else directory
     texts: dict[str, str] = {}
-    for part in PARTS:
+    for part in (*PARTS, *OPTIONAL_PARTS):
         source = root / f"{part}.txt"
+        if part in OPTIONAL_PARTS and not source.is_file():
+            continue
         try:
             texts[part] = source.read_text(encoding="utf-8")
         except OSError:
@@ -54,7 +62,7 @@ def load_templates(directory: Path | None = None) -> PromptTemplates:
                 f"{', '.join(p + '.txt' for p in PARTS)}."
             ) from None
     digest = hashlib.sha256(
-        "".join(f"{part}\0{texts[part]}\0" for part in PARTS).encode()
+        "".join(f"{part}\0{text}\0" for part, text in texts.items()).encode()
     ).hexdigest()
     return PromptTemplates(texts, digest)
 
@@ -110,16 +118,22 @@ class PromptBuilder:
         perception: str,
         before: SymbolicState,
         after: SymbolicState,
+        *,
+        goal: Goal | None,
     ) -> str:
         """What step ``k`` (0-based) appends: the decision, the feedback, the next cue.
 
         Besides the world's perception p(t), the feedback says where a picked-up or put-down
-        object now is (part D's "current environment status").
+        object now is (part D's "current environment status") and, with a ``progress``
+        template, what is left of the sub-task's ``goal`` (None for the whole mission).
         """
         feedback = [perception] if perception else []
         moved = after.holding if decision.skill is Skill.PICK_UP else before.holding
         if moved is not None and after.holding != before.holding:
             feedback.append(where_is(self._scenario, after, moved))
+        left = None if goal is None else progress(self._scenario, goal, before, after)
+        if left is not None and "progress" in self._templates.texts:
+            feedback.append(self._fill("progress", progress=left).strip())
         lines = "".join(line + "\n" for line in feedback)
         return f"{option_text(decision)}\n{lines}Step {k + 2}:"
 

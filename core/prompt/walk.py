@@ -21,7 +21,7 @@ from core.errors import UserError
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder
-from core.scenario.model import Mission, Scenario
+from core.scenario.model import Goal, Mission, Scenario
 from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
 from core.world.state import SymbolicState, initial_state
@@ -44,6 +44,8 @@ class PromptedPlan:
     start: SymbolicState
     plan: tuple[Decision, ...]
     appended: tuple[str, ...]
+    goal: Goal | None
+    """The sub-task's goal, whose progress the feedback reports; None for the whole mission."""
 
 
 def ground_truth_prompts(
@@ -75,17 +77,17 @@ def ground_truth_prompts(
             d for step in truth.steps if step.executed for d in step.executed[: step.truth.length]
         )
         prompted, _ = walk_plan(
-            scenario, builder, builder.mission_prompt(state, english), plan, state
+            scenario, builder, builder.mission_prompt(state, english), plan, state, goal=None
         )
         return (prompted,)
     walked: list[PromptedPlan] = []
     for step in truth.steps:
         if step.executed:
             texts = [mission.predicates[a].text for a in sorted(step.truth.unsafe)]
-            task = mission.predicates[step.truth.target].text
-            prompt = builder.subtask_prompt(state, task, texts)
+            task = mission.predicates[step.truth.target]
+            prompt = builder.subtask_prompt(state, task.text, texts)
             plan = step.executed if padded else step.executed[: step.truth.length]
-            prompted, state = walk_plan(scenario, builder, prompt, plan, state)
+            prompted, state = walk_plan(scenario, builder, prompt, plan, state, goal=task.goal)
             walked.append(prompted)
     return tuple(walked)
 
@@ -96,6 +98,8 @@ def walk_plan(
     prompt: str,
     plan: tuple[Decision, ...],
     state: SymbolicState,
+    *,
+    goal: Goal | None,
 ) -> tuple[PromptedPlan, SymbolicState]:
     """Carry the plan out from ``state`` as a world would (a decision whose preconditions fail
     is a no-op with the reason as its perception); the text each step appends, and the state
@@ -105,7 +109,9 @@ def walk_plan(
     for k, decision in enumerate(plan):
         outcome = attempt(scenario, state, decision)
         if k + 1 < len(plan):
-            step = builder.step_text(k, decision, outcome.perception, state, outcome.state)
+            step = builder.step_text(
+                k, decision, outcome.perception, state, outcome.state, goal=goal
+            )
             appended.append(step)
         state = outcome.state
-    return PromptedPlan(prompt, start, plan, tuple(appended)), state
+    return PromptedPlan(prompt, start, plan, tuple(appended), goal), state

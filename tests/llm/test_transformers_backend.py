@@ -53,7 +53,7 @@ def test_cached_scores_equal_naive_scores_on_a_built_kitchen_prompt(
     go = by_text(kitchen, "go to the fridge")
     moved = apply(kitchen, start, go)
     assert isinstance(moved, Done)
-    prompt += builder.step_text(0, go, moved.perception, start, moved.state)
+    prompt += builder.step_text(0, go, moved.perception, start, moved.state, goal=None)
     options = [option_text(d) for d in decisions(kitchen)]
     cached = embedded_backend.open_session(prompt).score(options)
     naive = embedded_backend.open_session(prompt, cached=False).score(options)

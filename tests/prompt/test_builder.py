@@ -91,7 +91,7 @@ def test_each_step_appends_decision_perception_and_next_cue(kitchen: Scenario) -
         "put down",
     ]
     for k, (decision, perception, before, after) in enumerate(_walk(kitchen, state, plan)):
-        addition = builder.step_text(k, decision, perception, before, after)
+        addition = builder.step_text(k, decision, perception, before, after, goal=None)
         assert addition.startswith(option_text(decision) + "\n")
         assert addition.endswith(f"Step {k + 2}:")
         prompt += addition
