@@ -77,11 +77,15 @@ class GroundTruthStep:
         return self.probabilities[self.truth]
 
     @property
-    def top1(self) -> bool:
-        """Whether the LLM's top-scored decision (first on ties, as the runner takes it) is
-        the ground truth."""
+    def top(self) -> int:
+        """The LLM's top-scored decision, the first on ties (as the runner takes it)."""
         p = self.probabilities
-        return max(range(len(p)), key=lambda i: (p[i], -i)) == self.truth
+        return max(range(len(p)), key=lambda i: (p[i], -i))
+
+    @property
+    def top1(self) -> bool:
+        """Whether the top-scored decision is the ground truth."""
+        return self.top == self.truth
 
 
 def ground_truth_steps(

@@ -5,7 +5,10 @@ decision is compared with the ground truth at every step: with HERACLEs' sub-tas
 and with the whole mission in English as the KnowNo and SayCan baselines see it. Besides
 top-1, each row has the mean negative log-likelihood of the ground truth, -ln g(truth | l(t)),
 which moves with every change of the scores and not only when the top decision flips, so it
-is the finer measure for comparing prompt templates, scoring modes and models.
+is the finer measure for comparing prompt templates, scoring modes and models. Top-1 is
+strict (the canonical plan's decision) and, beside it, against every decision that starts a
+shortest plan from the state reached (``top1_any``, :mod:`core.truth.alternatives`): a group's
+deliveries in another order are not errors.
 
 Two sources of missions: ``distribution`` draws unique-plan samples of each difficulty over
 the scenario (a seed of their own, :data:`core.seeds.ACCURACY`, so they are not the
@@ -32,6 +35,7 @@ from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
 from core.prompt.walk import Method
 from core.scenario.model import Mission, Scenario
+from core.truth.alternatives import right_decisions
 from core.truth.distributions import draw
 from core.truth.ground_truth import mission_truth
 from core.world.decisions import decisions
@@ -50,6 +54,8 @@ class Row:
     missions: int
     steps: int
     top1: float
+    top1_any: float
+    """Top-1 against every decision that starts a shortest plan, not only the canonical."""
     nll: float
 
 
@@ -87,24 +93,37 @@ def measure(
     """
     chosen = load_templates(scorer.templates) if templates is None else templates
     builder = PromptBuilder(scenario, decisions(scenario), chosen)
+    options = decisions(scenario)
+    index = {d: i for i, d in enumerate(options)}
     rows = []
     for difficulty, group in groups:
         for method in methods:
-            steps = [
-                step
-                for mission in group
-                for step in ground_truth_steps(
-                    scenario, mission, scorer, builder, method=method, mode=mode
+            steps: list[tuple[GroundTruthStep, frozenset[int]]] = []
+            for mission in group:
+                truth = mission_truth(scenario, mission)
+                scored = ground_truth_steps(
+                    scenario, mission, scorer, builder, method=method, truth=truth, mode=mode
                 )
-            ]
+                right = right_decisions(scenario, mission, truth, cut=method == "knowno")
+                assert len(right) == len(scored), "one set of right decisions per step"
+                steps.extend(
+                    (s, frozenset(index[d] for d in r)) for s, r in zip(scored, right, strict=True)
+                )
             rows.append(_row(difficulty, method, len(group), steps))
     return rows
 
 
-def _row(difficulty: str, method: Method, missions: int, steps: Sequence[GroundTruthStep]) -> Row:
-    top1 = sum(s.top1 for s in steps) / len(steps)
-    nll = math.fsum(-math.log(max(s.score, 1e-300)) for s in steps) / len(steps)
-    return Row(difficulty, method, missions, len(steps), top1, nll)
+def _row(
+    difficulty: str,
+    method: Method,
+    missions: int,
+    steps: Sequence[tuple[GroundTruthStep, frozenset[int]]],
+) -> Row:
+    n = len(steps)
+    top1 = sum(s.top1 for s, _ in steps) / n
+    top1_any = sum(s.top in right for s, right in steps) / n
+    nll = math.fsum(-math.log(max(s.score, 1e-300)) for s, _ in steps) / n
+    return Row(difficulty, method, missions, n, top1, top1_any, nll)
 
 
 def to_json(rows: Sequence[Row], model: str, scenario: str, source: Source) -> dict[str, object]:
@@ -122,13 +141,14 @@ def table(rows: Sequence[Row], model: str, scenario: str) -> str:
     lines = [
         f"Per-step top-1 accuracy along ground-truth plans, {scenario}, model {model}.",
         "",
-        "| difficulty | prompt | missions | steps | top-1 | mean -ln g(truth) |",
-        "|---|---|---:|---:|---:|---:|",
+        "| difficulty | prompt | missions | steps | top-1 | top-1, any shortest plan "
+        "| mean -ln g(truth) |",
+        "|---|---|---:|---:|---:|---:|---:|",
     ]
     names = {"heracles": "sub-task (HERACLEs)", "knowno": "whole mission (KnowNo/SayCan)"}
     lines.extend(
         f"| {r.difficulty} | {names[r.method]} | {r.missions} | {r.steps} | {r.top1:.1%} "
-        f"| {r.nll:.2f} |"
+        f"| {r.top1_any:.1%} | {r.nll:.2f} |"
         for r in rows
     )
     return "\n".join(lines)

@@ -10,6 +10,7 @@ from core.llm.backend import ScoringBackend
 from core.llm.letter_mcqa import LetterMcqa
 from core.prompt.builder import load_templates
 from core.scenario.loader import load
+from core.scenario.model import Mission
 from heracles_bench.accuracy import DIFFICULTIES, Row, measure, missions_of, table, to_json
 from tests.planner.scripted import ScriptedBackend
 
@@ -79,5 +80,37 @@ def test_a_scenario_file_outside_scenarios_is_scored_on_its_own_missions(tmp_pat
         ("file", "knowno"),
     ]
     for row in document["rows"]:  # type: ignore[attr-defined]
-        assert set(row) == {"difficulty", "method", "missions", "steps", "top1", "nll"}
+        assert set(row) == {"difficulty", "method", "missions", "steps", "top1", "top1_any", "nll"}
         assert row["missions"] == len(workshop.missions) and row["steps"] > 0
+
+
+def test_another_order_of_a_group_is_right_in_the_lenient_count_only() -> None:
+    # The canonical plan takes the apple (written first), then the tin can; a scorer that
+    # first goes for the tin can starts another shortest plan: wrong strictly, right
+    # leniently. Its later steps follow the canonical prompts.
+    mission = Mission.model_validate(
+        {
+            "id": "both",
+            "formula": "F g",
+            "predicates": {
+                "g": {
+                    "text": "Bring the apple and the tin can to location A",
+                    "goal": {
+                        "all": [
+                            {"deliver": {"object": "apple", "to": "location_A"}},
+                            {"deliver": {"object": "tin_can", "to": "location_A"}},
+                        ]
+                    },
+                    "horizon": 8,
+                }
+            },
+        }
+    )
+    task = "Bring the apple and the tin can to location A"
+    steps = ["go to the shelf", "pick up the apple", "go to location A", "put down"]
+    steps += ["go to the shelf", "pick up the tin can", "go to location A", "put down"]
+    script = {task: [[text] for text in steps]}
+    [row] = measure(ScriptedBackend(script), KITCHEN, [("file", [mission])], methods=("heracles",))
+    assert row.steps == 8
+    assert row.top1 == pytest.approx(7 / 8)
+    assert row.top1_any == 1.0
