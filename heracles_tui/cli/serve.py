@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from core.llm.completions_server import Limits
+from core.llm.completions_server import API_KEY_VARIABLE, Limits
 from heracles_tui.cli.bench import LocalModelOption, ThreadsOption, local_backend
 from heracles_tui.cli.run import DtypeOption
 
@@ -29,21 +29,55 @@ def serve(
         int,
         typer.Option("--queue", min=1, help="Requests admitted at once; the next get 503."),
     ] = Limits().queue,
+    max_connections: Annotated[
+        int | None,
+        typer.Option(
+            "--max-connections",
+            min=1,
+            help=f"Connections open at once; the next get 503. [default: {Limits().connections}"
+            " or --queue if more]",
+            show_default=False,
+        ),
+    ] = None,
+    max_prompt_tokens: Annotated[
+        int,
+        typer.Option("--max-prompt-tokens", min=1, help="Tokens a prompt may have (413 past it)."),
+    ] = Limits().prompt_tokens,
+    api_key: Annotated[
+        str | None,
+        typer.Option(
+            "--api-key",
+            envvar=API_KEY_VARIABLE,
+            help="Key clients must send as 'Authorization: Bearer KEY' (clients: "
+            f"{API_KEY_VARIABLE}).",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
     """Serve /v1/completions with echo and logprobs for consoles on other machines.
 
-    Clients must ask for the --model-id; requests beyond --queue are answered 503 with
-    Retry-After, and a request is stopped after --timeout seconds (504)."""
+    Clients must ask for the --model-id; requests beyond --queue and connections beyond
+    --max-connections are answered 503 with Retry-After; a request that would take longer
+    than --timeout seconds is refused up front (413) or stopped (504). With --api-key (or
+    HERACLES_API_KEY) every request must carry the key; clients send HERACLES_API_KEY."""
     from core.llm.completions_server import CompletionsServer
 
     backend = local_backend(model, threads, dtype)
     backend.load()
-    limits = Limits(seconds=timeout, queue=queue)
-    with CompletionsServer(backend, model_id, host, port, limits) as server:
+    connections = max_connections or max(Limits().connections, queue)
+    limits = Limits(
+        seconds=timeout, queue=queue, connections=connections, prompt_tokens=max_prompt_tokens
+    )
+    with CompletionsServer(backend, model_id, host, port, limits, api_key=api_key) as server:
+        if server.exposure_warning:
+            typer.echo(server.exposure_warning, err=True)
         typer.echo(
             f"Serving {backend.model} as {model_id!r} at {server.base_url} "
             f"(loaded in {backend.load_seconds:.1f} s; context {backend.context_length} tokens, "
-            f"{queue} requests at once, {timeout:g} s each); Ctrl-C stops.",
+            f"{queue} requests at once, {timeout:g} s each, prompts up to "
+            f"{min(max_prompt_tokens, backend.context_length, server.cost.most_tokens(timeout))}"
+            " tokens"
+            f"{', API key required' if api_key else ''}); Ctrl-C stops.",
             err=True,
         )
         server.serve_forever()

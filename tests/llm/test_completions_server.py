@@ -8,15 +8,23 @@ from __future__ import annotations
 
 import http.client
 import json
+import socket
 import threading
 import time
+from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
 import pytest
 
-from core.llm.completions_server import CompletionsServer, Limits
+from core.llm.completions_server import (
+    API_KEY_VARIABLE,
+    CompletionsServer,
+    ForwardCost,
+    Limits,
+    measure_cost,
+)
 from core.llm.transformers_backend import TokenLogprob
 from heracles_bench.serve_load import load_test
 
@@ -51,9 +59,19 @@ class _CharModel:
         return tuple(TokenLogprob(c, i, None if i == 0 else -1.0) for i, c in enumerate(text))
 
 
+FAST = ForwardCost(per_token=1e-6, reference=64)
+"""A cost estimate that refuses nothing these tests send (unless they say otherwise)."""
+
+
 @contextmanager
-def _serving(model: _CharModel, limits: Limits | None = None) -> Iterator[CompletionsServer]:
-    server = CompletionsServer(model, MODEL, limits=limits)
+def _serving(
+    model: _CharModel,
+    limits: Limits | None = None,
+    *,
+    api_key: str | None = None,
+    cost: ForwardCost = FAST,
+) -> Iterator[CompletionsServer]:
+    server = CompletionsServer(model, MODEL, limits=limits, api_key=api_key, cost=cost)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:
@@ -209,27 +227,247 @@ def test_a_burst_of_200_requests_is_answered_without_a_reset() -> None:
     against the default backlog and a queue of 4. Every request gets 200 or 503."""
     with _serving(_CharModel(delay=0.002, context=8192), Limits(queue=4)) as server:
         figures = load_test(server.base_url, MODEL, requests=200, clients=50, timeout=60)
+        workers = [t for t in threading.enumerate() if t.name.startswith("heracles-serve-")]
+    assert len(workers) <= Limits().connections
     assert len(figures.answers) == 200
     assert not figures.unanswered, figures.lines()
     assert set(figures.statuses) <= {200, 503}
     assert figures.statuses[200] >= 1
 
 
-def test_heracles_serve_starts_with_its_limits(monkeypatch: pytest.MonkeyPatch) -> None:
+class _Loaded(_CharModel):
+    model, load_seconds = "tiny-model", 0.0
+
+    def load(self) -> None:
+        return None
+
+
+def _serve_command(
+    monkeypatch: pytest.MonkeyPatch, *arguments: str
+) -> tuple[str, list[CompletionsServer]]:
+    """``heracles serve ARGUMENTS`` on the stand-in model, returning at once: its output and
+    the server it would have served with."""
     from typer.testing import CliRunner
 
     from heracles_tui.cli import app
 
-    class Loaded(_CharModel):
-        model, load_seconds = "tiny-model", 0.0
+    served: list[CompletionsServer] = []
+    monkeypatch.setattr("heracles_tui.cli.serve.local_backend", lambda *_: _Loaded())
 
-        def load(self) -> None:
-            return None
+    def record(self: CompletionsServer) -> None:  # a builtin's bound method would not bind
+        served.append(self)
 
-    served: list[Limits] = []
-    monkeypatch.setattr("heracles_tui.cli.serve.local_backend", lambda *_: Loaded())
-    monkeypatch.setattr(CompletionsServer, "serve_forever", lambda self: served.append(self.limits))
-    result = CliRunner().invoke(app, ["serve", "--port", "0", "--queue", "3"])
+    monkeypatch.setattr(CompletionsServer, "serve_forever", record)
+    result = CliRunner().invoke(app, ["serve", "--port", "0", *arguments])
     assert result.exit_code == 0, result.output
-    assert served == [Limits(queue=3)]
-    assert "context 64 tokens, 3 requests at once, 60 s each" in result.output
+    return result.output, served
+
+
+def test_heracles_serve_starts_with_its_limits(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv(API_KEY_VARIABLE, raising=False)
+    output, served = _serve_command(monkeypatch, "--queue", "3")
+    assert [server.limits for server in served] == [Limits(queue=3)]
+    assert "context 64 tokens, 3 requests at once, 60 s each, prompts up to" in output
+    assert "Warning" not in output and served[0].api_key is None
+
+
+def test_heracles_serve_takes_its_new_limits_and_a_larger_queue_raises_the_connections(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    (server,) = _serve_command(
+        monkeypatch, "--max-connections", "5", "--max-prompt-tokens", "100", "--timeout", "9"
+    )[1]
+    assert server.limits == Limits(seconds=9, connections=5, prompt_tokens=100)
+    (server,) = _serve_command(monkeypatch, "--queue", "40")[1]
+    assert server.limits.connections == 40
+
+
+def test_heracles_serve_warns_beyond_loopback_without_a_key_and_takes_one_from_the_environment(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.delenv(API_KEY_VARIABLE, raising=False)
+    output, _ = _serve_command(monkeypatch, "--host", "0.0.0.0")
+    assert "Warning: listening on 0.0.0.0, beyond this machine, without an API key" in output
+    monkeypatch.setenv(API_KEY_VARIABLE, "s3cret")
+    output, (server,) = _serve_command(monkeypatch, "--host", "0.0.0.0")
+    assert server.api_key == "s3cret"
+    assert "Warning" not in output and "API key required" in output
+    assert "s3cret" not in output
+
+
+def _connect(server: CompletionsServer, timeout: float = 10) -> socket.socket:
+    return socket.create_connection(("127.0.0.1", server.server_address[1]), timeout=timeout)
+
+
+def _answer_of(connection: socket.socket) -> tuple[int, dict[str, Any], dict[str, str]]:
+    """Read a whole answer (the server closes after it): status, JSON body, headers."""
+    raw = b""
+    while chunk := connection.recv(65536):
+        raw += chunk
+    head, _, body = raw.partition(b"\r\n\r\n")
+    status_line, *header_lines = head.decode("latin-1").split("\r\n")
+    headers = dict(line.split(": ", 1) for line in header_lines)
+    return int(status_line.split()[1]), json.loads(body), headers
+
+
+def test_extra_connections_get_503_with_retry_after_at_once() -> None:
+    with _serving(_CharModel(), Limits(connections=2, queue=2)) as server:
+        idle = [_connect(server) for _ in range(2)]
+        while server.open_connections < 2:
+            time.sleep(0.01)
+        began = time.perf_counter()
+        status, answer, headers = _answer_of(_connect(server))
+        waited = time.perf_counter() - began
+        for connection in idle:
+            connection.close()
+        while server.open_connections:
+            time.sleep(0.01)
+        assert _ask(server, _request())[0] == 200, "a slot is free again"
+    assert status == 503 and _is_openai_error(answer)
+    assert answer["error"]["code"] == "server_busy"
+    assert "2 connections open" in answer["error"]["message"]
+    assert headers["Retry-After"] == "1"
+    assert waited < 2
+
+
+def test_300_clients_dripping_headers_hold_no_threads_and_get_408() -> None:
+    """Slowloris: each client sends its request line and then a header line now and then.
+    The server reads them all from one thread, and answers 408 at the read time limit."""
+    before = threading.active_count()
+    limits = Limits(connections=300, queue=2, read_seconds=1.5)
+    with _serving(_CharModel(), limits) as server:
+        drippers = [_connect(server) for _ in range(300)]
+        for connection in drippers:
+            connection.sendall(b"POST /v1/completions HTTP/1.1\r\nHost: x\r\n")
+        most = 0
+        for n in range(4):
+            time.sleep(0.2)
+            for connection in drippers:
+                connection.sendall(f"X-Drip-{n}: {n}\r\n".encode())
+            most = max(most, threading.active_count())
+        while server.open_connections:
+            time.sleep(0.05)
+        statuses = [_answer_of(connection)[0] for connection in drippers]
+        for connection in drippers:
+            connection.close()
+        assert _ask(server, _request())[0] == 200, "the server still answers"
+    assert most <= before + 1, "the serving thread alone, no thread per dripping client"
+    assert statuses == [408] * 300
+
+
+def test_2000_idle_connections_leave_the_thread_count_alone() -> None:
+    before = threading.active_count()
+    with _serving(_CharModel(), Limits(read_seconds=0.5)) as server:
+        idle = [_connect(server) for _ in range(2000)]
+        during = threading.active_count()
+        while server.open_connections:
+            time.sleep(0.05)
+        assert _ask(server, _request())[0] == 200, "the server still answers"
+        statuses = Counter(_answer_of(connection)[0] for connection in idle)
+        for connection in idle:
+            connection.close()
+    assert during <= before + 1, "the serving thread alone"
+    assert set(statuses) == {408, 503} and statuses.total() == 2000, "each got an answer"
+    assert statuses[408] >= Limits().connections
+
+
+def test_headers_over_the_limit_are_431() -> None:
+    with _serving(_CharModel(), Limits(header_bytes=1000)) as server:
+        connection = _connect(server)
+        connection.sendall(b"GET /v1/models HTTP/1.1\r\nX-Big: " + b"a" * 2000 + b"\r\n\r\n")
+        status, answer, _ = _answer_of(connection)
+        connection.close()
+    assert status == 431 and _is_openai_error(answer)
+
+
+def test_a_body_dripped_past_the_read_time_is_408_and_frees_its_worker() -> None:
+    with _serving(_CharModel(), Limits(connections=1, read_seconds=0.5)) as server:
+        connection = _connect(server)
+        connection.sendall(
+            b"POST /v1/completions HTTP/1.1\r\nContent-Length: 100\r\n\r\n" + b"{" * 10
+        )
+        began = time.perf_counter()
+        status, answer, _ = _answer_of(connection)
+        waited = time.perf_counter() - began
+        connection.close()
+        while server.open_connections:
+            time.sleep(0.01)
+        assert _ask(server, _request())[0] == 200
+    assert status == 408 and answer["error"]["code"] == "request_timeout"
+    assert waited < 2
+
+
+def test_an_api_key_is_required_as_a_bearer_token() -> None:
+    with _serving(_CharModel(), api_key="s3cret") as server:
+        missing = _ask(server, _request())
+        wrong = _ask(server, _request(), headers={"Authorization": "Bearer nope"})
+        models = _ask(server, None, "GET", "/v1/models")
+        right = _ask(server, _request(), headers={"Authorization": "Bearer s3cret"})
+        scheme = _ask(server, _request(), headers={"Authorization": "bearer s3cret"})
+    for status, answer, response in (missing, wrong, models):
+        assert status == 401 and _is_openai_error(answer)
+        assert answer["error"]["code"] == "invalid_api_key"
+        assert response.getheader("WWW-Authenticate") == "Bearer"
+        assert "s3cret" not in json.dumps(answer)
+    assert "needs an API key" in missing[1]["error"]["message"]
+    assert "not this server's" in wrong[1]["error"]["message"]
+    assert right[0] == 200 and scheme[0] == 200
+
+
+def test_without_an_api_key_the_authorization_header_is_ignored() -> None:
+    with _serving(_CharModel()) as server:
+        assert _ask(server, _request(), headers={"Authorization": "Bearer any"})[0] == 200
+
+
+def test_a_prompt_too_slow_for_the_time_limit_is_refused_before_any_pass() -> None:
+    """The 8,160-token prompt that ran 160 s past a 20 s limit, in small: 10 ms a token
+    measured at 16 tokens, a 1 s limit, a 60-token prompt (estimated 2.3 s)."""
+    model = _CharModel(delay=0.05)
+    slow = ForwardCost(per_token=0.01, reference=16)
+    with _serving(model, Limits(seconds=1.0), cost=slow) as server:
+        began = time.perf_counter()
+        status, answer, _ = _ask(server, _request(prompt="a" * 60, max_tokens=0))
+        waited = time.perf_counter() - began
+        short = _ask(server, _request(prompt="a" * 5, max_tokens=0))[0]
+    assert status == 413 and answer["error"]["code"] == "over_time_limit"
+    assert "time limit of 1 s (--timeout)" in answer["error"]["message"]
+    assert "about 40 tokens fit" in answer["error"]["message"]
+    assert waited < 1 and model.forwards == 1, "only the short prompt ran"
+    assert short == 200
+
+
+def test_a_prompt_over_the_token_cap_is_413() -> None:
+    model = _CharModel()
+    with _serving(model, Limits(prompt_tokens=10)) as server:
+        status, answer, _ = _ask(server, _request(prompt="a" * 10, max_tokens=1))
+    assert status == 413 and answer["error"]["code"] == "prompt_too_long"
+    assert "limit of 10 tokens a prompt" in answer["error"]["message"]
+    assert model.forwards == 0
+
+
+def test_the_cost_is_measured_at_start_and_follows_the_passes() -> None:
+    cost = measure_cost(_CharModel(delay=0.02, context=64))
+    assert cost.reference == 32  # half the context; " the" is four tokens of one character
+    assert 0.02 / 32 <= cost.per_token < 0.1 / 32
+    assert cost.seconds(64) == pytest.approx(cost.per_token * 64 * 2)
+    assert cost.most_tokens(cost.seconds(64)) in (63, 64)
+    cost.observe(8, 1.0)  # too short to say anything about the reference length
+    assert cost.reference == 32 and cost.per_token < 0.1 / 32
+    cost.observe(20, 2.0)  # a busier machine
+    assert cost.per_token == 0.1 and cost.reference == 32
+    cost.observe(100, 1.0)
+    assert (cost.per_token, cost.reference) == (0.01, 100)
+
+
+@pytest.mark.parametrize(
+    ("host", "key", "warned"),
+    [("127.0.0.1", None, False), ("0.0.0.0", None, True), ("0.0.0.0", "k", False)],
+)
+def test_a_warning_when_listening_beyond_loopback_without_a_key(
+    host: str, key: str | None, warned: bool
+) -> None:
+    with CompletionsServer(_CharModel(), MODEL, host, api_key=key, cost=FAST) as server:
+        warning = server.exposure_warning
+    assert (warning is not None) == warned
+    if warning:
+        assert "without an API key" in warning and "--api-key" in warning
