@@ -4,7 +4,8 @@
   this job (:mod:`core.llm.adapter`, shipped in ``core/llm/adapted``), run with transformers;
 - ``embedded-base``: the same model as pre-trained, without the adapter (the paper's setting);
 - ``http://...`` or ``https://...``: an OpenAI-compatible completions server at that base
-  URL (ending in ``/v1``), asked for ``server_model``;
+  URL (ending in ``/v1``), asked for ``server_model``, with the API key in the environment
+  variable ``HERACLES_API_KEY`` if it is set;
 - a directory holding ``adapter.json``: the embedded model with that adapter (what
   ``heracles finetune --out`` wrote);
 - anything else: a local Hugging Face model directory or ``.gguf`` file.
@@ -12,12 +13,14 @@
 
 from __future__ import annotations
 
+import os
 from functools import partial
 from pathlib import Path
 
 from core.errors import UserError
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
+from core.llm.completions_server import API_KEY_VARIABLE
 from core.llm.dtype import AUTO
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.transformers_backend import TransformersBackend
@@ -46,7 +49,9 @@ def backend_for(
                 f"--dtype {dtype} applies to local models; a server ({model}) computes in the "
                 "dtype it was started with. Leave --dtype out."
             )
-        return OpenAICompletionsBackend(model, server_model)
+        return OpenAICompletionsBackend(
+            model, server_model, api_key=os.environ.get(API_KEY_VARIABLE) or None
+        )
     local = partial(TransformersBackend, threads=threads, dtype=dtype)
     if model is None or model == EMBEDDED:
         return local(None, adapter=adapter.shipped())

@@ -16,6 +16,9 @@ the server's business, so cached and naive sessions are the same here. The reque
 decision are sent at once, at most ``concurrency`` in flight, so a server that batches
 (vLLM) scores them together; results keep the order of the options.
 
+With an API key (``HERACLES_API_KEY`` for :func:`core.llm.choice.backend_for`) every request
+carries ``Authorization: Bearer <key>``, as OpenAI-compatible servers take it.
+
 Requests have a timeout and are retried a bounded number of times with exponential back-off
 on connection failures (refused, reset or dropped), timeouts, 429 and 5xx answers; then a
 :class:`UserError` says what went wrong and what to do.
@@ -35,6 +38,7 @@ from typing import Any
 
 from core.errors import UserError
 from core.llm.backend import ScoringBackend, ScoringSession
+from core.llm.completions_server import API_KEY_VARIABLE
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})
@@ -171,6 +175,13 @@ class OpenAICompletionsBackend(ScoringBackend):
                 detail = error.read()[:300].decode(errors="replace")
                 if error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
                     raise _ZeroTokensRefusedError(detail) from error
+                if error.code == 401:
+                    raise UserError(
+                        f"The completions server at {self._url} wants an API key "
+                        f"({'the one sent is not its key' if self._api_key else 'none was sent'}"
+                        f"): set {API_KEY_VARIABLE} to the key it was started with (`heracles "
+                        f"serve --api-key`, or {API_KEY_VARIABLE} there)."
+                    ) from error
                 if error.code not in _RETRYABLE_STATUS:
                     raise UserError(
                         f"The completions server at {self._url} refused the request with HTTP "

@@ -12,17 +12,18 @@ from typing import Any, ClassVar
 import pytest
 
 from core.errors import UserError
-from core.llm.completions_server import CompletionsServer
+from core.llm.choice import backend_for
+from core.llm.completions_server import API_KEY_VARIABLE, CompletionsServer, ForwardCost
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.option_likelihood import OptionLikelihood
-from core.llm.transformers_backend import TransformersBackend
+from core.llm.transformers_backend import TokenLogprob, TransformersBackend
 from tests.llm.echo_answer import send_echo
 from tests.llm.kitchen import OPTIONS, PROMPTS
 
 
 @contextmanager
-def _serving(server: ThreadingHTTPServer) -> Iterator[str]:
+def _serving(server: ThreadingHTTPServer | CompletionsServer) -> Iterator[str]:
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:
@@ -268,3 +269,44 @@ def test_a_server_that_takes_zero_new_tokens_as_no_limit_is_asked_for_one() -> N
         remote.load()
         remote.open_session("Go ").continuation_logprobs([" on"])
     assert Unlimited.asked == [0, 1, 1]
+
+
+class _Letters:
+    """A stand-in model for ``heracles serve``: one token a character, logprob -1 each."""
+
+    context_length = 4096
+
+    def encode(self, text: str) -> list[int]:
+        return [ord(c) for c in text]
+
+    def next_token(self, text: str) -> str:
+        return "x"
+
+    def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
+        return tuple(TokenLogprob(c, i, None if i == 0 else -1.0) for i, c in enumerate(text))
+
+
+def _keyed_server() -> CompletionsServer:
+    return CompletionsServer(
+        _Letters(), "tiny", api_key="s3cret", cost=ForwardCost(per_token=0.0, reference=1)
+    )
+
+
+def test_the_api_key_reaches_heracles_serve_from_the_environment(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.setenv(API_KEY_VARIABLE, "s3cret")
+    with _serving(_keyed_server()) as url:
+        remote = backend_for(url, server_model="tiny")
+        remote.load()
+        assert remote.score("Robots", [" go", " stay"]).token_counts == (3, 5)
+
+
+@pytest.mark.parametrize(("key", "said"), [(None, "none was sent"), ("nope", "not its key")])
+def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, said: str) -> None:
+    with _serving(_keyed_server()) as url:
+        remote = OpenAICompletionsBackend(url, "tiny", api_key=key, backoff=0.0)
+        with pytest.raises(UserError) as refused:
+            remote.load()
+    assert said in str(refused.value) and API_KEY_VARIABLE in str(refused.value)
+    assert remote.requests_sent == 1, "a refused key is not retried"
