@@ -166,7 +166,8 @@ def main() -> None:
     limits = server.limits
     print(
         f"heracles serve with {backend.model} (1 torch thread), queue {limits.queue}, "
-        f"time limit {limits.seconds:g} s, backlog {limits.backlog}; 50 clients at once."
+        f"{limits.connections} connections, time limit {limits.seconds:g} s, backlog "
+        f"{limits.backlog}; 50 clients at once."
     )
     for line in figures.lines():
         print(line)

@@ -34,8 +34,8 @@ def serve(
         typer.Option(
             "--max-connections",
             min=1,
-            help=f"Connections open at once; the next get 503. [default: {Limits().connections}"
-            " or --queue if more]",
+            help="Connections open at once (and worker threads); the next get 503. "
+            f"(default: {Limits().connections}, or --queue if larger)",
             show_default=False,
         ),
     ] = None,
