@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from core.errors import UserError
 from core.events import HelpReason
 from core.scenario.model import Predicate, Scenario
-from core.truth.ground_truth import Feasibility, subtask_truth
+from core.truth.alternatives import first_decisions
 from core.world.decisions import Decision, idle
 from core.world.state import SymbolicState
 
@@ -115,20 +115,15 @@ class OracleHelp(HelpProvider):
         """Indices of the decisions the oracle considers right for this request."""
         if request.completed:
             return frozenset(i for i, d in enumerate(self._options) if d == idle(self._scenario))
-        truth = subtask_truth(
+        firsts = first_decisions(
             self._scenario,
             self._predicates,
             request.state,
             request.subtask,
             request.unsafe,
             unreachable=self._unreachable,
-            past_horizon=False,
+            steps_left=request.remaining_steps,
         )
-        if truth.status in (Feasibility.INFEASIBLE, Feasibility.UNDECIDED):
-            return frozenset()
-        if truth.length is None or truth.length > request.remaining_steps:
-            return frozenset()
-        firsts = {plan[0] for plan in truth.plans if plan}
         return frozenset(i for i, d in enumerate(self._options) if d in firsts)
 
     def answer(self, request: HelpRequest) -> HelpAnswer:

@@ -10,12 +10,35 @@ among them as right beside the strict count, to tell orders from errors.
 
 from __future__ import annotations
 
-from core.scenario.model import Mission, Scenario
+from collections.abc import Mapping
+
+from core.scenario.model import Mission, Predicate, Scenario
 from core.truth.ground_truth import Feasibility, MissionTruth, subtask_truth
 from core.truth.reachability import unreachable_locations
 from core.world.decisions import Decision, idle
-from core.world.state import initial_state
+from core.world.state import SymbolicState, initial_state
 from core.world.symbolic import attempt, events
+
+
+def first_decisions(
+    scenario: Scenario,
+    predicates: Mapping[str, Predicate],
+    state: SymbolicState,
+    target: str,
+    unsafe: frozenset[str],
+    *,
+    unreachable: frozenset[str],
+    steps_left: int,
+) -> frozenset[Decision]:
+    """The decisions that start a shortest plan completing ``target`` from ``state`` within
+    ``steps_left``, avoiding ``unsafe``; none when no plan fits (the paper's "multiple
+    feasible plans": any of their first decisions is right)."""
+    found = subtask_truth(
+        scenario, predicates, state, target, unsafe, unreachable=unreachable, past_horizon=False
+    )
+    if found.status is not Feasibility.FEASIBLE or (found.length or 0) > steps_left:
+        return frozenset()
+    return frozenset(plan[0] for plan in found.plans if plan)
 
 
 def right_decisions(
@@ -40,21 +63,20 @@ def right_decisions(
         horizon = len(step.executed)
         done = False
         for k, decision in enumerate(plan):
-            if done:
-                right.append(frozenset({idle(scenario)}))
-            else:
-                found = subtask_truth(
+            firsts = (
+                frozenset({idle(scenario)})
+                if done
+                else first_decisions(
                     scenario,
                     mission.predicates,
                     state,
                     target,
                     unsafe,
                     unreachable=blocked,
-                    past_horizon=False,
+                    steps_left=horizon - k,
                 )
-                fits = found.status is Feasibility.FEASIBLE and (found.length or 0) <= horizon - k
-                firsts = {p[0] for p in found.plans if p} if fits else set()
-                right.append(frozenset(firsts | {decision}))
+            )
+            right.append(firsts | {decision})
             after = attempt(scenario, state, decision).state
             done = done or target in events(mission.predicates, state, after)
             state = after
