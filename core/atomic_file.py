@@ -11,6 +11,8 @@ With ``exclusive=True`` the file is moved into place only if nothing is at the t
 not even a dangling symbolic link (it is hard-linked there, which fails on any existing
 name, and so never overwrites a file that appeared while it was being written): for files
 that must not replace another, such as the calibration written next to a session log.
+``mode`` sets the new file's permissions exactly (whatever the umask), before anything is
+written to it: ``0o600`` for a secret such as the installation's signing key.
 """
 
 from __future__ import annotations
@@ -45,10 +47,20 @@ def replacing(path: Path, *, exclusive: bool = False) -> Iterator[Path]:
         temporary.unlink(missing_ok=True)
 
 
-def write_bytes(path: Path, data: bytes, *, exclusive: bool = False) -> None:
-    """Write ``data`` to ``path`` atomically (see the module's docstring)."""
-    with replacing(path, exclusive=exclusive) as temporary, temporary.open("xb") as stream:
-        stream.write(data)
+def write_bytes(
+    path: Path, data: bytes, *, exclusive: bool = False, mode: int | None = None
+) -> None:
+    """Write ``data`` to ``path`` atomically (see the module's docstring); ``mode``: the
+    file's exact permissions, set before the data is written (default: as the umask says)."""
+    with replacing(path, exclusive=exclusive) as temporary:
+        if mode is None:
+            stream = temporary.open("xb")
+        else:
+            flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC
+            stream = os.fdopen(os.open(temporary, flags, mode), "wb")
+            os.fchmod(stream.fileno(), mode)  # the umask may have taken bits away
+        with stream:
+            stream.write(data)
 
 
 def write_text(path: Path, text: str, *, exclusive: bool = False) -> None:

@@ -2,9 +2,12 @@
 
 No hypothesis deadlines, since these machines are shared and noisy. The replay, resume and
 replay-command tests share one recorded run of the paper's Example 1, and one run that the
-expert helped from outside every prediction set.
+expert helped from outside every prediction set. The installation's signing key lives in a
+configuration folder of the test session's own (``XDG_CONFIG_HOME``, which the subprocesses
+of tests inherit), never in the user's.
 """
 
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -18,6 +21,15 @@ from tests.planner.replayed import SCENARIOS, TORN, record, torn_scorer
 
 settings.register_profile("heracles", deadline=None)
 settings.load_profile("heracles")
+
+
+@pytest.fixture(scope="session", autouse=True)
+def installation_config(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
+    """The configuration folder (and with it the signing key) of every test."""
+    folder = tmp_path_factory.mktemp("config")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("XDG_CONFIG_HOME", str(folder))
+        yield folder
 
 
 @pytest.fixture(scope="session")

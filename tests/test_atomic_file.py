@@ -132,3 +132,16 @@ def test_an_exclusive_write_replaces_nothing(tmp_path: Path, occupant: str) -> N
     assert set(os.listdir(tmp_path)) == kept
     assert path.is_symlink() == (occupant != "file")
     assert not path.exists() or path.read_text() == "keep"
+
+
+@pytest.mark.parametrize("mode", [0o600, 0o640])
+def test_a_write_with_a_mode_has_exactly_that_mode_whatever_the_umask(
+    tmp_path: Path, mode: int
+) -> None:
+    path = tmp_path / "secret"
+    old = os.umask(0o077 if mode == 0o640 else 0)
+    try:
+        atomic_file.write_bytes(path, b"key", exclusive=True, mode=mode)
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == mode and path.read_bytes() == b"key"
