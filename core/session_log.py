@@ -14,6 +14,18 @@ affected, and the reader names that line. The chain has no secret: it shows that
 changed by hand, not who may have rewritten it whole; and removing the last lines leaves a
 log like that of a run killed there. Version 1 logs have no chain; they are still read, and
 :attr:`SessionLog.chained` tells the front end to warn that they cannot be checked.
+
+Since version 3 every line is also signed: after the chain value comes ``"signature":
+"<hex>"``, this installation's Ed25519 signature of that chain value
+(:mod:`core.signing`), and the header names the signing key's public half in ``"signer"``.
+Since a line's chain value covers every line up to it, each signature vouches for the log
+from its start to that line, so a log cut by a crash is signed up to its last whole line.
+Rewriting a log and recomputing its chain no longer passes: the signatures would have to be
+made anew, which takes the key. The reader verifies every line's signature under the key the
+header names and refuses the log at the first that fails; :attr:`SessionLog.signature` says
+whether that key is this installation's or another one. Version 2 logs (chained, unsigned)
+are still read and reported as unsigned; a resumed one goes on unsigned, and a resumed
+version 3 log goes on only with the key that signed it.
 """
 
 from __future__ import annotations
@@ -31,12 +43,30 @@ from typing import IO, Any, Self
 
 from core.bounded_read import read_bytes
 from core.errors import UserError
+from core.signing import (
+    PUBLIC_HEX,
+    UNSIGNED,
+    InstallationKey,
+    Purpose,
+    Signature,
+    SignatureError,
+    fingerprint,
+    installation_key,
+    signature_of,
+    verifies,
+)
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
+UNSIGNED_VERSION = 2
+"""The older version with the hash chain but no signatures, still read."""
 UNCHAINED_VERSION = 1
-"""The older version without the hash chain, still read."""
+"""The oldest version, without the hash chain, still read."""
 CHAIN = "chain"
 """The field each line's chain value is stored in; no record may use it for anything else."""
+SIGNATURE = "signature"
+"""The field, after the chain value, each line's signature is stored in (version 3)."""
+SIGNER = "signer"
+"""The header field that holds the signing key's public half (version 3)."""
 UNCHAINED_WARNING = (
     "this log was written before session logs were hash-chained (schema version 1), so "
     "changes made to it after the run cannot be detected."
@@ -48,6 +78,7 @@ MAX_LOG_BYTES = 256 * 1024 * 1024
 
 Record = dict[str, Any]
 _CHAIN_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})"\}\Z')
+_SIGNED_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})", "signature": "([0-9a-f]{128})"\}\Z')
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +91,10 @@ class SessionLog:
     truncated_tail: bool
     tip: str | None = None
     """The chain value of the last complete line; None: an unchained (version 1) log."""
+    signer: str | None = None
+    """The public key (hex) every line's signature verified under; None: unsigned."""
+    signature: Signature = UNSIGNED
+    """Whose key that is: this installation's, another one, or none (an unsigned log)."""
 
     @property
     def chained(self) -> bool:
@@ -72,13 +107,21 @@ class SessionLogWriter:
 
     ``create`` starts a new log with its header; ``resume`` reopens an existing one (after a
     crash) for appending, first cutting a truncated last line so the file stays valid. Each
-    line is chained to the one before; a resumed version 1 log goes on without the chain.
+    line is chained to the one before and, given ``key``, signed; a resumed version 1 log goes
+    on without the chain, a version 2 one without signatures.
     """
 
-    def __init__(self, path: Path, stream: IO[str], tip: str | None = "") -> None:
+    def __init__(
+        self,
+        path: Path,
+        stream: IO[str],
+        tip: str | None = "",
+        key: InstallationKey | None = None,
+    ) -> None:
         self.path = path
         self._stream = stream
         self._tip = tip
+        self._key = key
 
     @classmethod
     def create(cls, path: Path, header: Mapping[str, Any]) -> Self:
@@ -89,14 +132,38 @@ class SessionLogWriter:
             raise _exists(path) from None
         except OSError as error:
             raise UserError(f"{path}: cannot create the session log ({error.strerror}).") from None
-        writer = cls(path, stream)
-        writer.append({"type": "header", "schema_version": SCHEMA_VERSION, **header})
+        try:
+            key = installation_key()
+        except BaseException:
+            stream.close()
+            path.unlink()
+            raise
+        writer = cls(path, stream, key=key)
+        writer.append(
+            {"type": "header", "schema_version": SCHEMA_VERSION, SIGNER: key.public, **header}
+        )
         return writer
 
     @classmethod
     def resume(cls, path: Path) -> tuple[Self, SessionLog]:
-        """Reopen ``path`` for appending and return what it already holds."""
+        """Reopen ``path`` for appending and return what it already holds.
+
+        A signed log goes on only with the key that signed it: lines signed by another key
+        would need a second signer in the header, and lines left unsigned would make the
+        whole log's signature mean nothing.
+        """
         log = read_session_log(path)
+        key = None
+        if log.signer is not None:
+            key = installation_key()
+            if key.public != log.signer:
+                raise UserError(
+                    f"{path}: this log is signed by another installation's key "
+                    f"({fingerprint(log.signer)}; this installation's is "
+                    f"{fingerprint(key.public)}), and a log is continued only with the key "
+                    "that signed it. Resume it where it was started; replay --recorded "
+                    "checks it here."
+                )
         with path.open("rb+") as raw:
             content = raw.read()
             if log.truncated_tail:
@@ -105,16 +172,22 @@ class SessionLogWriter:
                 raw.write(b"\n")
             raw.flush()
             os.fsync(raw.fileno())
-        return cls(path, path.open("a", encoding="utf-8"), log.tip), log
+        return cls(path, path.open("a", encoding="utf-8"), log.tip, key), log
 
     def append(self, record: Mapping[str, Any]) -> None:
         """Write one record as a line and make it durable before returning."""
-        if "type" not in record or CHAIN in record:
-            raise ValueError(f"every log record needs a 'type', and none may have a {CHAIN!r}")
+        if "type" not in record or CHAIN in record or SIGNATURE in record:
+            raise ValueError(
+                f"every log record needs a 'type', and none may have a {CHAIN!r} or a {SIGNATURE!r}"
+            )
         line = json.dumps(record, ensure_ascii=False, allow_nan=False)
         if self._tip is not None:
             self._tip = chain_value(self._tip, line.encode("utf-8"))
-            line = f'{line[:-1]}, "{CHAIN}": "{self._tip}"}}'
+            line = f'{line[:-1]}, "{CHAIN}": "{self._tip}"'
+            if self._key is not None:
+                signed = self._key.sign(Purpose.LOG_LINE, self._tip.encode("ascii"))
+                line += f', "{SIGNATURE}": "{signed}"'
+            line += "}"
         self._stream.write(line + "\n")
         self._stream.flush()
         os.fsync(self._stream.fileno())
@@ -203,30 +276,49 @@ def read_session_log(path: Path) -> SessionLog:
             f'{path}, line 1: the first line must be the header, not "{header["type"]}".'
         )
     version = header.get("schema_version")
-    if version not in (SCHEMA_VERSION, UNCHAINED_VERSION):
+    if version not in (SCHEMA_VERSION, UNSIGNED_VERSION, UNCHAINED_VERSION):
         raise UserError(
             f"{path}, line 1: session log schema version {version!r} is not supported; this "
-            f"program reads versions {UNCHAINED_VERSION} and {SCHEMA_VERSION}."
+            f"program reads versions {UNCHAINED_VERSION} to {SCHEMA_VERSION}."
         )
-    tip = None
+    tip = signer = None
     if version == SCHEMA_VERSION:
-        tip = _checked_chain(path, lines[: len(records)])
+        signer = header.pop(SIGNER, None)
+        if not isinstance(signer, str) or PUBLIC_HEX.fullmatch(signer) is None:
+            raise UserError(
+                f"{path}, line 1: the header's {SIGNER!r} is {signer!r:.40}, not the public key "
+                "of the key that signed the log; the log was edited or damaged."
+            )
+    if version in (SCHEMA_VERSION, UNSIGNED_VERSION):
+        tip = _checked_chain(path, lines[: len(records)], signer)
         for record in records:
             del record[CHAIN]
+            record.pop(SIGNATURE, None)
     return SessionLog(
-        path=path, header=header, events=tuple(records[1:]), truncated_tail=truncated, tip=tip
+        path=path,
+        header=header,
+        events=tuple(records[1:]),
+        truncated_tail=truncated,
+        tip=tip,
+        signer=signer,
+        signature=signature_of(signer),
     )
 
 
-def _checked_chain(path: Path, lines: list[bytes]) -> str:
-    """Follow the hash chain through ``lines``; the chain value of the last one.
+def _checked_chain(path: Path, lines: list[bytes], signer: str | None) -> str:
+    """Follow the hash chain through ``lines``, checking each line's signature under
+    ``signer`` (None: an unsigned log); the chain value of the last one.
 
     A line whose value is missing or wrong is a UserError naming it: the first line an edit,
-    a removal, an insertion or a reordering affects.
+    a removal, an insertion or a reordering affects; so is a line whose signature is missing
+    or does not verify.
     """
     tip = ""
+    tail = _CHAIN_TAIL if signer is None else _SIGNED_TAIL
     for number, raw in enumerate(lines, start=1):
-        found = _CHAIN_TAIL.search(raw)
+        found = tail.search(raw)
+        if found is None and signer is not None and _CHAIN_TAIL.search(raw) is not None:
+            raise _unsigned_line(path, number, signer)
         if found is None or chain_value(tip, raw[: found.start()] + b"}") != found[1].decode():
             raise UserError(
                 f"{path}, line {number}: the log's hash chain breaks here; this line was "
@@ -234,4 +326,16 @@ def _checked_chain(path: Path, lines: list[bytes]) -> str:
                 "be trusted from here on."
             )
         tip = found[1].decode()
+        if signer is not None and not verifies(
+            signer, found[2].decode(), Purpose.LOG_LINE, found[1]
+        ):
+            raise _unsigned_line(path, number, signer)
     return tip
+
+
+def _unsigned_line(path: Path, number: int, signer: str) -> SignatureError:
+    return SignatureError(
+        f"{path}, line {number}: the line's signature does not verify under the key the log "
+        f"names ({fingerprint(signer)}): the log was changed after it was signed, its chain "
+        "recomputed, so it is refused."
+    )

@@ -25,6 +25,7 @@ from core.prompt.builder import load_templates
 from core.session import RunConfig
 from core.session_header import embedded_scenario, header_calibration, read_header
 from core.session_log import Record, SessionLog
+from core.signing import UNSIGNED, Signature
 
 FIRST_EVENT_LINE = 2
 """Line 1 of a log is its header; event ``i`` (from 0) is on line ``i + 2``."""
@@ -50,6 +51,8 @@ class Recording:
     """Whether the log's last line was cut (a crash mid-write) and dropped."""
     chained: bool = True
     """Whether the log has the hash chain (an older one cannot be checked for edits)."""
+    signature: Signature = UNSIGNED
+    """Whose key signed the log (its signatures verified when it was read), if any."""
 
     @property
     def finished(self) -> bool:
@@ -104,6 +107,7 @@ def recording_of(log: SessionLog) -> Recording:
         events=recorded_events(log),
         truncated_tail=log.truncated_tail,
         chained=log.chained,
+        signature=log.signature,
     )
     _check_events_against_header(recording)
     return recording

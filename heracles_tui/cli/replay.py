@@ -15,7 +15,7 @@ from typing import Annotated
 
 import typer
 
-from heracles_tui.cli.run import ModelOption, ServerModelOption, warn_if_unchained
+from heracles_tui.cli.run import ModelOption, ServerModelOption, report_log
 
 
 def replay(
@@ -48,10 +48,10 @@ def replay(
         app = replay_app(log)
         with terminal_reserved():
             app.run()
-        warn_if_unchained(log, app.timeline.log.chained)
+        report_log(log, app.timeline.log.chained, app.timeline.log.signature)
         return
     recording = recording_of(read_session_log(log))
-    warn_if_unchained(log, recording.chained)
+    report_log(log, recording.chained, recording.signature)
     if recording.truncated_tail:
         typer.echo(f"{log}: the last line was cut (a crash mid-write); checking the rest.")
     if recorded:

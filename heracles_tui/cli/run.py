@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from core.help import HelpProvider
     from core.llm.backend import ScoringBackend
     from core.session import RunConfig
+    from core.signing import Signature
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -379,7 +380,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
-    warn_if_unchained(log, recording.chained)
+    report_log(log, recording.chained, recording.signature)
     config = recording.config
     scorer = model_backend(recording, model, server_model)
     automatic = automatic_helper(
@@ -402,12 +403,26 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     _summarise(ended, time.perf_counter() - start, log)
 
 
-def warn_if_unchained(log: Path, chained: bool) -> None:
-    """Say on stderr that an older log without the hash chain could have been edited."""
+def report_log(log: Path, chained: bool, signature: Signature) -> None:
+    """Say on stderr whose key signed a session log (its signatures already verified), or
+    warn that an unsigned one could have been rewritten, an older unchained one edited."""
     from core.session_log import UNCHAINED_WARNING
+    from core.signing import Origin
 
     if not chained:
         typer.echo(f"heracles: warning: {log}: {UNCHAINED_WARNING}", err=True)
+    elif signature.origin is Origin.THIS_INSTALLATION:
+        typer.echo(f"{log}: {signature.describe()}.", err=True)
+    else:
+        typer.echo(f"heracles: warning: {log}: {signature.describe()}.", err=True)
+
+
+def report_calibration(path: Path, signature: Signature) -> None:
+    """Say on stderr where a calibration file read came from, as :func:`report_log` does."""
+    from core.signing import Origin
+
+    mine = signature.origin in (Origin.THIS_INSTALLATION, Origin.SHIPPED)
+    typer.echo(f"{'' if mine else 'heracles: warning: '}{path}: {signature.describe()}.", err=True)
 
 
 def _print_run(events: Iterable[Event]) -> Event | None:

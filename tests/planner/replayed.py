@@ -13,7 +13,8 @@ from core.help import HelpProvider
 from core.llm.backend import ScoringBackend
 from core.scenario.model import Scenario
 from core.session import RunConfig, automatic_helper, build_setup, logged_run
-from core.session_log import CHAIN, SessionLogWriter
+from core.session_log import CHAIN, SIGNATURE, SIGNER, SessionLogWriter
+from core.signing import installation_key
 from core.truth.executor import SymbolicExecutor
 from core.world.executor import Executor
 from tests.planner.scripted import ScriptedBackend
@@ -79,15 +80,19 @@ def untimed(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def lines(log: Path) -> list[dict[str, Any]]:
-    """Every record of a log, header first, without the lines' chain values."""
+    """Every record of a log, header first, without the lines' chain values and signatures
+    (the header keeps the signer's key)."""
     records = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
-    return [{k: v for k, v in r.items() if k != CHAIN} for r in records]
+    return [{k: v for k, v in r.items() if k not in (CHAIN, SIGNATURE)} for r in records]
 
 
 def relog(path: Path, records: list[dict[str, Any]]) -> Path:
     """Write ``records`` (header first) to ``path`` as the program writes a log, hash chain
-    included: a log whose content differs from a run's without having been edited after."""
-    with SessionLogWriter(path, path.open("w", encoding="utf-8")) as writer:
+    and this installation's signatures included when the header names a signer (which must
+    be this installation's): a log whose content differs from a run's without having been
+    edited after."""
+    key = installation_key() if SIGNER in records[0] else None
+    with SessionLogWriter(path, path.open("w", encoding="utf-8"), key=key) as writer:
         for record in records:
             writer.append(record)
     return path

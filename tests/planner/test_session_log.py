@@ -1,4 +1,5 @@
-"""Session logs survive crashes, check their version, and name the line of any corruption."""
+"""Session logs survive crashes, check their version, name the line of any corruption, and
+are signed by this installation."""
 
 from __future__ import annotations
 
@@ -10,7 +11,16 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.errors import UserError
-from core.session_log import SCHEMA_VERSION, SessionLogWriter, read_session_log
+from core.session_log import (
+    CHAIN,
+    SCHEMA_VERSION,
+    SIGNATURE,
+    SIGNER,
+    SessionLogWriter,
+    chain_value,
+    read_session_log,
+)
+from core.signing import Origin, SignatureError, fingerprint, installation_key
 
 
 def _write(path: Path, events: list[dict[str, object]]) -> None:
@@ -33,14 +43,15 @@ def test_round_trip_keeps_header_and_events_in_order(tmp_path: Path) -> None:
     assert list(log.events) == events
     assert not log.truncated_tail
     first = json.loads(path.read_text().splitlines()[0])
-    assert first["type"] == "header" and first["schema_version"] == 2
-    assert log.chained
+    assert first["type"] == "header" and first["schema_version"] == 3
+    assert first[SIGNER] == log.signer == installation_key().public
+    assert log.chained and log.signature.origin is Origin.THIS_INSTALLATION
 
 
 @given(
     st.lists(
         st.dictionaries(
-            st.text(max_size=5).filter(lambda key: key != "chain"),
+            st.text(max_size=5).filter(lambda key: key not in (CHAIN, SIGNATURE)),
             st.integers() | st.text(max_size=8),
             max_size=3,
         ),
@@ -209,3 +220,111 @@ def test_a_record_may_not_use_the_chain_field(tmp_path: Path) -> None:
         pytest.raises(ValueError, match="chain"),
     ):
         writer.append({"type": "a", "chain": "0" * 64})
+
+
+def _records(path: Path) -> list[dict[str, object]]:
+    """The log's records as written, chain values and signatures included."""
+    return [json.loads(line) for line in _lines(path)]
+
+
+def _rechained(records: list[dict[str, object]], *, signatures: bool) -> list[str]:
+    """The lines of a log whose records were edited, with the chain recomputed as anyone can
+    (``signatures``: the old signatures left in place, which no one can remake)."""
+    tip, lines = "", []
+    for record in records:
+        body = json.dumps(
+            {k: v for k, v in record.items() if k not in (CHAIN, SIGNATURE)}, ensure_ascii=False
+        )
+        tip = chain_value(tip, body.encode())
+        tail = f', "{SIGNATURE}": "{record[SIGNATURE]}"' if signatures else ""
+        lines.append(f'{body[:-1]}, "{CHAIN}": "{tip}"{tail}}}')
+    return lines
+
+
+def test_a_log_edited_and_rechained_is_refused_at_its_first_signature_that_fails(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a", "n": 1}, {"type": "help_answered", "who": "oracle"}])
+    records = _records(path)
+    records[2]["who"] = "operator"
+    _rewrite(path, _rechained(records, signatures=True))
+    with pytest.raises(SignatureError, match=r"run.jsonl, line 3: the line's signature does not"):
+        read_session_log(path)
+    _rewrite(path, _rechained(records, signatures=False))
+    with pytest.raises(SignatureError, match=r"run.jsonl, line 1: the line's signature does not"):
+        read_session_log(path)
+
+
+def test_a_line_whose_signature_was_removed_or_changed_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "a"}, {"type": "b"}])
+    lines = _lines(path)
+    signature = json.loads(lines[1])[SIGNATURE]
+    for edited in (
+        lines[1].replace(f', "{SIGNATURE}": "{signature}"', ""),
+        lines[1].replace(signature, signature[::-1]),
+    ):
+        _rewrite(path, [lines[0], edited, lines[2]])
+        with pytest.raises(SignatureError, match=r"line 2: the line's signature does not verify"):
+            read_session_log(path)
+
+
+def test_a_log_downgraded_to_an_unsigned_version_reads_as_unsigned(tmp_path: Path) -> None:
+    """Stripping the signatures and calling the log version 2 cannot be refused (version 2
+    logs are still read), but the log then says it is unsigned."""
+    path = tmp_path / "run.jsonl"
+    _write(path, [{"type": "help_answered", "who": "oracle"}])
+    records = _records(path)
+    records[0]["schema_version"] = 2
+    del records[0][SIGNER]
+    records[1]["who"] = "operator"
+    _rewrite(path, _rechained(records, signatures=False))
+    log = read_session_log(path)
+    assert log.chained and log.signer is None and log.signature.origin is Origin.UNSIGNED
+    assert log.events[0]["who"] == "operator"
+    assert "unsigned" in log.signature.describe()
+
+
+def test_a_log_signed_elsewhere_names_that_key_and_is_not_resumed_here(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = tmp_path / "run.jsonl"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "elsewhere"))
+    _write(path, [{"type": "a"}])
+    theirs = installation_key().public
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "here"))
+    log = read_session_log(path)
+    assert log.signature.origin is Origin.OTHER_KEY and log.signer == theirs
+    assert fingerprint(theirs) in log.signature.describe()
+    before = path.read_bytes()
+    refusal = rf"signed by another installation's key \({fingerprint(theirs)};"
+    with pytest.raises(UserError, match=refusal):
+        SessionLogWriter.resume(path)
+    assert path.read_bytes() == before
+
+
+def test_a_resumed_unsigned_log_goes_on_unsigned_and_a_signed_one_signed(tmp_path: Path) -> None:
+    path = tmp_path / "old.jsonl"
+    records = [{"type": "header", "schema_version": 2}, {"type": "a"}]
+    _rewrite(path, _rechained(records, signatures=False))
+    writer, _ = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "b"})
+    assert SIGNATURE not in _lines(path)[-1]
+    assert read_session_log(path).signature.origin is Origin.UNSIGNED
+    signed = tmp_path / "run.jsonl"
+    _write(signed, [{"type": "a"}])
+    writer, _ = SessionLogWriter.resume(signed)
+    with writer:
+        writer.append({"type": "b"})
+    log = read_session_log(signed)
+    assert log.signature.origin is Origin.THIS_INSTALLATION and len(log.events) == 2
+
+
+def test_a_header_whose_signer_is_not_a_key_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    records = [{"type": "header", "schema_version": 3, SIGNER: "me"}]
+    _rewrite(path, _rechained(records, signatures=False))
+    with pytest.raises(UserError, match=r"line 1: the header's 'signer' is 'me', not the public"):
+        read_session_log(path)
