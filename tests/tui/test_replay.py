@@ -51,9 +51,14 @@ def _stable(record: dict[str, object]) -> dict[str, object]:
 
 
 def test_the_committed_fixture_is_what_the_script_records(tmp_path: Path) -> None:
+    """Whatever the log's version: the fixture is kept at version 2 (chained, unsigned), a
+    log from before signatures, which must go on replaying; one recorded now is signed by
+    the recording installation, which would be another key on every other machine."""
     fresh = tmp_path / "fresh.jsonl"
     record(fresh)
     recorded, committed = read_session_log(fresh), read_session_log(FIXTURE)
+    assert recorded.header.pop("schema_version") == 3
+    assert committed.header.pop("schema_version") == 2
     assert _stable(recorded.header) == _stable(committed.header)
     assert [_stable(e) for e in recorded.events] == [_stable(e) for e in committed.events], (
         "the fixture is stale: run python -m tests.tui.recorded"
