@@ -63,11 +63,13 @@ adapter: install
 # in both dtypes (--dtype auto picks either), so that make run starts without calibrating;
 # run again after make adapter. DTYPES=float32 makes the float32 ones only: on a CPU without
 # native bf16 (AVX2 only) bfloat16 scoring is slow, and a bf16 machine calibrates on first use.
+# SHA256SUMS.txt lists their digests, made last: a run reports a listed calibration as shipped
+# and refuses one that differs from its digest (core/calibration.py).
 CALIBRATIONS := scenarios/calibrations
 DTYPES ?= float32 bfloat16
 calibrations: install
 	mkdir -p $(CALIBRATIONS)
-	rm -f $(CALIBRATIONS)/*.json
+	rm -f $(CALIBRATIONS)/*.json $(CALIBRATIONS)/SHA256SUMS.txt
 	export OMP_NUM_THREADS=1; for d in $(DTYPES); do \
 		if [ $$d = float32 ]; then tag=; else tag=-$$d; fi; \
 		for s in kitchen city; do \
@@ -77,6 +79,7 @@ calibrations: install
 			$(BIN)/heracles calibrate $$s --dtype $$d --planner knowno --out $$out-knowno.json || exit 1; \
 		done; \
 	done
+	cd $(CALIBRATIONS) && sha256sum *.json > SHA256SUMS.txt
 
 format: install
 	$(BIN)/ruff check --fix .

@@ -14,6 +14,15 @@ padding: their runs go on to the next sub-task at once and stop when the DFA acc
 A calibration file (JSON) records what the scores depend on (model, scoring mode,
 prompt-template digest, scenario digest, distribution, seed), so a run can refuse one made
 for something else.
+
+Its consistency checks find a file edited by hand, but not one edited consistently (every
+score floored, q_bar recomputed). So a file this installation writes ends in its Ed25519
+signature (:mod:`core.signing`): the last two members are ``"signer"`` (the public key) and
+``"signature"``, of the bytes the file would have without them. Reading says whose it is
+(:attr:`CalibrationFile.signature`): this installation's, another key's, unsigned (files
+from before signatures, still read), or shipped: the package's own calibrations
+(``scenarios/calibrations``) are listed by SHA-256 in its ``SHA256SUMS.txt``, and one that
+differs from its digest is refused. A signature that does not verify is refused too.
 """
 
 from __future__ import annotations
@@ -21,8 +30,10 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
 from collections.abc import Callable, Sequence
-from dataclasses import MISSING, asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
+from importlib import resources
 from pathlib import Path
 from typing import Any, get_args
 
@@ -35,6 +46,17 @@ from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, option_text
 from core.prompt.walk import Method, ground_truth_prompts
 from core.scenario.model import Mission, Scenario
+from core.signing import (
+    UNSIGNED,
+    Origin,
+    Purpose,
+    Signature,
+    SignatureError,
+    fingerprint,
+    installation_key,
+    signature_of,
+    verifies,
+)
 from core.truth.ground_truth import MissionTruth
 from core.world.decisions import decisions
 
@@ -43,6 +65,12 @@ FILE_VERSION = 1
 MAX_CALIBRATION_BYTES = 64 * 1024 * 1024
 """The largest calibration file read; one of 20 missions is a few kilobytes, so this holds
 many times the largest ``--m``."""
+
+SHIPPED_DIGESTS = "SHA256SUMS.txt"
+"""The list of the shipped calibrations' SHA-256 digests, in ``sha256sum``'s format."""
+_SIGNED_TAIL = re.compile(
+    rb',\n "signer": "([0-9a-f]{64})",\n "signature": "([0-9a-f]{128})"\n\}\n\Z'
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,6 +165,8 @@ class CalibrationFile:
     seed: int
     missions: tuple[str, ...]
     scores: tuple[tuple[float, ...], ...]
+    signature: Signature = field(default=UNSIGNED, compare=False)
+    """Where the file read came from, as its signature says (unsigned: not read from one)."""
 
     def check(self, expected: Provenance, path: Path, alpha: float | None = None) -> None:
         """Refuse a calibration made for another model, mode, template, scenario or method,
@@ -175,7 +205,7 @@ class CalibrationFile:
             "scores": [list(s) for s in self.scores],
         }
         try:
-            atomic_file.write_text(path, json.dumps(record, indent=1) + "\n", exclusive=new)
+            atomic_file.write_bytes(path, signed(json.dumps(record, indent=1)), exclusive=new)
         except FileExistsError:
             raise UserError(
                 f"{path}: {_occupant(path)} appeared there since the run started; a "
@@ -192,7 +222,7 @@ class CalibrationFile:
         non-conformity score and q_bar must be what the stored ground-truth scores and alpha
         give, since q_bar decides which decisions go through without help.
         """
-        record = _calibration_record(path)
+        record, signature = _calibration_record(path)
         try:
             provenance = _provenance(record)
             if provenance["method"] not in get_args(Method):
@@ -216,6 +246,7 @@ class CalibrationFile:
                     tuple(_finite(g, "scores") for g in _items(sequence, "scores"))
                     for sequence in _items(record["scores"], "scores")
                 ),
+                signature=signature,
             )
             m, threshold = _whole(record["m"], "m"), _finite(record["threshold"], "threshold")
         except KeyError as error:
@@ -287,13 +318,13 @@ def _provenance(record: dict[str, Any]) -> dict[str, Any]:
     Their values need no further check here: :meth:`CalibrationFile.check` compares every
     one with the run's."""
     found: dict[str, Any] = {}
-    for field in fields(Provenance):
-        if field.name not in record and field.default is not MISSING:
+    for declared in fields(Provenance):
+        if declared.name not in record and declared.default is not MISSING:
             continue
-        value = record[field.name]
+        value = record[declared.name]
         if not isinstance(value, str | int | float | bool | None):
-            raise ValueError(f"{field.name!r} must be text or a number, not {value!r:.40}")
-        found[field.name] = value
+            raise ValueError(f"{declared.name!r} must be text or a number, not {value!r:.40}")
+        found[declared.name] = value
     return found
 
 
@@ -308,8 +339,8 @@ def file_digest(path: Path) -> str:
     return hashed.hexdigest()
 
 
-def _calibration_record(path: Path) -> dict[str, Any]:
-    """The JSON object in a calibration file of this version."""
+def _calibration_record(path: Path) -> tuple[dict[str, Any], Signature]:
+    """The JSON object in a calibration file of this version, and whose the file is."""
     data = read_bytes(path, "calibration file", MAX_CALIBRATION_BYTES, _CALIBRATION_ADVICE)
     try:
         record = json.loads(data)
@@ -320,7 +351,76 @@ def _calibration_record(path: Path) -> dict[str, Any]:
             f"{path}: not a calibration file of version {FILE_VERSION}; make a new one "
             "with heracles calibrate."
         )
-    return record
+    shipped = shipped_digest(path)
+    if shipped is not None:
+        if hashlib.sha256(data).hexdigest() != shipped:
+            raise SignatureError(
+                f"{path}: this calibration ships with heracles, but it is not the file that "
+                f"shipped (its SHA-256 differs from the one in {SHIPPED_DIGESTS} beside it): "
+                "it was changed after installation, so it is refused. Reinstall heracles, or "
+                "remake the shipped calibrations with make calibrations."
+            )
+        if "signature" in record or "signer" in record:
+            signer_of(path, data)  # a signature there must verify all the same
+        return record, Signature(Origin.SHIPPED)
+    signs = "signature" in record or "signer" in record
+    return record, signature_of(signer_of(path, data) if signs else None)
+
+
+def signed(text: str) -> bytes:
+    """A calibration file's JSON text (``json.dumps(..., indent=1)``, ending in ``}``) as
+    the file is written: signed by this installation, with a final newline."""
+    key = installation_key()
+    unsigned = (text + "\n").encode("utf-8")
+    signature = key.sign(Purpose.CALIBRATION, unsigned)
+    tail = f',\n "signer": "{key.public}",\n "signature": "{signature}"\n}}\n'
+    return text[: text.rindex("\n}")].encode("utf-8") + tail.encode("ascii")
+
+
+def signer_of(path: Path, data: bytes) -> str:
+    """The public key (hex) under which the signature that ends ``data`` (the content of the
+    calibration file ``path``) verifies; a SignatureError when it is not there as
+    :func:`signed` writes it or does not verify."""
+    found = _SIGNED_TAIL.search(data)
+    if found is None:
+        raise SignatureError(
+            f"{path}: the calibration file has a signature, but not as heracles writes one "
+            "(the last two members, signer then signature, as heracles formats them): the "
+            "file was rewritten after it was signed, so it is refused. Make a new one with "
+            "heracles calibrate."
+        )
+    signer = found[1].decode()
+    unsigned = data[: found.start()] + b"\n}\n"
+    if not verifies(signer, found[2].decode(), Purpose.CALIBRATION, unsigned):
+        raise SignatureError(
+            f"{path}: the calibration file's signature does not verify under the key it names "
+            f"({fingerprint(signer)}): the file was changed after it was signed, so it is "
+            "refused. Make a new one with heracles calibrate."
+        )
+    return signer
+
+
+def shipped_folder() -> Path:
+    """Where the package's own calibrations are (``scenarios/calibrations``)."""
+    return Path(str(resources.files("scenarios") / "calibrations"))
+
+
+def shipped_digest(path: Path) -> str | None:
+    """The SHA-256 the package lists for ``path``, when it is one of the shipped
+    calibrations; None for any other file (also one put in that folder afterwards)."""
+    folder = shipped_folder()
+    try:
+        resolved = path.resolve()
+        if resolved.parent != folder.resolve():
+            return None
+        listing = (folder / SHIPPED_DIGESTS).read_text(encoding="ascii")
+    except (OSError, UnicodeDecodeError):
+        return None
+    for line in listing.splitlines():
+        digest, _, name = line.partition("  ")
+        if name == resolved.name:
+            return digest
+    return None
 
 
 def _items(value: Any, what: str) -> list[Any]:

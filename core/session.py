@@ -14,14 +14,19 @@ import json
 import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import asdict, dataclass, replace
-from importlib import resources
 from pathlib import Path
 
 from pydantic import ValidationError
 
 from core import __version__
 from core.cache_dir import cache_root
-from core.calibration import CalibrationFile, Provenance, calibrate_missions, file_digest
+from core.calibration import (
+    CalibrationFile,
+    Provenance,
+    calibrate_missions,
+    file_digest,
+    shipped_folder,
+)
 from core.calibration import scenario_digest as digest_of
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
@@ -39,6 +44,7 @@ from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_header import STARTED_FORMAT, SessionHeader
 from core.session_log import SessionLogWriter
+from core.signing import SignatureError
 from core.terminal_text import clip, unsafe_reason
 from core.truth.distributions import draw
 from core.truth.executor import SymbolicExecutor
@@ -278,17 +284,23 @@ def _stored_draw(
 
 
 def _shipped_files() -> list[Path]:
-    folder = Path(str(resources.files("scenarios") / "calibrations"))
+    folder = shipped_folder()
     return sorted(folder.glob("*.json")) if folder.is_dir() else []
 
 
 def _reusable(path: Path, config: RunConfig, expected: Provenance) -> CalibrationFile | None:
-    """The calibration in ``path`` if it was made for this set-up and draw, else None."""
+    """The calibration in ``path`` if it was made for this set-up and draw, else None.
+
+    A file whose signature does not verify, or a shipped one that is not what shipped, is
+    refused (a SignatureError), not passed over: someone changed it.
+    """
     if not path.is_file():
         return None
     try:
         earlier = CalibrationFile.read(path)
         earlier.check(expected, path)
+    except SignatureError:
+        raise
     except UserError:
         return None
     same_draw = (earlier.distribution, earlier.seed) == (config.distribution, config.seed)

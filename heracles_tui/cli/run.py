@@ -252,6 +252,7 @@ def run(
 
         expected = provenance(config, scorer, load_templates(scorer.templates).digest)
         given.check(expected, calibration, alpha)
+        report_calibration(calibration, given.signature)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
@@ -296,6 +297,8 @@ def _headless(
         result = calibration_for(config, scorer, builder)
         given = config.calibration is not None
         source = "" if found is None or given else f" (read from {found})"
+        if found is not None and not given:
+            report_calibration(found, result.signature)
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
             f"{result.calibration.threshold:.4f}{source}.",

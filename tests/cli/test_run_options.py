@@ -55,12 +55,18 @@ def scorer(monkeypatch: pytest.MonkeyPatch) -> ScriptedBackend:
     return chosen
 
 
-def _calibration(folder: Path, **changes: object) -> Path:
-    """The test console's calibration file (made for the scripted back end), fields changed."""
+def _calibration(folder: Path, *, signed: bool = False, **changes: object) -> Path:
+    """The test console's calibration file (made for the scripted back end, signed by this
+    installation), fields changed: without its signature, as an older file edited by hand,
+    or (``signed``) with it, in heracles' own layout."""
     folder.mkdir(exist_ok=True)
     path = session(folder, {APPLE_TASK: APPLE}).config.calibration
     assert path is not None
-    path.write_text(json.dumps({**json.loads(path.read_text()), **changes}))
+    if changes:
+        record = {**json.loads(path.read_text()), **changes}
+        if not signed:
+            record = {k: v for k, v in record.items() if k not in ("signer", "signature")}
+        path.write_text(json.dumps(record, indent=1) + "\n")
     return path
 
 
@@ -81,6 +87,7 @@ def _run(*args: str) -> tuple[int, str, BaseException | None]:
         (["--calibration", "{q_bar}"], r"contradicts itself \(q_bar = 7.5"),
         (["--calibration", "{model}"], r"model: file has 'another-model', run uses 'scripted"),
         (["--calibration", "{good}", "--alpha", "0.2"], "calibrated for alpha = 0.1, but the"),
+        (["--calibration", "{resigned}"], r"{resigned}: the calibration file's signature does"),
     ],
 )
 def test_run_refuses_bad_arguments_and_files_before_loading_the_model(
@@ -92,11 +99,12 @@ def test_run_refuses_bad_arguments_and_files_before_loading_the_model(
         "q_bar": _calibration(tmp_path / "a", q_bar=7.5),
         "model": _calibration(tmp_path / "b", model="another-model"),
         "good": _calibration(tmp_path / "c"),
+        "resigned": _calibration(tmp_path / "d", signed=True, seed=9),
     }
     given = [arg.format(**files) for arg in args]
     _, _, error = _run("run", "kitchen", "--headless", "--world", "symbolic", *given)
     assert isinstance(error, UserError), error
-    assert re.search(message, str(error)), str(error)
+    assert re.search(message.format(**files), str(error)), str(error)
 
 
 @pytest.mark.parametrize("occupant", ["file", "symbolic link"])
@@ -159,6 +167,36 @@ def test_a_headless_run_says_it_reads_the_calibration_file(
     assert code == 0, (output, error)
     assert f"Reading the calibration file {calibration} ..." in output
     assert "Calibrating" not in output
+    assert f"{calibration}: signed by this installation (key " in output
+    assert f"{log}: signed by this installation" in _run("replay", str(log), "--recorded")[1]
+
+
+def test_a_headless_run_warns_of_an_unsigned_calibration_and_names_another_key(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from core.calibration import CalibrationFile
+    from core.signing import fingerprint, installation_key
+
+    unsigned = _calibration(tmp_path / "old", seed=0)  # rewritten without its signature
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "elsewhere"))
+    theirs = _calibration(tmp_path / "theirs")
+    other = fingerprint(installation_key().public)
+    monkeypatch.undo()
+    monkeypatch.setattr(
+        "core.llm.choice.backend_for", lambda *_, **__: ScriptedBackend({APPLE_TASK: APPLE})
+    )
+    assert CalibrationFile.read(unsigned).scores == CalibrationFile.read(theirs).scores
+    for path, said in [
+        (unsigned, "unsigned (written before heracles signed its files"),
+        (theirs, f"signed by another key, {other}, not this installation's"),
+    ]:
+        code, output, error = _run(
+            "run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic",
+            "--help-policy", "oracle", "--calibration", str(path),
+            "--log", str(path.with_suffix(".jsonl")),
+        )  # fmt: skip
+        assert code == 0, (output, error)
+        assert f"heracles: warning: {path}: {said}" in output
 
 
 @pytest.mark.parametrize(("policy", "success"), [("oracle", False), ("expert", True)])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -202,7 +203,7 @@ def test_a_file_without_the_padding_field_was_padded_and_serves_only_padded_runs
     original = _file(kitchen)
     path = tmp_path / "calibration.json"
     original.save(path)
-    record = json.loads(path.read_text())
+    record = _unsigned(json.loads(path.read_text()))
     del record["padded"]
     path.write_text(json.dumps(record))
     read = CalibrationFile.read(path)
@@ -246,11 +247,17 @@ def test_ground_truth_steps_report_top1_with_the_runners_tie_break(kitchen: Scen
     assert len(steps) == 7 and all(step.top1 for step in steps)
 
 
+def _unsigned(record: dict[str, Any]) -> dict[str, Any]:
+    """A calibration file's record without its signature: as files were before signing."""
+    return {k: v for k, v in record.items() if k not in ("signer", "signature")}
+
+
 def _saved(tmp_path: Path, kitchen: Scenario, **changes: object) -> Path:
-    """A saved calibration file with fields of its JSON record changed."""
+    """A saved calibration file with fields of its JSON record changed, unsigned (as an
+    older file edited by hand), so that the checks of its content are what refuse it."""
     path = tmp_path / "calibration.json"
     _file(kitchen).save(path)
-    record = json.loads(path.read_text())
+    record = _unsigned(json.loads(path.read_text()))
     record.update(changes)
     path.write_text(json.dumps(record))
     return path
@@ -320,3 +327,129 @@ def test_a_number_json_cannot_read_is_a_clear_error(tmp_path: Path) -> None:
     path.write_text('{"version": 1, "seed": ' + "9" * 5000 + "}")
     with pytest.raises(UserError, match=r"not a calibration file .*Exceeds the limit"):
         CalibrationFile.read(path)
+
+
+def _floored(record: dict[str, Any], floor: float) -> dict[str, Any]:
+    """The edit of issue 28: every ground-truth score floored, and everything the checks
+    recompute (non-conformity scores, q_bar, threshold) recomputed to agree."""
+    from core.conformal import calibrate, sequence_nonconformity
+
+    scores = [[max(g, floor) for g in sequence] for sequence in record["scores"]]
+    nonconformity = [sequence_nonconformity(s) for s in scores]
+    again = calibrate(nonconformity, record["alpha"])
+    return {
+        **record,
+        "scores": scores,
+        "nonconformity": nonconformity,
+        "q_bar": again.q_bar,
+        "threshold": again.threshold,
+    }
+
+
+def test_a_calibration_this_installation_wrote_is_signed_by_it(
+    tmp_path: Path, kitchen: Scenario
+) -> None:
+    from core.signing import Origin, installation_key
+
+    path = tmp_path / "calibration.json"
+    _file(kitchen).save(path)
+    record = json.loads(path.read_text())
+    assert list(record)[-2:] == ["signer", "signature"]
+    assert record["signer"] == installation_key().public
+    read = CalibrationFile.read(path)
+    assert read.signature.origin is Origin.THIS_INSTALLATION
+    assert read.signature.describe().startswith("signed by this installation (key ")
+
+
+def test_a_signed_calibration_floored_and_recomputed_is_refused(
+    tmp_path: Path, kitchen: Scenario
+) -> None:
+    """Consistent, so every check of its content passes; but its signature no longer does,
+    whether the file keeps its layout or is written back by another program."""
+    from core.signing import SignatureError
+
+    path = tmp_path / "calibration.json"
+    _file(kitchen).save(path)
+    edited = _floored(json.loads(path.read_text()), 0.95)
+    assert edited["q_bar"] != CalibrationFile.read(path).calibration.q_bar
+    path.write_text(json.dumps(edited, indent=1) + "\n")  # heracles' own layout
+    with pytest.raises(SignatureError, match=r"calibration.json: the calibration file's sign"):
+        CalibrationFile.read(path)
+    path.write_text(json.dumps(edited))
+    with pytest.raises(SignatureError, match=r"calibration.json: .* not as heracles writes one"):
+        CalibrationFile.read(path)
+    path.write_text(json.dumps({**_unsigned(edited), "signer": edited["signer"]}, indent=1))
+    with pytest.raises(SignatureError, match=r"calibration.json: .* not as heracles writes one"):
+        CalibrationFile.read(path)
+
+
+def test_a_calibration_floored_and_recomputed_without_signature_reads_as_unsigned(
+    tmp_path: Path, kitchen: Scenario
+) -> None:
+    """An unsigned file may be one from before signatures: it is read, and said to be
+    unsigned, not this installation's."""
+    from core.signing import Origin
+
+    path = tmp_path / "calibration.json"
+    _file(kitchen).save(path)
+    path.write_text(json.dumps(_unsigned(_floored(json.loads(path.read_text()), 0.95)), indent=1))
+    read = CalibrationFile.read(path)
+    assert read.signature.origin is Origin.UNSIGNED and read.signature.key is None
+    assert read.signature.describe().startswith("unsigned (written before heracles signed")
+
+
+def test_a_calibration_signed_elsewhere_names_that_key(
+    tmp_path: Path, kitchen: Scenario, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A forger who signs the floored file with a key of their own is named by that key."""
+    from core.signing import Origin, fingerprint, installation_key
+
+    path = tmp_path / "calibration.json"
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "elsewhere"))
+    _file(kitchen).save(path)
+    theirs = installation_key().public
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "here"))
+    read = CalibrationFile.read(path)
+    assert read.signature.origin is Origin.OTHER_KEY and read.signature.key == theirs
+    assert f"signed by another key, {fingerprint(theirs)}," in read.signature.describe()
+
+
+def test_every_shipped_calibration_is_listed_by_its_digest_and_reads_as_shipped() -> None:
+    import hashlib
+
+    from core.calibration import SHIPPED_DIGESTS, shipped_folder
+    from core.signing import Origin
+
+    folder = shipped_folder()
+    listed = {
+        name: digest
+        for digest, _, name in (
+            line.partition("  ") for line in (folder / SHIPPED_DIGESTS).read_text().splitlines()
+        )
+    }
+    files = sorted(folder.glob("*.json"))
+    assert files and sorted(listed) == [f.name for f in files]
+    for path in files:
+        assert hashlib.sha256(path.read_bytes()).hexdigest() == listed[path.name]
+        assert CalibrationFile.read(path).signature.origin is Origin.SHIPPED
+
+
+def test_a_shipped_calibration_changed_after_installation_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import shutil
+
+    from core import calibration
+    from core.signing import Origin, SignatureError
+
+    shipped = tmp_path / "calibrations"
+    shutil.copytree(calibration.shipped_folder(), shipped)
+    monkeypatch.setattr(calibration, "shipped_folder", lambda: shipped)
+    path = shipped / "kitchen-heracles.json"
+    assert CalibrationFile.read(path).signature.origin is Origin.SHIPPED
+    path.write_text(json.dumps(_floored(json.loads(path.read_text()), 0.99), indent=1) + "\n")
+    with pytest.raises(SignatureError, match=r"kitchen-heracles.json: this calibration ships "):
+        CalibrationFile.read(path)
+    dropped = shipped / "mine.json"  # put there afterwards: not shipped, just unsigned
+    shutil.copy(path, dropped)
+    assert CalibrationFile.read(dropped).signature.origin is Origin.UNSIGNED

@@ -112,3 +112,28 @@ def test_the_default_model_reads_the_shipped_calibration_without_scoring(
         result = calibration_for(config, scorer, builder, cache=False)
         assert len(result.scores) == config.calibration_m
         assert result.provenance.model == scorer.model and result.provenance.padded is padded
+
+
+def test_a_cached_calibration_whose_signature_fails_is_refused_not_passed_over(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Passing over it would calibrate anew in silence; someone changed the file."""
+    import json
+
+    from core.session import RunConfig, calibration_for, prompt_builder
+    from core.signing import SignatureError
+    from tests.planner.scripted import ScriptedBackend
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    config = RunConfig(
+        scenario=kitchen, mission=kitchen.missions[0], calibration_m=2, distribution="easy"
+    )
+    scorer = ScriptedBackend({})
+    calibration_for(config, scorer, prompt_builder(config, scorer))
+    (cached,) = (tmp_path / "cache").rglob("*.json")
+    record = json.loads(cached.read_text())
+    record["seed"] = 1 - record["seed"]
+    cached.write_text(json.dumps(record, indent=1) + "\n")
+    with pytest.raises(SignatureError, match=rf"{cached}: the calibration file's signature"):
+        calibration_for(config, scorer, prompt_builder(config, scorer))
