@@ -1,5 +1,7 @@
 """Probes of issue 13, items 3-6 and 8: edited calibration files and session logs, a damaged
-weights cache, checks that wait for the model, and hostile requests to ``heracles serve``.
+weights cache, checks that wait for the model, and hostile requests to ``heracles serve``;
+and of issue 28, item 7: a calibration and a log edited consistently, their checks
+recomputed (``--signatures-only`` runs only these, which load no model).
 
 Each probe runs the command line of whichever ``heracles`` this interpreter imports in a
 subprocess, on files made in a temporary folder, and prints one row: the probe, the exit
@@ -19,6 +21,7 @@ the log probes the city session the tests record (``python -m tests.tui.recorded
 
 from __future__ import annotations
 
+import hashlib
 import http.client
 import importlib.util
 import json
@@ -146,15 +149,94 @@ def log_probes(folder: Path) -> None:
         "line 30 deleted": lambda lines: lines[:29] + lines[30:],
         "lines 30 and 31 swapped": lambda lines: [*lines[:29], lines[30], lines[29], *lines[31:]],
         "older log without the chain": lambda lines: [
-            re.sub(r', "chain": "[0-9a-f]{64}"\}$', "}", line).replace(
-                '"schema_version": 2', '"schema_version": 1'
-            )
+            re.sub(r', "signer": "[0-9a-f]{64}"', "", _LINE_TAIL.sub("}", line))
+            .replace('"schema_version": 2', '"schema_version": 1')
+            .replace('"schema_version": 3', '"schema_version": 1')
             for line in lines
         ],
     }
     for name, edit in edits.items():
         edited = _edited_lines(recorded, folder / f"{len(name)}.jsonl", edit)
         _cli(f"log: {name}", "replay", str(edited), "--recorded")
+
+
+_LINE_TAIL = re.compile(r', "chain": "([0-9a-f]{64})"(, "signature": "[0-9a-f]{128}")?\}$')
+
+
+def _rechained(lines: list[str]) -> list[str]:
+    """A log's lines with the hash chain recomputed, as anyone can, over their content as it
+    now is; each line keeps the signature it had, which no one can remake without the key."""
+    tip, out = "", []
+    for line in lines:
+        found = _LINE_TAIL.search(line)
+        assert found is not None, line
+        body = line[: found.start()] + "}"
+        tip = hashlib.sha256(tip.encode("ascii") + body.encode("utf-8")).hexdigest()
+        out.append(f'{body[:-1]}, "chain": "{tip}"{found[2] or ""}}}')
+    return out
+
+
+def _floored(source: Path, target: Path, floor: float) -> Path:
+    """The calibration in ``source`` with every score floored at ``floor`` and everything
+    its checks recompute recomputed (by the probed heracles' own conformal module), in the
+    layout heracles writes, its signature (if any) left in place."""
+    script = (
+        "import json, sys\n"
+        "from core.conformal import calibrate, sequence_nonconformity\n"
+        "record = json.loads(open(sys.argv[1]).read())\n"
+        "floor = float(sys.argv[3])\n"
+        "scores = [[max(g, floor) for g in s] for s in record['scores']]\n"
+        "r = [sequence_nonconformity(s) for s in scores]\n"
+        "again = calibrate(r, record['alpha'])\n"
+        "record.update(scores=scores, nonconformity=r, q_bar=again.q_bar,\n"
+        "              threshold=again.threshold)\n"
+        "open(sys.argv[2], 'w').write(json.dumps(record, indent=1) + '\\n')\n"
+    )
+    subprocess.run([sys.executable, "-c", script, str(source), str(target), str(floor)], check=True)
+    return target
+
+
+def signature_probes(folder: Path) -> None:
+    """Issue 28, item 7: a calibration floored and recomputed, a log rewritten with its chain
+    recomputed. Both written first by the probed heracles (signed, if it signs), with a key
+    of the probes' own (``XDG_CONFIG_HOME`` in the folder)."""
+    os.environ["XDG_CONFIG_HOME"] = str(folder / "config")
+    valid = _valid_calibration(folder)
+    signed = folder / "signed.json"
+    subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import sys\nfrom pathlib import Path\n"
+            "from core.calibration import CalibrationFile\n"
+            "CalibrationFile.read(Path(sys.argv[1])).save(Path(sys.argv[2]))",
+            str(valid),
+            str(signed),
+        ],
+        check=True,
+    )
+    floored = _floored(signed, folder / "floored.json", 0.5)
+    common = [*RUN, "--help-policy", "oracle", "--log", str(folder / "floored-run.jsonl")]
+    _cli("calibration floored at 0.5, q_bar recomputed", *common, "--calibration", str(floored))
+    recorded = folder / "signed-session.jsonl"
+    subprocess.run(
+        [sys.executable, "-m", "tests.tui.recorded", str(recorded)],
+        check=True,
+        capture_output=True,
+        cwd=TREE,
+    )
+
+    def slower(lines: list[str]) -> list[str]:
+        edited = [re.sub(r'"seconds": [0-9.e+-]+', '"seconds": 99.0', line) for line in lines]
+        return _rechained(edited)
+
+    def help_policy(lines: list[str]) -> list[str]:
+        edited = [lines[0].replace('"help": "operator"', '"help": "oracle"', 1), *lines[1:]]
+        return _rechained([line.replace('"who": "operator"', '"who": "oracle"') for line in edited])
+
+    for name, edit in {"answer times": slower, "help policy and who answered": help_policy}.items():
+        edited = _edited_lines(recorded, folder / f"rechained-{len(name)}.jsonl", edit)
+        _cli(f"log: {name} edited, chain recomputed", "replay", str(edited), "--recorded")
 
 
 def cache_probe(folder: Path) -> None:
@@ -260,10 +342,15 @@ def main() -> None:
     """Every probe, one row each (Markdown)."""
     print("| probe | outcome | seconds | message |\n|---|---|---|---|")
     only_cache = "--cache-only" in sys.argv
+    if "--signatures-only" in sys.argv:
+        with tempfile.TemporaryDirectory(prefix="heracles-probes-") as folder:
+            signature_probes(Path(folder))
+        return
     with tempfile.TemporaryDirectory(prefix="heracles-probes-") as folder:
         if not only_cache:
             calibration_probes(Path(folder))
             log_probes(Path(folder))
+            signature_probes(Path(folder))
         if only_cache or "--cache" in sys.argv:
             cache_probe(Path(folder))
     if not only_cache:
