@@ -126,18 +126,13 @@ class SessionLogWriter:
     @classmethod
     def create(cls, path: Path, header: Mapping[str, Any]) -> Self:
         """Start a new log at ``path`` (refusing to overwrite one) and write its header."""
+        key = installation_key()  # first: a key that cannot be had leaves no empty log
         try:
             stream = path.open("x", encoding="utf-8")
         except FileExistsError:
             raise _exists(path) from None
         except OSError as error:
             raise UserError(f"{path}: cannot create the session log ({error.strerror}).") from None
-        try:
-            key = installation_key()
-        except BaseException:
-            stream.close()
-            path.unlink()
-            raise
         writer = cls(path, stream, key=key)
         writer.append(
             {"type": "header", "schema_version": SCHEMA_VERSION, SIGNER: key.public, **header}

@@ -318,14 +318,17 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
     imported (torch alone takes seconds), let alone the model loaded: alpha, the
     distribution's name, ``log`` and the calibration the run writes next to it, and the
     calibration file's ranges and q_bar. The file, when the run uses one, is returned for the
-    caller to check against the model's name."""
+    caller to check against the model's name. The installation's signing key is made or
+    checked here too."""
     from core.calibration import CalibrationFile, check_new_file
     from core.conformal import check_alpha
     from core.errors import UserError
     from core.session_log import check_new_log
+    from core.signing import installation_key
     from core.truth.distributions import DISTRIBUTIONS
 
     check_alpha(config.alpha)
+    installation_key()  # what the run writes is signed: a key that cannot be had stops it now
     if config.calibration is None and config.distribution not in DISTRIBUTIONS:
         raise UserError(
             f"--distribution {config.distribution!r}: there is no such mission distribution; "

@@ -348,3 +348,18 @@ def test_the_calibration_help_tells_the_real_default() -> None:
     assert "default: calibrate first" not in line
     assert "(default: the one cached or shipped for this model, scenario and draw" in line
     assert "only if there is none, calibrate on that draw first and cache it" in line
+
+
+def test_a_signing_key_others_can_read_stops_a_run_before_the_model_loads(
+    scorer: ScriptedBackend, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from core.signing import installation_key, key_path
+
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
+    installation_key()
+    key_path().chmod(0o644)
+    log = tmp_path / "run.jsonl"
+    _, _, error = _run("run", "kitchen", "--headless", "--world", "symbolic", "--log", str(log))
+    assert isinstance(error, UserError), error
+    assert "can be read or changed by other users (permissions 0644)" in str(error)
+    assert not log.exists()
