@@ -19,7 +19,7 @@ from core.errors import UserError
 from core.events import HelpRequested, reaches_end
 from core.replay.recording import recorded_events, recording_of
 from core.session_header import STARTED_FORMAT, read_header
-from core.session_log import read_session_log, sessions_folder
+from core.session_log import check_resumable_here, read_session_log, sessions_folder
 
 CUT_TAIL = "its last line was cut off (a crash mid-write); --resume drops it"
 
@@ -68,6 +68,7 @@ def summarise(path: Path) -> SessionSummary:
     if state is SessionState.RESUMABLE:
         try:
             recording_of(log)
+            check_resumable_here(log)
         except UserError as error:
             state, note = SessionState.UNFINISHED, _reason(path, error)
     return SessionSummary(

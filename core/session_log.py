@@ -52,6 +52,7 @@ from core.signing import (
     SignatureError,
     fingerprint,
     installation_key,
+    installation_public_key,
     signature_of,
     verifies,
 )
@@ -148,17 +149,7 @@ class SessionLogWriter:
         whole log's signature mean nothing.
         """
         log = read_session_log(path)
-        key = None
-        if log.signer is not None:
-            key = installation_key()
-            if key.public != log.signer:
-                raise UserError(
-                    f"{path}: this log is signed by another installation's key "
-                    f"({fingerprint(log.signer)}; this installation's is "
-                    f"{fingerprint(key.public)}), and a log is continued only with the key "
-                    "that signed it. Resume it where it was started; replay --recorded "
-                    "checks it here."
-                )
+        key = signing_key_for(log)
         with path.open("rb+") as raw:
             content = raw.read()
             if log.truncated_tail:
@@ -201,6 +192,29 @@ class SessionLogWriter:
         traceback: TracebackType | None,
     ) -> None:
         self.close()
+
+
+def check_resumable_here(log: SessionLog) -> None:
+    """Refuse (a UserError) to continue a log signed by another key than this installation's:
+    it can be continued only where it was started. Makes no key."""
+    if log.signer is None:
+        return
+    mine = installation_public_key()
+    if mine != log.signer:
+        raise UserError(
+            f"{log.path}: this log is signed by another installation's key "
+            f"({fingerprint(log.signer)}; this installation's is "
+            f"{'none yet' if mine is None else fingerprint(mine)}), and a log is continued "
+            "only with the key that signed it. Resume it where it was started; replay "
+            "--recorded checks it here."
+        )
+
+
+def signing_key_for(log: SessionLog) -> InstallationKey | None:
+    """The key that goes on signing ``log`` when it is resumed here: this installation's, if
+    it signed the log; None for an unsigned log (see :func:`check_resumable_here`)."""
+    check_resumable_here(log)
+    return None if log.signer is None else installation_key()
 
 
 def check_new_log(path: Path) -> None:

@@ -18,13 +18,16 @@ from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.replay.recording import Recording, recording_of
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import replay_setup, rerun
-from core.session_log import SessionLogWriter, read_session_log
+from core.session_log import SessionLogWriter, check_resumable_here, read_session_log
 from core.world.executor import Executor
 
 
 def resumable(path: Path) -> Recording:
-    """The recording of a log that can be resumed; a finished one is refused."""
-    recording = recording_of(read_session_log(path))
+    """The recording of a log that can be resumed; a finished one is refused, and so is one
+    signed by another installation's key (before any model loads)."""
+    log = read_session_log(path)
+    recording = recording_of(log)
+    check_resumable_here(log)
     if recording.finished:
         raise UserError(
             f"{path}: this session already ended (its last line is the mission's end); there "

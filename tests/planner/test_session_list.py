@@ -118,3 +118,24 @@ def test_by_default_the_state_folder_is_listed_and_never_created(
     folder.mkdir(parents=True)
     shutil.copy(example_1_log, folder / "run.jsonl")
     assert [s.path for s in list_sessions()] == [folder / "run.jsonl"]
+
+
+def test_a_killed_log_signed_elsewhere_is_unfinished_here_and_not_resumed(
+    example_1_log: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Resuming it would need its key: refused before any model loads, and listed so."""
+    from core.signing import fingerprint, installation_key
+
+    cut = _first(example_1_log, "action") + 2
+    records = lines(cut_short(example_1_log, tmp_path / "cut.jsonl", cut))
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "elsewhere"))
+    records[0]["signer"] = installation_key().public
+    killed = relog(tmp_path / "killed.jsonl", records)
+    assert summarise(killed).state is SessionState.RESUMABLE  # where it was started
+    theirs = fingerprint(records[0]["signer"])
+    monkeypatch.undo()
+    summary = summarise(killed)
+    assert summary.state is SessionState.UNFINISHED
+    assert summary.note.startswith(f"this log is signed by another installation's key ({theirs};")
+    with pytest.raises(UserError, match=r"killed.jsonl: this log is signed by another install"):
+        resumable(killed)
