@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from core.help import HelpProvider
     from core.llm.backend import ScoringBackend
     from core.session import RunConfig
+    from core.signing import Signature
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -251,6 +252,7 @@ def run(
 
         expected = provenance(config, scorer, load_templates(scorer.templates).digest)
         given.check(expected, calibration, alpha)
+        report_calibration(calibration, given.signature)
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
@@ -295,6 +297,8 @@ def _headless(
         result = calibration_for(config, scorer, builder)
         given = config.calibration is not None
         source = "" if found is None or given else f" (read from {found})"
+        if found is not None and not given:
+            report_calibration(found, result.signature)
         err(
             f"q_bar = {result.calibration.q_bar:.4f}, threshold "
             f"{result.calibration.threshold:.4f}{source}.",
@@ -314,14 +318,17 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
     imported (torch alone takes seconds), let alone the model loaded: alpha, the
     distribution's name, ``log`` and the calibration the run writes next to it, and the
     calibration file's ranges and q_bar. The file, when the run uses one, is returned for the
-    caller to check against the model's name."""
+    caller to check against the model's name. The installation's signing key is made or
+    checked here too."""
     from core.calibration import CalibrationFile, check_new_file
     from core.conformal import check_alpha
     from core.errors import UserError
     from core.session_log import check_new_log
+    from core.signing import installation_key
     from core.truth.distributions import DISTRIBUTIONS
 
     check_alpha(config.alpha)
+    installation_key()  # what the run writes is signed: a key that cannot be had stops it now
     if config.calibration is None and config.distribution not in DISTRIBUTIONS:
         raise UserError(
             f"--distribution {config.distribution!r}: there is no such mission distribution; "
@@ -379,7 +386,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
-    warn_if_unchained(log, recording.chained)
+    report_log(log, recording.chained, recording.signature)
     config = recording.config
     scorer = model_backend(recording, model, server_model)
     automatic = automatic_helper(
@@ -402,12 +409,26 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
     _summarise(ended, time.perf_counter() - start, log)
 
 
-def warn_if_unchained(log: Path, chained: bool) -> None:
-    """Say on stderr that an older log without the hash chain could have been edited."""
+def report_log(log: Path, chained: bool, signature: Signature) -> None:
+    """Say on stderr whose key signed a session log (its signatures already verified), or
+    warn that an unsigned one could have been rewritten, an older unchained one edited."""
     from core.session_log import UNCHAINED_WARNING
+    from core.signing import Origin
 
     if not chained:
         typer.echo(f"heracles: warning: {log}: {UNCHAINED_WARNING}", err=True)
+    elif signature.origin is Origin.THIS_INSTALLATION:
+        typer.echo(f"{log}: {signature.describe()}.", err=True)
+    else:
+        typer.echo(f"heracles: warning: {log}: {signature.describe()}.", err=True)
+
+
+def report_calibration(path: Path, signature: Signature) -> None:
+    """Say on stderr where a calibration file read came from, as :func:`report_log` does."""
+    from core.signing import Origin
+
+    mine = signature.origin in (Origin.THIS_INSTALLATION, Origin.SHIPPED)
+    typer.echo(f"{'' if mine else 'heracles: warning: '}{path}: {signature.describe()}.", err=True)
 
 
 def _print_run(events: Iterable[Event]) -> Event | None:
