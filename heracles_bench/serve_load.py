@@ -150,7 +150,7 @@ def _one(port: int, path: str, body: bytes, timeout: float) -> Answer:
 
 def main() -> None:
     """Serve the embedded model on 127.0.0.1 and load-test it with the default limits."""
-    from core.llm.completions_server import CompletionsServer
+    from core.llm.serve.server import CompletionsServer
     from core.llm.transformers_backend import TransformersBackend
 
     backend = TransformersBackend(threads=1)

@@ -20,9 +20,9 @@ from pathlib import Path
 from core.errors import UserError
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
-from core.llm.completions_server import API_KEY_VARIABLE
 from core.llm.dtype import AUTO
 from core.llm.openai_backend import OpenAICompletionsBackend
+from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.transformers_backend import TransformersBackend
 
 EMBEDDED = "embedded"

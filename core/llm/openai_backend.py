@@ -38,7 +38,7 @@ from typing import Any
 
 from core.errors import UserError
 from core.llm.backend import ScoringBackend, ScoringSession
-from core.llm.completions_server import API_KEY_VARIABLE
+from core.llm.serve.api_key import API_KEY_VARIABLE
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})

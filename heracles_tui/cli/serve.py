@@ -6,7 +6,8 @@ from typing import Annotated
 
 import typer
 
-from core.llm.completions_server import API_KEY_VARIABLE, Limits
+from core.llm.serve.api_key import API_KEY_VARIABLE
+from core.llm.serve.limits import Limits
 from heracles_tui.cli.bench import LocalModelOption, ThreadsOption, local_backend
 from heracles_tui.cli.run import DtypeOption
 
@@ -60,7 +61,7 @@ def serve(
     --max-connections are answered 503 with Retry-After; a request that would take longer
     than --timeout seconds is refused up front (413) or stopped (504). With --api-key (or
     HERACLES_API_KEY) every request must carry the key; clients send HERACLES_API_KEY."""
-    from core.llm.completions_server import CompletionsServer
+    from core.llm.serve.server import CompletionsServer
 
     backend = local_backend(model, threads, dtype)
     backend.load()

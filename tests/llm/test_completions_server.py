@@ -18,13 +18,10 @@ from typing import Any
 
 import pytest
 
-from core.llm.completions_server import (
-    API_KEY_VARIABLE,
-    CompletionsServer,
-    ForwardCost,
-    Limits,
-    measure_cost,
-)
+from core.llm.serve.api_key import API_KEY_VARIABLE
+from core.llm.serve.cost import ForwardCost, measure_cost
+from core.llm.serve.limits import Limits
+from core.llm.serve.server import CompletionsServer
 from core.llm.transformers_backend import TokenLogprob
 from heracles_bench.serve_load import load_test
 

@@ -13,10 +13,12 @@ import pytest
 
 from core.errors import UserError
 from core.llm.choice import backend_for
-from core.llm.completions_server import API_KEY_VARIABLE, CompletionsServer, ForwardCost
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.option_likelihood import OptionLikelihood
+from core.llm.serve.api_key import API_KEY_VARIABLE
+from core.llm.serve.cost import ForwardCost
+from core.llm.serve.server import CompletionsServer
 from core.llm.transformers_backend import TokenLogprob, TransformersBackend
 from tests.llm.echo_answer import send_echo
 from tests.llm.kitchen import OPTIONS, PROMPTS
