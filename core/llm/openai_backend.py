@@ -109,7 +109,7 @@ class OpenAICompletionsBackend(ScoringBackend):
             start = time.perf_counter()
             self._max_tokens = 0
             try:
-                self.echo_logprobs("Robots can", " open doors")
+                self._echo("Robots can", " open doors", probing=True)
             except _ZeroTokensRefusedError:
                 self._max_tokens = 1
                 self.echo_logprobs("Robots can", " open doors")
@@ -132,6 +132,13 @@ class OpenAICompletionsBackend(ScoringBackend):
         Also returns the number of prompt tokens the server processed (its ``usage`` figure,
         or the number of echoed tokens when it reports none).
         """
+        return self._echo(context, continuation, probing=False)
+
+    def _echo(
+        self, context: str, continuation: str, *, probing: bool
+    ) -> tuple[tuple[float, ...], int]:
+        """:meth:`echo_logprobs`; when ``probing``, a refusal of ``max_tokens: 0`` (or tokens
+        generated all the same) is :class:`_ZeroTokensRefusedError`, for :meth:`load`."""
         text = context + continuation
         answer = self._post(
             {
@@ -141,12 +148,13 @@ class OpenAICompletionsBackend(ScoringBackend):
                 "echo": True,
                 "logprobs": 1,
                 "temperature": 0.0,
-            }
+            },
+            probing=probing,
         )
         selected = _continuation_logprobs(answer, len(context), len(text), self._base_url)
         usage = answer.get("usage") if isinstance(answer, dict) else None
         generated = usage.get("completion_tokens") if isinstance(usage, dict) else None
-        if self._max_tokens == 0 and isinstance(generated, int) and generated > 0:
+        if probing and self._max_tokens == 0 and isinstance(generated, int) and generated > 0:
             raise _ZeroTokensRefusedError(f"max_tokens 0 generated {generated} tokens")
         processed = usage.get("prompt_tokens") if isinstance(usage, dict) else None
         count = (
@@ -156,7 +164,7 @@ class OpenAICompletionsBackend(ScoringBackend):
         )
         return selected, count
 
-    def _post(self, body: dict[str, Any]) -> Any:
+    def _post(self, body: dict[str, Any], *, probing: bool) -> Any:
         data = json.dumps(body).encode()
         headers = {"Content-Type": "application/json"}
         if self._api_key:
@@ -172,8 +180,8 @@ class OpenAICompletionsBackend(ScoringBackend):
                 with urllib.request.urlopen(request, timeout=self._timeout) as response:
                     return json.loads(response.read())
             except urllib.error.HTTPError as error:
-                detail = error.read()[:300].decode(errors="replace")
-                if error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
+                detail = _server_message(error.read())
+                if probing and error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
                     raise _ZeroTokensRefusedError(detail) from error
                 if error.code == 401:
                     raise UserError(
@@ -212,6 +220,19 @@ class OpenAICompletionsBackend(ScoringBackend):
 
 class _ZeroTokensRefusedError(Exception):
     """The server refused ``max_tokens: 0``, or generated tokens all the same."""
+
+
+def _server_message(raw: bytes) -> str:
+    """What an error answer says, without a closing full stop: the message of an OpenAI
+    error body (``{"error": {"message": ...}}``), else the start of the body."""
+    try:
+        answer = json.loads(raw)
+    except (ValueError, RecursionError):
+        answer = None
+    error = answer.get("error") if isinstance(answer, dict) else None
+    message = error.get("message") if isinstance(error, dict) else error
+    text = message if isinstance(message, str) else raw.decode(errors="replace")
+    return text[:300].rstrip(".")
 
 
 def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tuple[float, ...]:

@@ -312,3 +312,31 @@ def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, sai
             remote.load()
     assert said in str(refused.value) and API_KEY_VARIABLE in str(refused.value)
     assert remote.requests_sent == 1, "a refused key is not retried"
+
+
+def _letters_server(context: int = 4096) -> CompletionsServer:
+    """``heracles serve`` on the letters model with ``context`` tokens of context."""
+    model = type("Letters", (_Letters,), {"context_length": context})()
+    return CompletionsServer(model, "tiny", cost=ForwardCost(0.0, 1))
+
+
+def test_a_refused_scoring_request_names_the_servers_message() -> None:
+    """The probe (21 tokens) fits a 32-token context; a 40-token prompt does not, and the
+    400 that says so is no refusal of ``max_tokens: 0``."""
+    with _serving(_letters_server(context=32)) as url:
+        remote = OpenAICompletionsBackend(url, "tiny")
+        remote.load()
+        with pytest.raises(UserError) as refused:
+            remote.open_session("a" * 40).continuation_logprobs([" go"])
+    said = str(refused.value)
+    assert "HTTP 400" in said and "exceeds the model's context of 32 tokens" in said
+    assert '{"error"' not in said, "the server's message, not its JSON"
+
+
+def test_a_probe_refused_for_zero_new_tokens_falls_back_to_one() -> None:
+    server = _ZeroRefusingServer(_Letters(), "tiny", cost=ForwardCost(0.0, 1))
+    with _serving(server) as url:
+        remote = OpenAICompletionsBackend(url, "tiny")
+        remote.load()
+        assert remote.score("Robots", [" go", " stay"]).token_counts == (3, 5)
+        assert remote.requests_sent == 4, "the probe twice, then one request an option"
