@@ -193,8 +193,7 @@ class OpenAICompletionsBackend(ScoringBackend):
                 if error.code not in _RETRYABLE_STATUS:
                     raise UserError(
                         f"The completions server at {self._url} refused the request with HTTP "
-                        f"{error.code}: {detail}. Check the model id ({self._model_id}) and "
-                        "that the server supports echo with logprobs."
+                        f"{error.code}: {detail}. {_refusal_hint(error.code, self._model_id)}"
                     ) from error
                 failure = f"answered HTTP {error.code}"
             except TimeoutError:
@@ -220,6 +219,21 @@ class OpenAICompletionsBackend(ScoringBackend):
 
 class _ZeroTokensRefusedError(Exception):
     """The server refused ``max_tokens: 0``, or generated tokens all the same."""
+
+
+def _refusal_hint(status: int, model_id: str) -> str:
+    """What to do about a request the server refused with HTTP ``status`` (not 401)."""
+    if status == 413:
+        return (
+            "Shorten the prompt (fewer or shorter options), or start the server with higher "
+            "limits (`heracles serve --max-prompt-tokens` or `--timeout`)."
+        )
+    if status in _REFUSED_STATUS:
+        return (
+            "Check that the prompt fits the model's context and that the server supports "
+            "echo with logprobs."
+        )
+    return f"Check the model id ({model_id}) and that the server supports echo with logprobs."
 
 
 def _server_message(raw: bytes) -> str:

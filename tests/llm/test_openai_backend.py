@@ -18,6 +18,7 @@ from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.option_likelihood import OptionLikelihood
 from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.cost import ForwardCost
+from core.llm.serve.limits import Limits
 from core.llm.serve.server import CompletionsServer
 from core.llm.transformers_backend import TokenLogprob, TransformersBackend
 from tests.llm.echo_answer import send_echo
@@ -314,10 +315,10 @@ def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, sai
     assert remote.requests_sent == 1, "a refused key is not retried"
 
 
-def _letters_server(context: int = 4096) -> CompletionsServer:
+def _letters_server(limits: Limits | None = None, context: int = 4096) -> CompletionsServer:
     """``heracles serve`` on the letters model with ``context`` tokens of context."""
     model = type("Letters", (_Letters,), {"context_length": context})()
-    return CompletionsServer(model, "tiny", cost=ForwardCost(0.0, 1))
+    return CompletionsServer(model, "tiny", limits=limits, cost=ForwardCost(0.0, 1))
 
 
 def test_a_refused_scoring_request_names_the_servers_message() -> None:
@@ -331,6 +332,19 @@ def test_a_refused_scoring_request_names_the_servers_message() -> None:
     said = str(refused.value)
     assert "HTTP 400" in said and "exceeds the model's context of 32 tokens" in said
     assert '{"error"' not in said, "the server's message, not its JSON"
+    assert "Check that the prompt fits the model's context" in said
+
+
+def test_a_prompt_over_the_servers_limits_is_told_to_shorten_not_to_check_the_model() -> None:
+    with _serving(_letters_server(Limits(prompt_tokens=30))) as url:
+        remote = OpenAICompletionsBackend(url, "tiny")
+        remote.load()
+        with pytest.raises(UserError) as refused:
+            remote.open_session("a" * 40).continuation_logprobs([" go"])
+    said = str(refused.value)
+    assert "HTTP 413" in said and "limit of 30 tokens a prompt" in said
+    assert "model id" not in said and "echo with logprobs" not in said
+    assert "Shorten the prompt" in said and "--max-prompt-tokens" in said
 
 
 def test_a_probe_refused_for_zero_new_tokens_falls_back_to_one() -> None:
