@@ -315,33 +315,29 @@ def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, sai
     assert remote.requests_sent == 1, "a refused key is not retried"
 
 
-def _letters_server(limits: Limits | None = None, context: int = 4096) -> CompletionsServer:
-    """``heracles serve`` on the letters model with ``context`` tokens of context."""
+def _long_prompt_refusal(limits: Limits | None = None, context: int = 4096) -> str:
+    """What scoring a 40-token prompt through ``heracles serve`` on the letters model (with
+    ``context`` tokens of context) says; the 21-token probe fits every server here."""
     model = type("Letters", (_Letters,), {"context_length": context})()
-    return CompletionsServer(model, "tiny", limits=limits, cost=ForwardCost(0.0, 1))
-
-
-def test_a_refused_scoring_request_names_the_servers_message() -> None:
-    """The probe (21 tokens) fits a 32-token context; a 40-token prompt does not, and the
-    400 that says so is no refusal of ``max_tokens: 0``."""
-    with _serving(_letters_server(context=32)) as url:
+    server = CompletionsServer(model, "tiny", limits=limits, cost=ForwardCost(0.0, 1))
+    with _serving(server) as url:
         remote = OpenAICompletionsBackend(url, "tiny")
         remote.load()
         with pytest.raises(UserError) as refused:
             remote.open_session("a" * 40).continuation_logprobs([" go"])
-    said = str(refused.value)
+    return str(refused.value)
+
+
+def test_a_refused_scoring_request_names_the_servers_message() -> None:
+    """The 400 for a prompt past the context is no refusal of ``max_tokens: 0``."""
+    said = _long_prompt_refusal(context=32)
     assert "HTTP 400" in said and "exceeds the model's context of 32 tokens" in said
     assert '{"error"' not in said, "the server's message, not its JSON"
     assert "Check that the prompt fits the model's context" in said
 
 
 def test_a_prompt_over_the_servers_limits_is_told_to_shorten_not_to_check_the_model() -> None:
-    with _serving(_letters_server(Limits(prompt_tokens=30))) as url:
-        remote = OpenAICompletionsBackend(url, "tiny")
-        remote.load()
-        with pytest.raises(UserError) as refused:
-            remote.open_session("a" * 40).continuation_logprobs([" go"])
-    said = str(refused.value)
+    said = _long_prompt_refusal(Limits(prompt_tokens=30))
     assert "HTTP 413" in said and "limit of 30 tokens a prompt" in said
     assert "model id" not in said and "echo with logprobs" not in said
     assert "Shorten the prompt" in said and "--max-prompt-tokens" in said
