@@ -38,7 +38,7 @@ from typing import Any
 
 from core.errors import UserError
 from core.llm.backend import ScoringBackend, ScoringSession
-from core.llm.completions_server import API_KEY_VARIABLE
+from core.llm.serve.api_key import API_KEY_VARIABLE
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})
@@ -109,7 +109,7 @@ class OpenAICompletionsBackend(ScoringBackend):
             start = time.perf_counter()
             self._max_tokens = 0
             try:
-                self.echo_logprobs("Robots can", " open doors")
+                self._echo("Robots can", " open doors", probing=True)
             except _ZeroTokensRefusedError:
                 self._max_tokens = 1
                 self.echo_logprobs("Robots can", " open doors")
@@ -132,6 +132,13 @@ class OpenAICompletionsBackend(ScoringBackend):
         Also returns the number of prompt tokens the server processed (its ``usage`` figure,
         or the number of echoed tokens when it reports none).
         """
+        return self._echo(context, continuation, probing=False)
+
+    def _echo(
+        self, context: str, continuation: str, *, probing: bool
+    ) -> tuple[tuple[float, ...], int]:
+        """:meth:`echo_logprobs`; when ``probing``, a refusal of ``max_tokens: 0`` (or tokens
+        generated all the same) is :class:`_ZeroTokensRefusedError`, for :meth:`load`."""
         text = context + continuation
         answer = self._post(
             {
@@ -141,12 +148,13 @@ class OpenAICompletionsBackend(ScoringBackend):
                 "echo": True,
                 "logprobs": 1,
                 "temperature": 0.0,
-            }
+            },
+            probing=probing,
         )
         selected = _continuation_logprobs(answer, len(context), len(text), self._base_url)
         usage = answer.get("usage") if isinstance(answer, dict) else None
         generated = usage.get("completion_tokens") if isinstance(usage, dict) else None
-        if self._max_tokens == 0 and isinstance(generated, int) and generated > 0:
+        if probing and self._max_tokens == 0 and isinstance(generated, int) and generated > 0:
             raise _ZeroTokensRefusedError(f"max_tokens 0 generated {generated} tokens")
         processed = usage.get("prompt_tokens") if isinstance(usage, dict) else None
         count = (
@@ -156,7 +164,7 @@ class OpenAICompletionsBackend(ScoringBackend):
         )
         return selected, count
 
-    def _post(self, body: dict[str, Any]) -> Any:
+    def _post(self, body: dict[str, Any], *, probing: bool) -> Any:
         data = json.dumps(body).encode()
         headers = {"Content-Type": "application/json"}
         if self._api_key:
@@ -172,8 +180,8 @@ class OpenAICompletionsBackend(ScoringBackend):
                 with urllib.request.urlopen(request, timeout=self._timeout) as response:
                     return json.loads(response.read())
             except urllib.error.HTTPError as error:
-                detail = error.read()[:300].decode(errors="replace")
-                if error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
+                detail = _server_message(error.read())
+                if probing and error.code in _REFUSED_STATUS and body.get("max_tokens") == 0:
                     raise _ZeroTokensRefusedError(detail) from error
                 if error.code == 401:
                     raise UserError(
@@ -185,8 +193,7 @@ class OpenAICompletionsBackend(ScoringBackend):
                 if error.code not in _RETRYABLE_STATUS:
                     raise UserError(
                         f"The completions server at {self._url} refused the request with HTTP "
-                        f"{error.code}: {detail}. Check the model id ({self._model_id}) and "
-                        "that the server supports echo with logprobs."
+                        f"{error.code}: {detail}. {_refusal_hint(error.code, self._model_id)}"
                     ) from error
                 failure = f"answered HTTP {error.code}"
             except TimeoutError:
@@ -212,6 +219,34 @@ class OpenAICompletionsBackend(ScoringBackend):
 
 class _ZeroTokensRefusedError(Exception):
     """The server refused ``max_tokens: 0``, or generated tokens all the same."""
+
+
+def _refusal_hint(status: int, model_id: str) -> str:
+    """What to do about a request the server refused with HTTP ``status`` (not 401)."""
+    if status == 413:
+        return (
+            "Shorten the prompt (fewer or shorter options), or start the server with higher "
+            "limits (`heracles serve --max-prompt-tokens` or `--timeout`)."
+        )
+    if status in _REFUSED_STATUS:
+        return (
+            "Check that the prompt fits the model's context and that the server supports "
+            "echo with logprobs."
+        )
+    return f"Check the model id ({model_id}) and that the server supports echo with logprobs."
+
+
+def _server_message(raw: bytes) -> str:
+    """What an error answer says, without a closing full stop: the message of an OpenAI
+    error body (``{"error": {"message": ...}}``), else the start of the body."""
+    try:
+        answer = json.loads(raw)
+    except (ValueError, RecursionError):
+        answer = None
+    error = answer.get("error") if isinstance(answer, dict) else None
+    message = error.get("message") if isinstance(error, dict) else error
+    text = message if isinstance(message, str) else raw.decode(errors="replace")
+    return text[:300].rstrip(".")
 
 
 def _continuation_logprobs(answer: Any, start: int, end: int, where: str) -> tuple[float, ...]:

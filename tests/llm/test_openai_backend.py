@@ -13,10 +13,13 @@ import pytest
 
 from core.errors import UserError
 from core.llm.choice import backend_for
-from core.llm.completions_server import API_KEY_VARIABLE, CompletionsServer, ForwardCost
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.openai_backend import OpenAICompletionsBackend
 from core.llm.option_likelihood import OptionLikelihood
+from core.llm.serve.api_key import API_KEY_VARIABLE
+from core.llm.serve.cost import ForwardCost
+from core.llm.serve.limits import Limits
+from core.llm.serve.server import CompletionsServer
 from core.llm.transformers_backend import TokenLogprob, TransformersBackend
 from tests.llm.echo_answer import send_echo
 from tests.llm.kitchen import OPTIONS, PROMPTS
@@ -310,3 +313,40 @@ def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, sai
             remote.load()
     assert said in str(refused.value) and API_KEY_VARIABLE in str(refused.value)
     assert remote.requests_sent == 1, "a refused key is not retried"
+
+
+def _long_prompt_refusal(limits: Limits | None = None, context: int = 4096) -> str:
+    """What scoring a 40-token prompt through ``heracles serve`` on the letters model (with
+    ``context`` tokens of context) says; the 21-token probe fits every server here."""
+    model = type("Letters", (_Letters,), {"context_length": context})()
+    server = CompletionsServer(model, "tiny", limits=limits, cost=ForwardCost(0.0, 1))
+    with _serving(server) as url:
+        remote = OpenAICompletionsBackend(url, "tiny")
+        remote.load()
+        with pytest.raises(UserError) as refused:
+            remote.open_session("a" * 40).continuation_logprobs([" go"])
+    return str(refused.value)
+
+
+def test_a_refused_scoring_request_names_the_servers_message() -> None:
+    """The 400 for a prompt past the context is no refusal of ``max_tokens: 0``."""
+    said = _long_prompt_refusal(context=32)
+    assert "HTTP 400" in said and "exceeds the model's context of 32 tokens" in said
+    assert '{"error"' not in said, "the server's message, not its JSON"
+    assert "Check that the prompt fits the model's context" in said
+
+
+def test_a_prompt_over_the_servers_limits_is_told_to_shorten_not_to_check_the_model() -> None:
+    said = _long_prompt_refusal(Limits(prompt_tokens=30))
+    assert "HTTP 413" in said and "limit of 30 tokens a prompt" in said
+    assert "model id" not in said and "echo with logprobs" not in said
+    assert "Shorten the prompt" in said and "--max-prompt-tokens" in said
+
+
+def test_a_probe_refused_for_zero_new_tokens_falls_back_to_one() -> None:
+    server = _ZeroRefusingServer(_Letters(), "tiny", cost=ForwardCost(0.0, 1))
+    with _serving(server) as url:
+        remote = OpenAICompletionsBackend(url, "tiny")
+        remote.load()
+        assert remote.score("Robots", [" go", " stay"]).token_counts == (3, 5)
+        assert remote.requests_sent == 4, "the probe twice, then one request an option"
