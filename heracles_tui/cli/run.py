@@ -80,7 +80,17 @@ PadOption = Annotated[
 
 def calibrate(
     scenario: ScenarioArgument,
-    out: Annotated[Path, typer.Option("--out", help="Calibration file to write (JSON).")],
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Calibration file to write (JSON).")
+    ] = None,
+    verify: Annotated[
+        Path | None,
+        typer.Option(
+            "--verify",
+            help="Instead of writing one, re-score this calibration file's draw with its "
+            "model and check every stored score.",
+        ),
+    ] = None,
     distribution: Annotated[
         str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
     ] = DEFAULT_DISTRIBUTION,
@@ -97,9 +107,18 @@ def calibrate(
     from rich.progress import Progress
 
     from core.calibration import check_new_file
+    from core.errors import UserError
     from core.scenario.loader import load
     from core.session import RunConfig, calibration_for, prompt_builder, select_mission
 
+    if verify is not None:
+        verify_file(scenario, verify, model, server_model, dtype)
+        return
+    if out is None:
+        raise UserError(
+            "heracles calibrate needs --out FILE, the calibration file to write (or --verify "
+            "FILE to check one)."
+        )
     check_new_file(out, "choose another --out or remove it first.")
     loaded = load(scenario)
     config = RunConfig(
@@ -132,6 +151,59 @@ def calibrate(
     typer.echo(
         f"Calibrated on {c.m} missions from {distribution!r}: q_bar = {c.q_bar:.4f}, "
         f"threshold 1 - q_bar = {c.threshold:.4f} (alpha = {alpha}). Wrote {out}."
+    )
+
+
+def verify_file(
+    scenario: str, path: Path, model: str | None, server_model: str, dtype: str
+) -> None:
+    """Re-score a calibration file's draw with its own model, mode and padding, and say
+    whether every stored score is the model's."""
+    from rich.progress import Progress
+
+    from core.calibration import CalibrationFile
+    from core.calibration_verify import DEFAULT_TOLERANCE, verify
+    from core.errors import UserError
+    from core.llm.choice import backend_for
+    from core.scenario.loader import load
+    from core.session import RunConfig, prompt_builder, provenance, select_mission
+
+    stored = CalibrationFile.read(path)
+    loaded = load(scenario)
+    config = RunConfig(
+        scenario=loaded,
+        mission=select_mission(loaded, None, None),
+        planner=PlannerName(stored.provenance.method),
+        alpha=stored.calibration.alpha,
+        calibration_m=stored.calibration.m,
+        distribution=stored.distribution,
+        seed=stored.seed,
+        padded=stored.provenance.padded,
+    )
+    scorer = backend_for(model, server_model=server_model, dtype=dtype)
+    with Progress(transient=True) as progress:
+        task = progress.add_task("Loading the model", total=None)
+        scorer.load()
+        builder = prompt_builder(config, scorer)
+        stored.check(provenance(config, scorer, builder.digest), path)
+        progress.update(task, description="Re-scoring", total=stored.calibration.m, completed=0)
+        verdict = verify(
+            stored,
+            loaded,
+            scorer,
+            builder,
+            progress=lambda done, total: progress.update(task, completed=done),
+        )
+    if verdict.mismatch is not None:
+        raise UserError(
+            f"{path}: the stored scores are not this model's: {verdict.mismatch} (tolerance "
+            f"{DEFAULT_TOLERANCE:g}; {verdict.missions} missions agreed before it). The file "
+            "was edited or made by another model; make a new one with heracles calibrate."
+        )
+    typer.echo(
+        f"{path}: every stored score is the model's: {verdict.missions} missions, "
+        f"{verdict.steps} steps, largest difference {verdict.largest:.2g} "
+        f"(tolerance {DEFAULT_TOLERANCE:g}); q_bar = {stored.calibration.q_bar:.4f}."
     )
 
 

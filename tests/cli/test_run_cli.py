@@ -231,3 +231,26 @@ def test_an_internal_error_is_one_sentence_without_a_traceback() -> None:
     assert done.returncode == 70
     assert "internal error (RuntimeError: kaput)" in done.stderr
     assert "Traceback" not in done.stderr
+
+
+def test_calibrate_verify_finds_scores_that_are_not_the_models(
+    calibration: Path, tmp_path: Path
+) -> None:
+    """A calibration with its scores changed and q_bar recomputed, unsigned, reads as
+    consistent; re-scoring its draw names the first score the model does not give."""
+    from core.conformal import calibrate, sequence_nonconformity
+
+    record = json.loads(calibration.read_text())
+    record.pop("signer", None)
+    record.pop("signature", None)
+    record["scores"] = [[0.99 * g for g in s] for s in record["scores"]]
+    redone = calibrate([sequence_nonconformity(s) for s in record["scores"]], record["alpha"])
+    record["nonconformity"] = list(redone.nonconformity)
+    record["q_bar"], record["threshold"] = redone.q_bar, redone.threshold
+    edited = tmp_path / "edited.json"
+    edited.write_text(json.dumps(record))
+    done = _heracles("calibrate", "kitchen", "--verify", str(edited))
+    assert done.returncode == 2, done.stderr
+    assert "the stored scores are not this model's: mission 1 (" in done.stderr
+    assert "step 1: the model scores the ground truth" in done.stderr
+    assert "Traceback" not in done.stderr
