@@ -39,7 +39,7 @@ from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_header import STARTED_FORMAT, SessionHeader
 from core.session_log import SessionLogWriter
-from core.terminal_text import clip, unsafe_reason
+from core.terminal_text import clip, name_reason
 from core.truth.distributions import draw
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision, decisions
@@ -94,12 +94,12 @@ def select_mission(
     named = dict(named or {})
     for name, text in named.items():
         for part, value in (("name", name), ("text", text)):
-            reason = unsafe_reason(value)
+            reason = name_reason(value)
             if reason is not None:
                 raise UserError(
                     f"--pred {clip(name, 20)}=...: the {part} {reason}; names and sub-task "
-                    "texts are plain text, without control characters or bidirectional "
-                    "overrides."
+                    "texts are plain text, without control characters, bidirectional "
+                    "overrides or invisible characters, and each word in one script."
                 )
     known: dict[str, Predicate] = {}
     clashing: set[str] = set()

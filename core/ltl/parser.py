@@ -63,7 +63,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedToken
 from core.cache_dir import cache_root
 from core.errors import UserError
 from core.ltl.ast import FALSE, TRUE, Atom, Binary, BinaryOp, Formula, Unary, UnaryOp
-from core.terminal_text import ELLIPSIS, describe, first_unsafe, printable
+from core.terminal_text import ELLIPSIS, describe, first_unsafe, name_reason, printable
 
 _GRAMMAR = Path(__file__).with_name("grammar.lark")
 
@@ -216,6 +216,14 @@ class _ToAst(Transformer[Token, _Node]):
                 ("an atom",),
                 f"this quoted atom holds {describe(name[unsafe])}; an atom is one line of"
                 " text, without tabs, line breaks or other control characters.",
+            )
+        confusable = name_reason(name)
+        if confusable is not None:
+            raise _RejectedError(
+                _start(token),
+                ("an atom",),
+                f"this quoted atom {confusable}; an atom's text must not look like another's:"
+                " write plain spaces, and each word in one script.",
             )
         if not name.strip():
             raise _RejectedError(

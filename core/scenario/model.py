@@ -33,15 +33,16 @@ from core.ltl.ast import atoms
 from core.ltl.cosafe import check_cosafe
 from core.ltl.dfa import DEFAULT_MAX_APS
 from core.ltl.parser import parse
-from core.terminal_text import unsafe_reason
+from core.terminal_text import name_reason, unsafe_reason
 
 
 def _one_line(text: str) -> str:
-    reason = unsafe_reason(text)
+    reason = name_reason(text)
     if reason is not None:
         raise ValueError(
             f"this text {reason}; names, labels and sub-task texts are one line of printable "
-            "text, shown on the operator's terminal"
+            "text, shown on the operator's terminal, where two of them must never look alike: "
+            "write plain spaces, and each word in one script"
         )
     return text
 
@@ -58,7 +59,8 @@ def _prose(text: str) -> str:
 
 Line = Annotated[str, AfterValidator(_one_line)]
 """A name or text shown on one line: no control characters or bidi overrides (checked on
-load, so that a scenario file or a session log cannot write escape sequences to a terminal)."""
+load, so that a scenario file or a session log cannot write escape sequences to a terminal),
+no invisible characters and no word of mixed scripts (so two decisions never print alike)."""
 
 Prose = Annotated[str, AfterValidator(_prose)]
 """A description: like :data:`Line`, but line breaks and tabs are allowed."""

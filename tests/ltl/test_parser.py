@@ -385,6 +385,21 @@ def test_a_quoted_atom_is_one_line_of_printable_text(text: str) -> None:
         parse(text)
 
 
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [
+        ('F "deliver\u200b the coke"', "invisible character U+200B (ZERO WIDTH SPACE)"),
+        ('F "\ufeffdeliver the coke"', "U+FEFF"),
+        ('F "deliver the c\u043eke"', "mixes Latin and Cyrillic letters in the word 'c\u043eke'"),
+    ],
+)
+def test_a_quoted_atom_that_could_look_like_another_is_refused(text: str, named: str) -> None:
+    with pytest.raises(LtlSyntaxError, match=re.escape(named)) as raised:
+        parse(text)
+    assert raised.value.position == 2
+    assert "each word in one script" in raised.value.message
+
+
 def test_tabs_and_line_breaks_between_tokens_are_whitespace() -> None:
     assert parse("F\ta &\r\n  b") == Binary(BinaryOp.AND, Unary(UnaryOp.FINALLY, a), b)
 

@@ -10,15 +10,16 @@ from hypothesis import strategies as st
 from core.ltl.ast import Atom, Formula
 from core.ltl.parser import parse
 from core.ltl.printer import atom_to_string, to_string
-from core.terminal_text import first_unsafe
+from core.terminal_text import name_reason
 from tests.ltl.spot_convert import to_spot
 from tests.ltl.strategies import formulas
 
 _QUOTED_ATOMS = ("a", "F1", "U", "V", "xor", "true", "deliver the coke", 'say "hi"', "a\\b")
-# Atom names the parser accepts: printable, so no controls and no bidi formatting characters.
+# Atom names the parser accepts: printable (no controls, no bidi formatting characters), no
+# invisible characters, and each word in one script.
 _NAMES = st.text(
     st.characters(blacklist_categories=("Cc", "Cs", "Zl", "Zp")), min_size=1, max_size=12
-).filter(lambda name: name.strip() and first_unsafe(name) is None)
+).filter(lambda name: name.strip() and name_reason(name) is None)
 
 
 @given(formulas(max_depth=5))

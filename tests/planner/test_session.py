@@ -77,6 +77,8 @@ def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
         ("F a", {"a": "Open the \x1b[8mfridge"}, r"--pred a=\.\.\.: the text holds the control"),
         ("F a", {"a": "Open the \u202efridge"}, r"the text holds the bidirectional .* U\+202E"),
         ("F a", {"a\x9b": "Open the fridge"}, r"--pred a\\x9b=\.\.\.: the name holds"),
+        ("F a", {"a": "Open the\u200b fridge"}, r"the text holds the invisible .* U\+200B"),
+        ("F a", {"a": "Open the fr\u0456dge"}, "mixes Latin and Cyrillic letters in the word"),
     ],
 )
 def test_pred_that_the_world_cannot_judge_is_refused(

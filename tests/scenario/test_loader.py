@@ -384,6 +384,64 @@ def test_control_characters_in_texts_are_refused_at_their_line(
     assert all(char.isprintable() for char in message.replace("\n", ""))
 
 
+@pytest.mark.parametrize(
+    ("old", "new", "field", "named"),
+    [
+        (
+            "text: Deliver the apple to location A",
+            'text: "Deliver the apple\u200b to location A"',
+            "missions[0].predicates.pi4.text",
+            "invisible character U+200B (ZERO WIDTH SPACE)",
+        ),
+        (
+            "name: the fridge, centre",
+            'name: "\ufeffthe fridge", centre',
+            "locations[3].name",
+            "U+FEFF (ZERO WIDTH NO-BREAK SPACE)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke\u00adcan 1"',
+            "objects[0].name",
+            "U+00AD (SOFT HYPHEN)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke can 1\U000e0031"',
+            "objects[0].name",
+            "U+E0031 (TAG DIGIT ONE)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke\u00a0can 1"',
+            "objects[0].name",
+            "U+00A0 (NO-BREAK SPACE)",
+        ),
+        (
+            "text: Deliver the apple to location A",
+            'text: "Deliver the \u0430pple to location A"',
+            "missions[0].predicates.pi4.text",
+            "mixes Cyrillic and Latin letters in the word '\u0430pple'",
+        ),
+    ],
+)
+def test_invisible_and_mixed_script_names_are_refused_at_their_field(
+    old: str, new: str, field: str, named: str
+) -> None:
+    """Two decisions must never print alike: "the apple" with a zero-width space, or with a
+    Cyrillic a (U+0430), would look like the real one on the operator's screen."""
+    assert old in KITCHEN
+    message = _error(KITCHEN.replace(old, new, 1))
+    assert f"line {_line_of(KITCHEN, old.strip())}, field {field}:" in message
+    assert named in message, message
+    assert "write plain spaces, and each word in one script" in message
+
+
+def test_names_in_other_scripts_stay_valid() -> None:
+    text = KITCHEN.replace("name: the fridge, centre", "name: der Kühlschrank 冷蔵庫, centre", 1)
+    assert "der Kühlschrank 冷蔵庫" in {x.name for x in _load_text(text).locations}
+
+
 def test_a_description_may_span_lines() -> None:
     text = KITCHEN.replace("description: A kitchen", "description: |\n  Two\n  lines. A kitchen", 1)
     assert "\n" in _load_text(text).description
