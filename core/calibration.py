@@ -264,14 +264,14 @@ class CalibrationFile:
 def check_new_file(path: Path, remedy: str) -> None:
     """Refuse, before any work, a path where a new calibration file cannot go: something is
     there already (writing would lose that file, or through a symbolic link the file it points
-    to), or its folder is missing. ``remedy`` ends the sentence: what the user can do."""
+    to), or its folder is missing or takes no new file. ``remedy`` ends the sentence: what the
+    user can do."""
     if path.is_symlink() or path.exists():
         raise UserError(
             f"{path}: {_occupant(path)} is there already, and a calibration never replaces "
             f"one; {remedy}"
         )
-    if not path.parent.is_dir():
-        raise UserError(f"{path}: the folder {path.parent} does not exist; create it first.")
+    atomic_file.check_folder(path, "calibration")
 
 
 def _occupant(path: Path) -> str:

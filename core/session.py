@@ -248,8 +248,11 @@ def calibration_for(
         scores=scores,
     )
     if cache:
-        cached.parent.mkdir(parents=True, exist_ok=True)
-        result.save(cached)
+        try:  # a cache that cannot be written (a full disk) is skipped: the run needs none
+            cached.parent.mkdir(parents=True, exist_ok=True)
+            result.save(cached)
+        except (OSError, UserError):
+            pass
     if config.calibration_out is not None:
         result.save(config.calibration_out, new=True)
     return result

@@ -18,6 +18,7 @@ log like that of a run killed there. Version 1 logs have no chain; they are stil
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
 import os
@@ -29,6 +30,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, Any, Self
 
+from core.atomic_file import check_folder
 from core.bounded_read import read_bytes
 from core.errors import UserError
 
@@ -79,6 +81,7 @@ class SessionLogWriter:
         self.path = path
         self._stream = stream
         self._tip = tip
+        self._failed = False
 
     @classmethod
     def create(cls, path: Path, header: Mapping[str, Any]) -> Self:
@@ -115,13 +118,28 @@ class SessionLogWriter:
         if self._tip is not None:
             self._tip = chain_value(self._tip, line.encode("utf-8"))
             line = f'{line[:-1]}, "{CHAIN}": "{self._tip}"}}'
-        self._stream.write(line + "\n")
-        self._stream.flush()
-        os.fsync(self._stream.fileno())
+        try:
+            self._stream.write(line + "\n")
+            self._stream.flush()
+            os.fsync(self._stream.fileno())
+        except OSError as error:
+            self._failed = True
+            full = error.errno in (errno.ENOSPC, errno.EDQUOT)
+            raise UserError(
+                f"{self.path}: cannot write the session log ({error.strerror}). The lines "
+                f"written before are kept: {'free some space on that disk' if full else 'fix that'}"
+                f", then heracles run --resume {self.path} continues the run."
+            ) from None
 
     def close(self) -> None:
-        """Close the file; records already appended are on disk."""
-        self._stream.close()
+        """Close the file; records already appended are on disk. After a failed write the
+        rest of that line may still sit in the stream's buffer: it is dropped if it cannot be
+        written now either (a resume cuts a cut line)."""
+        try:
+            self._stream.close()
+        except OSError:
+            if not self._failed:
+                raise
 
     def __enter__(self) -> Self:
         return self
@@ -136,11 +154,26 @@ class SessionLogWriter:
 
 
 def check_new_log(path: Path) -> None:
-    """Refuse, before a run starts, a log path that :meth:`SessionLogWriter.create` would."""
+    """Refuse, before a run starts, a log path that :meth:`SessionLogWriter.create` would,
+    and one whose folder does not take a new file."""
+    if path.is_dir():
+        raise UserError(
+            f"{path} is a folder; --log names the session log file to write, such as "
+            f"{path / 'run.jsonl'}."
+        )
+    if path.is_symlink() and not path.exists():
+        raise UserError(
+            f"{path}: a symbolic link to {os.readlink(path)}, which does not exist, is there; "
+            "a session log is a new file, so choose another --log file."
+        )
+    if path.exists() and not path.is_file():
+        raise UserError(
+            f"{path} is not a regular file (a device, a named pipe or a socket); --log names "
+            "a new file for the session log, so choose another --log file."
+        )
     if path.exists():
         raise _exists(path)
-    if not path.parent.is_dir():
-        raise UserError(f"{path}: the folder {path.parent} does not exist; create it first.")
+    check_folder(path, "session log")
 
 
 def _exists(path: Path) -> UserError:

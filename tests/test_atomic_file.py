@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -14,9 +15,18 @@ import pytest
 from core import atomic_file
 from core.calibration import CalibrationFile, Provenance
 from core.conformal import calibrate
+from core.errors import UserError
 from core.llm import adapter
 
 FULL = OSError(errno.ENOSPC, "No space left on device")
+
+
+def _full(path: Path) -> str:
+    """The sentence a write that fills the disk ends in, naming the file."""
+    return (
+        f"{path}: cannot write the file (No space left on device); free some space on that "
+        "disk, or choose a file on another one."
+    )
 
 
 class _FullDisk:
@@ -86,8 +96,9 @@ def test_a_write_that_fills_the_disk_leaves_the_old_file(
     write(path, 1)
     old = path.read_bytes()
     request.getfixturevalue("full_disk")
-    with pytest.raises(OSError, match="No space left"):
+    with pytest.raises(UserError) as raised:
         write(path, 2)
+    assert raised.value.message == _full(path)
     assert path.read_bytes() == old
     assert os.listdir(tmp_path) == [name]
 
@@ -102,9 +113,12 @@ def test_a_failed_rename_leaves_the_old_file_and_no_temporary(
         raise FULL
 
     monkeypatch.setattr(os, "replace", fail)
-    with pytest.raises(OSError, match="No space left"):
+    with pytest.raises(UserError, match=re.escape(_full(path))):
         atomic_file.write_text(path, "new")
-    with pytest.raises(OSError, match="No space left"), atomic_file.replacing(path) as temporary:
+    with (
+        pytest.raises(UserError, match=re.escape(_full(path))),
+        atomic_file.replacing(path) as temporary,
+    ):
         temporary.write_text("written by a library, by name")
     assert path.read_text() == "old" and os.listdir(tmp_path) == ["results.json"]
 
@@ -132,3 +146,27 @@ def test_an_exclusive_write_replaces_nothing(tmp_path: Path, occupant: str) -> N
     assert set(os.listdir(tmp_path)) == kept
     assert path.is_symlink() == (occupant != "file")
     assert not path.exists() or path.read_text() == "keep"
+
+
+def test_a_folder_that_takes_no_new_file_is_refused_before_any_work(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    path = tmp_path / "run.jsonl"
+    atomic_file.check_folder(path, "session log")
+    assert os.listdir(tmp_path) == [], "the probe file is removed"
+    (tmp_path / "file").write_text("")
+    with pytest.raises(UserError, match="file is a file, not a folder, so the session log"):
+        atomic_file.check_folder(tmp_path / "file" / "run.jsonl", "session log")
+    with pytest.raises(UserError, match="missing does not exist; create it first"):
+        atomic_file.check_folder(tmp_path / "missing" / "run.jsonl", "session log")
+
+    def refused(*_: object, **__: object) -> None:
+        raise PermissionError(errno.EACCES, "Permission denied")
+
+    monkeypatch.setattr(atomic_file.tempfile, "mkstemp", refused)
+    with pytest.raises(UserError) as raised:
+        atomic_file.check_folder(path, "session log")
+    assert raised.value.message == (
+        f"{path}: cannot create the session log in the folder {tmp_path} (Permission denied); "
+        "choose a folder you can write to."
+    )

@@ -461,7 +461,7 @@ def _save_entry(entry: Path, model: Any, tokenizer: Any) -> None:
         if entry.exists():
             shutil.rmtree(entry)
         staging.rename(entry)
-    except (OSError, ValueError):
+    except (OSError, ValueError, UserError):  # UserError: an atomic write that failed
         shutil.rmtree(staging, ignore_errors=True)
 
 

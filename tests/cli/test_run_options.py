@@ -77,6 +77,8 @@ def _run(*args: str) -> tuple[int, str, BaseException | None]:
         (["--distribution", "nope"], "--distribution 'nope': there is no such mission"),
         (["--log", "{folder}/missing/run.jsonl"], "missing does not exist; create it first"),
         (["--log", "{folder}/old.jsonl"], "a session log already exists there"),
+        (["--log", "{folder}"], "is a folder; --log names the session log file to write"),
+        (["--log", "{folder}/old.jsonl/run.jsonl"], "old.jsonl is a file, not a folder"),
         (["--calibration", "{folder}/none.json"], "no such calibration file"),
         (["--calibration", "{q_bar}"], r"contradicts itself \(q_bar = 7.5"),
         (["--calibration", "{model}"], r"model: file has 'another-model', run uses 'scripted"),
@@ -121,6 +123,31 @@ def test_run_refuses_a_file_where_it_would_write_its_calibration(
     assert "choose another --log file, or move that one away." in str(error)
     assert there.read_text() == "precious" and there.is_symlink() == (occupant != "file")
     assert not (tmp_path / "run.jsonl").exists()
+
+
+@pytest.mark.parametrize(
+    ("command", "what"),
+    [
+        (["run", "kitchen", "--headless", "--log", "{folder}/run.jsonl"], "session log"),
+        (["calibrate", "kitchen", "--out", "{folder}/c.json"], "calibration"),
+    ],
+)
+def test_a_folder_that_cannot_be_written_is_refused_before_loading_the_model(
+    scorer: ScriptedBackend,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    command: list[str],
+    what: str,
+) -> None:
+    """Root may write anywhere, so the folder's refusal is what the file system would say."""
+
+    def refused(*_: object, **__: object) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr("core.atomic_file.tempfile.mkstemp", refused)
+    _, _, error = _run(*[arg.format(folder=tmp_path) for arg in command])
+    assert isinstance(error, UserError), error
+    assert f"cannot create the {what} in the folder {tmp_path} (Permission denied)" in str(error)
 
 
 @pytest.mark.parametrize("command", [["run", "--headless"], ["calibrate", "--out", "c.json"]])

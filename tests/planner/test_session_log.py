@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from core.errors import UserError
-from core.session_log import SCHEMA_VERSION, SessionLogWriter, read_session_log
+from core.session_log import SCHEMA_VERSION, SessionLogWriter, check_new_log, read_session_log
 
 
 def _write(path: Path, events: list[dict[str, object]]) -> None:
@@ -125,6 +125,40 @@ def test_a_new_log_never_overwrites_an_old_one(tmp_path: Path) -> None:
     with pytest.raises(UserError, match="already exists"):
         SessionLogWriter.create(path, {})
     assert path.read_bytes() == before
+
+
+def test_a_full_disk_while_logging_is_a_sentence_that_names_the_log(tmp_path: Path) -> None:
+    """/dev/full fails every write with ENOSPC, as a disk that has filled up does."""
+    path = tmp_path / "run.jsonl"
+    with (
+        pytest.raises(UserError) as raised,
+        Path("/dev/full").open("w", encoding="utf-8") as full,
+        SessionLogWriter(path, full) as writer,
+    ):
+        writer.append({"type": "header"})
+    assert raised.value.message == (
+        f"{path}: cannot write the session log (No space left on device). The lines written "
+        f"before are kept: free some space on that disk, then heracles run --resume {path} "
+        "continues the run."
+    )
+
+
+def test_a_log_path_that_cannot_be_a_new_log_is_named_for_what_it_is(tmp_path: Path) -> None:
+    with pytest.raises(UserError, match=r"is a folder; --log names the session log file"):
+        check_new_log(tmp_path)
+    (tmp_path / "link.jsonl").symlink_to(tmp_path / "gone.jsonl")
+    with pytest.raises(UserError, match=r"a symbolic link to .*gone.jsonl, which does not exist"):
+        check_new_log(tmp_path / "link.jsonl")
+    with pytest.raises(UserError, match=r"/dev/null is not a regular file \(a device"):
+        check_new_log(Path("/dev/null"))
+    (tmp_path / "old.jsonl").write_text("")
+    with pytest.raises(UserError, match="a session log already exists there"):
+        check_new_log(tmp_path / "old.jsonl")
+    (tmp_path / "file").write_text("")
+    with pytest.raises(UserError, match="file is a file, not a folder"):
+        check_new_log(tmp_path / "file" / "run.jsonl")
+    check_new_log(tmp_path / "new.jsonl")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "link.jsonl", "old.jsonl"]
 
 
 def test_missing_log_is_a_user_error(tmp_path: Path) -> None:
