@@ -9,12 +9,14 @@ for the operator; the robot's map shows only what it saw).
 
 from __future__ import annotations
 
+import io
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from core import atomic_file
 from core.scenario.model import Region, Scenario
 from core.simulation.grid import XY, OccupancyGrid
 from core.simulation.scene import shape_of
@@ -44,7 +46,7 @@ class WorldPicture:
 
 
 def draw_png(picture: WorldPicture, out: Path) -> None:
-    """Render ``picture`` into the PNG file ``out``."""
+    """Render ``picture`` into the PNG file ``out`` (see :func:`write_png`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -66,8 +68,24 @@ def draw_png(picture: WorldPicture, out: Path) -> None:
     axes.set_ylabel("y (m)")
     axes.set_title(f"{picture.scenario.name}: robot's map after {picture.scans} depth scans")
     figure.tight_layout()
-    figure.savefig(out)
+    png = io.BytesIO()
+    figure.savefig(png, format="png")
     plt.close(figure)
+    write_png(png.getvalue(), out)
+
+
+def write_png(data: bytes, out: Path) -> None:
+    """Write the PNG ``data`` to ``out``: a new or regular file atomically, anything else (a
+    device such as ``/dev/stdout``, a named pipe) by writing to it; a failed write is a
+    UserError naming ``out`` (matplotlib's own writer loses the error of ``/dev/full``)."""
+    if not out.exists() or out.is_file():
+        atomic_file.write_bytes(out, data)
+        return
+    try:
+        with out.open("wb") as stream:
+            stream.write(data)
+    except OSError as error:
+        raise atomic_file.write_error(out, error, "snapshot") from None
 
 
 def _box(axes: Any, region: Region, **style: Any) -> None:

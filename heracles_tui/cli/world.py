@@ -31,6 +31,15 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
             f"Cannot write the snapshot {str(snapshot)!r}: the folder {str(snapshot.parent)!r} "
             "does not exist; create it or choose another path."
         )
+    if snapshot.is_dir():
+        raise UserError(
+            f"{snapshot} is a folder; --snapshot names the PNG file to write, such as "
+            f"{snapshot / 'world.png'}."
+        )
+    if not snapshot.exists():
+        from core.atomic_file import check_folder
+
+        check_folder(snapshot, "snapshot")
     with PhysicalWorld(load(scenario)) as physical:
         if explore:
             for location, result in physical.explore():

@@ -56,6 +56,7 @@ def test_a_robot_holding_an_object_with_a_path_is_drawn(tmp_path: Path) -> None:
     [
         (["world", "atlantis", "--snapshot", "x.png"], "There is no scenario file 'atlantis'"),
         (["world", "kitchen", "--snapshot", "/no/such/dir/x.png"], "the folder '/no/such/dir'"),
+        (["world", "kitchen", "--snapshot", "/tmp"], "/tmp is a folder; --snapshot names the PNG"),
     ],
 )
 def test_bad_input_exits_2_with_a_message_and_no_traceback(
