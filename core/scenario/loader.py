@@ -14,6 +14,7 @@ contains itself or a binary file end in an error rather than a hang or a crash.
 
 from __future__ import annotations
 
+import os
 import types
 import typing
 import warnings
@@ -47,7 +48,11 @@ class OperatorJudgedWarning(UserWarning):
 def load(source: str | Path) -> Scenario:
     """Load a scenario from a file path, or by the name of a shipped one (``kitchen``)."""
     path = Path(source)
-    if path.is_file():
+    try:
+        found = path.is_file()
+    except OSError:  # a folder on the way that may not be read: _read says so
+        return loads(_read(path), filename=str(path))
+    if found:
         return loads(_read(path), filename=str(path))
     if str(source) in scenarios.names():
         return loads(scenarios.text(str(source)), filename=f"{source}.yaml (shipped)")
@@ -58,6 +63,12 @@ def load(source: str | Path) -> Scenario:
         )
     if path.exists():
         return loads(_read(path), filename=str(path))  # refused: a FIFO, a device, a socket
+    if path.is_symlink():
+        raise UserError(
+            f"{clip(str(path))} is a symbolic link to {clip(os.readlink(path))}, which does "
+            "not exist (or is a loop of links); give the path of a YAML file or the name of a "
+            f"shipped scenario ({', '.join(scenarios.names())})."
+        )
     raise UserError(
         f"There is no scenario file {str(source)!r}; give the path of a YAML file or the name "
         f"of a shipped scenario ({', '.join(scenarios.names())})."

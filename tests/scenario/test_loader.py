@@ -352,6 +352,15 @@ def test_a_directory_is_called_a_directory(tmp_path: Path) -> None:
         load(tmp_path)
 
 
+def test_a_dangling_link_or_a_device_is_not_a_missing_file(tmp_path: Path) -> None:
+    link = tmp_path / "s.yaml"
+    link.symlink_to(tmp_path / "gone.yaml")
+    with pytest.raises(UserError, match=r"s\.yaml is a symbolic link to .*gone\.yaml, which"):
+        load(link)
+    with pytest.raises(UserError, match=r"/dev/null is a device, not a scenario file"):
+        load("/dev/null")
+
+
 def test_a_shipped_name_wins_over_a_directory_of_that_name(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
