@@ -117,7 +117,7 @@ def _check_events_against_header(recording: Recording) -> None:
         if isinstance(event, HelpAnswered) and event.who != recording.help_policy:
             raise UserError(
                 f"{where}: this help answer came from {event.who!r}, but the header says the "
-                f"help policy was {recording.help_policy!r}; the log was edited or damaged."
+                f"help policy was '{recording.help_policy}'; the log was edited or damaged."
             )
         if isinstance(event, Scored) and (event.model, event.mode) != (
             recording.model,

@@ -224,12 +224,13 @@ def test_a_header_that_contradicts_itself_is_refused(
         (
             {"help": "operator"},
             "help_answer",
-            "this help answer came from 'oracle', but the header says",
+            "this help answer came from 'oracle', but the header says the help policy was "
+            "'operator';",
         ),
         (
             {"help": "none"},
             "help_answer",
-            "this help answer came from 'oracle', but the header says",
+            "this help answer came from 'oracle', but the header says the help policy was 'none';",
         ),
         ({"model": "gpt-4"}, "scores", "these scores are from deterministic-test"),
         ({"mode": "letter_mcqa"}, "scores", "these scores are from deterministic-test"),
