@@ -5,15 +5,25 @@ from __future__ import annotations
 import sys
 import time
 
+from core.errors import UserError
 from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.scenario.model import Mission, Scenario
+
+INPUT_ENDED = (
+    "Standard input ended while the run waited for the operator's answer to a help request, "
+    "so the run stops here and records no answer (an end of input is not a halt). Continue it "
+    "with heracles run --resume and the session log named above, with an operator at the "
+    "terminal, or pipe in every answer."
+)
 
 
 class TerminalOperator(HelpProvider):
     """The operator at a plain terminal: picks a decision from the set by number, or halts.
 
     With an empty set, every decision is offered, best first. Each row says why it may be
-    wrong, as the console does; a halt that ends the mission is asked about first.
+    wrong, as the console does; a halt that ends the mission is asked about first. When
+    standard input ends before an answer, nothing is answered: :data:`INPUT_ENDED` is raised
+    as a UserError, and the log, which ends at the help request, can be resumed.
     """
 
     name = "operator"
@@ -43,8 +53,8 @@ class TerminalOperator(HelpProvider):
         print(f"h: {halt_text(request)}")
         while True:
             print("Choose a number, or h to halt: ", end="", flush=True)
-            line = sys.stdin.readline()
-            if not line or (line.strip().lower() == "h" and self._halt_confirmed(request)):
+            line = _read_line()
+            if line.strip().lower() == "h" and self._halt_confirmed(request):
                 return HelpAnswer(None, self.name, time.perf_counter() - start)
             if line.strip().isdigit() and 1 <= int(line) <= len(offered):
                 chosen = offered[int(line) - 1].index
@@ -57,5 +67,13 @@ class TerminalOperator(HelpProvider):
         if not request.halt_ends_mission:
             return True
         print("Halting ends the mission: no other sub-task is left. Halt? [y/N] ", end="")
-        line = sys.stdin.readline()
-        return not line or line.strip().lower() in ("y", "yes")
+        return _read_line().strip().lower() in ("y", "yes")
+
+
+def _read_line() -> str:
+    """The operator's next line; the end of standard input is no answer at all."""
+    line = sys.stdin.readline()
+    if not line:
+        print()
+        raise UserError(INPUT_ENDED)
+    return line

@@ -212,6 +212,48 @@ def test_help_policy_expert_answers_from_outside_the_set_and_its_log_replays(
     assert code == 0 and "Replay matches" in output, (output, error)
 
 
+def test_the_end_of_standard_input_is_no_halt_and_the_run_resumes(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """Headless, with the operator answering and nothing on standard input, the run used to
+    log "operator answered halt after 0.0 s": an end of file taken for the operator's halt."""
+    from core.replay.resume import resumable
+
+    torn = [["go to the shelf", "go to the counter"]]
+    chosen = ScriptedBackend({APPLE_TASK: torn + APPLE[1:]})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    log = tmp_path / "run.jsonl"
+    result = CliRunner().invoke(
+        app,
+        [
+            "run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic",
+            "--calibration", str(_calibration(tmp_path)), "--log", str(log),
+        ],
+        input="",
+    )  # fmt: skip
+    assert isinstance(result.exception, UserError), result.output
+    assert "Standard input ended while the run waited for the operator's answer" in str(
+        result.exception
+    )
+    assert f"Session log: {log} (heracles run --resume {log} continues it)" in result.output
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert records[-1]["type"] == "help_requested"
+    assert "help_answer" not in {r["type"] for r in records}
+    assert not resumable(log).finished
+
+
+@pytest.mark.parametrize("given", ["", "h\n"])
+def test_the_terminal_operator_never_takes_an_end_of_input_for_a_halt(
+    monkeypatch: pytest.MonkeyPatch, given: str
+) -> None:
+    """Also where a halt that ends the mission waits for its yes."""
+    kitchen = load("kitchen")
+    operator = TerminalOperator(kitchen, kitchen.mission("a_can_then_the_apple"))
+    monkeypatch.setattr(sys, "stdin", io.StringIO(given))
+    with pytest.raises(UserError, match="records no answer"):
+        operator.answer(_request(halt_ends_mission=True))
+
+
 def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) -> None:
     """Importing torch alone takes seconds; a bad --alpha or calibration file must not wait
     for it."""
