@@ -4,7 +4,8 @@ Each subcommand (or group) lives in its own module, listed in :data:`COMMANDS` a
 only when that command is run or asked for its own help: the modules pull in the model, the
 physics, the scenario schema and the plotting stack, and ``heracles --help`` or ``heracles
 ltl dfa`` should start at once. Every :class:`core.errors.UserError` becomes a one-paragraph
-message on stderr and exit status 2; no traceback reaches a user.
+message on stderr and exit status 2; no traceback reaches a user. Ctrl-C (SIGINT) prints one
+line and exits with status 130 (typer itself would exit 130 without a word).
 """
 
 from __future__ import annotations
@@ -25,6 +26,15 @@ from core.terminal_text import printable
 if TYPE_CHECKING:
     from typer._click import Command as ClickCommand
     from typer._click import HelpFormatter
+
+
+class Interrupted(BaseException):
+    """A command stopped by Ctrl-C, carried past typer, which turns a KeyboardInterrupt into
+    a silent exit; ``remark`` ends the line printed for it (what was kept, how to go on)."""
+
+    def __init__(self, remark: str = "") -> None:
+        super().__init__(remark)
+        self.remark = remark
 
 
 @dataclass(frozen=True, slots=True)
@@ -113,6 +123,16 @@ class _LazyGroup(TyperGroup):
             self._loaded[cmd_name] = load_command(cmd_name)
         return self._loaded[cmd_name]
 
+    def invoke(self, ctx: typer.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except KeyboardInterrupt:
+            raise Interrupted() from None
+        except Exception as error:
+            if _caused_by_interrupt(error):  # a C extension's import: "initialization failed"
+                raise Interrupted() from None
+            raise
+
     def format_help(self, ctx: typer.Context, formatter: HelpFormatter) -> None:
         self._listing = True
         try:
@@ -146,6 +166,19 @@ def _root(
     """HERACLEs: conformal LTL-NL planning with an LLM and a human in the loop."""
 
 
+def _caused_by_interrupt(error: BaseException) -> bool:
+    """Whether ``error`` was raised because of a Ctrl-C (an extension module whose import was
+    interrupted reports an ImportError caused by the KeyboardInterrupt)."""
+    seen: set[int] = set()
+    cause: BaseException | None = error
+    while cause is not None and id(cause) not in seen:
+        if isinstance(cause, KeyboardInterrupt):
+            return True
+        seen.add(id(cause))
+        cause = cause.__cause__ or cause.__context__
+    return False
+
+
 def main() -> None:
     """Entry point of the ``heracles`` console script."""
     try:
@@ -153,6 +186,9 @@ def main() -> None:
     except UserError as error:
         print(f"heracles: {_shown(error.message)}", file=sys.stderr)
         sys.exit(2)
+    except Interrupted as stop:
+        print(f"heracles: interrupted{stop.remark}.", file=sys.stderr)
+        sys.exit(130)
     except KeyboardInterrupt:
         print("heracles: interrupted.", file=sys.stderr)
         sys.exit(130)

@@ -343,10 +343,17 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
 @contextmanager
 def log_named_on_exit(log: Path) -> Iterator[None]:
     """Name the session log on stderr when the run stops early (Ctrl-C, an error), so that
-    ``--resume`` can be given it; the normal end names it in the summary."""
+    ``--resume`` can be given it; the normal end names it in the summary. Ctrl-C names it in
+    the one line :func:`heracles_tui.cli.main` prints for an interrupt."""
+    from heracles_tui.cli import Interrupted
+
     try:
         yield
-    except (KeyboardInterrupt, Exception):
+    except KeyboardInterrupt:
+        if log.exists():
+            raise Interrupted(f"; heracles run --resume {log} continues the run") from None
+        raise
+    except Exception:
         if log.exists():
             typer.echo(f"Session log: {log} (heracles run --resume {log} continues it)", err=True)
         raise

@@ -21,7 +21,7 @@ from core.world.decisions import by_text, decisions
 from core.world.outcome import Done
 from core.world.state import initial_state
 from core.world.symbolic import apply
-from heracles_tui.cli import app
+from heracles_tui.cli import Interrupted, app, main
 from heracles_tui.cli.run import log_named_on_exit, named_predicates
 from heracles_tui.terminal_operator import TerminalOperator
 from tests.planner.scripted import ScriptedBackend
@@ -279,17 +279,63 @@ def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) 
     assert "alpha must lie strictly" in done.stderr and "contradicts itself" in done.stderr
 
 
-@pytest.mark.parametrize("stop", [KeyboardInterrupt, UserError])
 def test_a_run_that_stops_early_names_its_log_for_resume(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str], stop: type[BaseException]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     log = tmp_path / "run.jsonl"
     log.write_text("{}\n")
-    with pytest.raises(stop), log_named_on_exit(log):
-        raise stop("stopped") if stop is UserError else stop()
+    with pytest.raises(UserError), log_named_on_exit(log):
+        raise UserError("stopped")
     assert (
         f"Session log: {log} (heracles run --resume {log} continues it)" in capsys.readouterr().err
     )
+    with pytest.raises(Interrupted) as raised, log_named_on_exit(log):
+        raise KeyboardInterrupt
+    assert raised.value.remark == f"; heracles run --resume {log} continues the run"
+    assert capsys.readouterr().err == "", "Ctrl-C names the log in main's one line"
+
+
+class _Interrupting(io.StringIO):
+    """Standard input at which the operator presses Ctrl-C."""
+
+    def readline(self, size: int | None = -1) -> str:
+        raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("command", ["calibrate", "run"])
+def test_ctrl_c_prints_one_line_and_exits_130(
+    monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    command: str,
+) -> None:
+    """typer turned a KeyboardInterrupt into a silent exit 130: calibrate said nothing, and a
+    run only named its log on a line of its own."""
+
+    class _Stopped(ScriptedBackend):
+        def load(self) -> None:
+            if command == "calibrate":
+                raise KeyboardInterrupt
+
+    torn = [["go to the shelf", "go to the counter"]]
+    chosen = _Stopped({APPLE_TASK: torn + APPLE[1:]})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    monkeypatch.setattr(sys, "stdin", _Interrupting())
+    log = tmp_path / "run.jsonl"
+    run = ["run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic"]
+    arguments = {
+        "calibrate": ["calibrate", "kitchen", "--out", str(tmp_path / "c.json")],
+        "run": [*run, "--calibration", str(_calibration(tmp_path)), "--log", str(log)],
+    }
+    monkeypatch.setattr(sys, "argv", ["heracles", *arguments[command]])
+    with pytest.raises(SystemExit) as exit_info:
+        main()
+    assert exit_info.value.code == 130
+    remark = f"; heracles run --resume {log} continues the run" if command == "run" else ""
+    err = capsys.readouterr().err
+    assert err.splitlines()[-1:] == [f"heracles: interrupted{remark}."]
+    assert "Traceback" not in err and err.count("interrupted") == 1
+    assert command == "run" or err == "heracles: interrupted.\n"
 
 
 def test_a_run_that_stops_before_its_log_exists_names_none(
