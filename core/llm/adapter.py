@@ -35,6 +35,11 @@ MAX_TENSORS_BYTES = 1024 * 1024 * 1024
 embedded model is smaller than the model itself."""
 MAX_CONFIG_BYTES = 1024 * 1024
 """The largest ``adapter.json`` or template read; the shipped ones are under 1 kB."""
+MAX_RANK = 4096
+"""The largest LoRA rank read (the shipped adapter's is 16; past the width of the model's
+projections a rank adds nothing)."""
+MAX_ALPHA = 1 << 20
+"""The largest LoRA alpha read; the shipped adapter's is 32."""
 
 
 def _advice(directory: Path) -> str:
@@ -74,14 +79,35 @@ def read_config(directory: Path) -> AdapterConfig:
     data = read_bytes(path, "adapter config", MAX_CONFIG_BYTES, _advice(directory))
     try:
         record = json.loads(data)
-        return AdapterConfig(
-            rank=int(record["rank"]),
-            alpha=int(record["alpha"]),
+        config = AdapterConfig(
+            rank=_whole(record, "rank"),
+            alpha=_whole(record, "alpha"),
             base=str(record["base"]),
             base_fingerprint=str(record["base_fingerprint"]),
         )
     except (ValueError, KeyError, TypeError) as error:
         raise UserError(f"{path}: not an adapter config ({error}).") from None
+    if not 1 <= config.rank <= MAX_RANK:
+        raise UserError(
+            f"{path}: 'rank' is {config.rank}, but a LoRA adapter's rank is a whole number from "
+            f"1 to {MAX_RANK}; the file was edited or damaged. {_advice(directory)}"
+        )
+    if not 1 <= config.alpha <= MAX_ALPHA:
+        raise UserError(
+            f"{path}: 'alpha' is {config.alpha}, but it is a whole number from 1 to "
+            f"{MAX_ALPHA}; the file was edited or damaged. {_advice(directory)}"
+        )
+    return config
+
+
+def _whole(record: Any, key: str) -> int:
+    """``record[key]`` as a whole number; true, 16.5 or "16" are not one."""
+    value = record[key]
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f"{key!r} is {value!r:.40}, not a whole number")
+    if abs(value) >= 10**12:
+        raise ValueError(f"{key!r} has {len(str(abs(value)))} digits; no adapter's has a dozen")
+    return value
 
 
 def write_config(directory: Path, config: AdapterConfig) -> None:
@@ -146,16 +172,52 @@ def merge(model: Any, directory: Path, base_fingerprint: str) -> None:
     except SafetensorError as error:
         raise UserError(f"{path}: cannot read the adapter ({error}).") from None
     pairs = sorted({key.rsplit(".lora_", 1)[0] for key in tensors})
+    checked = [_pair(model, tensors, module_path, config.rank, path) for module_path in pairs]
     with torch.no_grad():
-        for module_path in pairs:
-            try:
-                module = model.get_submodule(module_path)
-                a = tensors[f"{module_path}.lora_A.weight"].float()
-                b = tensors[f"{module_path}.lora_B.weight"].float()
-            except (AttributeError, KeyError):
-                raise UserError(
-                    f"{path}: the adapter names {module_path}, which this model "
-                    "has no LoRA pair for; it was made for another architecture."
-                ) from None
+        for weight, a, b in checked:
             delta = (b @ a) * config.scaling
-            module.weight += delta.to(module.weight.dtype)
+            weight.add_(delta.to(weight.dtype))
+
+
+def _pair(model: Any, tensors: Any, module_path: str, rank: int, path: Path) -> tuple[Any, ...]:
+    """The weight of ``module_path`` and its LoRA matrices A and B (as float32), checked to
+    be there, of the shapes the weight and ``rank`` need, and finite; a UserError naming the
+    file and the tensor otherwise."""
+    import torch
+
+    keys = (f"{module_path}.lora_A.weight", f"{module_path}.lora_B.weight")
+    try:
+        weight = model.get_submodule(module_path).weight
+    except AttributeError:
+        raise UserError(
+            f"{path}: the adapter names {module_path}, which this model has no LoRA pair for; "
+            "it was made for another architecture."
+        ) from None
+    missing = [key for key in keys if key not in tensors]
+    if missing:
+        raise UserError(
+            f"{path}: the tensor {missing[0]} is missing (a LoRA pair is lora_A and lora_B); "
+            "the file was damaged or made by another program. Train the adapter again with "
+            "heracles finetune."
+        )
+    out_features, in_features = weight.shape
+    wanted = {keys[0]: (rank, in_features), keys[1]: (out_features, rank)}
+    found = []
+    for key, shape in wanted.items():
+        tensor = tensors[key]
+        if tuple(tensor.shape) != shape:
+            raise UserError(
+                f"{path}: the tensor {key} has the shape {tuple(tensor.shape)}, but rank "
+                f"{rank} on this model's {module_path} needs {shape}; the adapter was made for "
+                "another model or rank, or damaged. Train one for this model with heracles "
+                "finetune."
+            )
+        tensor = tensor.float()
+        if not bool(torch.isfinite(tensor).all()):
+            raise UserError(
+                f"{path}: the tensor {key} holds NaN or infinite values, which would make every "
+                "score NaN; the adapter is damaged (a training run that diverged). Train it "
+                "again with heracles finetune."
+            )
+        found.append(tensor)
+    return weight, found[0], found[1]
