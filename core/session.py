@@ -33,7 +33,7 @@ from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.ltl.ast import atoms
 from core.ltl.parser import parse
 from core.planners import planner
-from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates, option_text
 from core.runner import Run, Setup
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
@@ -318,9 +318,11 @@ def build_setup(
     executor: Executor | None = None,
     *,
     grounding: Grounding | None = None,
+    templates: PromptTemplates | None = None,
 ) -> Setup:
     """The runner's inputs for this configuration (``grounding``: the configuration's
-    scenario and mission as already grounded; by default they are grounded here)."""
+    scenario and mission as already grounded; by default they are grounded here;
+    ``templates``: the prompt templates, by default those the scorer's model wants)."""
     grounded = grounding or ground(config.scenario, config.mission)
     options = grounded.scenario.decisions
     return Setup(
@@ -332,7 +334,7 @@ def build_setup(
             if executor is not None
             else SymbolicExecutor(config.scenario, unreachable=grounded.scenario.unreachable)
         ),
-        prompter=prompt_builder(config, scorer, options),
+        prompter=prompt_builder(config, scorer, options, templates),
         scorer=scorer,
         helper=helper,
         calibration=(
@@ -347,13 +349,17 @@ def build_setup(
 
 
 def prompt_builder(
-    config: RunConfig, scorer: ScoringBackend, options: Sequence[Decision] | None = None
+    config: RunConfig,
+    scorer: ScoringBackend,
+    options: Sequence[Decision] | None = None,
+    templates: PromptTemplates | None = None,
 ) -> PromptBuilder:
-    """The prompt builder of the configured scenario, on the templates the model wants
-    (``options``: the scenario's decisions, when already computed)."""
+    """The prompt builder of the configured scenario, on ``templates`` or else the templates
+    the model wants (``options``: the scenario's decisions, when already computed)."""
     scenario = config.scenario
     chosen = decisions(scenario) if options is None else options
-    return PromptBuilder(scenario, chosen, load_templates(scorer.templates))
+    used = load_templates(scorer.templates) if templates is None else templates
+    return PromptBuilder(scenario, chosen, used)
 
 
 def _calibration_file(config: RunConfig, calibration: CalibrationFile | None) -> Path | None:
@@ -383,11 +389,13 @@ def session_header(
 ) -> SessionHeader:
     """The log header: everything a replay needs to rebuild this run without guessing.
 
-    The scenario is embedded whole (with its digest), so a log replays anywhere, also where
-    the scenario file is gone or has changed.
+    The scenario and the prompt templates are embedded whole (with their digests), so a log
+    replays anywhere, also where the scenario file or an adapter's templates are gone or
+    have changed.
     """
     conformal = setup.calibration
     used = _calibration_file(config, calibration)
+    templates = load_templates(setup.scorer.templates)
     return SessionHeader(
         program_version=__version__,
         scenario=config.scenario.name,
@@ -402,7 +410,8 @@ def session_header(
         calibration_digest=None if used is None else file_digest(used),
         model=setup.scorer.model,
         mode=DEFAULT_MODE.name,
-        templates=load_templates(setup.scorer.templates).digest,
+        templates=templates.digest,
+        template_texts=dict(templates.texts),
         world=config.world,
         padded=config.padded,
         help=HelpPolicy(setup.helper.name),

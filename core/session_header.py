@@ -10,9 +10,10 @@ itself (the embedded scenario against its digest and name, q_bar against alpha a
 calibration scores).
 
 Fields added after the first logs read with what those logs meant: ``padded`` true (every
-run was padded to T), no calibration file. ``scenario_model`` (the embedded scenario) is
-None in logs from before it was embedded: the viewer then finds the shipped scenario by
-name, and a rebuild refuses the log.
+run was padded to T), no calibration file, no embedded templates (the shipped ones of that
+digest are used). ``scenario_model`` (the embedded scenario) is None in logs from before it
+was embedded: the viewer then finds the shipped scenario by name, and a rebuild refuses the
+log.
 """
 
 from __future__ import annotations
@@ -67,6 +68,10 @@ class SessionHeader(BaseModel):
     mode: StrictStr
     templates: StrictStr
     """The digest of the prompt templates."""
+    template_texts: dict[StrictStr, StrictStr] | None = None
+    """The prompt templates' texts by part, so a log replays without their files (those of an
+    adapter trained with templates of its own are nowhere else); None in older logs, which
+    replay only with templates this heracles ships."""
     world: WorldKind
     padded: StrictBool = True
     help: HelpPolicy
@@ -75,8 +80,12 @@ class SessionHeader(BaseModel):
     """When the run started, in :data:`STARTED_FORMAT` (empty in logs older than the field)."""
 
     def record(self) -> dict[str, Any]:
-        """The header as the log's first line holds it (the log writer adds its version)."""
-        return self.model_dump(mode="json")
+        """The header as the log's first line holds it (the log writer adds its version); a
+        header read from a log older than the embedded templates writes back without them."""
+        record = self.model_dump(mode="json")
+        if record["template_texts"] is None:
+            del record["template_texts"]
+        return record
 
 
 _KIND = {

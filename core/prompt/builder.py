@@ -53,10 +53,15 @@ def load_templates(directory: Path | None = None) -> PromptTemplates:
                 f"{source}: prompt template missing; a template directory needs the files "
                 f"{', '.join(p + '.txt' for p in PARTS)}."
             ) from None
+    return templates_of(texts)
+
+
+def templates_of(texts: Mapping[str, str]) -> PromptTemplates:
+    """The templates with these texts (one for each of :data:`PARTS`), with their digest."""
     digest = hashlib.sha256(
         "".join(f"{part}\0{texts[part]}\0" for part in PARTS).encode()
     ).hexdigest()
-    return PromptTemplates(texts, digest)
+    return PromptTemplates({part: texts[part] for part in PARTS}, digest)
 
 
 def option_text(decision: Decision) -> str:

@@ -21,9 +21,14 @@ from core.events import Event, HelpAnswered, Scored, event_from_record, reaches_
 from core.help import HelpAnswer
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
-from core.prompt.builder import load_templates
+from core.prompt.builder import PARTS, PromptTemplates, load_templates, templates_of
 from core.session import RunConfig
-from core.session_header import embedded_scenario, header_calibration, read_header
+from core.session_header import (
+    SessionHeader,
+    embedded_scenario,
+    header_calibration,
+    read_header,
+)
 from core.session_log import Record, SessionLog
 
 FIRST_EVENT_LINE = 2
@@ -40,8 +45,8 @@ class Recording:
     """The conformal calibration the run used; None: no prediction sets."""
     model: str
     mode: str
-    templates: Path | None
-    """The template directory whose digest the log records (None: the shipped templates)."""
+    templates: PromptTemplates
+    """The prompt templates the run's prompts were built from."""
     help_policy: HelpPolicy
     records: tuple[Record, ...]
     """The event records as logged, for field-by-field comparison."""
@@ -73,14 +78,7 @@ def recording_of(log: SessionLog) -> Recording:
     """The recording a session log holds; a log that cannot be rebuilt is a UserError."""
     header = read_header(log)
     scenario = embedded_scenario(log.path, header)
-    known = {load_templates(d).digest: d for d in (None, adapter.shipped() / adapter.TEMPLATES)}
-    if header.templates not in known:
-        raise UserError(
-            f"{log.path}, line 1: the log was made with other prompt templates (digest "
-            f"{header.templates[:12]}, this heracles has "
-            f"{' and '.join(d[:12] for d in known)}), so its prompts cannot be rebuilt; replay "
-            f"it with the heracles version that wrote it ({header.program_version})."
-        )
+    templates = recorded_templates(log.path, header)
     calibration = header_calibration(log.path, header)
     config = RunConfig(
         scenario=scenario,
@@ -98,7 +96,7 @@ def recording_of(log: SessionLog) -> Recording:
         calibration=calibration,
         model=header.model,
         mode=header.mode,
-        templates=known[header.templates],
+        templates=templates,
         help_policy=header.help,
         records=log.events,
         events=recorded_events(log),
@@ -107,6 +105,30 @@ def recording_of(log: SessionLog) -> Recording:
     )
     _check_events_against_header(recording)
     return recording
+
+
+def recorded_templates(path: Path, header: SessionHeader) -> PromptTemplates:
+    """The prompt templates of the log at ``path``: those its header embeds, checked against
+    its recorded digest; for a log older than that, shipped templates of that digest."""
+    if header.template_texts is not None:
+        texts = header.template_texts
+        if set(texts) != set(PARTS) or templates_of(texts).digest != header.templates:
+            raise UserError(
+                f"{path}, line 1: the prompt templates the header embeds do not match their "
+                "recorded digest; the header was edited or damaged."
+            )
+        return templates_of(texts)
+    shipped = [load_templates(d) for d in (None, adapter.shipped() / adapter.TEMPLATES)]
+    for templates in shipped:
+        if templates.digest == header.templates:
+            return templates
+    raise UserError(
+        f"{path}, line 1: the log was made with other prompt templates (digest "
+        f"{header.templates[:12]}; this heracles ships "
+        f"{' and '.join(t.digest[:12] for t in shipped)}), and it is older than logs that "
+        "embed their templates, so its prompts cannot be rebuilt. Replay it with the heracles "
+        f"that wrote it ({header.program_version}), and the adapter it ran with, if any."
+    )
 
 
 def _check_events_against_header(recording: Recording) -> None:

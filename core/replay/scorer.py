@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 from core.errors import UserError
 from core.events import PromptBuilt, Scored
@@ -61,11 +60,6 @@ class RecordedScorer(ScoringBackend):
     def model(self) -> str:
         """The recorded model's name: the scores are that model's."""
         return self._recording.model
-
-    @property
-    def templates(self) -> Path | None:
-        """The templates the recorded run's prompts were built from."""
-        return self._recording.templates
 
     @property
     def load_seconds(self) -> float | None:

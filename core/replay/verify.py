@@ -51,8 +51,11 @@ class Verdict:
 def replay_setup(
     recording: Recording, scorer: ScoringBackend, helper: HelpProvider, executor: Executor
 ) -> Setup:
-    """The runner's inputs rebuilt from a recording, with the given scorer, helper and world."""
-    setup = build_setup(recording.config, scorer, helper, None, executor)
+    """The runner's inputs rebuilt from a recording, with the given scorer, helper and world;
+    prompts are built from the recorded templates, whatever templates the scorer names."""
+    setup = build_setup(
+        recording.config, scorer, helper, None, executor, templates=recording.templates
+    )
     return replace(setup, calibration=recording.calibration)
 
 

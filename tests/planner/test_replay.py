@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -11,17 +12,20 @@ import pytest
 from core.choices import PlannerName
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringSession
+from core.prompt.builder import load_templates
 from core.replay.recording import Recording, recording_of
+from core.replay.resume import resumable, resume
 from core.replay.scorer import DivergenceError, RecordedScorer
 from core.replay.verify import TOLERANCE, verify
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.session import automatic_helper
 from core.session_log import read_session_log
 from core.simulation.physical import PhysicalWorld
 from core.simulation.physical_executor import PhysicalExecutor
 from core.truth.executor import SymbolicExecutor
 from tests.llm.deterministic import NAME, DeterministicTestBackend
-from tests.planner.replayed import SCENARIOS, WIDE, lines, record, relog
+from tests.planner.replayed import SCENARIOS, WIDE, cut_short, lines, record, relog, untimed
 from tests.planner.scripted import ScriptedBackend
 
 
@@ -178,7 +182,8 @@ def test_a_log_that_goes_on_after_the_re_run_ended_is_reported(
     [
         ({"scenario_model": None}, "the embedded scenario is not valid"),
         ({"scenario_digest": "0" * 64}, "does not match its recorded digest"),
-        ({"templates": "f" * 64}, "other prompt templates"),
+        ({"templates": "f" * 64}, "templates the header embeds do not match their recorded"),
+        ({"templates": "f" * 64, "template_texts": None}, "other prompt templates"),
         ({"world": "moon"}, "'world' is 'moon', not one of physical, symbolic"),
         ({"mission": {"id": "x"}}, "the recorded mission is not valid"),
     ],
@@ -362,3 +367,58 @@ def test_going_live_mid_session_first_scores_the_recorded_decisions_again(
     live = session.score(options)
     assert spy.calls == [("open", prompt), ("score", prompt), ("score", session.text)]
     assert live.model == NAME
+
+
+class _OwnTemplates(DeterministicTestBackend):
+    """A model trained with prompt templates of its own, as an adapter directory has them."""
+
+    def __init__(self, templates: Path) -> None:
+        super().__init__()
+        self._templates = templates
+
+    @property
+    def templates(self) -> Path | None:
+        return self._templates
+
+
+def _own_templates(folder: Path) -> Path:
+    """The shipped templates with one more sentence in the system part."""
+    shipped = Path(__file__).parents[2] / "core" / "prompt" / "templates"
+    own = shutil.copytree(shipped, folder / "adapter" / "templates")
+    (own / "system.txt").write_text((shipped / "system.txt").read_text() + "Think first.\n")
+    return Path(own)
+
+
+def test_a_run_with_templates_of_its_own_replays_and_resumes_without_their_files(
+    city: Scenario, tmp_path: Path
+) -> None:
+    """Every replay and resume of a run with an adapter's own templates was refused ("the
+    log was made with other prompt templates ... replay it with the heracles version that
+    wrote it"): only the shipped templates were known. The header embeds them now."""
+    own = _own_templates(tmp_path)
+    texts = dict(load_templates(own).texts)
+    log = tmp_path / "own.jsonl"
+    records = record(log, city, "example_1", _OwnTemplates(own))
+    shutil.rmtree(tmp_path / "adapter")  # the adapter is gone, or was changed since
+    recording = _recording(log)
+    assert dict(recording.templates.texts) == texts
+    for scorer in (RecordedScorer(recording), DeterministicTestBackend()):
+        verdict = verify(recording, scorer, SymbolicExecutor(city))
+        assert verdict.matches and verdict.checked == len(records), verdict.divergence
+    kept = next(i for i, r in enumerate(lines(log)) if r["type"] == "help_requested")
+    killed = cut_short(log, tmp_path / "killed.jsonl", kept + 1)
+    helper = automatic_helper("oracle", city, recording.config.mission, "heracles")
+    assert helper is not None
+    resumed = resumable(killed)
+    list(resume(resumed, _OwnTemplates(own), helper, SymbolicExecutor(city)))
+    assert untimed(lines(killed)) == untimed(lines(log))
+
+
+def test_embedded_templates_that_do_not_match_their_digest_are_refused(
+    example_1_log: Path, tmp_path: Path
+) -> None:
+    header = lines(example_1_log)[0]
+    texts = {**header["template_texts"], "system": "Anything goes.\n"}
+    edited = _rewrite(example_1_log, tmp_path / "edited.jsonl", 1, template_texts=texts)
+    with pytest.raises(UserError, match=r"edited.jsonl, line 1: the prompt templates the header"):
+        _recording(edited)

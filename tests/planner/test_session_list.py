@@ -46,6 +46,7 @@ def test_a_log_this_heracles_cannot_rebuild_is_unfinished_with_the_reason(
 ) -> None:
     records = lines(example_1_log)[:10]
     records[0]["templates"] = "0" * 64
+    del records[0]["template_texts"]  # a log from before the header embedded them
     summary = summarise(relog(tmp_path / "other.jsonl", records))
     assert summary.state is SessionState.UNFINISHED
     assert summary.note.startswith("line 1: the log was made with other prompt templates")
