@@ -1,7 +1,9 @@
 """Back end 1: a local causal language model run by transformers on torch.
 
 The default is the embedded SmolLM2 GGUF file (:mod:`core.llm.embedded`); ``model_path`` may
-be any local Hugging Face model directory or GGUF file. An ``adapter`` (:mod:`core.llm.adapter`)
+be any local Hugging Face model directory or GGUF file. Such a model is known by a digest of
+its files (:func:`model_digest`), not by its path, so one changed in place no longer matches
+the calibrations, caches and logs made with it before. An ``adapter`` (:mod:`core.llm.adapter`)
 is merged into the weights after loading; the model's name then carries the adapter's digest
 and :attr:`TransformersBackend.templates` names the templates it was trained with. Nothing is
 fetched from the hub: the process runs with ``HF_HUB_OFFLINE=1`` and every load is
@@ -30,6 +32,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import hashlib
 import io
 import os
 import shutil
@@ -42,7 +45,7 @@ from typing import Any
 
 import torch
 
-from core.bounded_read import check_regular
+from core.bounded_read import check_regular, digest_into
 from core.errors import UserError
 from core.llm import adapter as lora
 from core.llm import dtype as dtypes
@@ -77,6 +80,32 @@ def check_model_files(path: Path) -> None:
             MAX_METADATA_BYTES if metadata else MAX_WEIGHTS_BYTES,
             _MODEL_ADVICE,
         )
+
+
+_IDENTITY = (*_METADATA, ".safetensors", ".bin", ".gguf", ".pt", ".pth")
+"""The files of a model directory its digest covers: weights, config and tokenizer (a
+README or a licence changes no score)."""
+
+
+def model_digest(path: Path) -> str:
+    """SHA-256 over a local model: a GGUF file, or the weights, config and tokenizer files of a
+    model directory (each named, then streamed in chunks; every file within the size limits
+    of :func:`check_model_files`). It reads every byte: about a second a gigabyte, once per
+    back end, before the model loads."""
+    check_model_files(path)
+    if path.is_dir():
+        files = sorted(f for f in path.iterdir() if f.is_file() and f.suffix in _IDENTITY)
+    elif path.exists():
+        files = [path]
+    else:
+        raise UserError(f"The model path {path} does not exist. {_MODEL_ADVICE}")
+    hashed = hashlib.sha256()
+    for item in files:
+        limit = MAX_METADATA_BYTES if item.suffix in _METADATA else MAX_WEIGHTS_BYTES
+        hashed.update(item.name.encode() + b"\0")
+        digest_into(hashed, item, "model file", limit, _MODEL_ADVICE)
+        hashed.update(b"\0")
+    return hashed.hexdigest()
 
 
 @dataclass(frozen=True)
@@ -158,8 +187,14 @@ class TransformersBackend(ScoringBackend):
 
     @property
     def base_model(self) -> str:
-        """The embedded model's name or the given path, without the adapter."""
-        return embedded.NAME if self._path is None else str(self._path)
+        """The embedded model's name, or the given model's file or folder name with the digest
+        of its files (:func:`model_digest`; a path where nothing is, as it is), without the
+        adapter."""
+        if self._path is None:
+            return embedded.NAME
+        if not self._path.exists():
+            return str(self._path)  # nothing to know it by: loading it is refused
+        return f"{self._path.name} (digest {model_digest(self._path)[:16]})"
 
     @property
     def model(self) -> str:

@@ -67,3 +67,42 @@ def test_cache_entries_change_with_the_file_and_count_once_complete(tmp_path: Pa
     assert not weights_cache.is_complete(second)
     (second / weights_cache.COMPLETE_MARKER).write_text("ok\n")
     assert weights_cache.is_complete(second)
+
+
+def _model_folder(folder: Path) -> Path:
+    """A model directory as transformers saves one, with a README beside the model."""
+    folder.mkdir()
+    (folder / "config.json").write_text('{"model_type": "llama"}')
+    (folder / "model.safetensors").write_bytes(b"\0" * 4096)
+    (folder / "tokenizer.json").write_text("{}")
+    (folder / "README.md").write_text("A model.")
+    return folder
+
+
+def test_a_local_model_is_known_by_its_files_not_its_path(tmp_path: Path) -> None:
+    """A model directory changed in place kept its name (its path), so the calibrations,
+    cached scores and logs of the old weights passed for the new ones."""
+    folder = _model_folder(tmp_path / "model")
+    before = TransformersBackend(folder).model
+    assert before.startswith("model (digest ") and str(tmp_path) not in before
+    assert TransformersBackend(folder, dtype="bfloat16").model == f"{before} (bfloat16)"
+    (folder / "README.md").write_text("Another description.")
+    assert TransformersBackend(folder).model == before, "a README changes no score"
+    moved = folder.rename(tmp_path / "model-copy")
+    assert TransformersBackend(moved).model.removeprefix("model-copy") == before.removeprefix(
+        "model"
+    ), "the same files elsewhere have the same digest"
+    for name, content in [("model.safetensors", b"\1" * 4096), ("config.json", b"{}")]:
+        (moved / name).write_bytes(content)
+        changed = TransformersBackend(moved).model
+        assert changed.removeprefix("model-copy") != before.removeprefix("model"), name
+
+
+def test_a_gguf_file_is_known_by_its_bytes(tmp_path: Path) -> None:
+    gguf = tmp_path / "small.gguf"
+    gguf.write_bytes(b"GGUF" + b"\0" * 10_000)
+    before = TransformersBackend(gguf).model
+    with gguf.open("r+b") as stream:  # the middle, which a head-and-tail sample misses
+        stream.seek(5_000)
+        stream.write(b"\1")
+    assert TransformersBackend(gguf).model != before
