@@ -21,7 +21,7 @@ from core.world.decisions import by_text, decisions
 from core.world.outcome import Done
 from core.world.state import initial_state
 from core.world.symbolic import apply
-from heracles_tui.cli import app
+from heracles_tui.cli import Interrupted, app, main
 from heracles_tui.cli.run import log_named_on_exit, named_predicates
 from heracles_tui.terminal_operator import TerminalOperator
 from tests.planner.scripted import ScriptedBackend
@@ -83,6 +83,8 @@ def _run(*args: str) -> tuple[int, str, BaseException | None]:
         (["--distribution", "nope"], "--distribution 'nope': there is no such mission"),
         (["--log", "{folder}/missing/run.jsonl"], "missing does not exist; create it first"),
         (["--log", "{folder}/old.jsonl"], "a session log already exists there"),
+        (["--log", "{folder}"], "is a folder; --log names the session log file to write"),
+        (["--log", "{folder}/old.jsonl/run.jsonl"], "old.jsonl is a file, not a folder"),
         (["--calibration", "{folder}/none.json"], "no such calibration file"),
         (["--calibration", "{q_bar}"], r"contradicts itself \(q_bar = 7.5"),
         (["--calibration", "{model}"], r"model: file has 'another-model', run uses 'scripted"),
@@ -129,6 +131,31 @@ def test_run_refuses_a_file_where_it_would_write_its_calibration(
     assert "choose another --log file, or move that one away." in str(error)
     assert there.read_text() == "precious" and there.is_symlink() == (occupant != "file")
     assert not (tmp_path / "run.jsonl").exists()
+
+
+@pytest.mark.parametrize(
+    ("command", "what"),
+    [
+        (["run", "kitchen", "--headless", "--log", "{folder}/run.jsonl"], "session log"),
+        (["calibrate", "kitchen", "--out", "{folder}/c.json"], "calibration"),
+    ],
+)
+def test_a_folder_that_cannot_be_written_is_refused_before_loading_the_model(
+    scorer: ScriptedBackend,
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    command: list[str],
+    what: str,
+) -> None:
+    """Root may write anywhere, so the folder's refusal is what the file system would say."""
+
+    def refused(*_: object, **__: object) -> None:
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr("core.atomic_file.tempfile.mkstemp", refused)
+    _, _, error = _run(*[arg.format(folder=tmp_path) for arg in command])
+    assert isinstance(error, UserError), error
+    assert f"cannot create the {what} in the folder {tmp_path} (Permission denied)" in str(error)
 
 
 @pytest.mark.parametrize("command", [["run", "--headless"], ["calibrate", "--out", "c.json"]])
@@ -223,6 +250,48 @@ def test_help_policy_expert_answers_from_outside_the_set_and_its_log_replays(
     assert code == 0 and "Replay matches" in output, (output, error)
 
 
+def test_the_end_of_standard_input_is_no_halt_and_the_run_resumes(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    """Headless, with the operator answering and nothing on standard input, the run used to
+    log "operator answered halt after 0.0 s": an end of file taken for the operator's halt."""
+    from core.replay.resume import resumable
+
+    torn = [["go to the shelf", "go to the counter"]]
+    chosen = ScriptedBackend({APPLE_TASK: torn + APPLE[1:]})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    log = tmp_path / "run.jsonl"
+    result = CliRunner().invoke(
+        app,
+        [
+            "run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic",
+            "--calibration", str(_calibration(tmp_path)), "--log", str(log),
+        ],
+        input="",
+    )  # fmt: skip
+    assert isinstance(result.exception, UserError), result.output
+    assert "Standard input ended while the run waited for the operator's answer" in str(
+        result.exception
+    )
+    assert f"Session log: {log} (heracles run --resume {log} continues it)" in result.output
+    records = [json.loads(line) for line in log.read_text().splitlines()]
+    assert records[-1]["type"] == "help_requested"
+    assert "help_answer" not in {r["type"] for r in records}
+    assert not resumable(log).finished
+
+
+@pytest.mark.parametrize("given", ["", "h\n"])
+def test_the_terminal_operator_never_takes_an_end_of_input_for_a_halt(
+    monkeypatch: pytest.MonkeyPatch, given: str
+) -> None:
+    """Also where a halt that ends the mission waits for its yes."""
+    kitchen = load("kitchen")
+    operator = TerminalOperator(kitchen, kitchen.mission("a_can_then_the_apple"))
+    monkeypatch.setattr(sys, "stdin", io.StringIO(given))
+    with pytest.raises(UserError, match="records no answer"):
+        operator.answer(_request(halt_ends_mission=True))
+
+
 def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) -> None:
     """Importing torch alone takes seconds; a bad --alpha or calibration file must not wait
     for it."""
@@ -248,17 +317,63 @@ def test_a_refused_argument_is_refused_before_torch_is_imported(tmp_path: Path) 
     assert "alpha must lie strictly" in done.stderr and "contradicts itself" in done.stderr
 
 
-@pytest.mark.parametrize("stop", [KeyboardInterrupt, UserError])
 def test_a_run_that_stops_early_names_its_log_for_resume(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str], stop: type[BaseException]
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     log = tmp_path / "run.jsonl"
     log.write_text("{}\n")
-    with pytest.raises(stop), log_named_on_exit(log):
-        raise stop("stopped") if stop is UserError else stop()
+    with pytest.raises(UserError), log_named_on_exit(log):
+        raise UserError("stopped")
     assert (
         f"Session log: {log} (heracles run --resume {log} continues it)" in capsys.readouterr().err
     )
+    with pytest.raises(Interrupted) as raised, log_named_on_exit(log):
+        raise KeyboardInterrupt
+    assert raised.value.remark == f"; heracles run --resume {log} continues the run"
+    assert capsys.readouterr().err == "", "Ctrl-C names the log in main's one line"
+
+
+class _Interrupting(io.StringIO):
+    """Standard input at which the operator presses Ctrl-C."""
+
+    def readline(self, size: int | None = -1) -> str:
+        raise KeyboardInterrupt
+
+
+@pytest.mark.parametrize("command", ["calibrate", "run"])
+def test_ctrl_c_prints_one_line_and_exits_130(
+    monkeypatch: pytest.MonkeyPatch,
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    command: str,
+) -> None:
+    """typer turned a KeyboardInterrupt into a silent exit 130: calibrate said nothing, and a
+    run only named its log on a line of its own."""
+
+    class _Stopped(ScriptedBackend):
+        def load(self) -> None:
+            if command == "calibrate":
+                raise KeyboardInterrupt
+
+    torn = [["go to the shelf", "go to the counter"]]
+    chosen = _Stopped({APPLE_TASK: torn + APPLE[1:]})
+    monkeypatch.setattr("core.llm.choice.backend_for", lambda *_, **__: chosen)
+    monkeypatch.setattr(sys, "stdin", _Interrupting())
+    log = tmp_path / "run.jsonl"
+    run = ["run", "kitchen", "--mission", "apple_to_A", "--headless", "--world", "symbolic"]
+    arguments = {
+        "calibrate": ["calibrate", "kitchen", "--out", str(tmp_path / "c.json")],
+        "run": [*run, "--calibration", str(_calibration(tmp_path)), "--log", str(log)],
+    }
+    monkeypatch.setattr(sys, "argv", ["heracles", *arguments[command]])
+    with pytest.raises(SystemExit) as exit_info:
+        main()
+    assert exit_info.value.code == 130
+    remark = f"; heracles run --resume {log} continues the run" if command == "run" else ""
+    err = capsys.readouterr().err
+    assert err.splitlines()[-1:] == [f"heracles: interrupted{remark}."]
+    assert "Traceback" not in err and err.count("interrupted") == 1
+    assert command == "run" or err == "heracles: interrupted.\n"
 
 
 def test_a_run_that_stops_before_its_log_exists_names_none(

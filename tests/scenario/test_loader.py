@@ -352,6 +352,15 @@ def test_a_directory_is_called_a_directory(tmp_path: Path) -> None:
         load(tmp_path)
 
 
+def test_a_dangling_link_or_a_device_is_not_a_missing_file(tmp_path: Path) -> None:
+    link = tmp_path / "s.yaml"
+    link.symlink_to(tmp_path / "gone.yaml")
+    with pytest.raises(UserError, match=r"s\.yaml is a symbolic link to .*gone\.yaml, which"):
+        load(link)
+    with pytest.raises(UserError, match=r"/dev/null is a device, not a scenario file"):
+        load("/dev/null")
+
+
 def test_a_shipped_name_wins_over_a_directory_of_that_name(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
@@ -382,6 +391,64 @@ def test_control_characters_in_texts_are_refused_at_their_line(
     assert f"line {_line_of(KITCHEN, old.strip())}, field {field}:" in message
     assert "U+" in message
     assert all(char.isprintable() for char in message.replace("\n", ""))
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field", "named"),
+    [
+        (
+            "text: Deliver the apple to location A",
+            'text: "Deliver the apple\u200b to location A"',
+            "missions[0].predicates.pi4.text",
+            "invisible character U+200B (ZERO WIDTH SPACE)",
+        ),
+        (
+            "name: the fridge, centre",
+            'name: "\ufeffthe fridge", centre',
+            "locations[3].name",
+            "U+FEFF (ZERO WIDTH NO-BREAK SPACE)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke\u00adcan 1"',
+            "objects[0].name",
+            "U+00AD (SOFT HYPHEN)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke can 1\U000e0031"',
+            "objects[0].name",
+            "U+E0031 (TAG DIGIT ONE)",
+        ),
+        (
+            "label: Coke can, name: Coke can 1",
+            'label: Coke can, name: "Coke\u00a0can 1"',
+            "objects[0].name",
+            "U+00A0 (NO-BREAK SPACE)",
+        ),
+        (
+            "text: Deliver the apple to location A",
+            'text: "Deliver the \u0430pple to location A"',
+            "missions[0].predicates.pi4.text",
+            "mixes Cyrillic and Latin letters in the word '\u0430pple'",
+        ),
+    ],
+)
+def test_invisible_and_mixed_script_names_are_refused_at_their_field(
+    old: str, new: str, field: str, named: str
+) -> None:
+    """Two decisions must never print alike: "the apple" with a zero-width space, or with a
+    Cyrillic a (U+0430), would look like the real one on the operator's screen."""
+    assert old in KITCHEN
+    message = _error(KITCHEN.replace(old, new, 1))
+    assert f"line {_line_of(KITCHEN, old.strip())}, field {field}:" in message
+    assert named in message, message
+    assert "write plain spaces, and each word in one script" in message
+
+
+def test_names_in_other_scripts_stay_valid() -> None:
+    text = KITCHEN.replace("name: the fridge, centre", "name: der Kühlschrank 冷蔵庫, centre", 1)
+    assert "der Kühlschrank 冷蔵庫" in {x.name for x in _load_text(text).locations}
 
 
 def test_a_description_may_span_lines() -> None:
