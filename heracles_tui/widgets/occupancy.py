@@ -9,6 +9,8 @@ them is occupied, as free when any is free, and as unknown otherwise.
 from __future__ import annotations
 
 import math
+from collections import Counter
+from collections.abc import Sequence
 
 import numpy as np
 from rich.console import Group, RenderableType
@@ -17,53 +19,87 @@ from textual.reactive import reactive
 from textual.widget import Widget
 
 from core.scenario.model import Scenario
-from core.simulation.grid import FREE, OCCUPIED, XY
+from core.simulation.grid import FREE, OCCUPIED, XY, OccupancyGrid
 from core.simulation.snapshot import WorldPicture
+from heracles_tui.flow import Flow, Item
 
-_CELL = {OCCUPIED: ("█", "grey70"), FREE: (" ", ""), -1: ("·", "grey35")}
+Cell = tuple[str, str]
+"""A map cell on screen: its character and style."""
+_CELL: dict[int, Cell] = {OCCUPIED: ("█", "grey70"), FREE: (" ", ""), -1: ("·", "grey35")}
 _HEADINGS = "→↗↑↖←↙↓↘"
-LEGEND = Text.assemble(
-    ("↑", "bold red"),
-    " robot, heading  ",
-    ("*", "bold yellow"),
-    " object  ",
-    ("█", "grey70"),
-    " obstacle  ",
-    ("·", "grey35"),
-    " unknown  ",
-    ("•", "green"),
-    " path",
+SYMBOLS: tuple[tuple[str, str, str], ...] = (
+    ("↑", "bold red", "robot, heading"),
+    ("*", "bold yellow", "object"),
+    ("█", "grey70", "obstacle"),
+    ("·", "grey35", "unknown"),
+    ("•", "green", "path"),
 )
+PLACE_STYLE = "bold cyan"
+_NEAR = sorted(
+    ((di, dj) for di in range(-2, 3) for dj in range(-3, 4)),
+    key=lambda d: (abs(d[0]) * 2 + abs(d[1]), abs(d[0]), -d[1]),
+)
+"""Cells around a mark, nearest first (a row counts twice a column, as on the screen): where
+a place's label or an object goes when its own cell is taken."""
 
 
-def legend(scenario: Scenario) -> Text:
-    """The map's symbols, and every place letter with the place it stands for."""
-    text = LEGEND.copy()
+def legend(scenario: Scenario) -> Flow:
+    """The map's symbols, and every place's label with the place it stands for; it wraps
+    between entries, never inside one."""
+    items: list[Item] = [
+        (Text.assemble((glyph, style), f" {what}"),) for glyph, style, what in SYMBOLS
+    ]
+    labels = place_labels(scenario)
     for location in scenario.locations:
-        text.append("  ")
-        text.append(place_label(location.id), "bold cyan")
-        text.append(f" {location.name}")
-    return text
+        entry = Text.assemble((labels[location.id], PLACE_STYLE), f" {location.name}")
+        items.append((entry,))
+    return Flow(items, gap=2)
+
+
+def place_labels(scenario: Scenario) -> dict[str, str]:
+    """The labels of the scenario's places (:func:`unique_labels`), by place id."""
+    return unique_labels([location.id for location in scenario.locations])
+
+
+def unique_labels(place_ids: Sequence[str]) -> dict[str, str]:
+    """A label for each place, none twice: one letter (``location_A`` is A, ``by_fridge``
+    F, ``table`` T) where no other place starts with it; else two letters (``depot`` beside
+    ``location_D`` is De); else the letter and a digit (D1, D2)."""
+    parts = {place: place.rsplit("_", maxsplit=1)[-1] or place for place in place_ids}
+    first = {place: part[0].upper() for place, part in parts.items()}
+    shared = Counter(first.values())
+    labels = {
+        place: first[place] if shared[first[place]] == 1 or len(part) == 1 else part[:2].title()
+        for place, part in parts.items()
+    }
+    repeated = Counter(labels.values())
+    counted: Counter[str] = Counter()
+    for place, label in list(labels.items()):
+        if repeated[label] > 1:
+            counted[label[0]] += 1
+            labels[place] = f"{label[0]}{counted[label[0]]}"
+    taken: set[str] = set()
+    for place, label in labels.items():
+        unique, n = label, 1
+        while unique in taken:
+            n += 1
+            unique = f"{label}{n}"
+        labels[place] = unique
+        taken.add(unique)
+    return labels
 
 
 def place_label(place_id: str) -> str:
-    """One letter for a place: ``location_A`` is A, ``by_fridge`` F, ``table`` T."""
+    """One letter for a place on its own: ``location_A`` is A, ``by_fridge`` F, ``table``
+    T (:func:`place_labels` makes a scenario's unique)."""
     return place_id.rsplit("_", maxsplit=1)[-1][0].upper()
 
 
-def robot_glyph(yaw: float) -> str:
-    """An arrow for the robot's heading (yaw in radians, 0 along +x)."""
-    return _HEADINGS[round(yaw / (math.pi / 4)) % 8]
-
-
-def map_rows(picture: WorldPicture, width: int, height: int) -> list[Text]:
-    """The map drawn in at most ``width`` x ``height`` cells, north up."""
-    grid = picture.grid
+def _blocks(grid: OccupancyGrid, per_col: float, out_w: int, out_h: int) -> list[list[Cell]]:
+    """The grid in ``out_w`` x ``out_h`` cells of ``per_col`` metres by twice that: an
+    obstacle where any map cell is occupied, free where any is free, else unknown."""
     rows, cols = grid.shape
-    extent_x, extent_y = cols * grid.resolution, rows * grid.resolution
-    per_col = max(extent_x / max(1, width), extent_y / max(1, 2 * height), 1e-9)
-    out_w = max(1, min(width, math.ceil(extent_x / per_col)))
-    out_h = max(1, min(height, math.ceil(extent_y / (2 * per_col))))
+    extent_y = rows * grid.resolution
     cells = [[_CELL[-1] for _ in range(out_w)] for _ in range(out_h)]
     for i in range(out_h):
         top = extent_y - i * 2 * per_col
@@ -77,21 +113,76 @@ def map_rows(picture: WorldPicture, width: int, height: int) -> list[Text]:
                 cells[i][j] = _CELL[OCCUPIED]
             elif np.any(block == FREE):
                 cells[i][j] = _CELL[FREE]
+    return cells
 
-    def put(xy: XY, glyph: str, style: str) -> None:
+
+def robot_glyph(yaw: float) -> str:
+    """An arrow for the robot's heading (yaw in radians, 0 along +x)."""
+    return _HEADINGS[round(yaw / (math.pi / 4)) % 8]
+
+
+def map_rows(picture: WorldPicture, width: int, height: int) -> list[Text]:
+    """The map drawn in at most ``width`` x ``height`` cells, north up.
+
+    Every place's label is drawn whole: beside its centre when the robot or another label
+    is there, and an object under a label is drawn beside it.
+    """
+    grid = picture.grid
+    rows, cols = grid.shape
+    extent_x, extent_y = cols * grid.resolution, rows * grid.resolution
+    per_col = max(extent_x / max(1, width), extent_y / max(1, 2 * height), 1e-9)
+    out_w = max(1, min(width, math.ceil(extent_x / per_col)))
+    out_h = max(1, min(height, math.ceil(extent_y / (2 * per_col))))
+    cells = _blocks(grid, per_col, out_w, out_h)
+
+    def cell(xy: XY) -> tuple[int, int]:
         j = math.floor((xy[0] - grid.origin[0]) / per_col)
         i = math.floor((extent_y - (xy[1] - grid.origin[1])) / (2 * per_col))
-        if 0 <= i < out_h and 0 <= j < out_w:
-            cells[i][j] = (glyph, style)
+        return min(max(i, 0), out_h - 1), min(max(j, 0), out_w - 1)
+
+    def inside(xy: XY) -> bool:
+        j = math.floor((xy[0] - grid.origin[0]) / per_col)
+        i = math.floor((extent_y - (xy[1] - grid.origin[1])) / (2 * per_col))
+        return 0 <= i < out_h and 0 <= j < out_w
+
+    taken: set[tuple[int, int]] = set()
+    lettered: set[tuple[int, int]] = set()
+
+    def free_near(at: tuple[int, int], length: int = 0) -> tuple[int, int] | None:
+        """The nearest cell from which a label of ``length`` letters (0: an object) fits
+        on no other mark and touches no other label."""
+        for di, dj in _NEAR:
+            i, j = at[0] + di, at[1] + dj
+            span = {(i, j + n) for n in range(max(1, length))}
+            margin = {(i, j - 1), (i, j + length)} if length else set()
+            fits = 0 <= i < out_h and j >= 0 and j + max(1, length) <= out_w
+            if fits and not span & taken and not margin & lettered:
+                return i, j
+        return None
 
     for point in picture.path:
-        put(point, "•", "green")
-    for location in picture.scenario.locations:
-        put(location.centre, place_label(location.id), "bold cyan")
-    for xy in picture.objects.values():
-        put(xy, "*", "bold yellow")
+        if inside(point):
+            i, j = cell(point)
+            cells[i][j] = ("•", "green")
     x, y, yaw = picture.robot
-    put((x, y), robot_glyph(yaw), "bold red")
+    robot = cell((x, y)) if inside((x, y)) else None
+    if robot is not None:
+        taken.add(robot)
+    labels = place_labels(picture.scenario)
+    for location in picture.scenario.locations:
+        label = labels[location.id]
+        at = free_near(cell(location.centre), len(label)) if inside(location.centre) else None
+        if at is not None:
+            for n, char in enumerate(label):
+                cells[at[0]][at[1] + n] = (char, PLACE_STYLE)
+                taken.add((at[0], at[1] + n))
+                lettered.add((at[0], at[1] + n))
+    for xy in picture.objects.values():
+        spot = free_near(cell(xy)) if inside(xy) else None
+        if spot is not None:
+            cells[spot[0]][spot[1]] = ("*", "bold yellow")
+    if robot is not None:
+        cells[robot[0]][robot[1]] = (robot_glyph(yaw), "bold red")
     return [Text.assemble(*row) for row in cells]
 
 
@@ -121,6 +212,6 @@ class OccupancyPanel(Widget):
         if self.picture is None:
             return Text(self.note, style="dim")
         key = legend(self.picture.scenario)
-        lines = len(key.wrap(self.app.console, max(1, self.size.width)))
+        lines = len(key.lines(max(1, self.size.width)))
         rows = map_rows(self.picture, self.size.width, max(1, self.size.height - lines))
         return Group(*rows, key)

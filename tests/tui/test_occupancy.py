@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from rich.text import Text
 
 from core.scenario.loader import load
 from core.scenario.model import Scenario
@@ -19,11 +20,14 @@ from core.simulation.snapshot import WorldPicture
 from core.truth.executor import SymbolicExecutor
 from heracles_tui.app import operator_app
 from heracles_tui.widgets.occupancy import (
+    PLACE_STYLE,
     OccupancyPanel,
     legend,
     map_rows,
     place_label,
+    place_labels,
     robot_glyph,
+    unique_labels,
 )
 from heracles_tui.worlds import OpenWorld
 from tests.tui.console import APPLE, APPLE_TASK, session, until
@@ -82,8 +86,72 @@ def test_the_legend_names_every_place_letter(kitchen: Scenario) -> None:
     assert "robot, heading" in text and "obstacle" in text and "unknown" in text
 
 
+def test_labels_are_unique_two_letters_or_a_digit_where_one_letter_repeats() -> None:
+    city = load(SCENARIOS / "city.yaml")
+    labels = place_labels(city)
+    assert labels["location_D"] == "D" and labels["depot"] == "De", "not D twice"
+    assert len(set(labels.values())) == len(labels)
+    text = legend(city).plain
+    assert "D location D" in text and "De the depot" in text
+    labels = unique_labels([*labels, "dock", "yard_D"])
+    assert len(set(labels.values())) == len(labels)
+    assert labels["depot"] == "De" and labels["dock"] == "Do"
+    assert {labels["location_D"], labels["yard_D"]} == {"D1", "D2"}
+
+
+@pytest.mark.parametrize("width", [38, 60, 78, 158])
+def test_the_legend_wraps_between_entries_never_inside_one(width: int) -> None:
+    city = load(SCENARIOS / "city.yaml")
+    lines = [line.plain for line in legend(city).lines(width)]
+    assert all(len(line) <= width for line in lines)
+    joined = "\n".join(lines)
+    for entry in ("↑ robot, heading", "De the depot", "D location D", "· unknown"):
+        assert entry in joined, f"{entry!r} is split: {lines}"
+
+
+def _labels_drawn(rows: list[Text]) -> list[str]:
+    """The place labels on the map: runs of cells in the places' style."""
+    found = []
+    for row in rows:
+        run = ""
+        for n, char in enumerate(row.plain):
+            if any(s.start <= n < s.end and s.style == PLACE_STYLE for s in row.spans):
+                run += char
+            elif run:
+                found.append(run)
+                run = ""
+        if run:
+            found.append(run)
+    return found
+
+
+@given(width=st.integers(12, 160), height=st.integers(6, 50))
+def test_every_listed_label_is_drawn_even_under_objects_and_the_robot(
+    width: int, height: int
+) -> None:
+    # Cones stand at location C and a hydrant at the depot; the robot stands on location B.
+    city = load(SCENARIOS / "city.yaml")
+    cells = np.full((170, 250), FREE, dtype=np.int8)
+    centre = {loc.id: loc.centre for loc in city.locations}
+    picture = WorldPicture(
+        scenario=city,
+        grid=OccupancyGrid(cells, 0.1),
+        robot=(*centre["location_B"], 0.0),
+        objects={"cone_1": centre["location_C"], "hydrant_2": centre["depot"]},
+        held=None,
+        open_containers=frozenset(),
+        discovered=frozenset(),
+        path=(),
+        scans=1,
+    )
+    rows = map_rows(picture, width, height)
+    screen = "\n".join(row.plain for row in rows)
+    assert sorted(_labels_drawn(rows)) == sorted(place_labels(city).values()), screen
+    assert screen.count("*") == 2 and screen.count("→") == 1, screen
+
+
 @pytest.mark.anyio
-async def test_on_a_small_terminal_v_brings_the_map_in_the_dfas_place(
+async def test_on_a_small_terminal_v_brings_the_dfa_the_map_then_the_events(
     kitchen: Scenario, tmp_path: Path
 ) -> None:
     def drawn_world(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
@@ -97,13 +165,20 @@ async def test_on_a_small_terminal_v_brings_the_map_in_the_dfas_place(
         panel = app.query_one(OccupancyPanel)
         await until(pilot, lambda: panel.picture is not None)
         await pilot.pause(0.2)
-        assert app.query_one("#dfa").display and not panel.display
+        mission, dfa = app.query_one("#mission"), app.query_one("#dfa")
+        assert mission.display and not dfa.display and not panel.display
         await pilot.press("v")
         await pilot.pause(0.2)
-        assert panel.display and not app.query_one("#dfa").display
+        assert dfa.display and not mission.display
         await pilot.press("v")
         await pilot.pause(0.2)
-        assert app.event_log.display and not panel.display
+        assert panel.display and not dfa.display
+        await pilot.press("v")
+        await pilot.pause(0.2)
+        assert app.event_log.display and not panel.display and mission.display
+        await pilot.press("v")
+        await pilot.pause(0.2)
+        assert mission.display and not app.event_log.display
 
 
 @pytest.mark.anyio
