@@ -25,7 +25,7 @@ from core.events import (
 )
 from core.terminal_text import first_unsafe, printable
 from heracles_tui.digits import threshold_text
-from heracles_tui.run_view import RunView
+from heracles_tui.run_view import RunView, mission_step
 
 
 def in_event_log(event: Event) -> bool:
@@ -33,16 +33,22 @@ def in_event_log(event: Event) -> bool:
     return not (isinstance(event, DfaTransition) and event.source == event.target)
 
 
+STEP_WIDTH = 3
+"""Cells for the mission step that starts each line."""
+
+
 def log_line(event: Event, before: RunView | None = None) -> Text:
-    """The event as a short line, prefixed with its time step; ``before`` is the run as it
-    was when the event happened."""
-    line = Text(f"t={event.t:<3}", style="dim")
+    """The event as a short line, prefixed with the mission step it belongs to (the plan's
+    numbering, :func:`~heracles_tui.run_view.mission_step`); ``before`` is the run as it was
+    when the event happened, which names the sub-task whose step it is."""
+    line = Text(f"{mission_step(event):>{STEP_WIDTH}} ", style="dim")
     match event:
         case SubtaskAssigned():
             unsafe = ", ".join(sorted(event.unsafe)) or "none"
             line.append(f"sub-task {event.next}: {event.text} (unsafe: {unsafe})", "bold")
         case PromptBuilt():
-            line.append(f"prompt for step {event.k + 1} ({len(event.prompt)} chars)", "dim")
+            step = subtask_step(event.k, before)
+            line.append(f"prompt for {step} ({len(event.prompt)} chars)", "dim")
         case Scored():
             line.append(f"scored {len(event.options)} decisions in {event.seconds:.1f} s", "dim")
         case PredictionSetFormed():
@@ -55,9 +61,11 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
             line.append(f"{event.who} answered {answer} after {event.seconds:.1f} s", "yellow")
         case ActionExecuted():
             done = f" completes {', '.join(sorted(event.completed))}" if event.completed else ""
-            line.append(f"step {event.k + 1}: {event.text}{done}", "green" if done else "")
+            step = subtask_step(event.k, before)
+            line.append(f"{step}: {event.text}{done}", "green" if done else "")
         case ActionBlocked():
-            line.append(f"step {event.k + 1}: {event.text} BLOCKED: {event.reason}", "bold red")
+            step = subtask_step(event.k, before)
+            line.append(f"{step}: {event.text} BLOCKED: {event.reason}", "bold red")
         case DfaTransition() if event.source == event.target:
             line.append(f"DFA stays in {event.target}", "dim")
         case DfaTransition():
@@ -73,6 +81,13 @@ def log_line(event: Event, before: RunView | None = None) -> Text:
         case _:
             line.append(event.type)
     return line if first_unsafe(line.plain) is None else Text(printable(line.plain))
+
+
+def subtask_step(k: int, before: RunView | None) -> str:
+    """``pi1 step 2``: step ``k`` (from 0) of the sub-task under way; ``step 2`` when there
+    is none (the whole-mission planners, whose steps are the mission's)."""
+    subtask = before.subtask if before is not None else None
+    return f"step {k + 1}" if subtask is None else f"{subtask.next} step {k + 1}"
 
 
 def counted(number: int, noun: str) -> str:

@@ -166,7 +166,7 @@ class ReplayApp(ConsoleApp):
             Phase.REPLAY,
             self._where(position),
             timings=timings_text(
-                self.view.steps,
+                self.view.step_under_way,
                 self.view.decisions.seconds if self.view.decisions is not None else None,
             ),
         )

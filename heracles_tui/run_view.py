@@ -84,6 +84,8 @@ class RunView:
     transitions: tuple[Transition, ...] = ()
     completed: frozenset[str] = frozenset()
     """Predicates some executed step made true."""
+    done_order: tuple[str, ...] = ()
+    """The same predicates, in the order they were first made true."""
     end: MissionEnded | None = None
     events: int = 0
 
@@ -91,6 +93,26 @@ class RunView:
     def steps(self) -> int:
         """The step number of the last decision carried out or blocked; 0 before any."""
         return self.plan[-1].t if self.plan else 0
+
+    @property
+    def step_under_way(self) -> int:
+        """The mission step being decided now (the plan's numbering: 1 for the first
+        decision, a blocked one's number again for the decision after it); at the end, the
+        last step's."""
+        executed = sum(1 for step in self.plan if step.blocked is None)
+        return executed if self.end is not None else executed + 1
+
+
+def mission_step(event: Event) -> int:
+    """The mission step ``event`` belongs to, numbered as the plan numbers its steps.
+
+    An event's ``t`` counts the decisions carried out before it, so the events deciding a
+    step carry its number minus one, and its execution, the DFA's move and the mission's
+    end, counted after it, its number.
+    """
+    if isinstance(event, ActionExecuted | DfaTransition | MissionEnded):
+        return event.t
+    return event.t + 1
 
 
 def advance(view: RunView, event: Event) -> RunView:
@@ -115,10 +137,12 @@ def advance(view: RunView, event: Event) -> RunView:
             step = PlanStep(
                 event.t, event.text, event.perception, event.completed, helped=view.answered_by
             )
+            new = tuple(sorted(event.completed - view.completed))
             return replace(
                 view,
                 plan=(*view.plan, step),
                 completed=view.completed | event.completed,
+                done_order=(*view.done_order, *new),
                 answered_by=None,
             )
         case ActionBlocked():

@@ -1,5 +1,5 @@
 """The key bindings, explained: ``?`` opens this list, any of ``?``, ``q``, Escape or Enter
-closes it (and nothing underneath moves meanwhile).
+closes it (and nothing underneath moves meanwhile); on a small terminal it scrolls.
 
 Each screen names its own keys (a live run and a replay have different ones), in its key
 table (:mod:`heracles_tui.key_table`); this list is made from the tables.
@@ -12,7 +12,7 @@ from typing import ClassVar
 from rich.table import Table
 from textual.app import ComposeResult
 from textual.binding import BindingType
-from textual.containers import Vertical
+from textual.containers import VerticalScroll
 from textual.screen import ModalScreen
 from textual.widgets import Static
 
@@ -48,13 +48,17 @@ class KeysScreen(ModalScreen[None]):
         self.help_keys = help_keys
 
     def compose(self) -> ComposeResult:
-        with Vertical(id="keys-dialog") as dialog:
+        with VerticalScroll(id="keys-dialog") as dialog:
             dialog.border_title = "Keys"
-            dialog.border_subtitle = "   ".join(f"{row.names}: {row.meaning}" for row in self.KEYS)
+            closing = "   ".join(f"{row.names}: {row.meaning}" for row in self.KEYS)
+            dialog.border_subtitle = f"{closing}   ↑↓: scroll"
             yield Static(_table(self.keys))
             if self.help_keys:
                 yield Static("\nWhen the robot asks for help:", classes="keys-heading")
                 yield Static(_table(self.help_keys))
+
+    def on_mount(self) -> None:
+        self.query_one("#keys-dialog").focus()
 
     def action_close(self) -> None:
         """Back to the mission."""

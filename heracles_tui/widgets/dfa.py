@@ -69,5 +69,5 @@ class DfaPanel(Widget):
         else:
             path.append("none yet")
         done = Text("done  ", style="dim")
-        done.append(", ".join(a for a in self.dfa.aps if a in view.completed) or "nothing yet")
+        done.append(", ".join(printable(a) for a in view.done_order) or "nothing yet")
         return Group(table, path, done)

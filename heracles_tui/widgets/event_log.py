@@ -43,8 +43,9 @@ class EventLog(RichLog):
 
     def on_resize(self, event: Resize) -> None:
         width = event.size.width
-        if self._wrapped_at is not None and width != self._wrapped_at and self.texts:
-            # After RichLog's own handler, which learns the size on the first resize.
+        if width != self._wrapped_at and self.texts:
+            # After RichLog's own handler, which learns the size. Lines written while the
+            # pane was hidden (a small terminal shows it on v) were wrapped at min_width.
             self.call_after_refresh(self._rewrite)
         self._wrapped_at = width
 

@@ -35,7 +35,8 @@ class MissionInfo:
 
 
 class MissionPanel(Widget):
-    """The mission, as given: formula, predicates and the conformal settings."""
+    """The mission, as given: formula, predicates and the conformal settings, each wrapped
+    under its own text; only the log's path is cut, at its start."""
 
     info: reactive[MissionInfo | None] = reactive(None, layout=True)
     """The mission to show."""
@@ -49,7 +50,7 @@ class MissionPanel(Widget):
         table.add_column(ratio=1)
         table.add_row("φ", Text(printable(info.formula), style="bold"))
         for name, text in info.predicates:
-            table.add_row(Text(printable(name)), _line(printable(text)))
+            table.add_row(Text(printable(name)), Text(printable(text)))
         if not info.calibrated:
             threshold = "calibrating ..."
         elif info.threshold is None:
@@ -57,23 +58,15 @@ class MissionPanel(Widget):
         else:
             threshold = threshold_text(info.threshold)
         settings = Text.assemble(f"{info.alpha:g}", ("   threshold 1-q̄ ", "dim"), threshold)
-        table.add_row("alpha", _line(settings))
+        table.add_row("alpha", settings)
         ending = "padded to T" if info.padded else "ends at goal"
         planner = Text.assemble(
             printable(info.model), ("   planner ", "dim"), info.planner, f" ({ending})"
         )
-        table.add_row("LLM", _line(planner))
+        table.add_row("LLM", planner)
         if info.log:
             room = max(8, self.size.width - len("alpha "))
             log = printable(info.log)
             shown = log if len(log) <= room else "…" + log[-(room - 1) :]
             table.add_row("log", Text(shown, no_wrap=True, overflow="crop"))
         return table
-
-
-def _line(text: str | Text) -> Text:
-    """One line, cut with an ellipsis when the panel is narrow (the formula wraps instead)."""
-    line = Text(text) if isinstance(text, str) else text
-    line.no_wrap = True
-    line.overflow = "ellipsis"
-    return line

@@ -5,34 +5,52 @@ from __future__ import annotations
 from rich.console import RenderableType
 from rich.table import Table
 from rich.text import Text
+from textual.app import ComposeResult
+from textual.containers import VerticalScroll
 from textual.reactive import reactive
-from textual.widget import Widget
+from textual.widgets import Static
 
 from core.terminal_text import printable
 from heracles_tui.run_view import PlanStep
 
 
-class PlanPanel(Widget):
-    """The executed plan, newest at the bottom, cut to the panel's height."""
+class PlanPanel(VerticalScroll):
+    """The executed plan, newest at the bottom; it scrolls, and follows the newest step
+    unless scrolled back."""
 
     plan: reactive[tuple[PlanStep, ...]] = reactive(())
     """The steps so far."""
 
-    def render(self) -> RenderableType:
-        if not self.plan:
-            return Text("Nothing done yet.", style="dim")
-        shown = self.plan[-max(1, self.size.height) :]
-        rows = [_row(step) for step in shown]
-        widest = max(what.cell_len for what, _ in rows)
-        table = Table.grid(padding=(0, 1), expand=True)
-        table.add_column(
-            justify="right", no_wrap=True, style="dim", min_width=len(str(shown[-1].t))
-        )
-        table.add_column(no_wrap=True, min_width=min(widest, self.size.width // 2))
-        table.add_column(overflow="ellipsis", no_wrap=True, ratio=1)
-        for step, (what, note) in zip(shown, rows, strict=True):
-            table.add_row(str(step.t), what, note)
-        return table
+    def compose(self) -> ComposeResult:
+        yield Static(plan_table(self.plan, self.size.width), id="plan-steps")
+
+    def watch_plan(self) -> None:
+        if self.is_mounted:
+            self._draw()
+
+    def on_resize(self) -> None:
+        self._draw()
+
+    def _draw(self) -> None:
+        following = self.scroll_y >= self.max_scroll_y
+        self.query_one("#plan-steps", Static).update(plan_table(self.plan, self.size.width))
+        if following:
+            self.call_after_refresh(self.scroll_end, animate=False)
+
+
+def plan_table(plan: tuple[PlanStep, ...], width: int) -> RenderableType:
+    """Every step: its mission step number, the decision, what followed it."""
+    if not plan:
+        return Text("Nothing done yet.", style="dim")
+    rows = [_row(step) for step in plan]
+    widest = max(what.cell_len for what, _ in rows)
+    table = Table.grid(padding=(0, 1), expand=True)
+    table.add_column(justify="right", no_wrap=True, style="dim", min_width=len(str(plan[-1].t)))
+    table.add_column(no_wrap=True, min_width=min(widest, width // 2))
+    table.add_column(overflow="ellipsis", no_wrap=True, ratio=1)
+    for step, (what, note) in zip(plan, rows, strict=True):
+        table.add_row(str(step.t), what, note)
+    return table
 
 
 def _row(step: PlanStep) -> tuple[Text, Text]:

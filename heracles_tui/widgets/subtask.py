@@ -25,6 +25,9 @@ class SubtaskPanel(Widget):
 
     view: reactive[RunView | None] = reactive(None, layout=True)
     """The run so far."""
+    whole_mission: reactive[bool] = reactive(False, layout=True)
+    """Whether the planner plans the whole mission with one prompt (KnowNo, SayCan): it
+    has no sub-task, no Sigma_unsafe and no Sigma_unc to show."""
 
     def __init__(
         self, predicates: Mapping[str, str], *, id: str | None = None, classes: str | None = None
@@ -37,6 +40,13 @@ class SubtaskPanel(Widget):
         table = Table.grid(padding=(0, 1))
         table.add_column(style="bold", no_wrap=True)
         table.add_column()
+        if self.whole_mission:
+            over = view is not None and view.end is not None
+            why = "the mission is over" if over else "this planner plans the whole mission at once"
+            table.add_row("π_next", Text(f"none: {why}", style="dim"))
+            table.add_row("Σ_unsafe", Text("none: no sub-tasks to keep out", style="dim"))
+            table.add_row("Σ_unc", Text("none: a halt ends the mission", style="dim"))
+            return table
         subtask = view.subtask if view is not None else None
         if subtask is None:
             over = view is not None and view.end is not None

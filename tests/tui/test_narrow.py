@@ -10,7 +10,13 @@ from rich.console import Console
 
 from heracles_tui.replay_app import replay_app
 from heracles_tui.widgets.decisions import DecisionsPanel
-from heracles_tui.widgets.status import Phase, RunStatus, StatusLine, timings_text
+from heracles_tui.widgets.status import (
+    Phase,
+    RunStatus,
+    StatusLine,
+    status_lines,
+    timings_text,
+)
 from tests.tui.recorded import FIXTURE
 
 pytestmark = pytest.mark.anyio
@@ -46,13 +52,37 @@ async def test_every_score_shows_at_80x24_and_long_texts_are_cut_instead() -> No
         assert re.match(r"^[▶ ][● ] \d\.\d{3} ", cut) and cut.rstrip().endswith("…")
 
 
-async def test_the_timings_stay_on_the_status_line_when_the_message_is_long() -> None:
+async def test_the_status_line_wraps_a_long_message_and_keeps_the_timings() -> None:
     app = replay_app(FIXTURE)
     async with app.run_test(size=(80, 24)) as pilot:
         line = app.query_one(StatusLine)
         timings = timings_text(12, 3.25, 65)
-        line.status = RunStatus(Phase.BLOCKED, "a very long sentence " * 8, timings=timings)
+        line.status = RunStatus(Phase.BLOCKED, "a very long sentence " * 5, timings=timings)
         await pilot.pause()
-        [shown] = _text(line.render(), 80)
-        assert shown.endswith("t=12  scored in 3.2 s  elapsed 01:05") and "…" in shown
-        assert len(shown) <= 80
+        shown = _text(line.render(), 80)
+        # Nothing is cut: the message wraps, the timings end its last line.
+        assert len(shown) == 2 and all(len(row) <= 80 for row in shown)
+        assert shown[-1].endswith("mission step 12  elapsed 01:05")
+        assert "…" not in "".join(shown)
+        assert " ".join(" ".join(shown).split()).startswith(
+            "BLOCKED " + " ".join(("a very long sentence " * 5).split())
+        )
+
+
+@pytest.mark.parametrize(
+    ("width", "timings"),
+    [
+        (80, "mission step 4"),
+        (100, "mission step 4  elapsed 01:05"),
+        (120, "mission step 4  elapsed 01:05  scored in 3.2 s"),
+    ],
+)
+def test_a_narrow_status_line_drops_the_least_needed_timings_first(
+    width: int, timings: str
+) -> None:
+    status = RunStatus(
+        Phase.HELP, "The robot asks for help: pick or halt.", timings=timings_text(4, 3.25, 65)
+    )
+    [line] = [row.plain for row in status_lines(status, width)]
+    assert line.startswith(" WAITING FOR HELP  The robot asks for help: pick or halt. ")
+    assert line.endswith(f" {timings}") and len(line) == width

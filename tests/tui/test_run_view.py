@@ -22,7 +22,7 @@ from core.events import (
 from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp
 from core.runner import Run
 from core.session import build_setup
-from heracles_tui.run_view import RunView, advance
+from heracles_tui.run_view import RunView, advance, mission_step
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
 
 COKE_TASK = "Deliver Coke can 2 to location A"
@@ -86,6 +86,15 @@ def test_every_prefix_shows_what_happened_so_far(
         assert view.dfa_state == assigned[-1].dfa_state
     completed = frozenset().union(*(e.completed for e in steps if isinstance(e, ActionExecuted)))
     assert view.completed == completed
+    assert set(view.done_order) == completed and len(view.done_order) == len(completed)
+    executed = [e for e in steps if isinstance(e, ActionExecuted)]
+    # One step counter: the plan numbers its steps as the events of each step name it.
+    assert [s.t for s in view.plan] == [mission_step(e) for e in steps]
+    if prefix and view.end is None:
+        assert view.step_under_way == len(executed) + 1
+        deciding = [e for e in prefix if not isinstance(e, ActionExecuted | DfaTransition)]
+        if deciding and prefix[-1] is deciding[-1]:
+            assert mission_step(prefix[-1]) == view.step_under_way
     waiting = bool(prefix) and isinstance(prefix[-1], HelpRequested)
     assert (view.help is not None) == waiting
 
@@ -94,3 +103,10 @@ def test_a_halt_shows_in_sigma_unc_until_it_leaves(runs: list[list[Event]]) -> N
     view = _fold(runs[1])
     assert view.unc == (("pi2", UncReason.HALT),)
     assert view.end is not None and not view.end.success
+
+
+def test_done_lists_the_predicates_in_the_order_they_were_made_true() -> None:
+    view = RunView(dfa_state="0")
+    for t, done in enumerate(({"pi1"}, set(), {"pi4", "pi2"}, {"pi1"}), start=1):
+        view = advance(view, ActionExecuted(t, 0, 0, "put down", "", frozenset(done)))
+    assert view.done_order == ("pi1", "pi2", "pi4")
