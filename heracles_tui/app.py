@@ -30,6 +30,7 @@ from core.events import (
     PromptBuilt,
 )
 from core.grounding import ground
+from core.terminal_text import printable
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
 from heracles_tui.gate import DecisionGate, RunCancelledError
@@ -74,7 +75,11 @@ class OperatorApp(ConsoleApp):
     HELP_KEYS = HelpScreen.KEYS
 
     def __init__(
-        self, session: MissionSession, clock: Callable[[], float] = time.perf_counter
+        self,
+        session: MissionSession,
+        clock: Callable[[], float] = time.perf_counter,
+        *,
+        bell: bool = True,
     ) -> None:
         config = session.config
         predicates = {name: p.text for name, p in config.mission.predicates.items()}
@@ -97,6 +102,10 @@ class OperatorApp(ConsoleApp):
         self.gate = DecisionGate()
         self.operator = TuiOperator(self.post_message)
         self.helper = session.helper or self.operator
+        self.ring = bell
+        """Whether the terminal bell rings when the robot starts waiting for help."""
+        self.terminal_title = ""
+        """What the terminal's title was last set to (it says when the robot waits)."""
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
@@ -106,7 +115,18 @@ class OperatorApp(ConsoleApp):
 
     def begin(self) -> None:
         self.set_interval(1.0, self._tick)
+        self._set_terminal_title(self._idle_title())
         self.run_mission()
+
+    def _idle_title(self) -> str:
+        mission = self.session.config.mission
+        return f"HERACLEs: {printable(self.session.config.scenario.name)} {printable(mission.id)}"
+
+    def _set_terminal_title(self, title: str) -> None:
+        """Set the terminal window's (and tmux pane's) title, where there is a terminal."""
+        self.terminal_title = title
+        if not self.is_headless and self._driver is not None:
+            self._driver.write(f"\x1b]2;{title}\x07")
 
     @work(thread=True, exclusive=True, exit_on_error=False)
     def run_mission(self) -> None:
@@ -127,10 +147,10 @@ class OperatorApp(ConsoleApp):
 
     def _stage_status(self, message: StageChanged) -> RunStatus:
         """The status line of a preparation stage, with its clock when it is countable."""
-        timings = ""
+        timings: tuple[str, ...] = ()
         if message.total and self._stage is not None:
             elapsed = self.clock() - self._stage[1]
-            timings = stage_timings(message.done or 0, message.total, elapsed)
+            timings = (stage_timings(message.done or 0, message.total, elapsed),)
         return RunStatus(
             Phase.LOADING, f"{message.stage} ...", message.done, message.total, timings
         )
@@ -165,8 +185,9 @@ class OperatorApp(ConsoleApp):
                 blocked = f"{event.text!r} was blocked: {event.reason}"
                 return RunStatus(Phase.BLOCKED, blocked, timings=timings)
             case PromptBuilt() if not self.gate.auto:
-                task = self.view.subtask.next if self.view.subtask is not None else "the mission"
-                where = f"Paused before step {event.k + 1} of {task}."
+                subtask = self.view.subtask
+                step = f"{subtask.next}'s step" if subtask is not None else "mission step"
+                where = f"Paused before {step} {event.k + 1}."
                 if self.status.phase is Phase.BLOCKED:
                     return replace(self.status, message=f"{where} {self.status.message}")
                 return RunStatus(Phase.PAUSED, f"{where} {PAUSED_HINT}", timings=timings)
@@ -186,10 +207,10 @@ class OperatorApp(ConsoleApp):
             return "Running until the next help request (p pauses)."
         return "Deciding one step ..."
 
-    def _timings(self) -> str:
+    def _timings(self) -> tuple[str, ...]:
         view = self.view
         return timings_text(
-            view.steps,
+            view.step_under_way,
             view.decisions.seconds if view.decisions is not None else None,
             None if self._started is None else self.clock() - self._started,
         )
@@ -208,6 +229,10 @@ class OperatorApp(ConsoleApp):
         self.status = RunStatus(
             Phase.HELP, "The robot asks for help: pick or halt.", timings=self._timings()
         )
+        if self.ring:
+            self.bell()
+        subtask = f" ({printable(message.request.subtask)})" if message.request.subtask else ""
+        self._set_terminal_title(f"HERACLEs: the robot asks for help{subtask}")
         config = self.session.config
         offer = rows(
             message.request,
@@ -216,8 +241,20 @@ class OperatorApp(ConsoleApp):
             self.grounding.scenario.decisions,
         )
         threshold = self.view.decisions.threshold if self.view.decisions is not None else None
-        screen = HelpScreen(message.request, offer, self._help_region, threshold)
-        self.push_screen(screen, self.operator.give)
+        screen = HelpScreen(
+            message.request,
+            offer,
+            self._help_region,
+            threshold,
+            mission_step=self.view.step_under_way,
+            whole_mission=self.whole_mission,
+        )
+        self.push_screen(screen, self._answered)
+
+    def _answered(self, decision: int | None) -> None:
+        """The operator's answer goes to the waiting run; the title stops saying it waits."""
+        self._set_terminal_title(self._idle_title())
+        self.operator.give(decision)
 
     def _help_region(self) -> Region:
         """Where the help box goes: over the prediction-set pane, which it replaces."""
@@ -274,10 +311,11 @@ class OperatorApp(ConsoleApp):
 
 
 def operator_app(
-    session: MissionSession, clock: Callable[[], float] = time.perf_counter
+    session: MissionSession, clock: Callable[[], float] = time.perf_counter, *, bell: bool = True
 ) -> OperatorApp:
     """The console for ``session``; the one way the CLI and the tests build it.
 
-    ``clock`` is for snapshot tests, whose elapsed time must not move.
+    ``clock`` is for snapshot tests, whose elapsed time must not move; ``bell`` False keeps
+    the terminal bell quiet when the robot asks for help (``--no-bell``).
     """
-    return OperatorApp(session, clock)
+    return OperatorApp(session, clock, bell=bell)

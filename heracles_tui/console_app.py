@@ -14,11 +14,13 @@ from typing import ClassVar
 from textual.app import App, ComposeResult
 from textual.binding import BindingType
 from textual.containers import Horizontal, Vertical, VerticalScroll
+from textual.events import Resize
 from textual.reactive import reactive
 from textual.screen import ModalScreen
 from textual.widgets import Footer
 
 from core.ltl.dfa import Dfa
+from core.planners import planner
 from heracles_tui.key_table import KeyTable, bindings, key, listed_keys
 from heracles_tui.run_view import RunView
 from heracles_tui.screens.keys import KeysScreen
@@ -37,13 +39,21 @@ TITLES = {
     "dfa": "DFA",
     "subtask": "Sub-task",
     "decisions": "Prediction set C",
-    "plan": "Plan",
-    "log": "Events",
+    "plan": "Plan, by mission step",
+    "log": "Events, by mission step",
     "map": "Map (the robot's, as it grows)",
 }
-SIDE_PANES = ("dfa", "map", "log")
-"""The panes a small terminal shows one at a time (``v`` cycles), so that the mission, the
-sub-task with Sigma_unsafe and Sigma_unc, and the prediction set keep their room."""
+SIDE_PANES = ("mission", "dfa", "map", "log")
+"""The panes a small terminal shows one at a time (``v`` cycles), under the sub-task with
+Sigma_unsafe and Sigma_unc, so that each has room and the prediction set keeps its own; the
+event log shows below the plan, with the mission beside it."""
+WIDE = (120, 40)
+"""The smallest terminal that shows every pane at once."""
+
+
+def is_compact(width: int, height: int) -> bool:
+    """Whether a terminal of this size shows the side panes one at a time."""
+    return width < WIDE[0] or height < WIDE[1]
 
 
 class ConsoleApp(App[None]):
@@ -54,17 +64,25 @@ class ConsoleApp(App[None]):
 
     CSS_PATH = "operator.tcss"
     ENABLE_COMMAND_PALETTE = False
-    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (120, "-wide")]  # noqa: RUF012 (as App types it)
-    VERTICAL_BREAKPOINTS = [(0, "-short"), (40, "-tall")]  # noqa: RUF012
+    HORIZONTAL_BREAKPOINTS = [(0, "-narrow"), (WIDE[0], "-wide")]  # noqa: RUF012 (App's type)
+    VERTICAL_BREAKPOINTS = [(0, "-short"), (WIDE[1], "-tall")]  # noqa: RUF012
     KEYS: ClassVar[KeyTable] = (
         key(
             "v",
             "next_side",
-            "on a small terminal: show the DFA, the map or the event log",
-            "DFA/map/events",
+            "on a small terminal: show the mission, DFA, map or events",
+            "mission/DFA/map/events",
             key_display="v",
         ),
         key("l", "copy_log", "copy the session log's path", "copy log path", show=False),
+        key(
+            "ctrl+q,ctrl+c",
+            "interrupt",
+            "quit as q does; pressed twice, quits at once",
+            names="Ctrl-Q, Ctrl-C",
+            show=False,
+            priority=True,
+        ),
     )
     """The keys of every console screen; each screen's own come first in the ``?`` list."""
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
@@ -79,7 +97,7 @@ class ConsoleApp(App[None]):
     """What the run is doing now (which keys are of use depends on it)."""
     info: reactive[MissionInfo | None] = reactive(None, init=False)
     """The mission and its conformal settings."""
-    side: reactive[str] = reactive("dfa", init=False)
+    side: reactive[str] = reactive("mission", init=False)
     """Which of :data:`SIDE_PANES` a small terminal shows."""
 
     def __init__(self, dfa: Dfa, predicates: Mapping[str, str], info: MissionInfo) -> None:
@@ -108,6 +126,8 @@ class ConsoleApp(App[None]):
         for widget_id, title in TITLES.items():
             self.query_one(f"#{widget_id}").border_title = title
         self.query_one(MissionPanel).info = self.info
+        self.query_one(SubtaskPanel).whole_mission = self.whole_mission
+        self._arrange(self.size.width, self.size.height)
         self.watch_side(self.side)
         self._show_view(self.view)
         self.query_one(StatusLine).status = self.status
@@ -128,7 +148,36 @@ class ConsoleApp(App[None]):
 
     def watch_side(self, side: str) -> None:
         for pane in SIDE_PANES:
-            self.query_one(f"#{pane}").set_class(pane == side, "-chosen")
+            chosen = pane == side or (pane == "mission" and side == "log")
+            self.query_one(f"#{pane}").set_class(chosen, "-chosen")
+        self.call_after_refresh(self._replace_modal)
+
+    def on_resize(self, event: Resize) -> None:
+        self._arrange(event.size.width, event.size.height)
+        self.call_after_refresh(self._title_decisions, self.view)
+
+    def _arrange(self, width: int, height: int) -> None:
+        """A small terminal shows the sub-task first, the chosen side pane under it; a large
+        one the mission first."""
+        left = self.query_one("#left")
+        mission, subtask = self.query_one("#mission"), self.query_one("#subtask")
+        if is_compact(width, height) and left.children.index(subtask) > 0:
+            left.move_child(subtask, before=mission)
+        elif not is_compact(width, height) and left.children.index(mission) > 0:
+            left.move_child(mission, before=subtask)
+
+    def _replace_modal(self) -> None:
+        """Lay a box that covers a pane over it again (the panes moved)."""
+        place = getattr(self.screen, "place", None)
+        if callable(place):
+            place()
+
+    @property
+    def whole_mission(self) -> bool:
+        """Whether the planner plans the whole mission with one prompt (KnowNo, SayCan):
+        no sub-tasks, so no Sigma_unsafe or Sigma_unc either."""
+        info = self.info
+        return info is not None and not planner(info.planner).subtask_prompts
 
     @property
     def compact(self) -> bool:
@@ -137,7 +186,8 @@ class ConsoleApp(App[None]):
         return main is not None and (main.has_class("-narrow") or main.has_class("-short"))
 
     def action_next_side(self) -> None:
-        """Show the next of the DFA, the map (when there is one) and the event log."""
+        """Show the next of the mission, the DFA, the map (when there is one) and the event
+        log."""
         panes = [
             p for p in SIDE_PANES if p != "map" or not self.query_one("#map").has_class("-empty")
         ]
@@ -155,6 +205,8 @@ class ConsoleApp(App[None]):
         it names in ``APP_ACTIONS`` (and binds itself). ``v`` matters only on a small
         terminal; the rest is the screen's own (:meth:`allows`)."""
         modal = self.screen if isinstance(self.screen, ModalScreen) else None
+        if action == "interrupt":
+            return True
         if modal is not None and action not in getattr(modal, "APP_ACTIONS", ()):
             return False
         if action == "next_side":
@@ -170,12 +222,23 @@ class ConsoleApp(App[None]):
         self.query_one(SubtaskPanel).view = view
         self.query_one(DecisionsPanel).decisions = view.decisions
         self.query_one(PlanPanel).plan = view.plan
+        self._title_decisions(view)
+
+    def _title_decisions(self, view: RunView) -> None:
+        """The set's pane names the step two ways: the sub-task's and the mission's."""
         decisions = self.query_one("#decisions")
         if view.decisions is None:
             decisions.border_title = TITLES["decisions"]
-        else:
-            size = len(view.decisions.members or ())
-            decisions.border_title = f"Prediction set C, step {view.decisions.k + 1}: |C| = {size}"
+            return
+        size = len(view.decisions.members or ())
+        mission = f"mission step {view.step_under_way}"
+        where = mission
+        if view.subtask is not None:
+            where = f"{view.subtask.next} step {view.decisions.k + 1} ({mission})"
+        title = f"Prediction set C, {where}: |C| = {size}"
+        if len(title) + 4 > decisions.size.width > 0:
+            title = f"C, {where}: |C| = {size}"
+        decisions.border_title = title
 
     @property
     def event_log(self) -> EventLog:
@@ -188,8 +251,16 @@ class ConsoleApp(App[None]):
         return False
 
     def action_keys(self) -> None:
-        """Show what each key does."""
-        self.push_screen(KeysScreen(listed_keys(type(self)), self.HELP_KEYS))
+        """Show what each key does (over a help request too, which waits underneath)."""
+        if not isinstance(self.screen, KeysScreen):
+            self.push_screen(KeysScreen(listed_keys(type(self)), self.HELP_KEYS))
+
+    def action_interrupt(self) -> None:
+        """Ctrl-Q or Ctrl-C: as q, but pressed while the quit question is open, quits."""
+        if isinstance(self.screen, QuitScreen):
+            self.exit()
+            return
+        self.action_quit_console()
 
     def action_quit_console(self) -> None:
         """Quit, asking first while a mission runs."""

@@ -105,8 +105,11 @@ def question(request: HelpRequest) -> str:
     return why
 
 
-def halt_text(request: HelpRequest) -> str:
-    """What a halt does for this request."""
+def halt_text(request: HelpRequest, whole_mission: bool = False) -> str:
+    """What a halt does for this request; ``whole_mission``: under a planner that plans
+    the whole mission with one prompt (KnowNo), which has no other sub-task to propose."""
+    if whole_mission:
+        return "halt, which ends the mission: this planner does not replan (asks first)"
     if request.halt_ends_mission:
         return "halt, which ends the mission: no other sub-task is left (asks first)"
     return f"halt: {request.subtask} goes to Σ_unc, the planner proposes another sub-task"

@@ -208,6 +208,14 @@ def run(
         ),
     ] = None,
     pad_to_horizon: PadOption = False,
+    no_bell: Annotated[
+        bool,
+        typer.Option(
+            "--no-bell",
+            help="The console does not ring the terminal bell when the robot asks for help "
+            "(its title still says so).",
+        ),
+    ] = False,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
@@ -223,7 +231,7 @@ def run(
     from heracles_tui.worlds import world_opener
 
     if resume is not None:
-        resume_run(resume, model, server_model, headless)
+        resume_run(resume, model, server_model, headless, bell=not no_bell)
     loaded = load(scenario)
     chosen = select_mission(loaded, mission, formula, named_predicates(pred or []))
     log_path = log or default_log_path(loaded.name, chosen.id)
@@ -254,7 +262,8 @@ def run(
     if not headless:
         from heracles_tui.mission_run import MissionSession
 
-        operate(MissionSession(config, scorer, log_path, world_opener(world), automatic))
+        session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
+        operate(session, bell=not no_bell)
     _headless(config, scorer, automatic or TerminalOperator(loaded, chosen), log_path)
 
 
@@ -370,7 +379,9 @@ def named_predicates(given: list[str]) -> dict[str, str]:
     return named
 
 
-def resume_run(log: Path, model: str | None, server_model: str, headless: bool) -> NoReturn:
+def resume_run(
+    log: Path, model: str | None, server_model: str, headless: bool, *, bell: bool = True
+) -> NoReturn:
     """Continue the killed run in ``log``: replay what it recorded, then go on live."""
     from core.replay.recording import model_backend
     from core.replay.resume import resumable, resume
@@ -389,7 +400,7 @@ def resume_run(log: Path, model: str | None, server_model: str, headless: bool) 
         from heracles_tui.mission_run import MissionSession
 
         opener = world_opener(config.world)
-        operate(MissionSession(config, scorer, log, opener, automatic, resume=recording))
+        operate(MissionSession(config, scorer, log, opener, automatic, resume=recording), bell=bell)
     typer.echo(f"Session log: {log}", err=True)
     typer.echo(f"Loading {scorer.model} ...", err=True)
     scorer.load()
@@ -439,15 +450,17 @@ def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
     raise typer.Exit(0 if ended.success else 1)
 
 
-def operate(session: MissionSession) -> NoReturn:
-    """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise."""
+def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
+    """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise.
+
+    ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``)."""
     from core.errors import UserError
     from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
     from heracles_tui.event_text import counted, outcome_text
 
     require_terminal()
-    app = operator_app(session)
+    app = operator_app(session, bell=bell)
     with terminal_reserved(), log_named_on_exit(session.log):
         app.run()
     if isinstance(app.error, UserError):
@@ -463,7 +476,10 @@ def operate(session: MissionSession) -> NoReturn:
         raise typer.Exit(1)
     if end is None:
         quit_after = counted(app.view.steps, "step")
-        typer.echo(f"Mission not finished: quit after {quit_after}.\nSession log: {session.log}")
+        typer.echo(
+            f"Mission not finished: quit after {quit_after}.\nSession log: {session.log} "
+            f"(heracles run --resume {session.log} continues it)"
+        )
         raise typer.Exit(1)
     typer.echo(
         f"{outcome_text(end)} {counted(end.steps, 'step')}, "

@@ -16,6 +16,7 @@ import typer
 from textual.pilot import Pilot
 
 from core.calibration import CalibrationFile
+from core.choices import PlannerName
 from core.conformal import calibrate, sequence_nonconformity
 from core.scenario.loader import load
 from core.session import RunConfig, prompt_builder, provenance, select_mission
@@ -56,13 +57,17 @@ def session(
     scenario: str = "kitchen",
     *,
     padded: bool = False,
+    planner: PlannerName = PlannerName.HERACLES,
 ) -> MissionSession:
     """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``; its
     sub-tasks end at their goal, as the console's do by default, unless ``padded``."""
     loaded = load(SCENARIOS / f"{scenario}.yaml")
     scorer = ScriptedBackend(script)
     config = RunConfig(
-        scenario=loaded, mission=select_mission(loaded, mission, formula), padded=padded
+        scenario=loaded,
+        mission=select_mission(loaded, mission, formula),
+        padded=padded,
+        planner=planner,
     )
     calibration = folder / "calibration.json"
     CalibrationFile(

@@ -13,6 +13,7 @@ from rich.console import Console
 from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
+from core.choices import PlannerName
 from core.replay.resume import resumable
 from core.scenario.loader import load
 from core.session import automatic_helper
@@ -20,9 +21,11 @@ from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.mission_run import MissionSession
 from heracles_tui.screens.help import HelpScreen
+from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.mission import MissionPanel
 from heracles_tui.widgets.status import Phase
+from heracles_tui.widgets.subtask import SubtaskPanel
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import SCENARIOS, lines, record, untimed
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session, until
@@ -31,6 +34,12 @@ pytestmark = pytest.mark.anyio
 
 COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
 SIZE = (100, 30)
+
+
+def _hints(app: OperatorApp) -> str:
+    """The help box's hints, on one line."""
+    assert isinstance(app.screen, HelpScreen)
+    return app.screen.hint_text
 
 
 def _events(log: Path, kind: str) -> list[dict[str, object]]:
@@ -53,7 +62,7 @@ async def test_picking_from_the_set_carries_the_decision_out(tmp_path: Path) -> 
         await until(pilot, _done(app))
         assert app.view.end is not None and app.view.end.success
         assert app.view.plan[0].text == "go to the table" and app.view.plan[0].helped == "operator"
-        answered = 't=0  operator answered "go to the table" after'
+        answered = '  1 operator answered "go to the table" after'
         assert any(line.plain.startswith(answered) for line in app.event_log.texts)
     [answer] = _events(app.session.log, "help_answer")
     assert answer["decision"] == 1 and answer["who"] == "operator"
@@ -67,10 +76,10 @@ async def test_a_halt_that_ends_the_mission_is_confirmed_first(tmp_path: Path) -
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
-        keys = str(app.screen.query_one("#help-keys", Static).render())
+        keys = _hints(app)
         assert "h halt, which ends the mission: no other sub-task is left (asks first)" in keys
         await pilot.press("h")
-        keys = str(app.screen.query_one("#help-keys", Static).render())
+        keys = _hints(app)
         assert "Halting ends the mission" in keys and "y: halt and end it" in keys
         await pilot.press("1")  # picks nothing while the halt waits for its answer
         await pilot.press("n")
@@ -104,7 +113,7 @@ async def test_halting_with_alternatives_left_goes_on_to_another_subtask(tmp_pat
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
-        keys = str(app.screen.query_one("#help-keys", Static).render())
+        keys = _hints(app)
         assert "pi1 goes to Σ_unc, the planner proposes another sub-task" in keys
         await pilot.press("h")
         await until(pilot, _done(app))
@@ -280,8 +289,11 @@ async def test_picks_beyond_nine_are_typed_and_enter_ends_a_number(tmp_path: Pat
         twelfth = screen.request.options[screen.choices[11]]
         await pilot.press("1")  # 1 could still become 10-17: the screen waits
         assert app.screen is screen and screen.typed == "1"
-        assert "Typed 1: Enter picks 1" in str(screen.query_one("#help-keys", Static).render())
+        assert "Typed 1: Enter picks 1" in _hints(app)
         await pilot.press("2")
+        if any(r.index == screen.choices[11] and r.caution for r in screen.offer):
+            assert screen.confirming and "anyway?" in _hints(app)
+            await pilot.press("y")
         await until(pilot, lambda: len(app.view.plan) == 1)
         assert app.view.plan[0].text == twelfth
         await until(pilot, lambda: isinstance(app.screen, HelpScreen) and app.screen is not screen)
@@ -306,11 +318,35 @@ async def test_members_that_break_sigma_unsafe_or_cannot_be_done_are_marked(
         await pilot.press("a")
         await until(pilot, lambda: isinstance(app.screen, HelpScreen))
         options = app.screen.query_one("#help-options", OptionList)
-        labels = [str(options.get_option_at_index(i).prompt) for i in range(2)]
+        labels = [_plain(options.get_option_at_index(i).prompt, 200) for i in range(2)]
         put, pick = sorted(labels, key=lambda label: "put down" not in label)
         assert "put down (the apple)" in put
         assert "⚠ completes pi4, which Σ_unsafe forbids now" in put
         assert "⚠ The apple is already in the gripper; put it down first." in pick
+
+
+async def test_a_pick_marked_with_a_warning_is_confirmed_first(tmp_path: Path) -> None:
+    # As above: both decisions in C are marked, putting the apple down at A breaks Σ_unsafe.
+    wrong_way = [["go to the table"], ["pick up the apple"], ["go to location A"]]
+    torn = [["put down", "pick up Coke can 1"]]
+    script = {"Deliver Coke can 1 to location B": wrong_way + torn}
+    app = operator_app(session(tmp_path, script, "a_can_then_the_apple"))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        screen = app.screen
+        assert isinstance(screen, HelpScreen)
+        first = screen.request.options[screen.choices[0]]
+        await pilot.press("1")
+        assert app.screen is screen and screen.confirming
+        assert "⚠" in _hints(app) and f"Pick {first!r} anyway?   y: pick it" in _hints(app)
+        await pilot.press("h")  # nothing else is answered meanwhile
+        await pilot.press("escape")
+        assert app.screen is screen and not screen.confirming
+        assert "1-9 or ↑↓ Enter: pick" in _hints(app)
+        await pilot.press("1", "y")
+        await until(pilot, lambda: len(app.view.plan) >= 4)
+        assert app.view.plan[3].text == first and app.view.plan[3].helped == "operator"
 
 
 async def test_the_session_log_path_is_on_screen_from_the_start(tmp_path: Path) -> None:
@@ -349,3 +385,85 @@ async def test_the_console_finishes_at_the_goal_as_its_calibration_does(tmp_path
     assert app.session.config.calibration is not None
     calibration = CalibrationFile.read(app.session.config.calibration)
     assert calibration.provenance.padded is False
+
+
+async def test_a_whole_mission_planner_asks_for_the_mission_step_not_a_sub_task(
+    tmp_path: Path,
+) -> None:
+    mission = "Eventually complete the task 'deliver the apple to location A'"
+    made = session(tmp_path, {mission: TORN + APPLE[1:]}, planner=PlannerName.KNOWNO)
+    app = operator_app(made)
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        dialog = app.screen.query_one("#help-dialog")
+        assert str(dialog.border_title) == "Help needed: mission step 1"
+        assert "this planner does not replan" in _hints(app)
+        subtask = app.query_one(SubtaskPanel)
+        shown = " ".join(_plain(subtask.render(), subtask.size.width).split())
+        assert "π_next none: this planner plans the whole mission at once" in shown
+        assert "none yet" not in shown
+
+
+async def test_keys_and_side_panes_open_while_the_robot_waits_for_help(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        asking = app.screen
+        assert "? keys" in _hints(app) and "v next pane" in _hints(app)
+        await pilot.press("question_mark")
+        assert isinstance(app.screen, KeysScreen)
+        listed = [row.meaning for row in app.screen.help_keys]
+        assert "confirm a halt that ends the mission, or a pick marked ⚠" in listed
+        await pilot.press("2")  # the list owns the keys: nothing is picked underneath
+        await pilot.press("escape")
+        assert app.screen is asking and app.view.plan == ()
+        assert app.side == "mission"
+        await pilot.press("v")
+        assert app.side == "dfa" and app.query_one("#dfa").display
+        await pilot.press("v")  # the symbolic world draws no map: the event log
+        await pilot.pause(0.2)
+        assert app.side == "log" and app.event_log.display
+        box = app.screen.query_one("#help-dialog").region
+        assert box == app.query_one("#decisions").region, "the box still covers the set"
+        await pilot.press("2")
+        await until(pilot, lambda: len(app.view.plan) >= 1)
+        assert app.view.plan[0].text == "go to the table"
+
+
+async def test_the_bell_rings_and_the_title_says_so_when_the_robot_waits(
+    tmp_path: Path,
+) -> None:
+    for bell in (True, False):
+        folder = tmp_path / str(bell)
+        folder.mkdir()
+        app = operator_app(session(folder, {APPLE_TASK: TORN + APPLE[1:]}), bell=bell)
+        rung: list[None] = []
+        app.bell = lambda rung=rung: rung.append(None)  # type: ignore[method-assign]
+        async with app.run_test(size=SIZE) as pilot:
+            await until(pilot, lambda app=app: app.status.phase is Phase.PAUSED)
+            assert app.terminal_title == "HERACLEs: kitchen apple_to_A" and not rung
+            await pilot.press("a")
+            await until(pilot, lambda app=app: isinstance(app.screen, HelpScreen))
+            assert app.terminal_title == "HERACLEs: the robot asks for help (pi1)"
+            assert len(rung) == (1 if bell else 0)
+            await pilot.press("2")
+            await until(pilot, _done(app))
+            assert app.terminal_title == "HERACLEs: kitchen apple_to_A"
+
+
+async def test_ctrl_q_and_ctrl_c_ask_first_as_q_does_and_twice_quit(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        for key in ("ctrl+q", "ctrl+c"):
+            await pilot.press(key)
+            assert isinstance(app.screen, QuitScreen), f"{key} quits without asking"
+            await pilot.press("n")
+            assert isinstance(app.screen, HelpScreen) and app.is_running
+        await pilot.press("ctrl+c", "ctrl+c")
+        await until(pilot, lambda: not app.is_running)
+    kinds = [e["type"] for e in read_session_log(app.session.log).events]
+    assert kinds[-1] == "help_requested"

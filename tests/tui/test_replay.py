@@ -113,7 +113,7 @@ async def test_the_keys_list_owns_the_keys_and_q_or_escape_closes_it(close: str)
         await pilot.press("question_mark")
         assert isinstance(app.screen, KeysScreen)
         await pilot.press("right", "left", "end", "home", "n", "p", "v", "space")
-        assert app.position == 1 and app.side == "dfa", "nothing moves under the list"
+        assert app.position == 1 and app.side == "mission", "nothing moves under the list"
         await pilot.press(close)
         assert not isinstance(app.screen, KeysScreen) and app.is_running
         await pilot.press("right")
@@ -146,12 +146,12 @@ async def test_the_event_log_follows_the_position_and_names_the_answers() -> Non
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("end")
         texts = [line.plain for line in app.event_log.texts]
-        assert 't=0  operator answered "go to location B" after 2.5 s' in texts
-        assert "t=0  operator answered halt after 2.5 s" in texts
+        assert '  1 operator answered "go to location B" after 2.5 s' in texts
+        assert "  1 operator answered halt after 2.5 s" in texts
         assert not any("DFA stays" in text for text in texts), "self-loops are left out"
         await pilot.press("home", "n")
         texts = [line.plain for line in app.event_log.texts]
-        assert texts[-1].startswith("t=0  step 1: go to location C BLOCKED")
+        assert texts[-1].startswith("  1 pi1 step 1: go to location C BLOCKED")
         assert len(texts) == BLOCKED
         await pilot.press("p")
         assert app.event_log.texts == []
@@ -167,8 +167,8 @@ async def test_the_event_log_rewraps_when_the_terminal_narrows() -> None:
         wide = len(log.lines)
         await pilot.resize_terminal(80, 40)
         await pilot.pause(0.3)
-        assert not log.display, "a narrow screen shows the DFA in the log's stead"
-        await pilot.press("v")  # the symbolic world has no map: v goes to the event log
+        assert not log.display, "a narrow screen shows the mission in the log's stead"
+        await pilot.press("v", "v")  # the DFA; the symbolic world has no map: the event log
         await pilot.pause(0.3)
         assert log.display and not app.query_one("#dfa").display
         narrow = len(log.lines)
