@@ -231,13 +231,18 @@ class ConsoleApp(App[None]):
             decisions.border_title = TITLES["decisions"]
             return
         size = len(view.decisions.members or ())
-        mission = f"mission step {view.step_under_way}"
-        where = mission
-        if view.subtask is not None:
-            where = f"{view.subtask.next} step {view.decisions.k + 1} ({mission})"
-        title = f"Prediction set C, {where}: |C| = {size}"
-        if len(title) + 4 > decisions.size.width > 0:
-            title = f"C, {where}: |C| = {size}"
+        step, k = view.decisions.step, view.decisions.k + 1
+        subtask = view.subtask.next if view.subtask is not None else None
+        if subtask is None:
+            titles = [f"Prediction set C, mission step {step}: |C| = {size}"]
+        else:
+            titles = [
+                f"Prediction set C, {subtask} step {k} (mission step {step}): |C| = {size}",
+                f"C, {subtask} step {k} (mission step {step}): |C| = {size}",
+                f"C, {subtask} step {k} (mission {step}): |C| = {size}",
+            ]
+        width = decisions.size.width
+        title = next((t for t in titles if len(t) + 4 <= width or not width), titles[-1])
         decisions.border_title = title
 
     @property

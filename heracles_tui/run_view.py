@@ -61,6 +61,8 @@ class Decisions:
     threshold: float | None = None
     seconds: float | None = None
     """How long the scoring took."""
+    step: int = 0
+    """The mission step these decisions are for (:func:`mission_step`)."""
 
     def ranked(self) -> tuple[int, ...]:
         """Every decision's index, highest score first (ties keep decision order)."""
@@ -123,7 +125,11 @@ def advance(view: RunView, event: Event) -> RunView:
             return replace(view, subtask=event, decisions=None, dfa_state=event.dfa_state)
         case Scored():
             decisions = Decisions(
-                event.k, event.options, event.probabilities, seconds=event.seconds
+                event.k,
+                event.options,
+                event.probabilities,
+                seconds=event.seconds,
+                step=mission_step(event),
             )
             return replace(view, decisions=decisions, help=None)
         case PredictionSetFormed() if view.decisions is not None:

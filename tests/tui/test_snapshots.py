@@ -61,6 +61,23 @@ def test_help_requested(snap_compare: Compare, tmp_path: Path, size: tuple[int, 
     assert snap_compare(app, terminal_size=size, run_before=ask)
 
 
+@pytest.mark.parametrize("size", SIZES)
+def test_help_with_long_texts(
+    snap_compare: Compare, tmp_path: Path, size: tuple[int, int]
+) -> None:
+    # The city's long predicates in the mission pane; in the box, two picks marked ⚠ whose
+    # texts and warnings wrap under their own text, and the status line while it waits.
+    cone = "Deliver traffic cone 1 to location A"
+    torn = [["pick up traffic cone 1", "pick up traffic cone 2", "go to location C"]]
+    app = _app(tmp_path, {cone: torn}, mission="example_1", scenario="city")
+
+    async def ask(pilot: Pilot[None]) -> None:
+        await pilot.press("a")
+        await _settled(pilot, lambda: isinstance(app.screen, HelpScreen))
+
+    assert snap_compare(app, terminal_size=size, run_before=ask)
+
+
 def test_blocked(snap_compare: Compare, tmp_path: Path) -> None:
     cone = "Deliver traffic cone 1 to location A"
     app = _app(tmp_path, {cone: [["go to location C"]]}, mission="example_1", scenario="city")

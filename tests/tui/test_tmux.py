@@ -33,11 +33,12 @@ def _screen_shows(name: str, text: str, seconds: float = 30) -> str:
     raise AssertionError(f"{text!r} never appeared; the screen was:\n{screen}")
 
 
-def _session(name: str, command: str) -> None:
+def _session(name: str, command: str, size: tuple[int, int] = (100, 30)) -> None:
     # Under pytest the new tmux server hands its shells COLUMNS=80 and LINES=24, which
     # Textual would believe over the real window size.
     shell = f"env -u COLUMNS -u LINES {command}; echo exit status $?; sleep 60"
-    _tmux("new-session", "-d", "-s", name, "-x", "100", "-y", "30", "-c", str(ROOT), shell)
+    width, height = (str(n) for n in size)
+    _tmux("new-session", "-d", "-s", name, "-x", width, "-y", height, "-c", str(ROOT), shell)
 
 
 def test_operating_a_mission_then_replaying_it_in_tmux(tmp_path: Path) -> None:
@@ -49,7 +50,8 @@ def test_operating_a_mission_then_replaying_it_in_tmux(tmp_path: Path) -> None:
         assert "Deliver the apple to location A" in screen and "threshold 1-q̄ 0.300" in screen
         _tmux("send-keys", "-t", name, "a")
         screen = _screen_shows(name, "The prediction set holds 2 decisions")
-        assert "Help needed: pi1, step 1" in screen and "────── threshold 1-q̄" in screen
+        assert "Help needed: pi1 step 1 (mission step 1)" in screen
+        assert "────── threshold 1-q̄" in screen
         _tmux("send-keys", "-t", name, "2")
         screen = _screen_shows(name, "DONE")
         assert "put down" in screen and "✓ pi1" in screen
@@ -92,3 +94,34 @@ def test_the_console_with_its_output_piped_refuses_and_points_to_headless(tmp_pa
     finally:
         subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
     assert not log.exists()
+
+
+def test_at_80x24_a_help_request_rings_the_bell_and_keys_and_ctrl_c_work_over_it(
+    tmp_path: Path,
+) -> None:
+    log = tmp_path / "run.jsonl"
+    name = f"heracles-test-{os.getpid()}-{tmp_path.name}-bell"
+    _session(name, f"{sys.executable} -m tests.tui.console {log}", size=(80, 24))
+    try:
+        _screen_shows(name, "PAUSED")
+        assert _tmux("display-message", "-p", "-t", name, "#{window_bell_flag}").strip() == "0"
+        _tmux("send-keys", "-t", name, "a")
+        # The box takes the set's place (a narrow one names the step shortly).
+        screen = _screen_shows(name, "Help: pi1 step 1, mission step 1")
+        assert "The prediction set holds 2 decisions" in screen and "h halt, which" in screen
+        flags = _tmux("display-message", "-p", "-t", name, "#{window_bell_flag} #{pane_title}")
+        assert flags.strip() == "1 HERACLEs: the robot asks for help (pi1)"
+        _tmux("send-keys", "-t", name, "?")
+        screen = _screen_shows(name, "When the robot asks for help")
+        _tmux("send-keys", "-t", name, "Escape")
+        _tmux("send-keys", "-t", name, "C-c")
+        screen = _screen_shows(name, "The mission is still running. Quit now?")
+        _tmux("send-keys", "-t", name, "C-c")
+        screen = _screen_shows(name, "exit status 1")
+        unwrapped = "".join(screen.split())  # the terminal breaks the long path anywhere
+        assert "".join(f"heracles run --resume {log} continues it".split()) in unwrapped
+        assert "Traceback" not in screen
+    finally:
+        subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
+    kinds = [e["type"] for e in read_session_log(log).events]
+    assert kinds[-1] == "help_requested"
