@@ -97,11 +97,8 @@ def status_lines(status: RunStatus, width: int) -> list[Text]:
     if status.total:
         pieces.append(Text(progress_text(status.done or 0, status.total), style="cyan"))
     head = Text(" ").join(pieces)
-    if head.cell_len <= width:
-        lines = [head]
-    else:
-        # Too long for one line: the message wraps between words.
-        lines = flow_lines([pieces], width, gap=1)
+    # Too long for one line, the message wraps between words.
+    lines = [head] if head.cell_len <= width else flow_lines([pieces], width, gap=1)
     for keep in range(len(status.timings), 0, -1):
         timings = "  ".join(status.timings[:keep])
         if lines[-1].cell_len + 2 + len(timings) <= width:
