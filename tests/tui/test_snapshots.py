@@ -62,9 +62,7 @@ def test_help_requested(snap_compare: Compare, tmp_path: Path, size: tuple[int, 
 
 
 @pytest.mark.parametrize("size", SIZES)
-def test_help_with_long_texts(
-    snap_compare: Compare, tmp_path: Path, size: tuple[int, int]
-) -> None:
+def test_help_with_long_texts(snap_compare: Compare, tmp_path: Path, size: tuple[int, int]) -> None:
     # The city's long predicates in the mission pane; in the box, two picks marked ⚠ whose
     # texts and warnings wrap under their own text, and the status line while it waits.
     cone = "Deliver traffic cone 1 to location A"
