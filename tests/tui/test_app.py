@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 from rich.console import Console
+from textual import events
 from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
@@ -467,3 +468,25 @@ async def test_ctrl_q_and_ctrl_c_ask_first_as_q_does_and_twice_quit(tmp_path: Pa
         await until(pilot, lambda: not app.is_running)
     kinds = [e["type"] for e in read_session_log(app.session.log).events]
     assert kinds[-1] == "help_requested"
+
+
+async def test_the_wheel_scrolls_the_pane_under_it_while_the_robot_waits(
+    tmp_path: Path,
+) -> None:
+    torn_late = [*APPLE[:3], ["put down", "go to location B"]]
+    app = operator_app(session(tmp_path, {APPLE_TASK: torn_late}))
+    async with app.run_test(size=(80, 24)) as pilot:
+        await pilot.press("a")
+        await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+        await pilot.press("v", "v")  # the DFA, then (no map) the event log
+        await pilot.pause(0.3)
+        log = app.event_log
+        assert log.display and log.max_scroll_y > 0
+        at = log.scroll_y
+        x, y = log.region.x + 2, log.region.y + 1
+        for _ in range(3):
+            app.screen.post_message(
+                events.MouseScrollUp(None, x, y, 0, -1, 0, False, False, False, x, y)
+            )
+        await pilot.pause(0.3)
+        assert log.scroll_y < at and isinstance(app.screen, HelpScreen)
