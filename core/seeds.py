@@ -39,6 +39,12 @@ ACCURACY = SeedRange("accuracy", 1000, 2000, 1000)
 VALIDATION = SeedRange("validation", 2000, 3000, 2000)
 """The paper benchmark's validation scenarios (the city's draws use seeds from 2000 up)."""
 
+GROUNDING = SeedRange("grounding", 3000, 3500, 3000)
+"""The (text, goal) pairs a goal grounding is calibrated on (:mod:`core.goal_grounding`)."""
+
+GROUNDING_BENCH = SeedRange("grounding-bench", 3500, 4000, 3500)
+"""The held-out (text, goal) pairs ``heracles bench grounding`` judges grounding on."""
+
 TUNING = SeedRange("tuning", 7000, 8000, 7000)
 """Draws used to choose prompt templates and training settings."""
 
@@ -46,9 +52,15 @@ TRAINING = SeedRange("training", 100_000, 200_000, 100_000)
 """Training data of ``heracles finetune``: generated rooms, their missions, the data order."""
 
 EVALUATION: tuple[SeedRange, ...] = (CALIBRATION, ACCURACY, VALIDATION, TUNING)
-"""Every range whose draws are scored to judge a model; training never uses them."""
+"""Every range whose mission draws are scored to judge a model; training never uses them,
+and drops every mission they draw (:mod:`core.finetune.split`)."""
 
-ALL: tuple[SeedRange, ...] = (*EVALUATION, TRAINING)
+GROUNDINGS: tuple[SeedRange, ...] = (GROUNDING, GROUNDING_BENCH)
+"""The ranges of (text, goal) pair draws: single predicates, not missions, so they are not
+among :data:`EVALUATION`'s mission draws. Training uses no grounding pairs yet; when it
+does, it must keep out the pairs these draw."""
+
+ALL: tuple[SeedRange, ...] = (*EVALUATION, *GROUNDINGS, TRAINING)
 
 
 def disjoint(ranges: tuple[SeedRange, ...] = ALL) -> bool:

@@ -37,7 +37,7 @@ from core.prompt.builder import PromptBuilder, load_templates, option_text
 from core.runner import Run, Setup
 from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
-from core.session_header import STARTED_FORMAT, SessionHeader
+from core.session_header import STARTED_FORMAT, GroundingNote, SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, unsafe_reason
 from core.truth.distributions import draw
@@ -68,6 +68,8 @@ class RunConfig:
     padded: bool = True
     """The paper's sub-tasks of T steps each; False finishes each at its goal (the
     console's default). Calibration builds the same sequences."""
+    groundings: tuple[GroundingNote, ...] = ()
+    """How the goals of the mission's free-text predicates were found, for the log header."""
 
 
 def select_mission(
@@ -79,9 +81,10 @@ def select_mission(
     """The scenario's mission ``mission_id``, or a formula over the scenario's predicates.
 
     A formula may use the predicates of every mission in the scenario by name, provided
-    they agree; ``named`` maps further names to predicate texts (``--pred NAME=TEXT``), each
-    the text of a scenario predicate, whose goal then judges it (see
-    :func:`predicate_by_text`). Without a formula, the scenario's first mission is used.
+    they agree; ``named`` maps further names to predicate texts (``--pred NAME=TEXT``): the
+    text of a scenario predicate takes its goal, any other text is left without a goal for
+    goal grounding to find (see :func:`predicate_by_text`). Without a formula, the
+    scenario's first mission is used.
     """
     if formula is None:
         if named:
@@ -145,11 +148,9 @@ def select_mission(
 
 
 def predicate_by_text(scenario: Scenario, text: str) -> Predicate:
-    """The scenario predicate whose text is ``text`` (case, spacing and a final period aside).
-
-    A predicate is judged by its goal in the world, and the world cannot judge free text,
-    so a text must be one of the scenario's; any mission of the scenario may define it.
-    """
+    """The scenario predicate whose text is ``text`` (case, spacing and a final period aside),
+    when exactly one with a goal has it; else a predicate of ``text`` without a goal, for
+    goal grounding (:mod:`core.goal_grounding`) to find its goal."""
     wanted = _plain(text)
     found = {
         p for m in scenario.missions for p in m.predicates.values() if _plain(p.text) == wanted
@@ -158,19 +159,7 @@ def predicate_by_text(scenario: Scenario, text: str) -> Predicate:
         (predicate,) = found
         if predicate.goal is not None:
             return predicate
-    texts = sorted({p.text for m in scenario.missions for p in m.predicates.values()})
-    if not found:
-        raise UserError(
-            f"--pred text {text!r} is not a sub-task of scenario {scenario.name!r}, and the "
-            "world cannot judge free text; use one of: "
-            + "; ".join(texts)
-            + ". For another sub-task, add a mission with a goal for it to the scenario file."
-        )
-    raise UserError(
-        f"--pred text {text!r} names "
-        + ("sub-tasks with different goals" if len(found) > 1 else "a sub-task without a goal")
-        + f" in scenario {scenario.name!r}; give it one goal in the scenario file."
-    )
+    return Predicate(text=text)
 
 
 def _plain(text: str) -> str:
@@ -405,6 +394,7 @@ def session_header(
         help=HelpPolicy(setup.helper.name),
         seed=config.seed,
         started=time.strftime(STARTED_FORMAT),
+        groundings=config.groundings,
     )
 
 

@@ -18,7 +18,7 @@ name, and a rebuild refuses the log.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictInt, StrictStr
 from pydantic import ValidationError as PydanticError
@@ -27,7 +27,7 @@ from core.calibration import finite_number, scenario_digest
 from core.choices import HelpPolicy, PlannerName, WorldKind
 from core.conformal import Calibration, inconsistency
 from core.errors import UserError
-from core.scenario.model import Mission, Scenario
+from core.scenario.model import Goal, Mission, Scenario
 from core.session_log import SessionLog
 
 
@@ -42,6 +42,26 @@ Finite = Annotated[float, BeforeValidator(_finite)]
 
 STARTED_FORMAT = "%Y-%m-%dT%H:%M:%S%z"
 """How a header writes when its run started: local time with its UTC offset."""
+
+
+class GroundingNote(BaseModel):
+    """How a predicate's goal was found from its text by goal grounding
+    (:mod:`core.goal_grounding`); the goal itself is the mission's, so a replay uses it and
+    never grounds again."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    predicate: StrictStr
+    text: StrictStr
+    goal: Goal
+    alpha: Finite
+    """The grounding's level: the set holds the meant goal with probability 1 - alpha."""
+    q_bar: Finite
+    offered: tuple[StrictStr, ...]
+    """The canonical sentences of the goals offered: the prediction set, or the best-scored
+    candidates when the set was empty."""
+    confirmed: Literal["operator", "yes"]
+    """Who accepted the goal: the operator at the prompt, or ``--yes`` for a set of one."""
 
 
 class SessionHeader(BaseModel):
@@ -73,6 +93,8 @@ class SessionHeader(BaseModel):
     seed: StrictInt
     started: StrictStr = ""
     """When the run started, in :data:`STARTED_FORMAT` (empty in logs older than the field)."""
+    groundings: tuple[GroundingNote, ...] = ()
+    """The predicates whose goals goal grounding found (none in logs older than the field)."""
 
     def record(self) -> dict[str, Any]:
         """The header as the log's first line holds it (the log writer adds its version)."""
@@ -109,9 +131,18 @@ def read_header(log: SessionLog, *, rebuild: bool = True) -> SessionHeader:
             "an older heracles and cannot be replayed or resumed."
         )
     try:
-        return SessionHeader.model_validate(record)
+        header = SessionHeader.model_validate(record)
     except PydanticError as error:
         raise UserError(f"{log.path}, line 1: {_problem(error, record)}") from None
+    for note in header.groundings:
+        predicate = header.mission.predicates.get(note.predicate)
+        if predicate is None or predicate.goal != note.goal:
+            raise UserError(
+                f"{log.path}, line 1: the header says goal grounding gave {note.predicate!r} a "
+                "goal that the recorded mission does not give it; the header was edited or "
+                "damaged."
+            )
+    return header
 
 
 def _problem(error: PydanticError, record: dict[str, Any]) -> str:
@@ -129,6 +160,8 @@ def _problem(error: PydanticError, record: dict[str, Any]) -> str:
         return f"the recorded mission is not valid ({first['msg']} at {_where(first)})."
     if key == "nonconformity":
         return "the header's 'nonconformity' is not a list of scores."
+    if key == "groundings":
+        return f"a recorded goal grounding is not valid ({first['msg']} at {_where(first)})."
     return f"the header's {key!r} is {record[key]!r:.40}, not {_KIND.get(key, 'a text')}."
 
 

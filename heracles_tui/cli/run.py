@@ -12,6 +12,7 @@ import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
@@ -150,12 +151,28 @@ def run(
         typer.Option(
             "--pred",
             metavar="NAME=TEXT",
-            help="A --formula atom given by its text, e.g. --pred a='Deliver the apple to "
-            "location A' (repeatable). The text must be a sub-task of the scenario (case, "
-            "spacing and a final period aside): its goal judges when it is done, since the "
-            "world cannot judge free text.",
+            help="A --formula atom given by its text, e.g. --pred a='Bring the apple over to "
+            "location A' (repeatable). A sub-task text of the scenario takes its goal; any "
+            "other text is grounded: the model finds the goal it means, and you confirm it "
+            "before the run starts (docs/grounding.md).",
         ),
     ] = None,
+    yes: Annotated[
+        bool,
+        typer.Option(
+            "--yes",
+            help="Take a text's grounding without asking when its prediction set is one goal "
+            "(for scripts); a set of several goals, or none, is still asked.",
+        ),
+    ] = False,
+    grounding_alpha: Annotated[
+        float,
+        typer.Option(
+            "--grounding-alpha",
+            help="1 - alpha is the probability that a text's grounding set holds the goal "
+            "it means (separate from the mission's --alpha).",
+        ),
+    ] = 0.05,
     alpha: AlphaOption = 0.1,
     calibration: Annotated[
         Path | None,
@@ -224,8 +241,12 @@ def run(
 
     if resume is not None:
         resume_run(resume, model, server_model, headless)
+    from core.conformal import check_alpha
+
+    check_alpha(grounding_alpha)
     loaded = load(scenario)
-    chosen = select_mission(loaded, mission, formula, named_predicates(pred or []))
+    named = named_predicates(pred or [])
+    chosen = select_mission(loaded, mission, formula, named)
     log_path = log or default_log_path(loaded.name, chosen.id)
     config = RunConfig(
         scenario=loaded,
@@ -243,9 +264,13 @@ def run(
     )
     given = check_before_loading(config, log_path)
     from core.llm.choice import backend_for
+    from heracles_tui.cli.grounding import ground_mission
 
-    automatic = automatic_helper(help_policy, loaded, chosen, planner)
     scorer = backend_for(model, server_model=server_model, dtype=dtype)
+    free = {n for n in named if chosen.predicates[n].goal is None}
+    grounded, notes = ground_mission(loaded, chosen, free, scorer, alpha=grounding_alpha, yes=yes)
+    config = replace(config, mission=grounded, groundings=notes)
+    automatic = automatic_helper(help_policy, loaded, grounded, planner)
     if given is not None:
         from core.prompt.builder import load_templates
 
@@ -255,7 +280,7 @@ def run(
         from heracles_tui.mission_run import MissionSession
 
         operate(MissionSession(config, scorer, log_path, world_opener(world), automatic))
-    _headless(config, scorer, automatic or TerminalOperator(loaded, chosen), log_path)
+    _headless(config, scorer, automatic or TerminalOperator(loaded, grounded), log_path)
 
 
 def _headless(

@@ -25,6 +25,9 @@ from heracles_bench.paper.protocol import feasible_missions, kitchen_missions
 def test_the_seed_ranges_are_disjoint_and_hold_their_defaults() -> None:
     assert seeds.disjoint()
     assert all(r.default in r for r in seeds.ALL)
+    assert set(seeds.GROUNDINGS) <= set(seeds.ALL) and not set(seeds.GROUNDINGS) & set(
+        seeds.EVALUATION
+    )
     assert not seeds.disjoint((seeds.CALIBRATION, seeds.SeedRange("x", 999, 1001, 1000)))
 
 
@@ -137,3 +140,17 @@ def test_each_shipped_room_gets_its_share_of_the_walks(walks: tuple[Walk, ...]) 
     the city is not starved (a share of 0.6 over two rooms names about 45 of 150 walks each)."""
     for name in ("kitchen", "city"):
         assert sum(w.scenario == name for w in walks) >= 0.2 * len(walks), name
+
+
+def test_grounding_pairs_are_drawn_with_seeds_of_their_own() -> None:
+    """The grounding calibration draws with a seed no mission draw (evaluation or training)
+    uses, reproducibly; training holds no grounding pairs yet (issue 27, item 3)."""
+    from core.goal_grounding.calibration import draw_pairs
+
+    kitchen = load("kitchen")
+    assert seeds.GROUNDING.default not in seeds.TRAINING
+    assert all(seeds.GROUNDING.default not in r for r in seeds.EVALUATION)
+    pairs = draw_pairs(kitchen, seeds.GROUNDING.default, 20)
+    texts = {p.text for p in pairs}
+    assert len(texts) > 10  # varied phrasings, not one text again and again
+    assert draw_pairs(kitchen, seeds.GROUNDING.default, 20) == pairs  # reproducible

@@ -64,12 +64,13 @@ def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
     fridge = next(p for m in kitchen.missions for p in m.predicates.values() if "fridge" in p.text)
     assert chosen.predicates["a"] == fridge and chosen.predicates["a"].goal is not None
     assert chosen.predicates["pi1"].text == "Deliver the apple to location A"
+    free = select_mission(kitchen, None, "F a", {"a": "Fly to the moon"})
+    assert free.predicates["a"].text == "Fly to the moon" and free.predicates["a"].goal is None
 
 
 @pytest.mark.parametrize(
     ("formula", "named", "message"),
     [
-        ("F a", {"a": "Fly to the moon"}, "not a sub-task of scenario 'kitchen'.*Open the fridge"),
         ("F a", {"a": "x", "b": "y"}, "--pred names b, which the formula"),
         (None, {"a": "Open the fridge"}, "pass --formula as well"),
         ("F a", {}, "which no mission of scenario 'kitchen' defines.*--pred a=TEXT"),
@@ -79,7 +80,7 @@ def test_pred_gives_formula_atoms_by_the_text_of_a_scenario_sub_task() -> None:
         ("F a", {"a\x9b": "Open the fridge"}, r"--pred a\\x9b=\.\.\.: the name holds"),
     ],
 )
-def test_pred_that_the_world_cannot_judge_is_refused(
+def test_a_malformed_pred_is_refused(
     formula: str | None, named: dict[str, str], message: str
 ) -> None:
     kitchen = load(SCENARIOS / "kitchen.yaml")
