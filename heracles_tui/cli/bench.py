@@ -279,6 +279,51 @@ def accuracy_bench_command(
     typer.echo(accuracy.table(rows, scorer.model, world.name))
 
 
+@bench_app.command("grounding")
+def grounding_bench_command(
+    scenario: Annotated[
+        str | None,
+        typer.Option(
+            "--scenario",
+            help="Scenario file or shipped name (default: kitchen, city and every held-out "
+            "file of heracles_bench/heldout).",
+        ),
+    ] = None,
+    texts: int = typer.Option(200, "--texts", min=1, help="Held-out texts per scenario."),
+    calibration_m: int = typer.Option(
+        100, "--m", min=1, help="(text, goal) pairs the grounding is calibrated on."
+    ),
+    model: str | None = typer.Option(
+        None, "--model", help="Model (default: embedded, adapted; embedded-base: pre-trained)."
+    ),
+    dtype: DtypeOption = "auto",
+    json_output: Annotated[bool, typer.Option("--json", help="Print JSON only.")] = False,
+) -> None:
+    """Goal grounding of held-out phrasings of every kind: top-1, single-goal sets at 0.95."""
+    from core.goal_grounding.calibration import DEFAULT_GROUNDING_ALPHA
+    from core.llm.choice import backend_for
+    from core.scenario.loader import load
+    from heracles_bench import grounding
+
+    worlds = [load(s) for s in grounding.scenarios_of(scenario)]
+    scorer = backend_for(model, dtype=dtype)
+    scorer.load()
+    rows = [
+        row
+        for world in worlds
+        for row in grounding.measure(world, scorer, texts, calibration_m=calibration_m)
+    ]
+    if json_output:
+        document = {
+            "model": scorer.model,
+            "alpha": DEFAULT_GROUNDING_ALPHA,
+            "rows": [dataclasses.asdict(r) for r in rows],
+        }
+        typer.echo(json.dumps(document))
+        return
+    typer.echo(grounding.table(rows, scorer.model, DEFAULT_GROUNDING_ALPHA))
+
+
 def local_backend(model: str | None, threads: int | None, dtype: str) -> TransformersBackend:
     """The local model ``model`` names (see ``--model``); a server URL is refused."""
     from core.llm.choice import backend_for

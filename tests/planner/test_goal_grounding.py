@@ -359,3 +359,18 @@ def test_the_grounding_template_leaves_the_planning_digest_as_it_was() -> None:
     adapted = load_templates(adapter.shipped() / adapter.TEMPLATES)
     assert adapted.digest == json.loads(shipped.read_text())["templates"]
     assert set(load_templates().texts) == set(PARTS)  # grounding.txt lies beside, not in
+
+
+def test_the_grounding_bench_counts_top1_single_sets_and_coverage(kitchen: Scenario) -> None:
+    from core.seeds import GROUNDING_BENCH
+    from heracles_bench import grounding
+    from heracles_bench.grounding import measure
+
+    held = draw_pairs(kitchen, GROUNDING_BENCH.default, 20, phrasings(held_out=True))
+    scorer = _reading(kitchen, {p.text: p.goal for p in held})
+    rows = measure(kitchen, scorer, 20, calibration_m=100)
+    total = rows[-1]
+    assert total.kind == "all" and total.texts == 20
+    assert total.top1 == total.single == total.coverage == 1.0
+    assert {r.kind for r in rows[:-1]} <= {"deliver", "group", "open", "at", "holding"}
+    assert "top-1" in grounding.table(rows, scorer.model, 0.05)
