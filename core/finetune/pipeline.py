@@ -48,6 +48,8 @@ class Job:
     templates: Path
     """The templates to train with (copied into the adapter)."""
     resume: bool = False
+    threads: int | None = None
+    """torch CPU threads; None: the back end's default (one per core but one)."""
     held_out_rooms: int = 6
     """Held-out rooms checked after training, one mission of each difficulty each."""
     command: str = ""
@@ -61,7 +63,7 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
     began = time.monotonic()
     templates = load_templates(job.templates)
     job.out.mkdir(parents=True, exist_ok=True)
-    base = TransformersBackend(None)
+    base = TransformersBackend(None, threads=job.threads)
     say("Loading the base model ...")
     base.load()
     model, tokenizer = base.loaded()
@@ -76,7 +78,8 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
     )
     write_adapter(job.out, peft_model, base, job.settings, job.templates)
     say("Checking the written adapter on held-out rooms and phrasings ...")
-    held_out = held_out_accuracy(TransformersBackend(None, adapter=job.out), job.held_out_rooms)
+    checked = TransformersBackend(None, adapter=job.out, threads=job.threads)
+    held_out = held_out_accuracy(checked, job.held_out_rooms)
     manifest = Manifest(
         model=adapter.model_name(base.base_model, job.out),
         base_model=base.base_model,

@@ -84,10 +84,6 @@ def finetune(
     from core.finetune.train import Progress as Step
     from core.llm import adapter
 
-    if threads is not None:
-        import torch
-
-        torch.set_num_threads(threads)
     job = Job(
         out=out,
         recipe=Recipe(walks=walks, rooms=rooms, seed=seed, mission_share=mission_share),
@@ -102,6 +98,7 @@ def finetune(
         ),
         templates=templates or adapter.shipped() / adapter.TEMPLATES,
         resume=resume,
+        threads=threads,
         held_out_rooms=held_out_rooms,
         command=shlex.join(["heracles", *sys.argv[1:]]),
     )
