@@ -65,11 +65,13 @@ def load_templates(directory: Path | None = None) -> PromptTemplates:
 
 
 def templates_of(texts: Mapping[str, str]) -> PromptTemplates:
-    """The templates with these texts (one for each of :data:`PARTS`), with their digest."""
+    """The templates with these texts (one for each of :data:`PARTS`, and any of
+    :data:`OPTIONAL_PARTS`), with their digest; other keys are left out of both."""
+    kept = {part: texts[part] for part in (*PARTS, *OPTIONAL_PARTS) if part in texts}
     digest = hashlib.sha256(
-        "".join(f"{part}\0{text}\0" for part, text in texts.items()).encode()
+        "".join(f"{part}\0{text}\0" for part, text in kept.items()).encode()
     ).hexdigest()
-    return PromptTemplates({part: texts[part] for part in PARTS}, digest)
+    return PromptTemplates(kept, digest)
 
 
 def option_text(decision: Decision) -> str:

@@ -21,7 +21,13 @@ from core.events import Event, HelpAnswered, Scored, event_from_record, reaches_
 from core.help import HelpAnswer
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
-from core.prompt.builder import PARTS, PromptTemplates, load_templates, templates_of
+from core.prompt.builder import (
+    OPTIONAL_PARTS,
+    PARTS,
+    PromptTemplates,
+    load_templates,
+    templates_of,
+)
 from core.session import RunConfig
 from core.session_header import (
     SessionHeader,
@@ -116,7 +122,10 @@ def recorded_templates(path: Path, header: SessionHeader) -> PromptTemplates:
     its recorded digest; for a log older than that, shipped templates of that digest."""
     if header.template_texts is not None:
         texts = header.template_texts
-        if set(texts) != set(PARTS) or templates_of(texts).digest != header.templates:
+        parts = set(texts)
+        if not set(PARTS) <= parts <= {*PARTS, *OPTIONAL_PARTS} or (
+            templates_of(texts).digest != header.templates
+        ):
             raise UserError(
                 f"{path}, line 1: the prompt templates the header embeds do not match their "
                 "recorded digest; the header was edited or damaged."

@@ -382,10 +382,12 @@ class _OwnTemplates(DeterministicTestBackend):
 
 
 def _own_templates(folder: Path) -> Path:
-    """The shipped templates with one more sentence in the system part."""
+    """The shipped templates with one more sentence in the system part, and the optional
+    progress part the adapter's templates have."""
     shipped = Path(__file__).parents[2] / "core" / "prompt" / "templates"
     own = shutil.copytree(shipped, folder / "adapter" / "templates")
     (own / "system.txt").write_text((shipped / "system.txt").read_text() + "Think first.\n")
+    (own / "progress.txt").write_text("$progress\n")
     return Path(own)
 
 
@@ -397,6 +399,7 @@ def test_a_run_with_templates_of_its_own_replays_and_resumes_without_their_files
     wrote it"): only the shipped templates were known. The header embeds them now."""
     own = _own_templates(tmp_path)
     texts = dict(load_templates(own).texts)
+    assert "progress" in texts
     log = tmp_path / "own.jsonl"
     records = record(log, city, "example_1", _OwnTemplates(own))
     shutil.rmtree(tmp_path / "adapter")  # the adapter is gone, or was changed since
