@@ -103,10 +103,13 @@ class SessionHeader(BaseModel):
 
     def record(self) -> dict[str, Any]:
         """The header as the log's first line holds it (the log writer adds its version); a
-        header read from a log older than the embedded templates writes back without them."""
+        header read from a log older than the embedded templates writes back without them,
+        and a run that grounded nothing has no groundings field, as logs before it."""
         record = self.model_dump(mode="json")
         if record["template_texts"] is None:
             del record["template_texts"]
+        if not record["groundings"]:
+            del record["groundings"]
         return record
 
 

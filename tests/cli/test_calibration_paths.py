@@ -48,7 +48,7 @@ def _console_session(
     """The session ``heracles run SCENARIO`` hands the console (caught instead of run)."""
     caught: list[MissionSession] = []
 
-    def catch(session: MissionSession) -> None:
+    def catch(session: MissionSession, **_: object) -> None:
         caught.append(session)
         raise SystemExit(0)
 
