@@ -1,4 +1,5 @@
-"""The scoring interface: back ends open prompt sessions, sessions score decisions.
+"""The scoring interface: back ends open prompt sessions, sessions score decisions; some
+back ends also write text (:meth:`ScoringBackend.generate`) for the generative baselines.
 
 A decision is a prompt l(t) and the option texts S. The planner asks for g(s | l(t)) for every
 s, executes a decision, and the next prompt is the old one plus the decision and the perception
@@ -22,6 +23,8 @@ from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from pathlib import Path
 
+from core.errors import UserError
+from core.llm.generation import Generation, cut_at_stop
 from core.llm.option_likelihood import OptionLikelihood
 from core.llm.score import Score
 from core.llm.scoring_mode import ScoringMode
@@ -145,3 +148,40 @@ class ScoringBackend(ABC):
     def score(self, prompt: str, options: Sequence[str], mode: ScoringMode = DEFAULT_MODE) -> Score:
         """One decision on a fresh session: the options' confidences after ``prompt``."""
         return self.open_session(prompt).score(options, mode)
+
+    def generate(self, prompt: str, *, max_tokens: int, stop: Sequence[str] = ()) -> Generation:
+        """Greedy decoding after ``prompt``: at most ``max_tokens`` new tokens, cut before the
+        first of the ``stop`` strings; deterministic, timed like a score.
+
+        :meth:`load` must have been called. Raises :class:`core.errors.UserError` on a back
+        end that cannot write text.
+        """
+        if max_tokens < 1:
+            raise UserError(
+                f"Generation needs at least one new token; got max_tokens {max_tokens}."
+            )
+        if not prompt:
+            raise UserError("The prompt is empty; generation needs some context to continue.")
+        if any(not s for s in stop):
+            raise UserError("A stop string is empty; every stop string needs some text.")
+        start = time.perf_counter()
+        written, forwarded = self._greedy(prompt, max_tokens, tuple(stop))
+        text, stopped = cut_at_stop(written, stop)
+        return Generation(
+            text=text,
+            stopped=stopped,
+            max_tokens=max_tokens,
+            stop=tuple(stop),
+            model=self.model,
+            seconds=time.perf_counter() - start,
+            tokens_forwarded=forwarded,
+        )
+
+    def _greedy(self, prompt: str, max_tokens: int, stop: tuple[str, ...]) -> tuple[str, int]:
+        """The text greedy decoding writes (a stop string may be left in it, cut by the
+        caller), and the token positions computed; back ends that can write override it."""
+        raise UserError(
+            f"The model {self.model} only scores given options; it cannot write text, which "
+            "the generative baselines (CMAS, ProgPrompt) need. Use a local model or an "
+            "OpenAI-compatible completions server."
+        )

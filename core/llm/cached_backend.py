@@ -1,5 +1,9 @@
 """An on-disk cache of scores in front of any scoring back end, so repeated runs cost no model.
 
+Generations (:meth:`~core.llm.backend.ScoringBackend.generate`) are cached the same way,
+keyed by the model, the whole prompt, the token limit and the stop strings, in a table of
+their own, and counted as hits and misses with the scores.
+
 A score is keyed by a SHA-256 of the model name, the scoring mode with its parameters, the
 whole prompt text and the option texts: everything it depends on. A hit returns the
 :class:`~core.llm.score.Score` the back end returned when it was computed, field for field
@@ -23,16 +27,18 @@ import hashlib
 import json
 import sqlite3
 import threading
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
 from core.llm.backend import DEFAULT_MODE, ScoringBackend, ScoringSession
+from core.llm.generation import Generation
 from core.llm.score import ParamValue, Score
 from core.llm.scoring_mode import ScoringMode
 
 KEY_VERSION = 1
 """Part of every key; bump it when what a key covers changes."""
+_TABLES = ("scores", "generations")
 
 
 def score_key(
@@ -44,6 +50,16 @@ def score_key(
 ) -> str:
     """The cache key of one scoring call: a SHA-256 over everything its result depends on."""
     parts = [KEY_VERSION, model, mode, sorted(params.items()), prompt, list(options)]
+    return _digest(parts)
+
+
+def generation_key(model: str, prompt: str, max_tokens: int, stop: Sequence[str]) -> str:
+    """The cache key of one generation call, like :func:`score_key`: everything greedy
+    decoding's result depends on."""
+    return _digest([KEY_VERSION, "generate", model, prompt, max_tokens, list(stop)])
+
+
+def _digest(parts: list[object]) -> str:
     return hashlib.sha256(json.dumps(parts, ensure_ascii=False).encode()).hexdigest()
 
 
@@ -58,7 +74,7 @@ class ScoreStore:
         self.path = path
         self._lock = threading.Lock()
         self._db = self._open()
-        self._memory: dict[str, Score] = {}
+        self._memory: dict[str, Score | Generation] = {}
 
     def _open(self) -> sqlite3.Connection:
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -71,8 +87,11 @@ class ScoreStore:
     def _connect(self) -> sqlite3.Connection:
         db = sqlite3.connect(self.path, check_same_thread=False)
         try:
-            db.execute("CREATE TABLE IF NOT EXISTS scores (key TEXT PRIMARY KEY, record TEXT)")
-            db.execute("SELECT count(*) FROM scores").fetchone()
+            for table in _TABLES:
+                db.execute(
+                    f"CREATE TABLE IF NOT EXISTS {table} (key TEXT PRIMARY KEY, record TEXT)"
+                )
+                db.execute(f"SELECT count(*) FROM {table}").fetchone()
         except sqlite3.DatabaseError:
             db.close()
             raise
@@ -80,26 +99,46 @@ class ScoreStore:
 
     def get(self, key: str) -> Score | None:
         """The stored score, or None when there is none or it cannot be read back."""
+        found = self._read("scores", key, _decode)
+        return found if isinstance(found, Score) else None
+
+    def put(self, key: str, score: Score) -> None:
+        """Store ``score`` under ``key`` (replacing whatever was there)."""
+        self._write("scores", key, score)
+
+    def get_generation(self, key: str) -> Generation | None:
+        """The stored generation, or None when there is none or it cannot be read back."""
+        found = self._read("generations", key, _decode_generation)
+        return found if isinstance(found, Generation) else None
+
+    def put_generation(self, key: str, generation: Generation) -> None:
+        """Store ``generation`` under ``key`` (replacing whatever was there)."""
+        self._write("generations", key, generation)
+
+    def _read(
+        self, table: str, key: str, decode: Callable[[str], Score | Generation | None]
+    ) -> Score | Generation | None:
         if key in self._memory:
             return self._memory[key]
         with self._lock:
             try:
-                row = self._db.execute("SELECT record FROM scores WHERE key = ?", (key,)).fetchone()
+                row = self._db.execute(
+                    f"SELECT record FROM {table} WHERE key = ?", (key,)
+                ).fetchone()
             except sqlite3.DatabaseError:
                 return None
-        score = None if row is None else _decode(row[0])
-        if score is not None:
-            self._memory[key] = score
-        return score
+        found = None if row is None else decode(row[0])
+        if found is not None:
+            self._memory[key] = found
+        return found
 
-    def put(self, key: str, score: Score) -> None:
-        """Store ``score`` under ``key`` (replacing whatever was there)."""
-        record = json.dumps(score.to_json())
-        self._memory[key] = score
+    def _write(self, table: str, key: str, value: Score | Generation) -> None:
+        record = json.dumps(value.to_json())
+        self._memory[key] = value
         with self._lock:
             try:
                 self._db.execute(
-                    "INSERT OR REPLACE INTO scores (key, record) VALUES (?, ?)", (key, record)
+                    f"INSERT OR REPLACE INTO {table} (key, record) VALUES (?, ?)", (key, record)
                 )
                 self._db.commit()
             except sqlite3.DatabaseError:
@@ -125,6 +164,22 @@ def _decode(record: str) -> Score | None:
             token_counts=tuple(int(n) for n in data["token_counts"]),
             mode=str(data["mode"]),
             params=dict(data["params"]),
+            model=str(data["model"]),
+            seconds=float(data["seconds"]),
+            tokens_forwarded=int(data["tokens_forwarded"]),
+        )
+    except (ValueError, KeyError, TypeError):
+        return None
+
+
+def _decode_generation(record: str) -> Generation | None:
+    try:
+        data = json.loads(record)
+        return Generation(
+            text=str(data["text"]),
+            stopped=bool(data["stopped"]),
+            max_tokens=int(data["max_tokens"]),
+            stop=tuple(str(s) for s in data["stop"]),
             model=str(data["model"]),
             seconds=float(data["seconds"]),
             tokens_forwarded=int(data["tokens_forwarded"]),
@@ -181,6 +236,20 @@ class CachedBackend(ScoringBackend):
     def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
         """A session that opens an inner session only when it first misses."""
         return _Session(self, prompt, cached)
+
+    def generate(self, prompt: str, *, max_tokens: int, stop: Sequence[str] = ()) -> Generation:
+        """The stored generation of this prompt and these limits, or the model's, then stored
+        (the inner back end is loaded at the first miss)."""
+        key = generation_key(self.model, prompt, max_tokens, stop)
+        with self.scoring(key):
+            stored = self.store.get_generation(key)
+            self.count(hit=stored is not None)
+            if stored is not None:
+                return stored
+            self.inner.load()
+            generation = self.inner.generate(prompt, max_tokens=max_tokens, stop=stop)
+            self.store.put_generation(key, generation)
+            return generation
 
 
 class _Session(ScoringSession):

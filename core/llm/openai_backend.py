@@ -11,6 +11,8 @@ limit" (llama-cpp-python), are asked for one, which is then ignored. The continu
 tokens are found by the ``text_offset`` of each echoed token: a token belongs to the
 continuation when it ends after the prompt and starts before the end of the request text,
 which is the boundary rule of :mod:`core.llm.backend`.
+Generation (:meth:`~core.llm.backend.ScoringBackend.generate`) is one request without
+``echo``, at temperature 0, with the token limit and the stop strings.
 This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
 the server's business, so cached and naive sessions are the same here. The requests of one
 decision are sent at once, at most ``concurrency`` in flight, so a server that batches
@@ -155,6 +157,39 @@ class OpenAICompletionsBackend(ScoringBackend):
             else len(answer["choices"][0]["logprobs"]["tokens"])
         )
         return selected, count
+
+    def _greedy(self, prompt: str, max_tokens: int, stop: tuple[str, ...]) -> tuple[str, int]:
+        """One request at temperature 0 with ``stop`` (a server that ignores it, as
+        ``heracles serve`` does, is cut by the caller); the server's ``usage`` counts the
+        positions, or 0 when it reports none."""
+        if self._max_tokens is None:
+            raise RuntimeError("OpenAICompletionsBackend.load() must be called before generating.")
+        body: dict[str, Any] = {
+            "model": self._model_id,
+            "prompt": prompt,
+            "max_tokens": max_tokens,
+            "temperature": 0.0,
+        }
+        if stop:
+            body["stop"] = list(stop)
+        answer = self._post(body)
+        try:
+            text = answer["choices"][0]["text"]
+        except (KeyError, IndexError, TypeError):
+            text = None
+        if not isinstance(text, str):
+            raise UserError(
+                f"The completions server at {self._base_url} returned no text for a "
+                "generation request; it must answer `choices[0].text` as OpenAI's completions "
+                "API does."
+            )
+        usage = answer.get("usage") if isinstance(answer, dict) else None
+        counts = (
+            [usage.get(k) for k in ("prompt_tokens", "completion_tokens")]
+            if isinstance(usage, dict)
+            else []
+        )
+        return text, sum(c for c in counts if isinstance(c, int))
 
     def _post(self, body: dict[str, Any]) -> Any:
         data = json.dumps(body).encode()

@@ -401,6 +401,33 @@ class TransformersBackend(ScoringBackend):
             decoded = upto
         return tuple(tokens)
 
+    def _greedy(self, prompt: str, max_tokens: int, stop: tuple[str, ...]) -> tuple[str, int]:
+        """transformers' ``generate`` without sampling; its stop-string criterion needs the
+        tokenizer. A fresh generation config, so the model's own (a sampling temperature,
+        say) never applies."""
+        from transformers import GenerationConfig
+
+        ids = self.encode(prompt)
+        configure: Any = GenerationConfig
+        config = configure(
+            do_sample=False,
+            max_new_tokens=max_tokens,
+            stop_strings=list(stop) or None,
+            eos_token_id=self._tokenizer.eos_token_id,
+            pad_token_id=self._tokenizer.pad_token_id or self._tokenizer.eos_token_id,
+        )
+        inputs = torch.tensor([ids], dtype=torch.long, device=self._device)
+        with torch.inference_mode():
+            output = self._model.generate(
+                inputs,
+                attention_mask=torch.ones_like(inputs),
+                generation_config=config,
+                tokenizer=self._tokenizer,
+            )
+        new = output[0, len(ids) :].tolist()
+        text: str = self._tokenizer.decode(new, skip_special_tokens=True)
+        return text, len(ids) + max(len(new) - 1, 0)
+
     def next_token(self, text: str) -> str:
         """The most likely next token after ``text`` (greedy), as text."""
         ids = self.encode(text)

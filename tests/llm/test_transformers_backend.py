@@ -188,3 +188,18 @@ def test_continuation_tokens_are_the_tokens_the_whole_text_has_after_the_context
             assert suffix == whole[len(context_ids) :]
         else:
             assert suffix is None
+
+
+def test_greedy_generation_repeats_itself_and_stops_before_its_stop_string(
+    embedded_backend: TransformersBackend,
+) -> None:
+    prompt = PROMPTS[0]
+    free = embedded_backend.generate(prompt, max_tokens=12)
+    again = embedded_backend.generate(prompt, max_tokens=12)
+    assert (again.text, again.tokens_forwarded) == (free.text, free.tokens_forwarded)
+    assert not free.stopped and free.text.strip()
+    word = free.text.split()[-1]
+    stopped = embedded_backend.generate(prompt, max_tokens=12, stop=(word,))
+    assert stopped.stopped
+    assert stopped.text == free.text[: free.text.index(word)]
+    assert stopped.tokens_forwarded <= free.tokens_forwarded

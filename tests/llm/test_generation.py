@@ -1,0 +1,132 @@
+"""Greedy generation through the scoring interface: limits, stop strings, cost and caching."""
+
+from __future__ import annotations
+
+import json
+import threading
+from collections.abc import Iterator
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from core.errors import UserError
+from core.llm.cached_backend import CachedBackend, ScoreStore, generation_key
+from core.llm.generation import cut_at_stop
+from core.llm.openai_backend import OpenAICompletionsBackend
+from tests.llm.deterministic import DeterministicTestBackend
+from tests.llm.echo_answer import send_echo
+from tests.llm.scripted_writer import ScriptedWriter
+
+
+def test_the_text_is_cut_before_the_earliest_stop_string() -> None:
+    assert cut_at_stop(" go to the fridge\nStep 2:", ("Step", "\n")) == (" go to the fridge", True)
+    assert cut_at_stop("no stop here", ("\n",)) == ("no stop here", False)
+    assert cut_at_stop("anything", ()) == ("anything", False)
+
+
+def test_a_generation_is_timed_counted_and_cut_at_its_stop_string() -> None:
+    writer = ScriptedWriter(lambda prompt: " pick up the apple\nStep 3: go to")
+    writer.load()
+    generation = writer.generate("Step 2:", max_tokens=16, stop=("\n",))
+    assert generation.text == " pick up the apple"
+    assert generation.stopped
+    assert (generation.max_tokens, generation.stop) == (16, ("\n",))
+    assert generation.model == writer.model
+    assert generation.seconds >= 0.0
+    assert generation.tokens_forwarded == 2 + 8
+
+
+@pytest.mark.parametrize(
+    ("max_tokens", "stop", "words"),
+    [(0, (), "at least one new token"), (4, ("",), "stop string is empty")],
+)
+def test_impossible_limits_are_refused_with_a_sentence(
+    max_tokens: int, stop: tuple[str, ...], words: str
+) -> None:
+    writer = ScriptedWriter(lambda prompt: "text")
+    with pytest.raises(UserError, match=words):
+        writer.generate("Step 1:", max_tokens=max_tokens, stop=stop)
+
+
+def test_a_back_end_that_only_scores_says_it_cannot_write() -> None:
+    backend = DeterministicTestBackend()
+    backend.load()
+    with pytest.raises(UserError, match="cannot write text"):
+        backend.generate("Step 1:", max_tokens=4)
+
+
+def test_the_cache_returns_a_stored_generation_without_loading_the_model(tmp_path: Path) -> None:
+    path = tmp_path / "scores.sqlite"
+    writer = ScriptedWriter(lambda prompt: f" {len(prompt)} words\nmore")
+    first = CachedBackend(writer, ScoreStore(path))
+    made = first.generate("Step 1:", max_tokens=8, stop=("\n",))
+    assert (first.hits, first.misses, len(writer.written)) == (0, 1, 1)
+    first.store.close()
+    again = ScriptedWriter(lambda prompt: "never asked")
+    second = CachedBackend(again, ScoreStore(path))
+    assert second.generate("Step 1:", max_tokens=8, stop=("\n",)) == made
+    assert (second.hits, second.misses, again.written, again.load_seconds) == (1, 0, [], None)
+    second.generate("Step 1:", max_tokens=9, stop=("\n",))
+    assert second.misses == 1, "another token limit is another key"
+
+
+def test_the_generation_key_covers_model_prompt_limit_and_stop_strings() -> None:
+    base = ("m", "Step 1:", 8, ("\n",))
+    variants = [("n", *base[1:]), ("m", "Step 2:", 8, ("\n",)), ("m", "Step 1:", 9, ("\n",))]
+    variants.append(("m", "Step 1:", 8, ("\n\n",)))
+    keys = {generation_key(*v) for v in [base, *variants]}  # type: ignore[arg-type]
+    assert len(keys) == 5
+
+
+class _Writing(BaseHTTPRequestHandler):
+    """Answers a generation request with a fixed text that holds the stop string; records
+    the request body; echo requests (the probe) get an echo answer."""
+
+    bodies: list[dict[str, Any]] = []
+
+    def do_POST(self) -> None:
+        body = json.loads(self.rfile.read(int(self.headers.get("Content-Length", "0"))))
+        if body.get("echo"):
+            send_echo(self, body["prompt"], [None] + [-0.5] * (len(body["prompt"]) - 1))
+            return
+        _Writing.bodies.append(body)
+        answer = {
+            "choices": [{"index": 0, "text": " open the fridge\nStep 2:", "logprobs": None}],
+            "usage": {"prompt_tokens": 5, "completion_tokens": 6},
+        }
+        data = json.dumps(answer).encode()
+        self.send_response(200)
+        self.send_header("Content-Type", "application/json")
+        self.send_header("Content-Length", str(len(data)))
+        self.end_headers()
+        self.wfile.write(data)
+
+    def log_message(self, format: str, *args: Any) -> None:
+        return
+
+
+@pytest.fixture()
+def server() -> Iterator[str]:
+    httpd = ThreadingHTTPServer(("127.0.0.1", 0), _Writing)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    yield f"http://127.0.0.1:{httpd.server_address[1]}/v1"
+    httpd.shutdown()
+    httpd.server_close()
+    thread.join()
+
+
+def test_a_server_is_asked_greedily_and_its_text_is_cut_at_the_stop_string(server: str) -> None:
+    backend = OpenAICompletionsBackend(server, "m")
+    backend.load()
+    generation = backend.generate("Step 1:", max_tokens=16, stop=("\n",))
+    assert (generation.text, generation.stopped, generation.tokens_forwarded) == (
+        " open the fridge",
+        True,
+        11,
+    )
+    body = _Writing.bodies[-1]
+    assert (body["max_tokens"], body["temperature"], body["stop"]) == (16, 0.0, ["\n"])
+    assert "echo" not in body
