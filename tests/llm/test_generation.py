@@ -7,7 +7,7 @@ import threading
 from collections.abc import Iterator
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import pytest
 
@@ -76,7 +76,7 @@ def test_the_generation_key_covers_model_prompt_limit_and_stop_strings() -> None
     base = ("m", "Step 1:", 8, ("\n",))
     variants = [("n", *base[1:]), ("m", "Step 2:", 8, ("\n",)), ("m", "Step 1:", 9, ("\n",))]
     variants.append(("m", "Step 1:", 8, ("\n\n",)))
-    keys = {generation_key(*v) for v in [base, *variants]}  # type: ignore[arg-type]
+    keys = {generation_key(*v) for v in [base, *variants]}
     assert len(keys) == 5
 
 
@@ -84,7 +84,7 @@ class _Writing(BaseHTTPRequestHandler):
     """Answers a generation request with a fixed text that holds the stop string; records
     the request body; echo requests (the probe) get an echo answer."""
 
-    bodies: list[dict[str, Any]] = []
+    bodies: ClassVar[list[dict[str, Any]]] = []
 
     def do_POST(self) -> None:
         body = json.loads(self.rfile.read(int(self.headers.get("Content-Length", "0"))))
