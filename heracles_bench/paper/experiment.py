@@ -15,6 +15,7 @@ from typing import Any
 
 from core.choices import HelpPolicy, PlannerName
 from core.conformal import calibrate
+from core.generative.episode import GenerativeOutcome
 from core.llm.cached_backend import CachedBackend
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
@@ -23,7 +24,7 @@ from core.prompt.walk import Method
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.truth.distributions import GRANULARITY, sample
-from heracles_bench.paper import spec_length
+from heracles_bench.paper import generative, spec_length
 from heracles_bench.paper.protocol import (
     DIFFICULTIES,
     METHODS,
@@ -174,6 +175,7 @@ def run(
         "expert_help": expert,
         "no_help": no_help["rows"],
         "no_help_runtime": no_help["runtime"],
+        "no_help_failures": no_help["failures"],
         "subtask_modes": modes,
         "granularity": granularity,
         "spec_length": spec,
@@ -253,13 +255,16 @@ def _no_help(
     settings: Settings,
     report: Report,
 ) -> dict[str, Any]:
-    """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo."""
+    """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo,
+    and the generative CMAS and ProgPrompt, with how each generative run failed."""
     plans: tuple[tuple[str, PlannerName, bool], ...] = (
         ("heracles_no_cp", PlannerName.HERACLES, False),
         ("saycan", PlannerName.SAYCAN, False),
         ("knowno_no_help", PlannerName.KNOWNO, True),
     )
-    outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name, _, _ in plans}
+    names = [*(name for name, _, _ in plans), *generative.PLANNERS]
+    outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name in names}
+    written: dict[str, list[GenerativeOutcome]] = {name: [] for name in generative.PLANNERS}
     for done, (i, case) in enumerate(enumerate(cases)):
         for name, planner, conformal in plans:
             calibration = None
@@ -268,6 +273,10 @@ def _no_help(
                 calibration = calibrate(pool, settings.no_help_alpha)
             outcome = bench.without_help(case.mission, planner, calibration)
             outcomes[name].append((case.difficulty, outcome))
+        for name, plan in generative.PLANNERS.items():
+            result = generative.run(bench, case.mission, plan)
+            written[name].append(result)
+            outcomes[name].append((case.difficulty, generative.as_outcome(result)))
         report("runs without help", done + 1, len(cases))
     rows = []
     for name, found in outcomes.items():
@@ -285,7 +294,8 @@ def _no_help(
     runtime = {
         name: statistics.fmean(o.llm_seconds for _, o in found) for name, found in outcomes.items()
     }
-    return {"rows": rows, "runtime": runtime}
+    failures = {name: generative.failures(runs) for name, runs in written.items()}
+    return {"rows": rows, "runtime": runtime, "failures": failures}
 
 
 def _subtask_modes(

@@ -18,6 +18,8 @@ COLOURS = {
     "heracles_no_cp": "#1f77b4",
     "saycan": "#2ca02c",
     "knowno_no_help": "#d62728",
+    "cmas": "#9467bd",
+    "progprompt": "#8c564b",
 }
 LABELS = {
     "heracles": "HERACLEs",
@@ -25,6 +27,8 @@ LABELS = {
     "heracles_no_cp": "HERACLEs (no CP)",
     "saycan": "SayCan",
     "knowno_no_help": "KnowNo (no help)",
+    "cmas": "CMAS (N = 1)",
+    "progprompt": "ProgPrompt",
 }
 
 

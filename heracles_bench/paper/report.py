@@ -12,16 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from core import atomic_file
+from heracles_bench.paper.plots import LABELS as NAMES
 from heracles_bench.paper.plots import draw_all
-
-NAMES = {
-    "heracles": "HERACLEs",
-    "knowno": "KnowNo",
-    "heracles_no_cp": "HERACLEs (no CP)",
-    "saycan": "SayCan",
-    "knowno_no_help": "KnowNo (no help)",
-}
-
 
 PAPER_SCENARIOS = 111
 """Validation scenarios of the paper's protocol (25 easy, 15 medium, 71 hard)."""
@@ -111,19 +103,30 @@ def subtask_modes_table(results: Mapping[str, Any]) -> str:
 
 
 def no_help_table(results: Mapping[str, Any]) -> str:
-    """Table 2: mission success without help, by difficulty, and model time per plan."""
+    """Table 2: mission success without help, by difficulty, model time per plan, and how the
+    generative baselines' runs failed (the scoring methods only ever choose an action of S)."""
     lines = [
-        "| method | easy | medium | hard | LLM seconds per plan |",
-        "|---|---:|---:|---:|---:|",
+        "| method | easy | medium | hard | LLM seconds per plan | failures: hallucinated / "
+        "wrong valid actions |",
+        "|---|---:|---:|---:|---:|---:|",
     ]
     runtime = results["no_help_runtime"]
+    failures = results.get("no_help_failures", {})
     for method, seconds in runtime.items():
         cells = {
             r["difficulty"]: r["accuracy"] for r in results["no_help"] if r["method"] == method
         }
         row = " | ".join(_pct(cells.get(d)) for d in ("easy", "medium", "hard"))
-        lines.append(f"| {NAMES[method]} | {row} | {seconds:.1f} |")
+        kinds = failures.get(method)
+        failed = "chooses from S" if kinds is None else _failures(kinds)
+        lines.append(f"| {NAMES[method]} | {row} | {seconds:.1f} | {failed} |")
     return "\n".join(lines)
+
+
+def _failures(kinds: Mapping[str, int]) -> str:
+    """Hallucinated / wrong valid, and blocked runs when there were any."""
+    text = f"{kinds['hallucinated']} / {kinds['wrong']}"
+    return text + (f" (and {kinds['blocked']} blocked)" if kinds.get("blocked") else "")
 
 
 def granularity_table(results: Mapping[str, Any]) -> str:

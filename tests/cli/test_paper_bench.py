@@ -98,13 +98,18 @@ def test_no_help_rows_cover_every_scenario_once_per_method(
     runs: tuple[dict[str, Any], dict[str, Any], Path],
 ) -> None:
     results, _, _ = runs
-    methods = {"heracles_no_cp", "saycan", "knowno_no_help"}
+    methods = {"heracles_no_cp", "saycan", "knowno_no_help", "cmas", "progprompt"}
     assert {r["method"] for r in results["no_help"]} == methods
     for method in methods:
         rows = [r for r in results["no_help"] if r["method"] == method]
         assert sum(r["missions"] for r in rows) == results["validation_scenarios"]
         assert all(_rate(r["accuracy"]) for r in rows)
         assert {r["difficulty"] for r in rows} <= {"easy", "medium", "hard"}
+    # Every failed generative run failed in one named way.
+    for method in ("cmas", "progprompt"):
+        rows = [r for r in results["no_help"] if r["method"] == method]
+        failed = sum(round((1 - r["accuracy"]) * r["missions"]) for r in rows)
+        assert sum(results["no_help_failures"][method].values()) == failed
     # KnowNo without help takes the top-scored decision at every step, as SayCan does.
     accuracy = {(r["method"], r["difficulty"]): r["accuracy"] for r in results["no_help"]}
     for (method, difficulty), value in accuracy.items():
