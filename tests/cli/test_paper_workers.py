@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import threading
 from collections.abc import Iterator
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
@@ -24,7 +23,7 @@ from core.llm.openai_backend import OpenAICompletionsBackend
 from core.scenario.loader import load
 from heracles_bench.paper.protocol import Bench, Case, kitchen_missions
 from heracles_tui.cli import app
-from tests.llm.echo_answer import send_echo
+from tests.llm.echo_answer import send_echo, serving
 
 
 def _logprob(prefix: str) -> float:
@@ -50,13 +49,8 @@ class _Server(ThreadingHTTPServer):
 
 @pytest.fixture(scope="module")
 def server() -> Iterator[str]:
-    httpd = _Server(("127.0.0.1", 0), _HashedEcho)
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}/v1"
-    httpd.shutdown()
-    httpd.server_close()
-    thread.join()
+    with serving(_HashedEcho, _Server) as url:
+        yield url
 
 
 def _cases(url: str, root: Path, workers: int) -> tuple[list[Case], int]:

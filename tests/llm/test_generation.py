@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import json
-import threading
 from collections.abc import Iterator
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import BaseHTTPRequestHandler
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -16,7 +15,7 @@ from core.llm.cached_backend import CachedBackend, ScoreStore, generation_key
 from core.llm.generation import cut_at_stop
 from core.llm.openai_backend import OpenAICompletionsBackend
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.llm.echo_answer import send_echo
+from tests.llm.echo_answer import send_echo, send_json, serving
 from tests.llm.scripted_writer import ScriptedWriter
 
 
@@ -96,12 +95,7 @@ class _Writing(BaseHTTPRequestHandler):
             "choices": [{"index": 0, "text": " open the fridge\nStep 2:", "logprobs": None}],
             "usage": {"prompt_tokens": 5, "completion_tokens": 6},
         }
-        data = json.dumps(answer).encode()
-        self.send_response(200)
-        self.send_header("Content-Type", "application/json")
-        self.send_header("Content-Length", str(len(data)))
-        self.end_headers()
-        self.wfile.write(data)
+        send_json(self, answer)
 
     def log_message(self, format: str, *args: Any) -> None:
         return
@@ -109,13 +103,8 @@ class _Writing(BaseHTTPRequestHandler):
 
 @pytest.fixture()
 def server() -> Iterator[str]:
-    httpd = ThreadingHTTPServer(("127.0.0.1", 0), _Writing)
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}/v1"
-    httpd.shutdown()
-    httpd.server_close()
-    thread.join()
+    with serving(_Writing) as url:
+        yield url
 
 
 def test_a_server_is_asked_greedily_and_its_text_is_cut_at_the_stop_string(server: str) -> None:
