@@ -93,7 +93,10 @@ Line = Action | Assertion | None
 
 
 def prompt(scenario: Scenario, state: SymbolicState, mission: str) -> str:
-    """The ProgPrompt prompt for ``mission`` (in English) from ``state``."""
+    """The ProgPrompt prompt for ``mission`` (in English) from ``state``, ending with the
+    function's docstring and no line break, so that the blank line that ends the program
+    lies wholly in what the model writes (transformers' stop criterion also looks at the
+    prompt's last tokens; a server's looks only at the new text)."""
     text = (resources.files("core.generative") / "templates" / "progprompt.txt").read_text(
         encoding="utf-8"
     )
@@ -101,13 +104,17 @@ def prompt(scenario: Scenario, state: SymbolicState, mission: str) -> str:
     def values(names: Sequence[str]) -> str:
         return ", ".join(repr(name) for name in names)
 
-    return Template(text).substitute(
-        actions=", ".join(f"{s.value} {_ARGUMENTS[s]}".rstrip() for s in scenario.skills),
-        places=values([loc.name for loc in scenario.locations]),
-        objects=values([obj.name for obj in scenario.objects]),
-        containers=values([c.name for c in scenario.containers]),
-        environment="\n".join(f"# {where_is(scenario, state, o.id)}" for o in scenario.objects),
-        mission=mission.strip(),
+    return (
+        Template(text)
+        .substitute(
+            actions=", ".join(f"{s.value} {_ARGUMENTS[s]}".rstrip() for s in scenario.skills),
+            places=values([loc.name for loc in scenario.locations]),
+            objects=values([obj.name for obj in scenario.objects]),
+            containers=values([c.name for c in scenario.containers]),
+            environment="\n".join(f"# {where_is(scenario, state, o.id)}" for o in scenario.objects),
+            mission=mission.strip(),
+        )
+        .rstrip("\n")
     )
 
 

@@ -128,7 +128,7 @@ def test_a_failed_assertion_runs_its_recovery_and_the_program_goes_on(kitchen: S
         "go to location A",
         "put down",
     ]
-    header = f'def do_the_mission():\n    """Mission: {setup.mission.english}"""\n'
+    header = f'def do_the_mission():\n    """Mission: {setup.mission.english}"""'
     assert writer.written[0].endswith(header)
 
 
