@@ -3,9 +3,11 @@
 Without a flag the log opens on the operator screen, stepping through its events with no
 model loaded (the map of a physical-world session is rebuilt from the log). ``--verify``
 re-scores with the log's model (loaded from disk); ``--recorded`` uses the scores the log
-recorded and needs no model. Either way the run is rebuilt from the log's header, with its
-recorded help answers, in the world it names. Exit status: 0 every event matched, 1 the
-re-run diverged (the first divergence names the log line), 2 bad input.
+recorded and needs no model. A log older than the hash chain (schema version 1) replays only
+with ``--allow-unsigned``, since nothing shows whether it was edited. Either way the run is
+rebuilt from the log's header, with its recorded help answers, in the world it names. Exit
+status: 0 every event matched, 1 the re-run diverged (the first divergence names the log
+line), 2 bad input.
 """
 
 from __future__ import annotations
@@ -29,6 +31,14 @@ def replay(
     ] = False,
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
+    allow_unsigned: Annotated[
+        bool,
+        typer.Option(
+            "--allow-unsigned",
+            help="Replay a log from before session logs were chained (schema version 1), "
+            "whose edits nothing can detect.",
+        ),
+    ] = False,
 ) -> None:
     """Step through a session log on the operator screen (→ ← one event, n p one decision);
     with --verify or --recorded, re-run it and check that every event matches."""
@@ -41,6 +51,12 @@ def replay(
 
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")
+    if not read_session_log(log).chained and not allow_unsigned:
+        raise UserError(
+            f"{log}: this log was written before session logs were hash-chained (schema "
+            "version 1), so nothing shows whether it was changed since the run; pass "
+            "--allow-unsigned to replay it anyway."
+        )
     if not (verify or recorded):
         from core.simulation.quiet import terminal_reserved
         from heracles_tui.replay_app import replay_app

@@ -136,7 +136,7 @@ def test_a_header_edited_by_hand_is_refused_at_line_1(example_1_log: Path, tmp_p
     assert "edited.jsonl, line 1: the log's hash chain breaks here" in str(error)
 
 
-def test_an_older_log_without_the_chain_replays_with_a_warning(
+def test_an_older_log_without_the_chain_replays_only_when_allowed_and_with_a_warning(
     example_1_log: Path, tmp_path: Path
 ) -> None:
     records = lines(example_1_log)
@@ -144,7 +144,10 @@ def test_an_older_log_without_the_chain_replays_with_a_warning(
     del records[0]["signer"]
     old = tmp_path / "old.jsonl"
     old.write_text("".join(json.dumps(r) + "\n" for r in records))
-    code, output, _ = _replay(str(old), "--recorded")
+    _, _, error = _replay(str(old), "--recorded")
+    assert isinstance(error, UserError)
+    assert "pass --allow-unsigned to replay it anyway" in error.message
+    code, output, _ = _replay(str(old), "--recorded", "--allow-unsigned")
     assert code == 0 and "Replay matches" in output
     assert "warning: " in output and "changes made to it after the run cannot be detected" in output
 
