@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 PYTEST_ARGS ?=
 
-.PHONY: install lock run test check format clean adapter calibrations
+.PHONY: verify-calibrations install lock run test check format clean adapter calibrations
 
 install: $(STAMP)
 
@@ -80,6 +80,15 @@ calibrations: install
 		done; \
 	done
 	cd $(CALIBRATIONS) && sha256sum *.json > SHA256SUMS.txt
+
+# Re-scores every shipped calibration's draw with its model and checks every stored score
+# (heracles calibrate --verify); minutes per file, so a command and not a test.
+verify-calibrations: install
+	export OMP_NUM_THREADS=1; for f in $(wildcard $(CALIBRATIONS)/*.json); do \
+		s=$$(basename $$f | cut -d- -f1); \
+		case $$f in *bfloat16*) d=bfloat16;; *) d=float32;; esac; \
+		$(BIN)/heracles calibrate $$s --dtype $$d --verify $$f || exit 1; \
+	done
 
 format: install
 	$(BIN)/ruff check --fix .
