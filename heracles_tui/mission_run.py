@@ -75,6 +75,10 @@ def _calibration(
     return calibration_for(config, scorer, builder, progress)
 
 
+RESUMING = "Resuming: replaying the recorded events"
+"""The stage a resumed run shows while its log's events go by, counted."""
+
+
 def drive(
     session: MissionSession,
     helper: HelpProvider,
@@ -118,8 +122,9 @@ def drive(
                 post(RunEventPosted(event))
                 if opened.picture is not None and isinstance(event, ActionExecuted | ActionBlocked):
                     post(MapChanged(opened.picture()))
-                if index < replayed:
-                    continue  # what the log recorded goes by without stopping
+                if index < replayed:  # what the log recorded goes by without stopping
+                    post(StageChanged(RESUMING, index + 1, replayed))
+                    continue
                 if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
                     return
         finally:

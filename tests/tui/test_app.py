@@ -15,12 +15,15 @@ from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
+from core.grounding import ground
 from core.replay.resume import resumable
 from core.scenario.loader import load
 from core.session import automatic_helper
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
-from heracles_tui.mission_run import MissionSession
+from heracles_tui.gate import DecisionGate
+from heracles_tui.messages import RunEventPosted, StageChanged
+from heracles_tui.mission_run import RESUMING, MissionSession, drive
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
@@ -266,6 +269,41 @@ async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision
             await pilot.press("a")
             await pilot.pause(0.1)
     assert untimed(lines(killed)) == untimed(lines(full))
+
+
+def test_a_resumed_run_says_so_and_counts_the_recorded_events_going_by(tmp_path: Path) -> None:
+    """It showed "Paused before step 1" and "Nothing done yet" while the log caught up."""
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    full = tmp_path / "full.jsonl"
+    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
+    second_action = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][1]
+    killed = tmp_path / "killed.jsonl"
+    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: second_action + 1]))
+    recording = resumable(killed)
+    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
+    session = MissionSession(
+        recording.config, DeterministicTestBackend(), killed, helper=oracle, resume=recording
+    )
+    gate, posted = DecisionGate(), list[object]()
+
+    def post(message: object) -> None:
+        posted.append(message)
+        if (
+            isinstance(message, StageChanged)
+            and message.stage == RESUMING
+            and message.done == message.total
+        ):
+            gate.close()  # caught up: stop before the first new decision
+
+    assert oracle is not None
+    drive(session, oracle, gate, post, ground(recording.config.scenario, recording.config.mission))
+    counts = [
+        (m.done, m.total) for m in posted if isinstance(m, StageChanged) and m.stage == RESUMING
+    ]
+    replayed = len(recording.records)
+    assert counts == [(k, replayed) for k in range(1, replayed + 1)]
+    first = next(i for i, m in enumerate(posted) if isinstance(m, RunEventPosted))
+    assert isinstance(posted[first + 1], StageChanged), "each recorded event is counted as it goes"
 
 
 async def test_a_help_request_after_the_subtask_is_done_says_to_idle(tmp_path: Path) -> None:
