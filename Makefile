@@ -52,12 +52,14 @@ check: install
 test: check
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest $(PYTEST_ARGS)
 
-# Trains the default model's adapter (about 55 minutes on two CPU cores with AMX, longer
-# without; docs/finetune.md) and ships it: the package's adapter is replaced by the new one.
+# Trains an adapter on the recipe of core/finetune (about 45 minutes on two CPU cores,
+# docs/finetune.md) and ships it: the package's adapter, and the templates it was trained
+# with, are replaced by the new ones; run make calibrations after it.
 ADAPTER_OUT := out/adapter
 adapter: install
-	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 1250 --rooms 150 --minutes 58 --threads 1
+	$(BIN)/heracles finetune --out $(ADAPTER_OUT) --walks 800 --rooms 150 --minutes 56 --threads 2
 	cp $(ADAPTER_OUT)/adapter.safetensors $(ADAPTER_OUT)/adapter.json $(ADAPTER_OUT)/manifest.json core/llm/adapted/
+	rm -rf core/llm/adapted/templates && cp -r $(ADAPTER_OUT)/templates core/llm/adapted/templates
 
 # The default model's calibration draws on the shipped scenarios (M = 20, paper mix, seed 0),
 # in both dtypes (--dtype auto picks either), so that make run starts without calibrating;

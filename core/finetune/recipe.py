@@ -7,6 +7,8 @@ without importing either.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
+from importlib import resources
+from pathlib import Path
 
 from core.errors import UserError
 from core.finetune.vocabulary import phrasings
@@ -24,6 +26,16 @@ KIND_MIX: Mix = (
 """The kinds of the drawn missions' predicates: every goal of the scenario language, groups
 of two to four deliveries (to one place or several) most after single deliveries, since a
 group's walk is where a sub-task must plan past its first delivery."""
+
+
+def templates() -> Path:
+    """The prompt templates the recipe trains with (``heracles finetune``'s default): the
+    adapted model's (no worked examples, every object's place, marked where the robot
+    stands) and, since session 12, the progress part (:mod:`core.prompt.progress`). The
+    shipped adapter keeps the templates it was trained with in its own folder."""
+    return Path(str(resources.files("core.finetune") / "templates"))
+
+
 SLIP_SHARE = 0.1
 """Share of sub-task walks that also enter with a slip (a refused decision) before a step."""
 GRAB_SHARE = 0.5

@@ -10,6 +10,7 @@ from typing import Annotated
 import typer
 
 from core.finetune.recipe import Recipe
+from core.finetune.recipe import templates as recipe_templates
 from core.finetune.settings import Settings
 from core.seeds import TRAINING
 
@@ -55,7 +56,9 @@ def finetune(
     ] = RECIPE.mission_share,
     templates: Annotated[
         Path | None,
-        typer.Option("--templates", help="Templates to train with (default: the adapter's)."),
+        typer.Option(
+            "--templates", help="Templates to train with (default: core/finetune/templates)."
+        ),
     ] = None,
     threads: Annotated[
         int | None,
@@ -82,7 +85,6 @@ def finetune(
     from core.finetune.pipeline import Job
     from core.finetune.pipeline import finetune as run_job
     from core.finetune.train import Progress as Step
-    from core.llm import adapter
 
     job = Job(
         out=out,
@@ -96,7 +98,7 @@ def finetune(
             seed=seed,
             minutes=minutes,
         ),
-        templates=templates or adapter.shipped() / adapter.TEMPLATES,
+        templates=templates or recipe_templates(),
         resume=resume,
         threads=threads,
         held_out_rooms=held_out_rooms,
