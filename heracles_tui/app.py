@@ -137,6 +137,10 @@ class OperatorApp(ConsoleApp):
             return
 
     def on_stage_changed(self, message: StageChanged) -> None:
+        calibrating = message.stage.startswith(("Reading the", "Calibrating"))
+        if calibrating and self.info is not None and not self.info.calibrated:
+            what = message.stage[:1].lower() + message.stage[1:]
+            self.info = replace(self.info, calibrating=what)
         if not message.total:
             self._stage = None
         elif self._stage is None or self._stage[0].stage != message.stage:

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from textual.message import Message
 
-from core.calibration import CalibrationFile
+from core.calibration import CalibrationFile, shipped_folder
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.grounding import Grounding
 from core.help import HelpProvider
@@ -65,7 +65,8 @@ def _calibration(
     builder = prompt_builder(config, scorer, grounding.scenario.decisions)
     found = calibration_source(config, scorer, builder.digest)
     if found is not None:
-        post(StageChanged(f"Reading the calibration {found.name}"))
+        shipped = found.parent.resolve() == shipped_folder().resolve()
+        post(StageChanged(f"Reading the {'shipped ' if shipped else ''}calibration {found.name}"))
 
     def progress(done: int, count: int) -> None:
         if gate.closed:

@@ -28,6 +28,9 @@ class MissionInfo:
     threshold: float | None = None
     """1 - q_bar once calibrated; None before, or when the run forms no prediction sets."""
     calibrated: bool = False
+    calibrating: str = ""
+    """What the threshold waits for while not calibrated: reading a calibration (which one,
+    shipped or not) or calibrating; empty before either began."""
     padded: bool = False
     """Whether sub-tasks run out their T steps (the paper's) or end at their goal."""
     log: str = ""
@@ -52,7 +55,7 @@ class MissionPanel(Widget):
         for name, text in info.predicates:
             table.add_row(Text(printable(name)), Text(printable(text)))
         if not info.calibrated:
-            threshold = "calibrating ..."
+            threshold = f"{info.calibrating or 'not calibrated yet'} ..."
         elif info.threshold is None:
             threshold = "none (no prediction sets)"
         else:

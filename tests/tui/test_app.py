@@ -6,6 +6,7 @@ Each test asserts on what the run did (the app's folded view) and on the session
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -528,3 +529,27 @@ async def test_the_wheel_scrolls_the_pane_under_it_while_the_robot_waits(
             )
         await pilot.pause(0.3)
         assert log.scroll_y < at and isinstance(app.screen, HelpScreen)
+
+
+def _shown(panel: MissionPanel) -> str:
+    """The panel's text on one line, wrapped lines joined."""
+    return " ".join(_plain(panel.render(), panel.size.width).split())
+
+
+async def test_the_threshold_says_what_it_waits_for_before_the_run_is_calibrated(
+    tmp_path: Path,
+) -> None:
+    """It read "calibrating ..." even while a shipped calibration was being read."""
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.info is not None and app.info.calibrated)
+        assert app.info is not None
+        app.info = replace(app.info, calibrated=False, calibrating="")
+        panel = app.query_one(MissionPanel)
+        assert "not calibrated yet ..." in _shown(panel)
+        app.post_message(StageChanged("Reading the shipped calibration kitchen-heracles.json"))
+        await pilot.pause(0.1)
+        assert "reading the shipped calibration kitchen-heracles.json ..." in _shown(panel)
+        app.post_message(StageChanged("Calibrating", 3, 20))
+        await pilot.pause(0.1)
+        assert "threshold 1-q̄ calibrating ..." in _shown(panel)
