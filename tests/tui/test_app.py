@@ -240,26 +240,28 @@ async def test_quitting_while_the_robot_waits_for_help_stops_the_run(tmp_path: P
     assert app.error is None
 
 
+def _killed_after(folder: Path, actions: int) -> tuple[Path, Path, MissionSession]:
+    """The kitchen's apple_to_A run to its end, the same log killed after ``actions``
+    actions, and the session that resumes the killed one with the oracle answering."""
+    kitchen = load(SCENARIOS / "kitchen.yaml")
+    full = folder / "full.jsonl"
+    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
+    last = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][actions - 1]
+    killed = folder / "killed.jsonl"
+    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: last + 1]))
+    recording = resumable(killed)
+    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
+    session = MissionSession(
+        recording.config, DeterministicTestBackend(), killed, helper=oracle, resume=recording
+    )
+    return full, killed, session
+
+
 async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision(
     tmp_path: Path,
 ) -> None:
-    kitchen = load(SCENARIOS / "kitchen.yaml")
-    full = tmp_path / "full.jsonl"
-    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
-    third_action = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][2]
-    killed = tmp_path / "killed.jsonl"
-    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: third_action + 1]))
-    recording = resumable(killed)
-    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
-    app = operator_app(
-        MissionSession(
-            recording.config,
-            DeterministicTestBackend(),
-            killed,
-            helper=oracle,
-            resume=recording,
-        )
-    )
+    full, killed, resumed = _killed_after(tmp_path, 3)
+    app = operator_app(resumed)
     async with app.run_test(size=SIZE) as pilot:
         await until(pilot, lambda: app.status.phase is Phase.PAUSED and len(app.view.plan) == 3)
         await pilot.pause(0.3)
@@ -274,17 +276,9 @@ async def test_a_resumed_run_replays_its_log_then_waits_before_the_next_decision
 
 def test_a_resumed_run_says_so_and_counts_the_recorded_events_going_by(tmp_path: Path) -> None:
     """It showed "Paused before step 1" and "Nothing done yet" while the log caught up."""
-    kitchen = load(SCENARIOS / "kitchen.yaml")
-    full = tmp_path / "full.jsonl"
-    record(full, kitchen, "apple_to_A", DeterministicTestBackend())
-    second_action = [i for i, r in enumerate(lines(full)) if r["type"] == "action"][1]
-    killed = tmp_path / "killed.jsonl"
-    killed.write_bytes(b"".join(full.read_bytes().splitlines(keepends=True)[: second_action + 1]))
-    recording = resumable(killed)
-    oracle = automatic_helper("oracle", kitchen, recording.config.mission, "heracles")
-    session = MissionSession(
-        recording.config, DeterministicTestBackend(), killed, helper=oracle, resume=recording
-    )
+    _, _, session = _killed_after(tmp_path, 2)
+    recording, oracle = session.resume, session.helper
+    assert recording is not None and oracle is not None
     gate, posted = DecisionGate(), list[object]()
 
     def post(message: object) -> None:
@@ -296,7 +290,6 @@ def test_a_resumed_run_says_so_and_counts_the_recorded_events_going_by(tmp_path:
         ):
             gate.close()  # caught up: stop before the first new decision
 
-    assert oracle is not None
     drive(session, oracle, gate, post, ground(recording.config.scenario, recording.config.mission))
     counts = [
         (m.done, m.total) for m in posted if isinstance(m, StageChanged) and m.stage == RESUMING
