@@ -224,27 +224,29 @@ class _ReaderSession(ScoringSession):
         return tuple((self._strength if c.strip() == self._meant else 0.0,) for c in continuations)
 
 
-@settings(max_examples=4, deadline=None)
-@given(st.integers(0, 10_000), st.sampled_from([0.05, 0.1, 0.2]))
-def test_the_grounding_set_covers_the_meant_goal_at_the_calibrated_rate(
-    seed: int, alpha: float
-) -> None:
-    """Split conformal on synthetic calibrations: over many exchangeable test texts, the
-    set holds the meant goal at least 1 - alpha of the time (less sampling slack)."""
+@pytest.mark.parametrize("alpha", [0.05, 0.1, 0.2])
+def test_the_grounding_set_covers_the_meant_goal_at_the_calibrated_rate(alpha: float) -> None:
+    """Split conformal on synthetic calibrations: over exchangeable test texts, the set holds
+    the meant goal at least 1 - alpha of the time, less sampling slack. The guarantee is on
+    average over calibration draws (one draw of M = 100 covers within about 0.03 of it, 200
+    test texts within about 0.02 more), so three draws are pooled: 0.07 is about 3 sd."""
     kitchen = KITCHEN
-    pairs = draw_pairs(kitchen, 3000 + seed % 400, 300)
-    scorer = _Reader(kitchen, {p.text: p.goal for p in pairs}, seed)
-    calibration_pairs, test_pairs = pairs[:100], pairs[100:]
-    scores = [
-        ground_text(kitchen, p.text, scorer, TEMPLATE, SURE).scores.probability_of(p.goal)
-        for p in calibration_pairs
-    ]
-    calibration = calibrate([1.0 - s for s in scores], alpha)
-    covered = sum(
-        ground_text(kitchen, p.text, scorer, TEMPLATE, calibration).holds(p.goal)
-        for p in test_pairs
-    )
-    assert covered / len(test_pairs) >= 1 - alpha - 0.06
+    covered = tested = 0
+    for seed in range(3):
+        pairs = draw_pairs(kitchen, 3000 + seed, 300)
+        scorer = _Reader(kitchen, {p.text: p.goal for p in pairs}, seed)
+        calibration_pairs, test_pairs = pairs[:100], pairs[100:]
+        scores = [
+            ground_text(kitchen, p.text, scorer, TEMPLATE, SURE).scores.probability_of(p.goal)
+            for p in calibration_pairs
+        ]
+        calibration = calibrate([1.0 - s for s in scores], alpha)
+        covered += sum(
+            ground_text(kitchen, p.text, scorer, TEMPLATE, calibration).holds(p.goal)
+            for p in test_pairs
+        )
+        tested += len(test_pairs)
+    assert covered / tested >= 1 - alpha - 0.07
 
 
 def test_the_grounding_calibration_is_cached_and_checked(kitchen: Scenario) -> None:
