@@ -169,8 +169,9 @@ class OperatorApp(ConsoleApp):
 
     def on_run_event_posted(self, message: RunEventPosted) -> None:
         event = message.event
-        if in_event_log(event):
-            self.event_log.add(log_line(event, self.view))
+        pane = self.event_log
+        if in_event_log(event) and pane is not None:
+            pane.add(log_line(event, self.view))
         self.view = advance(self.view, event)
         self.status = self._status_after(event)
 
@@ -270,7 +271,9 @@ class OperatorApp(ConsoleApp):
         error = event.worker.error
         self.error = error
         text = error.message if isinstance(error, UserError) else f"{type(error).__name__}: {error}"
-        self.event_log.add(Text(f"The run stopped: {text}", style="bold red"))
+        pane = self.event_log
+        if pane is not None:
+            pane.add(Text(f"The run stopped: {text}", style="bold red"))
         self.status = RunStatus(Phase.FAILED, f"The run stopped: {text}", timings=self._timings())
 
     @property

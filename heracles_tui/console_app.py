@@ -246,9 +246,12 @@ class ConsoleApp(App[None]):
         decisions.border_title = title
 
     @property
-    def event_log(self) -> EventLog:
-        """The event log pane."""
-        return self.query_one(EventLog)
+    def event_log(self) -> EventLog | None:
+        """The event log pane of the main screen (under any box open over it); None once it
+        is gone, when the app is closing while the run's thread still posts events."""
+        main = self.screen_stack[0] if self.screen_stack else None
+        found = [] if main is None else list(main.query(EventLog))
+        return found[0] if found else None
 
     @property
     def mission_running(self) -> bool:

@@ -161,7 +161,9 @@ class ReplayApp(ConsoleApp):
     def _show(self, position: int) -> None:
         timeline = self.timeline
         self.view = timeline.views[position]
-        self.event_log.show([self.lines[i] for i in self.listed if i < position])
+        pane = self.event_log
+        if pane is not None:
+            pane.show([self.lines[i] for i in self.listed if i < position])
         self.status = RunStatus(
             Phase.REPLAY,
             self._where(position),
