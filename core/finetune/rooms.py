@@ -32,9 +32,9 @@ about 40), larger than the shipped rooms and the held-out files written before t
 
 
 NAMED_PLACE_SHARE = 0.35
-"""Share of containers that stand at a place of its own name (the mailbox at the mailroom)
-rather than at a place named after them (the fridge), so the prompt's "in the mailbox at the
-mailroom" is what sends the robot there."""
+"""Share of containers that stand at a place with a name of its own (the mailbox at the
+mailroom) rather than at a place named after them (the fridge), so that the prompt's "in the
+mailbox at the mailroom" is what sends the robot there."""
 
 
 def room(seed: int, *, held_out: bool = False) -> Scenario:

@@ -16,8 +16,8 @@ from core.world.state import SymbolicState
 def progress(
     scenario: Scenario, goal: Goal, before: SymbolicState, after: SymbolicState
 ) -> str | None:
-    """ "The task is done." or "Still to do: ..." when the step changed which of the goal's
-    parts hold; None when it changed none."""
+    """What is left of ``goal`` after a step that changed which of its parts hold ("Still
+    to do: ...", or "The task is done."); None after a step that changed none."""
     parts = goal.conditions
     if [holds(c, before) for c in parts] == [holds(c, after) for c in parts]:
         return None
