@@ -125,6 +125,16 @@ def slipped(
     return prompted, k
 
 
+def walked(
+    rng: random.Random, pairs: Sequence[tuple[PromptedPlan, PromptedPlan]], standing_weight: float
+) -> tuple[PromptedPlan, PromptedPlan]:
+    """The sub-task (padded, cut) that becomes a mission's walk: drawn with weight
+    ``standing_weight`` where its first decision acts at the robot's place, 1 where it goes
+    somewhere first (:data:`core.finetune.recipe.STANDING_WEIGHT` says why)."""
+    weights = [standing_weight if c.plan[0].skill is not Skill.GO_TO else 1.0 for _, c in pairs]
+    return rng.choices(pairs, weights)[0]
+
+
 def _lies_in(state: SymbolicState, decision: Decision, container: str | None) -> bool:
     """Whether ``decision`` picks up an object inside ``container``."""
     if decision.skill is not Skill.PICK_UP or decision.argument is None:
@@ -248,7 +258,7 @@ def _drawn_walks(
     pairs = [(padded, cut) for padded, cut in zip(*both, strict=True) if cut.plan]
     if not pairs:
         return ()
-    padded, cut = rng.choice(pairs)
+    padded, cut = walked(rng, pairs, recipe.standing_weight)
     found = slipped(
         room.scenario,
         room.builder,

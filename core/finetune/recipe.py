@@ -41,6 +41,10 @@ SLIP_SHARE = 0.1
 GRAB_SHARE = 0.5
 """Share of sub-task walks that open a container and also enter with the slip of picking up
 what lies in it."""
+STANDING_WEIGHT = 3.0
+"""How much likelier a mission's sub-task is to become its walk when its first decision acts
+where the robot already stands (opens the fridge it is at, picks up the can there) rather than
+going somewhere: the step adapter 7a2f got wrong on kitchen hard missions (docs/finetune.md)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -60,6 +64,7 @@ class Recipe:
     kinds: Mix = KIND_MIX
     slip_share: float = SLIP_SHARE
     grab_share: float = GRAB_SHARE
+    standing_weight: float = STANDING_WEIGHT
 
     def __post_init__(self) -> None:
         if self.seed not in TRAINING:
@@ -81,6 +86,7 @@ class Recipe:
             "kinds": {kind.value: weight for kind, weight in self.kinds},
             "slip_share": self.slip_share,
             "grab_share": self.grab_share,
+            "standing_weight": self.standing_weight,
             "difficulty_mix": dict(DIFFICULTY_MIX),
             "phrasings": {
                 kind: len(texts) for kind, texts in asdict(phrasings(held_out=False)).items()

@@ -8,13 +8,15 @@ from pathlib import Path
 
 import pytest
 
-from core.finetune.data import Walk, slipped, training_walks, walk_of
+from core import seeds
+from core.finetune.data import TRAINING_PHRASINGS, Walk, slipped, training_walks, walk_of, walked
 from core.finetune.recipe import Recipe
 from core.finetune.split import mission_key
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import PromptedPlan, ground_truth_prompts
 from core.scenario.loader import load
 from core.scenario.model import Scenario
+from core.truth.distributions import sample
 from core.world.decisions import decisions
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -126,3 +128,23 @@ def test_every_slipped_walk_enters_beside_its_clean_walk() -> None:
     assert len(slipped_walks) >= 10
     assert all(decisions_of(w) == len(w.targets) + 1 for w in slipped_walks)
     assert all((w.mission, prompt(w)) in clean for w in slipped_walks)
+
+
+def test_sub_tasks_that_start_where_the_robot_stands_are_drawn_with_their_weight(
+    kitchen: Scenario,
+) -> None:
+    builder = PromptBuilder(kitchen, decisions(kitchen), load_templates())
+    mission = sample(
+        kitchen, "hard", seeds.TRAINING.default, 0, phrasings=TRAINING_PHRASINGS
+    ).mission
+    both = [ground_truth_prompts(kitchen, mission, builder, padded=p) for p in (True, False)]
+    pairs = list(zip(*both, strict=True))
+
+    def stands(pair: tuple[PromptedPlan, PromptedPlan]) -> bool:
+        return not pair[1].plan[0].text.startswith("go to ")
+
+    assert any(stands(p) for p in pairs) and not all(stands(p) for p in pairs)
+    heavy = [walked(random.Random(seed), pairs, 1e9) for seed in range(30)]
+    even = [walked(random.Random(seed), pairs, 1.0) for seed in range(30)]
+    assert all(stands(p) for p in heavy)
+    assert not all(stands(p) for p in even)
