@@ -84,6 +84,24 @@ _CHAIN_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})"\}\Z')
 _SIGNED_TAIL = re.compile(rb', "chain": "([0-9a-f]{64})", "signature": "([0-9a-f]{128})"\}\Z')
 
 
+TAIL_CHUNK = 1 << 16
+"""Bytes read at a time, from the end, to find where a log's last whole line ends."""
+
+
+def _after_last_newline(raw: IO[bytes]) -> int:
+    """The offset just past the last newline of ``raw`` (0 if it has none), read backwards in
+    chunks: resuming never reads the log whole a second time."""
+    position = raw.seek(0, os.SEEK_END)
+    while position > 0:
+        start = max(0, position - TAIL_CHUNK)
+        raw.seek(start)
+        found = raw.read(position - start).rfind(b"\n")
+        if found >= 0:
+            return start + found + 1
+        position = start
+    return 0
+
+
 @dataclass(frozen=True, slots=True)
 class SessionLog:
     """A log as read back: the header, the events in order, and whether the tail was cut."""
@@ -154,10 +172,11 @@ class SessionLogWriter:
         log = read_session_log(path)
         key = signing_key_for(log)
         with path.open("rb+") as raw:
-            content = raw.read()
+            end = _after_last_newline(raw)
+            size = raw.seek(0, os.SEEK_END)
             if log.truncated_tail:
-                raw.truncate(content.rfind(b"\n") + 1)
-            elif not content.endswith(b"\n"):
+                raw.truncate(end)
+            elif end != size:
                 raw.write(b"\n")
             raw.flush()
             os.fsync(raw.fileno())

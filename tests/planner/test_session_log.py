@@ -16,6 +16,7 @@ from core.session_log import (
     SCHEMA_VERSION,
     SIGNATURE,
     SIGNER,
+    TAIL_CHUNK,
     SessionLogWriter,
     chain_value,
     check_new_log,
@@ -88,6 +89,19 @@ def test_resume_cuts_the_broken_tail_and_appends_after_it(tmp_path: Path) -> Non
     after = read_session_log(path)
     assert [e["type"] for e in after.events] == ["a", "c"]
     assert not after.truncated_tail
+
+
+def test_resume_cuts_a_broken_tail_longer_than_the_chunk_it_reads_back(tmp_path: Path) -> None:
+    path = tmp_path / "run.jsonl"
+    long = "x" * (3 * TAIL_CHUNK)
+    _write(path, [{"type": "a", "text": long}, {"type": "b", "text": long}])
+    path.write_bytes(path.read_bytes()[:-5])
+    writer, _ = SessionLogWriter.resume(path)
+    with writer:
+        writer.append({"type": "c"})
+    after = read_session_log(path)
+    assert [e["type"] for e in after.events] == ["a", "c"]
+    assert after.events[0]["text"] == long
 
 
 def test_resume_after_a_record_without_its_newline(tmp_path: Path) -> None:
