@@ -198,6 +198,18 @@ EVENT_TYPES: dict[str, type[Event]] = {
 """Every event class by its log ``type``."""
 
 
+def mission_step(event: Event) -> int:
+    """The mission step ``event`` belongs to, numbered as the plan numbers its steps.
+
+    An event's ``t`` counts the decisions carried out before it, so the events deciding a
+    step carry its number minus one, and its execution, the DFA's move and the mission's
+    end, counted after it, its number.
+    """
+    if isinstance(event, ActionExecuted | DfaTransition | MissionEnded):
+        return event.t
+    return event.t + 1
+
+
 def reaches_end(events: Sequence[Event]) -> bool:
     """Whether a run's events go on to the mission's end (its last event is MissionEnded),
     so there is nothing left to resume."""

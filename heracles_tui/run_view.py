@@ -22,6 +22,7 @@ from core.events import (
     SubtaskAssigned,
     UncChanged,
     UncReason,
+    mission_step,
 )
 
 
@@ -103,18 +104,6 @@ class RunView:
         last step's."""
         executed = sum(1 for step in self.plan if step.blocked is None)
         return executed if self.end is not None else executed + 1
-
-
-def mission_step(event: Event) -> int:
-    """The mission step ``event`` belongs to, numbered as the plan numbers its steps.
-
-    An event's ``t`` counts the decisions carried out before it, so the events deciding a
-    step carry its number minus one, and its execution, the DFA's move and the mission's
-    end, counted after it, its number.
-    """
-    if isinstance(event, ActionExecuted | DfaTransition | MissionEnded):
-        return event.t
-    return event.t + 1
 
 
 def advance(view: RunView, event: Event) -> RunView:
