@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from core import atomic_file
+from core.errors import UserError
 from core.scenario.model import Region, Scenario
 from core.simulation.grid import XY, OccupancyGrid
 from core.simulation.scene import shape_of
@@ -45,8 +46,26 @@ class WorldPicture:
     scans: int
 
 
-def draw_png(picture: WorldPicture, out: Path) -> None:
-    """Render ``picture`` into the PNG file ``out`` (see :func:`write_png`)."""
+def check_snapshot_path(out: Path) -> None:
+    """Refuse, before any drawing, a snapshot path that cannot be written: a folder, or a
+    file in a folder that does not exist or does not let a file be created in it."""
+    if not out.parent.is_dir():
+        raise UserError(
+            f"Cannot write the snapshot {str(out)!r}: the folder {str(out.parent)!r} "
+            "does not exist; create it or choose another path."
+        )
+    if out.is_dir():
+        raise UserError(
+            f"{out} is a folder; --snapshot names the PNG file to write, such as "
+            f"{out / 'world.png'}."
+        )
+    if not out.exists():
+        atomic_file.check_folder(out, "snapshot")
+
+
+def draw_png(picture: WorldPicture, out: Path, title: str | None = None) -> None:
+    """Render ``picture`` into the PNG file ``out`` (see :func:`write_png`), under ``title``
+    (by default the scenario's name and how many depth scans made the map)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -66,7 +85,9 @@ def draw_png(picture: WorldPicture, out: Path) -> None:
     axes.set_aspect("equal")
     axes.set_xlabel("x (m)")
     axes.set_ylabel("y (m)")
-    axes.set_title(f"{picture.scenario.name}: robot's map after {picture.scans} depth scans")
+    axes.set_title(
+        title or f"{picture.scenario.name}: robot's map after {picture.scans} depth scans"
+    )
     figure.tight_layout()
     png = io.BytesIO()
     figure.savefig(png, format="png")
@@ -193,13 +214,14 @@ def _draw_objects(axes: Any, picture: WorldPicture) -> None:
         crowd = sum(math.dist((x, y), xy) < 1.5 for _, xy in resting[:index])
         rgba = shape_of(names[oid]).rgba
         axes.plot(x, y, marker="o", ms=8, mfc=rgba[:3], mec="black", mew=0.8, zorder=7)
+        # Above the robot, which may stand on the object's place.
         axes.annotate(
             names[oid].name,
             (x, y),
             xytext=(4, -11 if crowd % 2 == 0 else 5),
             textcoords="offset points",
             fontsize=7,
-            zorder=7,
+            zorder=10,
         )
 
 

@@ -6,8 +6,6 @@ from pathlib import Path
 
 import typer
 
-from core.errors import UserError
-
 SCENARIO = typer.Argument(
     ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
 )
@@ -23,23 +21,10 @@ def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = E
     from core.scenario.loader import load
     from core.simulation.grid import FREE, OCCUPIED, UNKNOWN
     from core.simulation.physical import PhysicalWorld
-    from core.simulation.snapshot import draw_png
+    from core.simulation.snapshot import check_snapshot_path, draw_png
     from core.world.outcome import Blocked
 
-    if not snapshot.parent.is_dir():
-        raise UserError(
-            f"Cannot write the snapshot {str(snapshot)!r}: the folder {str(snapshot.parent)!r} "
-            "does not exist; create it or choose another path."
-        )
-    if snapshot.is_dir():
-        raise UserError(
-            f"{snapshot} is a folder; --snapshot names the PNG file to write, such as "
-            f"{snapshot / 'world.png'}."
-        )
-    if not snapshot.exists():
-        from core.atomic_file import check_folder
-
-        check_folder(snapshot, "snapshot")
+    check_snapshot_path(snapshot)
     with PhysicalWorld(load(scenario)) as physical:
         if explore:
             for location, result in physical.explore():
