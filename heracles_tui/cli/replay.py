@@ -1,4 +1,5 @@
-"""``heracles replay LOG [--verify | --recorded]``: look through a session log, or check it.
+"""``heracles replay LOG [--verify | --recorded | --mcap FILE | --snapshot FILE]``: look
+through a session log, check it, or draw it.
 
 Without a flag the log opens on the operator screen, stepping through its events with no
 model loaded (the map of a physical-world session is rebuilt from the log). ``--verify``
@@ -7,7 +8,8 @@ recorded and needs no model. A log older than the hash chain (schema version 1) 
 with ``--allow-unsigned``, since nothing shows whether it was edited. Either way the run is
 rebuilt from the log's header, with its recorded help answers, in the world it names. Exit
 status: 0 every event matched, 1 the re-run diverged (the first divergence names the log
-line), 2 bad input.
+line), 2 bad input. ``--mcap`` writes the session as an MCAP recording for Foxglove and
+``--snapshot`` a picture of the world at ``--step`` (:mod:`heracles_tui.cli.session_views`).
 """
 
 from __future__ import annotations
@@ -39,9 +41,30 @@ def replay(
             "whose edits nothing can detect.",
         ),
     ] = False,
+    mcap: Annotated[
+        Path | None,
+        typer.Option(
+            "--mcap",
+            help="Write the session as an MCAP recording for Foxglove (docs/foxglove.md).",
+        ),
+    ] = None,
+    snapshot: Annotated[
+        Path | None,
+        typer.Option("--snapshot", help="Draw the world and the robot's map as a PNG file."),
+    ] = None,
+    step: Annotated[
+        int | None,
+        typer.Option(
+            "--step",
+            min=0,
+            help="With --snapshot: the world after this many decisions carried out or "
+            "blocked (0: before the first; default: after the last).",
+        ),
+    ] = None,
 ) -> None:
     """Step through a session log on the operator screen (→ ← one event, n p one decision);
-    with --verify or --recorded, re-run it and check that every event matches."""
+    with --verify or --recorded, re-run it and check that every event matches; with --mcap
+    or --snapshot, draw it."""
     from core.errors import UserError
     from core.replay.recording import model_backend, recording_of
     from core.replay.scorer import RecordedScorer
@@ -51,12 +74,21 @@ def replay(
 
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")
+    if (mcap or snapshot) and (verify or recorded):
+        raise UserError(
+            "--mcap and --snapshot draw a log, --verify and --recorded check one; pass one kind."
+        )
+    if step is not None and snapshot is None:
+        raise UserError("--step chooses the step --snapshot draws; pass --snapshot FILE with it.")
     if not read_session_log(log).chained and not allow_unsigned:
         raise UserError(
             f"{log}: this log was written before session logs were hash-chained (schema "
             "version 1), so nothing shows whether it was changed since the run; pass "
             "--allow-unsigned to replay it anyway."
         )
+    if mcap or snapshot:
+        _draw(log, mcap, snapshot, step)
+        return
     if not (verify or recorded):
         from core.simulation.quiet import terminal_reserved
         from heracles_tui.replay_app import replay_app
@@ -84,3 +116,21 @@ def replay(
         raise typer.Exit(1)
     ending = "" if verdict.finished else " The log stops before the mission's end."
     typer.echo(f"Replay matches: {verdict.checked} events checked {how}.{ending}")
+
+
+def _draw(log: Path, mcap: Path | None, snapshot: Path | None, step: int | None) -> None:
+    """Write the recording and the picture the options ask for, and say what was written."""
+    from heracles_tui.cli.session_views import world_note, write_recording, write_snapshot
+    from heracles_tui.timeline import read_timeline
+
+    timeline = read_timeline(log)
+    report_log(log, timeline.log.chained, timeline.log.signature)
+    note = world_note(timeline)
+    if note is not None:
+        typer.echo(note, err=True)
+    if snapshot is not None:
+        drawn = write_snapshot(timeline, snapshot, step)
+        typer.echo(f"wrote {snapshot}: the world after step {drawn}")
+    if mcap is not None:
+        write_recording(timeline, mcap)
+        typer.echo(f"wrote {mcap}: {timeline.size} events, the world after every step")

@@ -1,0 +1,161 @@
+"""The subscriber that logs a run on Foxglove channels: the world after each step, the
+mission's state after each event.
+
+:class:`SessionChannels` are the channels, made on one Foxglove context; every sink opened on
+that context (an MCAP file, a WebSocket server) receives what is logged on them.
+:class:`SessionPublisher` is told the world's picture before the first step and after each
+one, and every event of the run, in order, each with the time to log it at; it turns them
+into messages with the pure builders of :mod:`core.foxglove.scene` and
+:mod:`core.foxglove.mission`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from foxglove import Channel, Context
+from foxglove.channels import (
+    FrameTransformsChannel,
+    GridChannel,
+    PoseInFrameChannel,
+    PosesInFrameChannel,
+    SceneUpdateChannel,
+)
+
+from core.events import (
+    DfaTransition,
+    Event,
+    HelpAnswered,
+    HelpRequested,
+    MissionEnded,
+    PredictionSetFormed,
+    Scored,
+    SubtaskAssigned,
+    UncChanged,
+    UncReason,
+)
+from core.foxglove.mission import (
+    SCHEMAS,
+    dfa_message,
+    end_message,
+    help_message,
+    prediction_set_message,
+    subtask_message,
+    unc_message,
+)
+from core.foxglove.scene import (
+    occupancy_grid,
+    robot_path,
+    robot_pose,
+    robot_transform,
+    scene_update,
+)
+from core.simulation.grid import OccupancyGrid
+from core.simulation.snapshot import WorldPicture
+
+WORLD_TOPICS = {
+    "/scene": "foxglove.SceneUpdate",
+    "/robot/pose": "foxglove.PoseInFrame",
+    "/robot/path": "foxglove.PosesInFrame",
+    "/tf": "foxglove.FrameTransforms",
+    "/map": "foxglove.Grid",
+}
+"""The world's channels and the Foxglove schema each carries."""
+MISSION_TOPICS = {
+    "/mission/subtask": "subtask",
+    "/mission/dfa": "dfa",
+    "/mission/unc": "unc",
+    "/mission/prediction_set": "prediction_set",
+    "/mission/help": "help",
+    "/mission/end": "end",
+    "/mission/events": "event",
+}
+"""The mission's JSON channels and the kind of message (:data:`SCHEMAS`) each carries."""
+
+
+@dataclass(frozen=True, slots=True)
+class SessionChannels:
+    """One channel per topic of :data:`WORLD_TOPICS` and :data:`MISSION_TOPICS`."""
+
+    scene: SceneUpdateChannel
+    pose: PoseInFrameChannel
+    path: PosesInFrameChannel
+    tf: FrameTransformsChannel
+    map: GridChannel
+    mission: dict[str, Channel]
+
+    @classmethod
+    def on(cls, context: Context) -> SessionChannels:
+        """The channels, made on ``context``."""
+        return cls(
+            scene=SceneUpdateChannel("/scene", context=context),
+            pose=PoseInFrameChannel("/robot/pose", context=context),
+            path=PosesInFrameChannel("/robot/path", context=context),
+            tf=FrameTransformsChannel("/tf", context=context),
+            map=GridChannel("/map", context=context),
+            mission={
+                topic: Channel(
+                    topic,
+                    schema={"title": f"heracles.{kind}", **SCHEMAS[kind]},
+                    context=context,
+                )
+                for topic, kind in MISSION_TOPICS.items()
+            },
+        )
+
+
+class SessionPublisher:
+    """Logs a run on :class:`SessionChannels`, one picture or event at a time.
+
+    It keeps what later messages need of earlier events: the last scores (a prediction
+    set and a help request name their decisions by the scored options), Sigma_unc, and
+    the last map logged (the map is logged only when it changed).
+    """
+
+    def __init__(self, channels: SessionChannels) -> None:
+        self.channels = channels
+        self._scored: Scored | None = None
+        self._unc: tuple[tuple[str, UncReason], ...] = ()
+        self._grid: OccupancyGrid | None = None
+
+    def picture(self, picture: WorldPicture, nanoseconds: int) -> None:
+        """The world as it is now: the scene, the robot, and the map when it changed."""
+        channels = self.channels
+        channels.scene.log(scene_update(picture, nanoseconds), log_time=nanoseconds)
+        channels.tf.log(robot_transform(picture, nanoseconds), log_time=nanoseconds)
+        channels.pose.log(robot_pose(picture, nanoseconds), log_time=nanoseconds)
+        channels.path.log(robot_path(picture, nanoseconds), log_time=nanoseconds)
+        grid = picture.grid
+        if self._grid is None or not np.array_equal(self._grid.cells, grid.cells):
+            channels.map.log(occupancy_grid(grid, nanoseconds), log_time=nanoseconds)
+            self._grid = grid
+
+    def event(self, event: Event, nanoseconds: int) -> None:
+        """One event of the run: its log record, and the mission message it makes."""
+        mission = self.channels.mission
+        mission["/mission/events"].log(event.to_record(), log_time=nanoseconds)
+        topic, message = self._message(event)
+        if topic is not None:
+            mission[topic].log(message, log_time=nanoseconds)
+
+    def _message(self, event: Event) -> tuple[str | None, dict[str, object]]:
+        options = self._scored.options if self._scored is not None else ()
+        match event:
+            case SubtaskAssigned():
+                return "/mission/subtask", subtask_message(event)
+            case DfaTransition():
+                return "/mission/dfa", dfa_message(event)
+            case UncChanged():
+                kept = tuple((a, r) for a, r in self._unc if a != event.atom)
+                self._unc = (*kept, (event.atom, event.reason)) if event.added else kept
+                return "/mission/unc", unc_message(self._unc, event)
+            case Scored():
+                self._scored = event
+            case PredictionSetFormed() if self._scored is not None:
+                return "/mission/prediction_set", prediction_set_message(self._scored, event)
+            case HelpRequested() | HelpAnswered():
+                return "/mission/help", help_message(options, event)
+            case MissionEnded():
+                return "/mission/end", end_message(event)
+        return None, {}
