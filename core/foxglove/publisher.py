@@ -37,6 +37,7 @@ from core.events import (
 )
 from core.foxglove.mission import (
     SCHEMAS,
+    Json,
     dfa_message,
     end_message,
     help_message,
@@ -135,11 +136,14 @@ class SessionPublisher:
         """One event of the run: its log record, and the mission message it makes."""
         mission = self.channels.mission
         mission["/mission/events"].log(event.to_record(), log_time=nanoseconds)
-        topic, message = self._message(event)
-        if topic is not None:
+        made = self._message(event)
+        if made is not None:
+            topic, message = made
             mission[topic].log(message, log_time=nanoseconds)
 
-    def _message(self, event: Event) -> tuple[str | None, dict[str, object]]:
+    def _message(self, event: Event) -> tuple[str, Json] | None:
+        """The mission channel ``event`` goes to and its message; None for an event that
+        only the event channel carries (a prompt, the scores before their set)."""
         options = self._scored.options if self._scored is not None else ()
         match event:
             case SubtaskAssigned():
@@ -158,4 +162,4 @@ class SessionPublisher:
                 return "/mission/help", help_message(options, event)
             case MissionEnded():
                 return "/mission/end", end_message(event)
-        return None, {}
+        return None

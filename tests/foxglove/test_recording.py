@@ -22,11 +22,11 @@ from core.events import (
     UncChanged,
 )
 from core.foxglove.publisher import MISSION_TOPICS, WORLD_TOPICS
-from core.foxglove.recording import TICK, start_time
+from core.foxglove.recording import TICK, start_time, write_mcap
 from core.foxglove.scene import MAP_RGBA, OCCUPANCY_VALUES
 from core.world.decisions import Decision
 from core.world.outcome import Blocked, Outcome
-from heracles_tui.cli.session_views import write_recording
+from heracles_tui.cli.session_views import session_pictures, write_recording
 from heracles_tui.timeline import Timeline, read_timeline
 from tests.foxglove.standin import Counting, map_after, opener, stand_in_world
 from tests.foxglove.wire import fields
@@ -149,3 +149,23 @@ def test_a_rebuild_that_disagrees_with_the_log_leaves_the_old_file(
         write_recording(timeline, out, opener(Blocking))
     assert out.read_bytes() == b"old"
     assert [p.name for p in tmp_path.iterdir()] == ["kept.mcap"]
+
+
+@pytest.mark.slow
+def test_in_the_physical_world_the_last_map_is_the_replays_final_map(
+    timeline: Timeline, tmp_path: Path
+) -> None:
+    """The city's log rebuilt once in the physical world (about half a minute): the map
+    grows as the camera finds obstacles, and the recording's last grid is the final map."""
+    pictures = list(session_pictures(timeline))
+    out = tmp_path / "physical.mcap"
+    write_mcap(out, timeline.events, iter(pictures), started="", metadata={})
+    grids = [d for topic, _, _, d in _messages(out) if topic == "/map"]
+    assert 1 < len(grids) <= len(pictures)
+    (data,) = fields(grids[-1])[GRID_DATA]
+    assert isinstance(data, bytes)
+    final = pictures[-1].grid.cells
+    occupancy = np.frombuffer(data, dtype=np.uint8).reshape((*final.shape, 5))[..., 0]
+    for state, value in OCCUPANCY_VALUES.items():
+        assert (occupancy.astype(np.int8)[final == state] == value).all()
+    assert pictures[-1].discovered

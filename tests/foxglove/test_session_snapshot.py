@@ -40,7 +40,22 @@ def test_a_step_where_the_world_changed_draws_otherwise(timeline: Timeline, tmp_
     assert not np.array_equal(start, at_a)
     # Idling at step 7 changes nothing the stand-in draws (its map grows at even steps).
     assert np.array_equal(_drawn(timeline, tmp_path, 6), _drawn(timeline, tmp_path, 7))
-    assert write_snapshot(timeline, tmp_path / "last.png", None, stand_in_world) == len(texts)
+
+
+def test_without_a_step_the_last_is_drawn_and_the_title_names_it(
+    timeline: Timeline, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    titles: list[str] = []
+    monkeypatch.setattr(
+        "core.simulation.snapshot.draw_png", lambda _p, _o, title: titles.append(title)
+    )
+    assert write_snapshot(timeline, tmp_path / "last.png", None, stand_in_world) == 14
+    assert write_snapshot(timeline, tmp_path / "first.png", 0, stand_in_world) == 0
+    assert titles == [
+        "city, mission example_1, after step 14 of 14: remain idle\n"
+        "(the robot's map after 14 depth scans)",
+        "city, mission example_1, before the first step\n(the robot's map after 0 depth scans)",
+    ]
 
 
 def test_a_step_past_the_end_or_an_unwritable_path_gets_a_sentence(
