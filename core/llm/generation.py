@@ -51,3 +51,10 @@ def cut_at_stop(text: str, stop: Sequence[str]) -> tuple[str, bool]:
     """
     found = [i for i in (text.find(s) for s in stop) if i >= 0]
     return (text[: min(found)], True) if found else (text, False)
+
+
+def stop_ending(text: str, stop: Sequence[str]) -> str | None:
+    """A stop string that, written after ``text``, is the first stop string of the whole:
+    what a server that cut ``text`` before a stop string may have cut off (``None`` if no
+    stop string does). Every such string gives ``text`` back from :func:`cut_at_stop`."""
+    return next((s for s in stop if cut_at_stop(text + s, stop) == (text, True)), None)

@@ -12,7 +12,11 @@ tokens are found by the ``text_offset`` of each echoed token: a token belongs to
 continuation when it ends after the prompt and starts before the end of the request text,
 which is the boundary rule of :mod:`core.llm.backend`.
 Generation (:meth:`~core.llm.backend.ScoringBackend.generate`) is one request without
-``echo``, at temperature 0, with the token limit and the stop strings.
+``echo``, at temperature 0, with the token limit and the stop strings (the first four, as
+many as OpenAI's API takes; the text is cut before any of them here). A server honours them
+and answers the text without the stop string; ``finish_reason`` ``"stop"`` says one ended it,
+and ``stop_reason`` (``heracles serve``, vLLM) which one, or null for the model's end of
+text; without ``stop_reason`` a ``"stop"`` is taken for a stop string.
 This is how large models on a GPU server or a vLLM cluster are used; any prefix caching is
 the server's business, so cached and naive sessions are the same here. The requests of one
 decision are sent at once, at most ``concurrency`` in flight, so a server that batches
@@ -40,7 +44,9 @@ from typing import Any
 
 from core.errors import UserError
 from core.llm.backend import ScoringBackend, ScoringSession
+from core.llm.generation import stop_ending
 from core.llm.serve.api_key import API_KEY_VARIABLE
+from core.llm.serve.request import MAX_STOP_STRINGS
 
 _RETRYABLE_STATUS = frozenset({429, 500, 502, 503, 504})
 _REFUSED_STATUS = frozenset({400, 422})
@@ -167,9 +173,10 @@ class OpenAICompletionsBackend(ScoringBackend):
         return selected, count
 
     def _greedy(self, prompt: str, max_tokens: int, stop: tuple[str, ...]) -> tuple[str, int]:
-        """One request at temperature 0 with ``stop`` (a server that ignores it, as
-        ``heracles serve`` does, is cut by the caller); the server's ``usage`` counts the
-        positions, or 0 when it reports none."""
+        """One request at temperature 0 with ``stop``; the text as the model wrote it, with
+        the stop string that ended it put back (:func:`_written`), and the positions computed
+        by the server's ``usage``: the prompt's tokens and every written token but the last
+        (0 when it reports none)."""
         if self._max_tokens is None:
             raise RuntimeError("OpenAICompletionsBackend.load() must be called before generating.")
         body: dict[str, Any] = {
@@ -179,25 +186,29 @@ class OpenAICompletionsBackend(ScoringBackend):
             "temperature": 0.0,
         }
         if stop:
-            body["stop"] = list(stop)
+            body["stop"] = list(stop[:MAX_STOP_STRINGS])
         answer = self._post(body, probing=False)
         try:
-            text = answer["choices"][0]["text"]
+            choice = answer["choices"][0]
+            text = choice["text"]
         except (KeyError, IndexError, TypeError):
-            text = None
-        if not isinstance(text, str):
+            choice, text = None, None
+        if not isinstance(choice, dict) or not isinstance(text, str):
             raise UserError(
                 f"The completions server at {self._base_url} returned no text for a "
                 "generation request; it must answer `choices[0].text` as OpenAI's completions "
                 "API does."
             )
         usage = answer.get("usage") if isinstance(answer, dict) else None
-        counts = (
+        prompt_tokens, written = (
             [usage.get(k) for k in ("prompt_tokens", "completion_tokens")]
             if isinstance(usage, dict)
-            else []
+            else [None, None]
         )
-        return text, sum(c for c in counts if isinstance(c, int))
+        forwarded = (prompt_tokens if isinstance(prompt_tokens, int) else 0) + (
+            max(written - 1, 0) if isinstance(written, int) else 0
+        )
+        return _written(text, choice, stop), forwarded
 
     def _post(self, body: dict[str, Any], *, probing: bool) -> Any:
         data = json.dumps(body).encode()
@@ -250,6 +261,19 @@ class OpenAICompletionsBackend(ScoringBackend):
             "Start the server (for example `heracles serve`), check --server, or raise "
             "--timeout for a slow model."
         )
+
+
+def _written(text: str, choice: dict[str, Any], stop: tuple[str, ...]) -> str:
+    """``text`` with the stop string that ended it after it, so that the caller's cut finds
+    it: ``stop_reason`` when it is one of ``stop``; with ``finish_reason`` ``"stop"`` and no
+    ``stop_reason`` at all, a stop string that ends the text where it was cut (a null
+    ``stop_reason`` is the model's end of text)."""
+    reason = choice.get("stop_reason")
+    if isinstance(reason, str) and reason in stop:
+        return text + reason
+    if choice.get("finish_reason") == "stop" and "stop_reason" not in choice:
+        return text + (stop_ending(text, stop) or "")
+    return text
 
 
 class _ZeroTokensRefusedError(Exception):

@@ -463,13 +463,6 @@ class TransformersBackend(ScoringBackend):
         text: str = self._tokenizer.decode(new, skip_special_tokens=True)
         return text, len(ids) + max(len(new) - 1, 0)
 
-    def next_token(self, text: str) -> str:
-        """The most likely next token after ``text`` (greedy), as text."""
-        ids = self.encode(text)
-        logprobs = self.forward(ids, logits_to_keep=1)
-        decoded: str = self._tokenizer.decode([int(logprobs[-1].argmax())])
-        return decoded
-
     def _require_loaded(self) -> None:
         if self._model is None:
             raise RuntimeError("TransformersBackend.load() must be called before scoring.")

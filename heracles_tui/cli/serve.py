@@ -45,6 +45,15 @@ def serve(
         int,
         typer.Option("--max-prompt-tokens", min=1, help="Tokens a prompt may have (413 past it)."),
     ] = Limits().prompt_tokens,
+    max_new_tokens: Annotated[
+        int,
+        typer.Option(
+            "--max-new-tokens",
+            min=0,
+            help="New tokens a prompt's max_tokens may ask for (400 past it; at most "
+            "--max-prompt-tokens, which counts them too).",
+        ),
+    ] = Limits().new_tokens,
     api_key: Annotated[
         str | None,
         typer.Option(
@@ -56,7 +65,8 @@ def serve(
         ),
     ] = None,
 ) -> None:
-    """Serve /v1/completions with echo and logprobs for consoles on other machines.
+    """Serve /v1/completions with echo and logprobs for consoles on other machines, and
+    greedy generation with stop strings for the generative baselines.
 
     Clients must ask for the --model-id; requests beyond --queue and connections beyond
     --max-connections are answered 503 with Retry-After; a request that would take longer
@@ -69,7 +79,11 @@ def serve(
     backend.load()
     connections = max_connections or max(Limits().connections, queue)
     limits = Limits(
-        seconds=timeout, queue=queue, connections=connections, prompt_tokens=max_prompt_tokens
+        seconds=timeout,
+        queue=queue,
+        connections=connections,
+        prompt_tokens=max_prompt_tokens,
+        new_tokens=max_new_tokens,
     )
     with CompletionsServer(backend, model_id, host, port, limits, api_key=api_key) as server:
         if server.exposure_warning:
@@ -79,7 +93,7 @@ def serve(
             f"(loaded in {backend.load_seconds:.1f} s; context {backend.context_length} tokens, "
             f"{queue} requests at once, {timeout:g} s each, prompts up to "
             f"{min(max_prompt_tokens, backend.context_length, server.cost.most_tokens(timeout))}"
-            " tokens"
+            f" tokens, up to {limits.most_new_tokens} new"
             f"{', API key required' if api_key else ''}); Ctrl-C stops.",
             err=True,
         )

@@ -1,7 +1,8 @@
 """``heracles serve`` refuses what it cannot answer, in the OpenAI error format, and no client
 can tie it up: hostile bodies, wrong methods and ids, a full queue, a request past its time.
 
-The model is a stand-in (one token a character), so these tests need no weights.
+The model is a stand-in (one token a character), so these tests need no weights; the served
+generation equals the local back end's on the embedded model in test_openai_backend.py.
 """
 
 from __future__ import annotations
@@ -22,47 +23,19 @@ from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.cost import ForwardCost, measure_cost
 from core.llm.serve.limits import Limits
 from core.llm.serve.server import CompletionsServer
-from core.llm.transformers_backend import TokenLogprob
 from heracles_bench.serve_load import load_test
+from tests.llm.char_model import CharModel
 
 MODEL = "tiny"
 
 
-class _CharModel:
-    """One token per character; each forward pass takes ``delay`` seconds, or waits for
-    ``gate`` when one is given."""
-
-    def __init__(
-        self, delay: float = 0.0, gate: threading.Event | None = None, context: int = 64
-    ) -> None:
-        self.delay, self.gate, self.context_length = delay, gate, context
-        self.forwards = 0
-
-    def encode(self, text: str) -> list[int]:
-        return [ord(c) for c in text]
-
-    def _forward(self) -> None:
-        self.forwards += 1
-        if self.gate is not None:
-            self.gate.wait(10)
-        time.sleep(self.delay)
-
-    def next_token(self, text: str) -> str:
-        self._forward()
-        return "x"
-
-    def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
-        self._forward()
-        return tuple(TokenLogprob(c, i, None if i == 0 else -1.0) for i, c in enumerate(text))
-
-
-FAST = ForwardCost(per_token=1e-6, reference=64)
+FAST = ForwardCost(per_token=1e-6, reference=64, step=1e-6)
 """A cost estimate that refuses nothing these tests send (unless they say otherwise)."""
 
 
 @contextmanager
 def _serving(
-    model: _CharModel,
+    model: CharModel,
     limits: Limits | None = None,
     *,
     api_key: str | None = None,
@@ -103,13 +76,14 @@ def _request(**fields: Any) -> dict[str, Any]:
 
 
 def test_a_completion_echoes_the_prompt_with_logprobs() -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         status, answer, _ = _ask(server, _request())
     assert status == 200
     (choice,) = answer["choices"]
     assert choice["text"] == "abx"
     assert choice["logprobs"]["tokens"] == ["a", "b", "x"]
-    assert answer["usage"]["prompt_tokens"] == 3
+    assert choice["finish_reason"] == "length"
+    assert answer["usage"] == {"prompt_tokens": 2, "completion_tokens": 1, "total_tokens": 3}
 
 
 def _is_openai_error(answer: dict[str, Any]) -> bool:
@@ -129,7 +103,12 @@ def _is_openai_error(answer: dict[str, Any]) -> bool:
         (json.dumps(_request(prompt="")).encode(), "'prompt' must be a non-empty string"),
         (json.dumps(_request(prompt=["a"] * 65)).encode(), "1 to 64 prompts, not 65"),
         (json.dumps(_request(max_tokens=True)).encode(), "'max_tokens' must be an integer"),
-        (json.dumps(_request(max_tokens=17)).encode(), "'max_tokens' must be an integer"),
+        (json.dumps(_request(max_tokens=-1)).encode(), "'max_tokens' must be an integer"),
+        (json.dumps(_request(stop=5)).encode(), "'stop' must be a string or a list of up to 4"),
+        (json.dumps(_request(stop=["a", 1])).encode(), "'stop' must be a string or a list"),
+        (json.dumps(_request(stop=["a"] * 5)).encode(), "holds 5 strings; at most 4"),
+        (json.dumps(_request(stop=["\n", ""])).encode(), "'stop' holds an empty string"),
+        (b'{"model": "tiny", "prompt": "ab", "stop": "\\ud800"}', "'stop' holds a lone surrogate"),
         (json.dumps(_request(echo="yes")).encode(), "'echo' must be true or false"),
         (json.dumps(_request(model=None)).encode(), "'model' must be the served model's id"),
         (json.dumps(_request(prompt="a" * 64)).encode(), "exceeds the model's context of 64"),
@@ -137,7 +116,7 @@ def _is_openai_error(answer: dict[str, Any]) -> bool:
     ids=lambda value: value[:20] if isinstance(value, bytes) else None,
 )
 def test_every_malformed_body_is_a_400_json_error(body: bytes, message: str) -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         status, answer, _ = _ask(server, body)
         assert status == 400 and _is_openai_error(answer)
         assert message in answer["error"]["message"]
@@ -145,7 +124,7 @@ def test_every_malformed_body_is_a_400_json_error(body: bytes, message: str) -> 
 
 
 def test_an_unknown_model_id_is_404_model_not_found() -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         status, answer, _ = _ask(server, _request(model="gpt-4"))
     assert status == 404 and _is_openai_error(answer)
     assert answer["error"]["code"] == "model_not_found"
@@ -166,20 +145,20 @@ def test_an_unknown_model_id_is_404_model_not_found() -> None:
 def test_wrong_methods_and_paths_are_json_errors(
     method: str, path: str, status: int, allow: str | None
 ) -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         got, answer, response = _ask(server, b"{}", method, path)
     assert got == status and _is_openai_error(answer)
     assert response.getheader("Allow") == allow
 
 
 def test_the_model_list_names_the_one_model() -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         status, answer, _ = _ask(server, None, "GET", "/v1/models")
     assert status == 200 and answer["data"] == [{"id": MODEL}]
 
 
 def test_a_body_over_the_limit_is_413_and_one_without_a_length_411() -> None:
-    with _serving(_CharModel(), Limits(body_bytes=1000)) as server:
+    with _serving(CharModel(), Limits(body_bytes=1000)) as server:
         status, answer, _ = _ask(server, json.dumps(_request(prompt="a" * 2000)).encode())
         assert status == 413 and _is_openai_error(answer)
         port = server.server_address[1]
@@ -191,17 +170,112 @@ def test_a_body_over_the_limit_is_413_and_one_without_a_length_411() -> None:
         connection.close()
 
 
-def test_a_request_past_its_time_limit_stops_its_work_with_504() -> None:
-    model = _CharModel(delay=0.05)
-    with _serving(model, Limits(seconds=0.2)) as server:
-        status, answer, _ = _ask(server, _request(max_tokens=16))
+def _generating(**fields: Any) -> dict[str, Any]:
+    return {"model": MODEL, "prompt": "ab", "max_tokens": 8, **fields}
+
+
+@pytest.mark.parametrize(
+    ("writes", "stop", "text", "finish", "stop_reason", "tokens"),
+    [
+        ("go on\nnext", "\n", "go on", "stop", "\n", 6),
+        ("go on\nnext", ["on\n", "\n"], "go ", "stop", "on\n", 6),
+        ("go on and on", ["\n"], "go on an", "length", None, 8),
+        ("go", None, "go", "stop", None, 3),
+    ],
+    ids=["stop string", "earliest of two", "token limit", "end of text"],
+)
+def test_generation_stops_before_the_stop_string_and_says_what_ended_it(
+    *,
+    writes: str,
+    stop: str | list[str] | None,
+    text: str,
+    finish: str,
+    stop_reason: str | None,
+    tokens: int,
+) -> None:
+    model = CharModel(writes=writes)
+    with _serving(model) as server:
+        status, answer, _ = _ask(server, _generating(stop=stop))
+    assert status == 200
+    (choice,) = answer["choices"]
+    assert (choice["text"], choice["finish_reason"], choice["stop_reason"]) == (
+        text,
+        finish,
+        stop_reason,
+    )
+    assert choice["logprobs"] is None, "none asked for"
+    assert model.forwards == tokens, "the model stopped writing at the stop string"
+    usage = {"prompt_tokens": 2, "completion_tokens": tokens, "total_tokens": 2 + tokens}
+    assert answer["usage"] == usage
+
+
+def test_a_generation_with_echo_and_logprobs_scores_the_prompt_and_the_text() -> None:
+    with _serving(CharModel(writes="xy\nz")) as server:
+        status, answer, _ = _ask(server, _request(max_tokens=8, stop="\n"))
+    assert status == 200
+    (choice,) = answer["choices"]
+    assert choice["text"] == "abxy"
+    assert choice["logprobs"]["tokens"] == ["a", "b", "x", "y"]
+
+
+def test_max_tokens_past_the_servers_new_token_cap_is_refused_before_any_work() -> None:
+    model = CharModel(context=8192)
+    with _serving(model, Limits(new_tokens=8)) as server:
+        status, answer, _ = _ask(server, _generating(max_tokens=9))
+        fits = _ask(server, _generating(max_tokens=8))[0]
+    assert status == 400 and _is_openai_error(answer)
+    assert answer["error"]["param"] == "max_tokens"
+    assert (
+        "this server writes at most 8 new tokens a prompt (--max-new-tokens)"
+        in (answer["error"]["message"])
+    )
+    assert fits == 200 and model.generations == 1
+
+
+def test_the_new_token_cap_is_bounded_by_the_prompt_token_cap() -> None:
+    assert Limits(prompt_tokens=100).most_new_tokens == 100
+    assert Limits(prompt_tokens=100, new_tokens=30).most_new_tokens == 30
+    with pytest.raises(ValueError, match="new_tokens must be at least 0"):
+        Limits(new_tokens=-1)
+
+
+def test_a_generation_too_slow_for_the_time_limit_is_refused_before_it_begins() -> None:
+    """A cached step estimated at 0.1 s: 8 new tokens fit a 1 s limit, 16 do not."""
+    model = CharModel()
+    slow = ForwardCost(per_token=1e-4, reference=64, step=0.1)
+    with _serving(model, Limits(seconds=1.0), cost=slow) as server:
+        status, answer, _ = _ask(server, _generating(max_tokens=16))
+        fits = _ask(server, _generating(max_tokens=8))[0]
+    assert status == 413 and answer["error"]["code"] == "over_time_limit"
+    assert "with max_tokens = 16" in answer["error"]["message"]
+    assert fits == 200 and model.generations == 1
+
+
+def test_a_generation_whose_time_ran_out_waiting_for_the_model_is_not_begun() -> None:
+    """The first request holds the model past the second's time; a generation cannot be
+    stopped half-way, so the second is refused 504 instead of begun late."""
+    gate = threading.Event()
+    model = CharModel(gate=gate)
+    estimate = ForwardCost(per_token=1e-4, reference=64, step=0.05)
+    with _serving(model, Limits(seconds=0.5), cost=estimate) as server:
+        first: list[int] = []
+        busy = threading.Thread(target=lambda: first.append(_ask(server, _request())[0]))
+        busy.start()
+        while not model.forwards:  # until the first request holds the model
+            time.sleep(0.01)
+        timer = threading.Timer(0.4, gate.set)
+        timer.start()
+        status, answer, _ = _ask(server, _generating(max_tokens=4))
+        busy.join()
+        timer.join()
     assert status == 504 and answer["error"]["code"] == "timeout"
-    assert model.forwards < 16, "the work stopped at the time limit"
+    assert first == [200]
+    assert model.generations == 1, "only the first request's one token was written"
 
 
 def test_a_full_queue_is_answered_503_with_retry_after_at_once() -> None:
     gate = threading.Event()
-    model = _CharModel(gate=gate)
+    model = CharModel(gate=gate)
     with _serving(model, Limits(queue=1)) as server:
         first: list[int] = []
         busy = threading.Thread(target=lambda: first.append(_ask(server, _request())[0]))
@@ -222,7 +296,7 @@ def test_a_full_queue_is_answered_503_with_retry_after_at_once() -> None:
 def test_a_burst_of_200_requests_is_answered_without_a_reset() -> None:
     """The load test (heracles_bench/serve_load.py) on the stand-in model: 50 clients at once
     against the default backlog and a queue of 4. Every request gets 200 or 503."""
-    with _serving(_CharModel(delay=0.002, context=8192), Limits(queue=4)) as server:
+    with _serving(CharModel(delay=0.002, context=8192), Limits(queue=4)) as server:
         figures = load_test(server.base_url, MODEL, requests=200, clients=50, timeout=60)
         workers = [t for t in threading.enumerate() if t.name.startswith("heracles-serve-")]
     assert len(workers) <= Limits().connections
@@ -232,7 +306,7 @@ def test_a_burst_of_200_requests_is_answered_without_a_reset() -> None:
     assert figures.statuses[200] >= 1
 
 
-class _Loaded(_CharModel):
+class _Loaded(CharModel):
     model, load_seconds = "tiny-model", 0.0
 
     def load(self) -> None:
@@ -279,6 +353,18 @@ def test_heracles_serve_takes_its_new_limits_and_a_larger_queue_raises_the_conne
     assert server.limits.connections == 40
 
 
+def test_heracles_serve_takes_a_new_token_cap_bounded_by_the_prompt_cap(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    output, (server,) = _serve_command(
+        monkeypatch, "--max-new-tokens", "200", "--max-prompt-tokens", "100"
+    )
+    assert (server.limits.new_tokens, server.limits.most_new_tokens) == (200, 100)
+    assert "up to 100 new" in output
+    output, (server,) = _serve_command(monkeypatch)
+    assert server.limits.new_tokens == 1024 and "up to 1024 new" in output
+
+
 def test_heracles_serve_warns_beyond_loopback_without_a_key_and_takes_one_from_the_environment(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
@@ -308,7 +394,7 @@ def _answer_of(connection: socket.socket) -> tuple[int, dict[str, Any], dict[str
 
 
 def test_extra_connections_get_503_with_retry_after_at_once() -> None:
-    with _serving(_CharModel(), Limits(connections=2, queue=2)) as server:
+    with _serving(CharModel(), Limits(connections=2, queue=2)) as server:
         idle = [_connect(server) for _ in range(2)]
         while server.open_connections < 2:
             time.sleep(0.01)
@@ -332,7 +418,7 @@ def test_300_clients_dripping_headers_hold_no_threads_and_get_408() -> None:
     The server reads them all from one thread, and answers 408 at the read time limit."""
     before = threading.active_count()
     limits = Limits(connections=300, queue=2, read_seconds=1.5)
-    with _serving(_CharModel(), limits) as server:
+    with _serving(CharModel(), limits) as server:
         drippers = [_connect(server) for _ in range(300)]
         for connection in drippers:
             connection.sendall(b"POST /v1/completions HTTP/1.1\r\nHost: x\r\n")
@@ -354,7 +440,7 @@ def test_300_clients_dripping_headers_hold_no_threads_and_get_408() -> None:
 
 def test_2000_idle_connections_leave_the_thread_count_alone() -> None:
     before = threading.active_count()
-    with _serving(_CharModel(), Limits(read_seconds=0.5)) as server:
+    with _serving(CharModel(), Limits(read_seconds=0.5)) as server:
         idle = [_connect(server) for _ in range(2000)]
         during = threading.active_count()
         while server.open_connections:
@@ -369,7 +455,7 @@ def test_2000_idle_connections_leave_the_thread_count_alone() -> None:
 
 
 def test_headers_over_the_limit_are_431() -> None:
-    with _serving(_CharModel(), Limits(header_bytes=1000)) as server:
+    with _serving(CharModel(), Limits(header_bytes=1000)) as server:
         connection = _connect(server)
         connection.sendall(b"GET /v1/models HTTP/1.1\r\nX-Big: " + b"a" * 2000 + b"\r\n\r\n")
         status, answer, _ = _answer_of(connection)
@@ -378,7 +464,7 @@ def test_headers_over_the_limit_are_431() -> None:
 
 
 def test_a_body_dripped_past_the_read_time_is_408_and_frees_its_worker() -> None:
-    with _serving(_CharModel(), Limits(connections=1, read_seconds=0.5)) as server:
+    with _serving(CharModel(), Limits(connections=1, read_seconds=0.5)) as server:
         connection = _connect(server)
         connection.sendall(
             b"POST /v1/completions HTTP/1.1\r\nContent-Length: 100\r\n\r\n" + b"{" * 10
@@ -395,7 +481,7 @@ def test_a_body_dripped_past_the_read_time_is_408_and_frees_its_worker() -> None
 
 
 def test_an_api_key_is_required_as_a_bearer_token() -> None:
-    with _serving(_CharModel(), api_key="s3cret") as server:
+    with _serving(CharModel(), api_key="s3cret") as server:
         missing = _ask(server, _request())
         wrong = _ask(server, _request(), headers={"Authorization": "Bearer nope"})
         models = _ask(server, None, "GET", "/v1/models")
@@ -412,15 +498,15 @@ def test_an_api_key_is_required_as_a_bearer_token() -> None:
 
 
 def test_without_an_api_key_the_authorization_header_is_ignored() -> None:
-    with _serving(_CharModel()) as server:
+    with _serving(CharModel()) as server:
         assert _ask(server, _request(), headers={"Authorization": "Bearer any"})[0] == 200
 
 
 def test_a_prompt_too_slow_for_the_time_limit_is_refused_before_any_pass() -> None:
     """The 8,160-token prompt that ran 160 s past a 20 s limit, in small: 10 ms a token
     measured at 16 tokens, a 1 s limit, a 60-token prompt (estimated 2.3 s)."""
-    model = _CharModel(delay=0.05)
-    slow = ForwardCost(per_token=0.01, reference=16)
+    model = CharModel(delay=0.05)
+    slow = ForwardCost(per_token=0.01, reference=16, step=0.01)
     with _serving(model, Limits(seconds=1.0), cost=slow) as server:
         began = time.perf_counter()
         status, answer, _ = _ask(server, _request(prompt="a" * 60, max_tokens=0))
@@ -428,13 +514,13 @@ def test_a_prompt_too_slow_for_the_time_limit_is_refused_before_any_pass() -> No
         short = _ask(server, _request(prompt="a" * 5, max_tokens=0))[0]
     assert status == 413 and answer["error"]["code"] == "over_time_limit"
     assert "time limit of 1 s (--timeout)" in answer["error"]["message"]
-    assert "about 40 tokens fit" in answer["error"]["message"]
+    assert "about 40 prompt tokens fit" in answer["error"]["message"]
     assert waited < 1 and model.forwards == 1, "only the short prompt ran"
     assert short == 200
 
 
 def test_a_prompt_over_the_token_cap_is_413() -> None:
-    model = _CharModel()
+    model = CharModel()
     with _serving(model, Limits(prompt_tokens=10)) as server:
         status, answer, _ = _ask(server, _request(prompt="a" * 10, max_tokens=1))
     assert status == 413 and answer["error"]["code"] == "prompt_too_long"
@@ -443,7 +529,7 @@ def test_a_prompt_over_the_token_cap_is_413() -> None:
 
 
 def test_the_cost_is_measured_at_start_and_follows_the_passes() -> None:
-    cost = measure_cost(_CharModel(delay=0.02, context=64))
+    cost = measure_cost(CharModel(delay=0.02, context=64))
     assert cost.reference == 32  # half the context; " the" is four tokens of one character
     assert 0.02 / 32 <= cost.per_token < 0.1 / 32
     assert cost.seconds(64) == pytest.approx(cost.per_token * 64 * 2)
@@ -456,6 +542,25 @@ def test_the_cost_is_measured_at_start_and_follows_the_passes() -> None:
     assert (cost.per_token, cost.reference) == (0.01, 100)
 
 
+def test_the_step_cost_is_measured_at_start_and_follows_the_generations() -> None:
+    cost = measure_cost(CharModel(delay=0.02, context=64))
+    assert 0.02 <= cost.step < 0.1, "one written token a step"
+    cost.observe_generation(10, 11, 10 * cost.per_token + 5.0)  # a busier machine
+    assert cost.step == pytest.approx(0.5)
+    cost.observe_generation(10, 30, 100.0)  # past the reference: the pass estimate is high
+    assert cost.step == pytest.approx(0.5)
+
+
+def test_a_generation_is_estimated_as_a_pass_over_the_prompt_then_cached_steps() -> None:
+    cost = ForwardCost(per_token=0.01, reference=100, step=0.1)
+    assert cost.generation_seconds(50, 1) == pytest.approx(0.5), "the prompt's pass alone"
+    assert cost.generation_seconds(50, 11) == pytest.approx(0.5 + 1.0)
+    # Steps over caches of 101 and 102 tokens cost a little more, as a longer pass does.
+    extra = 0.01 * (1 + 2) / 100
+    assert cost.generation_seconds(90, 13) == pytest.approx(0.9 + 1.2 + extra)
+    assert cost.generation_seconds(50, 11) < 11 * cost.seconds(61), "far below full passes"
+
+
 @pytest.mark.parametrize(
     ("host", "key", "warned"),
     [("127.0.0.1", None, False), ("0.0.0.0", None, True), ("0.0.0.0", "k", False)],
@@ -463,7 +568,7 @@ def test_the_cost_is_measured_at_start_and_follows_the_passes() -> None:
 def test_a_warning_when_listening_beyond_loopback_without_a_key(
     host: str, key: str | None, warned: bool
 ) -> None:
-    with CompletionsServer(_CharModel(), MODEL, host, api_key=key, cost=FAST) as server:
+    with CompletionsServer(CharModel(), MODEL, host, api_key=key, cost=FAST) as server:
         warning = server.exposure_warning
     assert (warning is not None) == warned
     if warning:

@@ -80,10 +80,12 @@ def test_the_generation_key_covers_model_prompt_limit_and_stop_strings() -> None
 
 
 class _Writing(BaseHTTPRequestHandler):
-    """Answers a generation request with a fixed text that holds the stop string; records
-    the request body; echo requests (the probe) get an echo answer."""
+    """Answers a generation request with ``choice`` (by default a text that holds the stop
+    string, as a server that ignores ``stop`` writes); records the request body; echo
+    requests (the probe) get an echo answer."""
 
     bodies: ClassVar[list[dict[str, Any]]] = []
+    choice: ClassVar[dict[str, Any]] = {}
 
     def do_POST(self) -> None:
         body = json.loads(self.rfile.read(int(self.headers.get("Content-Length", "0"))))
@@ -91,8 +93,9 @@ class _Writing(BaseHTTPRequestHandler):
             send_echo(self, body["prompt"], [None] + [-0.5] * (len(body["prompt"]) - 1))
             return
         _Writing.bodies.append(body)
+        choice = _Writing.choice or {"text": " open the fridge\nStep 2:"}
         answer = {
-            "choices": [{"index": 0, "text": " open the fridge\nStep 2:", "logprobs": None}],
+            "choices": [{"index": 0, "logprobs": None, **choice}],
             "usage": {"prompt_tokens": 5, "completion_tokens": 6},
         }
         send_json(self, answer)
@@ -103,6 +106,7 @@ class _Writing(BaseHTTPRequestHandler):
 
 @pytest.fixture()
 def server() -> Iterator[str]:
+    _Writing.choice = {}
     with serving(_Writing) as url:
         yield url
 
@@ -114,8 +118,39 @@ def test_a_server_is_asked_greedily_and_its_text_is_cut_at_the_stop_string(serve
     assert (generation.text, generation.stopped, generation.tokens_forwarded) == (
         " open the fridge",
         True,
-        11,
-    )
+        5 + 6 - 1,
+    ), "the prompt's tokens and every written token but the last"
     body = _Writing.bodies[-1]
     assert (body["max_tokens"], body["temperature"], body["stop"]) == (16, 0.0, ["\n"])
     assert "echo" not in body
+
+
+@pytest.mark.parametrize(
+    ("choice", "stopped"),
+    [
+        ({"finish_reason": "stop", "stop_reason": "\n"}, True),
+        ({"finish_reason": "stop", "stop_reason": None}, False),
+        ({"finish_reason": "stop"}, True),
+        ({"finish_reason": "length"}, False),
+        ({"finish_reason": "stop", "stop_reason": "not asked for"}, False),
+    ],
+    ids=["stop string named", "end of text", "stop without a reason", "length", "unknown"],
+)
+def test_a_server_that_honours_stop_says_what_ended_the_text(
+    server: str, choice: dict[str, Any], stopped: bool
+) -> None:
+    _Writing.choice = {"text": " open the fridge", **choice}
+    backend = OpenAICompletionsBackend(server, "m")
+    backend.load()
+    generation = backend.generate("Step 1:", max_tokens=16, stop=("Step", "\n"))
+    assert (generation.text, generation.stopped) == (" open the fridge", stopped)
+
+
+def test_more_stop_strings_than_a_server_takes_are_cut_here(server: str) -> None:
+    _Writing.choice = {"text": " a\nb;c", "finish_reason": "length"}
+    backend = OpenAICompletionsBackend(server, "m")
+    backend.load()
+    stop = ("1", "2", "3", "4", ";")
+    generation = backend.generate("Step 1:", max_tokens=16, stop=stop)
+    assert _Writing.bodies[-1]["stop"] == ["1", "2", "3", "4"], "OpenAI's API takes four"
+    assert (generation.text, generation.stopped) == (" a\nb", True)

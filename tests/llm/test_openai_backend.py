@@ -20,7 +20,8 @@ from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.cost import ForwardCost
 from core.llm.serve.limits import Limits
 from core.llm.serve.server import CompletionsServer
-from core.llm.transformers_backend import TokenLogprob, TransformersBackend
+from core.llm.transformers_backend import TransformersBackend
+from tests.llm.char_model import CharModel
 from tests.llm.echo_answer import send_echo
 from tests.llm.kitchen import OPTIONS, PROMPTS
 
@@ -82,6 +83,40 @@ def test_scores_through_the_server_equal_local_scores(
             assert far.token_counts == near.token_counts
             for a, b in zip(far.probabilities, near.probabilities, strict=True):
                 assert abs(a - b) < 1e-4
+
+
+GENERATION_COST = ForwardCost(per_token=1e-3, reference=256, step=1e-2)
+"""A cost estimate that refuses none of the short generations below (the embedded model is not
+timed at start, which would take longer than they do)."""
+
+
+STEPS = "Step 1: go to the fridge.\nStep 2: open the fridge.\nStep 3: pick up the apple.\nStep 4:"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("stop", "stopped"),
+    [((), False), (("\n",), True), ((" the",), True), (("\n", "."), True)],
+    ids=["token limit", "newline", "a word", "two stops"],
+)
+def test_a_served_generation_is_the_local_back_ends(
+    embedded_backend: TransformersBackend, stop: tuple[str, ...], stopped: bool
+) -> None:
+    """The same greedy decoding with the key/value cache: the same text, the same stop, the
+    same positions computed (eight tokens at most, so each case takes a second or two)."""
+    near = embedded_backend.generate(STEPS, max_tokens=8, stop=stop)
+    assert near.stopped == stopped, "the cases cover both ends"
+    server = CompletionsServer(embedded_backend, "smollm2", cost=GENERATION_COST)
+    with _serving(server) as url:
+        remote = OpenAICompletionsBackend(url, "smollm2", timeout=120.0)
+        remote.load()
+        far = remote.generate(STEPS, max_tokens=8, stop=stop)
+    assert (far.text, far.stopped, far.tokens_forwarded) == (
+        near.text,
+        near.stopped,
+        near.tokens_forwarded,
+    )
+    assert far.model == f"smollm2 @ {url}"
 
 
 @pytest.mark.slow
@@ -274,25 +309,12 @@ def test_a_server_that_takes_zero_new_tokens_as_no_limit_is_asked_for_one() -> N
     assert Unlimited.asked == [0, 1, 1]
 
 
-class _Letters:
-    """A stand-in model for ``heracles serve``: one token a character, logprob -1 each."""
-
-    context_length = 4096
-
-    def encode(self, text: str) -> list[int]:
-        return [ord(c) for c in text]
-
-    def next_token(self, text: str) -> str:
-        return "x"
-
-    def token_logprobs(self, text: str) -> tuple[TokenLogprob, ...]:
-        return tuple(TokenLogprob(c, i, None if i == 0 else -1.0) for i, c in enumerate(text))
+FREE = ForwardCost(per_token=0.0, reference=1, step=0.0)
+"""A cost estimate that refuses nothing."""
 
 
 def _keyed_server() -> CompletionsServer:
-    return CompletionsServer(
-        _Letters(), "tiny", api_key="s3cret", cost=ForwardCost(per_token=0.0, reference=1)
-    )
+    return CompletionsServer(CharModel(context=4096), "tiny", api_key="s3cret", cost=FREE)
 
 
 def test_the_api_key_reaches_heracles_serve_from_the_environment(
@@ -318,8 +340,7 @@ def test_a_missing_or_wrong_api_key_is_a_user_error_at_once(key: str | None, sai
 def _long_prompt_refusal(limits: Limits | None = None, context: int = 4096) -> str:
     """What scoring a 40-token prompt through ``heracles serve`` on the letters model (with
     ``context`` tokens of context) says; the 21-token probe fits every server here."""
-    model = type("Letters", (_Letters,), {"context_length": context})()
-    server = CompletionsServer(model, "tiny", limits=limits, cost=ForwardCost(0.0, 1))
+    server = CompletionsServer(CharModel(context=context), "tiny", limits=limits, cost=FREE)
     with _serving(server) as url:
         remote = OpenAICompletionsBackend(url, "tiny")
         remote.load()
@@ -344,7 +365,7 @@ def test_a_prompt_over_the_servers_limits_is_told_to_shorten_not_to_check_the_mo
 
 
 def test_a_probe_refused_for_zero_new_tokens_falls_back_to_one() -> None:
-    server = _ZeroRefusingServer(_Letters(), "tiny", cost=ForwardCost(0.0, 1))
+    server = _ZeroRefusingServer(CharModel(context=4096), "tiny", cost=FREE)
     with _serving(server) as url:
         remote = OpenAICompletionsBackend(url, "tiny")
         remote.load()

@@ -1,5 +1,5 @@
 """The limits ``heracles serve`` holds requests and connections to (its --timeout, --queue,
---max-connections and --max-prompt-tokens among them)."""
+--max-connections, --max-prompt-tokens and --max-new-tokens among them)."""
 
 from __future__ import annotations
 
@@ -16,6 +16,10 @@ class Limits:
     """Prompts in one request (HERACLEs' OpenAI back end sends one)."""
     prompt_tokens: int = 4096
     """Tokens in one prompt, generated ones included (memory grows with the square of it)."""
+    new_tokens: int = 1024
+    """Tokens one prompt's ``max_tokens`` may ask for (ProgPrompt writes a whole program, a few
+    hundred); never more than :attr:`prompt_tokens`, which counts them too
+    (:attr:`most_new_tokens`)."""
     seconds: float = 60.0
     """Time a request may take from its arrival, waiting for the model included."""
     queue: int = 8
@@ -37,3 +41,11 @@ class Limits:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"Limits.{name} must be a positive number of seconds.")
+        if self.new_tokens < 0:
+            raise ValueError(f"Limits.new_tokens must be at least 0, not {self.new_tokens}.")
+
+    @property
+    def most_new_tokens(self) -> int:
+        """The largest ``max_tokens`` a request may ask for: :attr:`new_tokens`, bounded by
+        :attr:`prompt_tokens`."""
+        return min(self.new_tokens, self.prompt_tokens)

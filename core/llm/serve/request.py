@@ -1,5 +1,5 @@
 """A completions request, checked before any forward pass: its fields, then its prompts
-against the model's context, the token cap and the time limit."""
+against the model's context, the token caps and the time limit."""
 
 from __future__ import annotations
 
@@ -11,7 +11,10 @@ from core.llm.serve.errors import RequestError
 from core.llm.serve.limits import Limits
 from core.llm.serve.model import CompletionModel
 
-MAX_NEW_TOKENS = 16
+DEFAULT_MAX_TOKENS = 16
+"""New tokens when a request does not say, as in OpenAI's API."""
+MAX_STOP_STRINGS = 4
+"""Stop strings a request may give, as in OpenAI's API."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -20,6 +23,8 @@ class CompletionRequest:
 
     prompts: tuple[str, ...]
     max_tokens: int
+    stop: tuple[str, ...]
+    """Generation ends before the first of these (each non-empty)."""
     echo: bool
     logprobs: bool
     """Whether it wants log-probabilities."""
@@ -48,26 +53,67 @@ def checked_request(body: dict[str, Any], model_id: str, limits: Limits) -> Comp
             param="prompt",
         )
     for prompt in prompts:
-        try:
-            prompt.encode("utf-8")
-        except UnicodeEncodeError:
-            raise RequestError(
-                "'prompt' holds a lone surrogate (\\ud800-\\udfff), which is no text.",
-                param="prompt",
-            ) from None
-    max_tokens = body.get("max_tokens", MAX_NEW_TOKENS)
-    if (
-        isinstance(max_tokens, bool)
-        or not isinstance(max_tokens, int)
-        or not 0 <= max_tokens <= MAX_NEW_TOKENS
-    ):
+        _check_text(prompt, "prompt")
+    most = limits.most_new_tokens
+    max_tokens = body.get("max_tokens", DEFAULT_MAX_TOKENS)
+    if isinstance(max_tokens, bool) or not isinstance(max_tokens, int) or max_tokens < 0:
+        raise RequestError(f"'max_tokens' must be an integer from 0 to {most}.", param="max_tokens")
+    if max_tokens > most:
         raise RequestError(
-            f"'max_tokens' must be an integer from 0 to {MAX_NEW_TOKENS}", param="max_tokens"
+            f"'max_tokens' is {max_tokens}; this server writes at most {most} new tokens a "
+            "prompt (--max-new-tokens). Ask for fewer.",
+            param="max_tokens",
         )
     echo = body.get("echo", False)
     if not isinstance(echo, bool):
         raise RequestError("'echo' must be true or false.", param="echo")
-    return CompletionRequest(tuple(prompts), max_tokens, echo, body.get("logprobs") is not None)
+    return CompletionRequest(
+        tuple(prompts),
+        max_tokens,
+        _stop_strings(body.get("stop")),
+        echo,
+        body.get("logprobs") is not None,
+    )
+
+
+def _stop_strings(given: Any) -> tuple[str, ...]:
+    """The request's ``stop``: absent or null, one string, or a list of up to four."""
+    if given is None:
+        return ()
+    stop = [given] if isinstance(given, str) else given
+    if not isinstance(stop, list) or not all(isinstance(s, str) for s in stop):
+        raise RequestError("'stop' must be a string or a list of up to 4 strings.", param="stop")
+    if len(stop) > MAX_STOP_STRINGS:
+        raise RequestError(
+            f"'stop' holds {len(stop)} strings; at most {MAX_STOP_STRINGS} are taken.",
+            param="stop",
+        )
+    if not all(stop):
+        raise RequestError("'stop' holds an empty string; each needs some text.", param="stop")
+    for text in stop:
+        _check_text(text, "stop")
+    return tuple(stop)
+
+
+def _check_text(text: str, param: str) -> None:
+    """Refuse a text that cannot be encoded (a lone surrogate, which JSON can carry)."""
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:
+        raise RequestError(
+            f"'{param}' holds a lone surrogate (\\ud800-\\udfff), which is no text.",
+            param=param,
+        ) from None
+
+
+def prompt_seconds(request: CompletionRequest, length: int, cost: ForwardCost) -> float:
+    """The estimated seconds of the work on one prompt of ``length`` tokens: the generation
+    of ``max_tokens`` (the prompt's pass and the cached steps), then, when log-probabilities
+    are asked for, one pass over the prompt and what was written."""
+    seconds = cost.generation_seconds(length, request.max_tokens) if request.max_tokens else 0.0
+    if request.logprobs:
+        seconds += cost.seconds(length + request.max_tokens)
+    return seconds
 
 
 def prompt_lengths(
@@ -95,17 +141,29 @@ def prompt_lengths(
                 param="prompt",
             )
         lengths.append(length)
-    estimate = sum(cost.seconds(length + k) for length in lengths for k in range(max_tokens + 1))
+    estimate = sum(prompt_seconds(request, length, cost) for length in lengths)
     if estimate > limits.seconds:
-        fits = cost.most_tokens(limits.seconds / (max_tokens + 1))
+        fits = _most_prompt_tokens(request, cost, limits)
         raise RequestError(
-            f"The request's {len(lengths) * (max_tokens + 1)} forward passes over "
-            f"{sum(lengths)} prompt tokens would take about {estimate:.0f} s here, over the "
-            f"server's time limit of {limits.seconds:g} s (--timeout), so it was not "
-            f"begun; with max_tokens = {max_tokens}, about {fits} tokens fit in one "
-            "request. Send fewer or shorter prompts.",
+            f"The request's {len(lengths)} prompts of {sum(lengths)} tokens, with max_tokens = "
+            f"{max_tokens}, would take about {estimate:.0f} s here, over the server's time "
+            f"limit of {limits.seconds:g} s (--timeout), so it was not begun; with "
+            f"max_tokens = {max_tokens}, about {fits} prompt tokens fit in one request. Send "
+            "fewer or shorter prompts, or ask for fewer tokens.",
             413,
             code="over_time_limit",
             param="prompt",
         )
     return tuple(lengths)
+
+
+def _most_prompt_tokens(request: CompletionRequest, cost: ForwardCost, limits: Limits) -> int:
+    """The longest single prompt whose work is estimated to fit the time limit (0: none)."""
+    low, high = 0, limits.prompt_tokens
+    while low < high:
+        middle = (low + high + 1) // 2
+        if prompt_seconds(request, middle, cost) <= limits.seconds:
+            low = middle
+        else:
+            high = middle - 1
+    return low

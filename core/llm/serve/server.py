@@ -26,7 +26,7 @@ class CompletionsServer:
 
     With ``api_key`` every request must carry ``Authorization: Bearer <api_key>``. ``cost``
     is the forward-pass estimate to start from; without it the model is timed once here
-    (:func:`measure_cost`, two passes over 256 tokens).
+    (:func:`measure_cost`: two passes over 256 tokens and a few decoding steps).
     """
 
     def __init__(
@@ -151,7 +151,7 @@ class CompletionsServer:
                     f"{self.limits.seconds:g} s; retry later."
                 )
             try:
-                choices, processed = completion_choices(
+                choices, usage = completion_choices(
                     request,
                     lengths,
                     model=self.backend,
@@ -169,7 +169,7 @@ class CompletionsServer:
             "created": int(time.time()),
             "model": self.model_id,
             "choices": choices,
-            "usage": {"prompt_tokens": processed, "completion_tokens": 0},
+            "usage": usage,
         }
 
     def _answer(self, job: Job) -> None:
