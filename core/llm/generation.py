@@ -46,8 +46,9 @@ def cut_at_stop(text: str, stop: Sequence[str]) -> tuple[str, bool]:
     """``text`` up to the earliest occurrence of any stop string, and whether one occurred.
 
     Back ends differ in whether the stop string is part of what they return (transformers
-    keeps it, OpenAI-compatible servers drop it, ``heracles serve`` ignores stop strings), so
-    every back end's text is cut here, the same way.
+    keeps it, OpenAI-compatible servers drop it, and the OpenAI back end puts back the one
+    the server cut off, :func:`stop_ending`), so every back end's text is cut here, the same
+    way.
     """
     found = [i for i in (text.find(s) for s in stop) if i >= 0]
     return (text[: min(found)], True) if found else (text, False)

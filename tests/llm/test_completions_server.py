@@ -247,7 +247,8 @@ def test_a_generation_too_slow_for_the_time_limit_is_refused_before_it_begins() 
         status, answer, _ = _ask(server, _generating(max_tokens=16))
         fits = _ask(server, _generating(max_tokens=8))[0]
     assert status == 413 and answer["error"]["code"] == "over_time_limit"
-    assert "with max_tokens = 16" in answer["error"]["message"]
+    assert "The request's 1 prompt of 2 tokens, with max_tokens = 16" in answer["error"]["message"]
+    assert "no prompt fits. Ask for fewer tokens." in answer["error"]["message"]
     assert fits == 200 and model.generations == 1
 
 

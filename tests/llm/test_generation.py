@@ -12,7 +12,7 @@ import pytest
 
 from core.errors import UserError
 from core.llm.cached_backend import CachedBackend, ScoreStore, generation_key
-from core.llm.generation import cut_at_stop
+from core.llm.generation import cut_at_stop, stop_ending
 from core.llm.openai_backend import OpenAICompletionsBackend
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.llm.echo_answer import send_echo, send_json, serving
@@ -23,6 +23,16 @@ def test_the_text_is_cut_before_the_earliest_stop_string() -> None:
     assert cut_at_stop(" go to the fridge\nStep 2:", ("Step", "\n")) == (" go to the fridge", True)
     assert cut_at_stop("no stop here", ("\n",)) == ("no stop here", False)
     assert cut_at_stop("anything", ()) == ("anything", False)
+
+
+def test_the_stop_string_put_back_after_a_cut_text_ends_it_there() -> None:
+    """After "xa" was cut, "q" cannot have been the stop: "aq" would have cut at "x"."""
+    stop = ("q", "aq", "d")
+    ending = stop_ending("xa", stop)
+    assert ending in ("aq", "d")
+    assert cut_at_stop("xa" + ending, stop) == ("xa", True)
+    assert stop_ending("go\n", ("\n",)) is None, "the text already holds it"
+    assert stop_ending("go", ()) is None
 
 
 def test_a_generation_is_timed_counted_and_cut_at_its_stop_string() -> None:

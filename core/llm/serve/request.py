@@ -144,12 +144,18 @@ def prompt_lengths(
     estimate = sum(prompt_seconds(request, length, cost) for length in lengths)
     if estimate > limits.seconds:
         fits = _most_prompt_tokens(request, cost, limits)
+        prompts = f"{len(lengths)} prompt{'s' if len(lengths) > 1 else ''}"
+        advice = (
+            f"about {fits} prompt tokens fit in one request. Send fewer or shorter prompts, "
+            "or ask for fewer tokens."
+            if fits
+            else "no prompt fits. Ask for fewer tokens."
+        )
         raise RequestError(
-            f"The request's {len(lengths)} prompts of {sum(lengths)} tokens, with max_tokens = "
+            f"The request's {prompts} of {sum(lengths)} tokens, with max_tokens = "
             f"{max_tokens}, would take about {estimate:.0f} s here, over the server's time "
             f"limit of {limits.seconds:g} s (--timeout), so it was not begun; with "
-            f"max_tokens = {max_tokens}, about {fits} prompt tokens fit in one request. Send "
-            "fewer or shorter prompts, or ask for fewer tokens.",
+            f"max_tokens = {max_tokens}, {advice}",
             413,
             code="over_time_limit",
             param="prompt",
