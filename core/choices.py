@@ -2,7 +2,7 @@
 
 One definition of each, as string enums: the command line offers their values, the run
 configuration holds them, and the session log header records them (a member equals its
-string, so JSON and comparisons need no conversion). What each planner needs is said in
+string, so JSON and comparisons need no conversion). The planners are registered in
 :mod:`core.planners`.
 """
 
@@ -12,7 +12,9 @@ from enum import StrEnum
 
 
 class PlannerName(StrEnum):
-    """The planners a run can use."""
+    """The names of the shipped scoring planners. Runs take any registered planner's name
+    (:data:`core.planners.PLANNERS`, the one list); this enum is left only for
+    ``heracles calibrate --verify``, which names a calibration's planner by its method."""
 
     HERACLES = "heracles"
     KNOWNO = "knowno"

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from enum import Enum, auto
 from typing import Protocol
 
-from core.conformal import Calibration, prediction_set
+from core.conformal import Calibration
 from core.events import (
     ActionBlocked,
     ActionExecuted,
@@ -51,6 +51,7 @@ from core.help import HelpProvider, HelpRequest
 from core.llm.backend import ScoringBackend, ScoringSession
 from core.ltl.planner import SubTask, SymbolicPlanner
 from core.scenario.model import Goal
+from core.set_rules import CONFORMAL, SetRule
 from core.world.decisions import Decision
 from core.world.executor import Executor
 from core.world.outcome import Blocked
@@ -101,6 +102,9 @@ class Setup:
     padded: bool = True
     """The paper's sub-tasks: T steps each, idling after the goal; False ends a sub-task
     at its goal and the mission when the DFA accepts."""
+    sets: SetRule = CONFORMAL
+    """The planner's rule for the prediction set of each step (:mod:`core.set_rules`);
+    the conformal planners' by default."""
 
 
 class _Stop(Enum):
@@ -113,7 +117,8 @@ class _Stop(Enum):
 
 
 class Run:
-    """One mission run; iterate :meth:`heracles` or :meth:`whole_mission` for its events."""
+    """One mission run over the shared step loop; a planner (:mod:`core.planners`) iterates
+    one of its loops, :meth:`heracles` or :meth:`whole_mission`, for the run's events."""
 
     def __init__(self, setup: Setup) -> None:
         self.setup = setup
@@ -245,13 +250,9 @@ class Run:
             score.mode,
             score.seconds,
         )
-        if setup.calibration is None:
-            members: tuple[int, ...] = (score.best,)
-            threshold = 0.0
-        else:
-            members = prediction_set(score.probabilities, setup.calibration)
-            threshold = setup.calibration.threshold
-        yield PredictionSetFormed(self.t, k, members, threshold)
+        formed = setup.sets.form(score, setup.calibration)
+        members = formed.members
+        yield PredictionSetFormed(self.t, k, members, formed.threshold)
         if len(members) == 1:
             return members[0]
         self.help_requests += 1

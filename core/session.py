@@ -28,7 +28,7 @@ from core.calibration import (
     shipped_folder,
 )
 from core.calibration import scenario_digest as digest_of
-from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
+from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
 from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
@@ -58,7 +58,8 @@ class RunConfig:
 
     scenario: Scenario
     mission: ScenarioMission
-    planner: PlannerName = PlannerName.HERACLES
+    planner: str = "heracles"
+    """The registered planner to run (:mod:`core.planners`)."""
     alpha: float = 0.1
     calibration: Path | None = None
     """A calibration file to use; None calibrates first (and saves to ``calibration_out``)."""
@@ -176,7 +177,7 @@ def _plain(text: str) -> str:
 def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Provenance:
     """What this run's calibration must have been made for."""
     return Provenance(
-        method=planner(config.planner).method,
+        method=planner(config.planner).prompts,
         model=scorer.model,
         mode=DEFAULT_MODE.name,
         templates=templates,
@@ -326,6 +327,7 @@ def build_setup(
     ``templates``: the prompt templates, by default those the scorer's model wants)."""
     grounded = grounding or ground(config.scenario, config.mission)
     options = grounded.scenario.decisions
+    chosen = planner(config.planner)
     return Setup(
         mission=grounded.mission,
         options=options,
@@ -340,12 +342,11 @@ def build_setup(
         helper=helper,
         calibration=(
             calibration.calibration
-            if calibration is not None
-            and config.use_conformal
-            and planner(config.planner).conformal
+            if calibration is not None and config.use_conformal and chosen.conformal
             else None
         ),
         padded=config.padded,
+        sets=chosen.sets,
     )
 
 
@@ -370,13 +371,13 @@ def _calibration_file(config: RunConfig, calibration: CalibrationFile | None) ->
 
 
 def automatic_helper(
-    policy: HelpPolicy, scenario: Scenario, mission: ScenarioMission, name: PlannerName
+    policy: HelpPolicy, scenario: Scenario, mission: ScenarioMission, name: str
 ) -> HelpProvider | None:
     """The help provider a policy names, or None for the operator (who needs a front end).
 
-    SayCan never asks, so it gets :class:`NoHelp` whatever the policy.
+    A planner that never asks (SayCan) gets :class:`NoHelp` whatever the policy.
     """
-    if policy == HelpPolicy.NONE or not planner(name).conformal:
+    if policy == HelpPolicy.NONE or not planner(name).asks:
         return NoHelp()
     if policy in (HelpPolicy.ORACLE, HelpPolicy.EXPERT):
         knowing = ExpertHelp if policy == HelpPolicy.EXPERT else OracleHelp
@@ -423,7 +424,7 @@ def session_header(
 
 
 def planned_events(config: RunConfig, setup: Setup) -> Iterator[Event]:
-    """The configured planner's events: Algorithm 1, or a whole-mission baseline."""
+    """The configured planner's events (:mod:`core.planners`)."""
     return planner(config.planner).events(Run(setup))
 
 

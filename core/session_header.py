@@ -21,13 +21,22 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, StrictBool, StrictInt, StrictStr
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    StrictBool,
+    StrictInt,
+    StrictStr,
+)
 from pydantic import ValidationError as PydanticError
 
 from core.calibration import finite_number, scenario_digest
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import HelpPolicy, WorldKind
 from core.conformal import Calibration, inconsistency
 from core.errors import UserError
+from core.planners import PLANNERS
 from core.scenario.model import Goal, Mission, Scenario
 from core.session_log import SessionLog
 
@@ -40,6 +49,16 @@ def _finite(value: Any) -> float:
 
 
 Finite = Annotated[float, BeforeValidator(_finite)]
+
+
+def _registered(name: str) -> str:
+    if name not in PLANNERS:
+        raise ValueError("not a registered planner")
+    return name
+
+
+RegisteredPlanner = Annotated[StrictStr, AfterValidator(_registered)]
+"""A scoring planner's name (:data:`core.planners.PLANNERS`)."""
 
 STARTED_FORMAT = "%Y-%m-%dT%H:%M:%S%z"
 """How a header writes when its run started: local time with its UTC offset."""
@@ -76,7 +95,7 @@ class SessionHeader(BaseModel):
     scenario_model: Scenario | None = None
     """The scenario, embedded whole, so a log replays where its file is gone or changed."""
     mission: Mission
-    planner: PlannerName
+    planner: RegisteredPlanner
     alpha: Finite
     q_bar: Finite | None
     """None: the run made no prediction sets."""
@@ -118,7 +137,6 @@ _KIND = {
     "q_bar": "a number",
     "seed": "an integer",
     "padded": "true or false",
-    "planner": f"one of {', '.join(PlannerName)}",
     "world": f"one of {', '.join(WorldKind)}",
     "help": f"one of {', '.join(HelpPolicy)}",
 }
@@ -174,7 +192,8 @@ def _problem(error: PydanticError, record: dict[str, Any]) -> str:
         return "the header's 'nonconformity' is not a list of scores."
     if key == "groundings":
         return f"a recorded goal grounding is not valid ({first['msg']} at {_where(first)})."
-    return f"the header's {key!r} is {record[key]!r:.40}, not {_KIND.get(key, 'a text')}."
+    kind = f"one of {', '.join(PLANNERS)}" if key == "planner" else _KIND.get(key, "a text")
+    return f"the header's {key!r} is {record[key]!r:.40}, not {kind}."
 
 
 def _where(problem: Any) -> str:

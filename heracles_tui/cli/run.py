@@ -17,8 +17,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
+from typer._types import TyperChoice
 
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
+from core.planners import PLANNERS
 
 if TYPE_CHECKING:
     from collections.abc import Iterable
@@ -69,6 +71,9 @@ MOption = Annotated[
     int,
     typer.Option("--m", min=1, max=MAX_CALIBRATION_MISSIONS, help="Calibration missions M."),
 ]
+PlannerOption = Annotated[str, typer.Option("--planner", click_type=TyperChoice(list(PLANNERS)))]
+"""The registered scoring planners (:mod:`core.planners`), as typer's own choice type, whose
+errors typer reports (typer is pinned below 0.29 in pyproject.toml)."""
 PadOption = Annotated[
     bool,
     typer.Option(
@@ -97,7 +102,7 @@ def calibrate(
     ] = DEFAULT_DISTRIBUTION,
     m: MOption = 20,
     alpha: AlphaOption = 0.1,
-    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
+    planner: PlannerOption = "heracles",
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
     dtype: DtypeOption = "auto",
@@ -265,7 +270,7 @@ def run(
             "decision, a halt only when none is right), none (the top-scored decision).",
         ),
     ] = HelpPolicy.OPERATOR,
-    planner: Annotated[PlannerName, typer.Option("--planner")] = PlannerName.HERACLES,
+    planner: PlannerOption = "heracles",
     model: ModelOption = None,
     server_model: ServerModelOption = "default",
     dtype: DtypeOption = "auto",

@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import HelpPolicy, WorldKind
 from core.errors import UserError
 from core.session_header import read_header
 from core.session_log import read_session_log
@@ -24,7 +24,7 @@ def _header_with(tmp_path: Path, **changes: Any) -> Path:
 def test_the_committed_log_header_reads_back_field_for_field() -> None:
     log = read_session_log(FIXTURE)
     header = read_header(log)
-    assert header.planner is PlannerName.HERACLES and header.world is WorldKind.SYMBOLIC
+    assert header.planner == "heracles" and header.world is WorldKind.SYMBOLIC
     assert header.help is HelpPolicy.OPERATOR and header.scenario_model is not None
     written = {k: v for k, v in log.header.items() if k not in ("type", "schema_version")}
     assert header.record() == written, "writing a read header changes nothing"
@@ -42,7 +42,7 @@ def test_a_field_this_version_does_not_know_is_refused(tmp_path: Path) -> None:
         ({"padded": "yes"}, "the header's 'padded' is 'yes', not true or false"),
         (
             {"planner": "random"},
-            "the header's 'planner' is 'random', not one of heracles, knowno, saycan",
+            "the header's 'planner' is 'random', not one of heracles, saycan, knowno",
         ),
         (
             {"help": "a friend"},
