@@ -13,21 +13,21 @@ from dataclasses import asdict, dataclass, replace
 from functools import partial
 from typing import Any
 
-from core.choices import HelpPolicy, PlannerName
+from core.choices import HelpPolicy
 from core.conformal import calibrate
 from core.generative.episode import GenerativeOutcome
 from core.llm.cached_backend import CachedBackend
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
-from core.prompt.walk import Method
+from core.planners import GENERATIVE, PLANNERS
+from core.planners.registry import ScoringPlanner
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.truth.distributions import GRANULARITY, sample
 from heracles_bench.paper import generative, spec_length
 from heracles_bench.paper.protocol import (
     DIFFICULTIES,
-    METHODS,
     Bench,
     Case,
     Knowing,
@@ -210,19 +210,21 @@ def _sweep(
     levels: Sequence[float],
     report: Report,
 ) -> list[dict[str, Any]]:
-    """Success and help of both methods with the oracle user at every level."""
+    """Success and help of the planners with prediction sets, with the oracle user at every
+    level."""
     rows = []
-    total = len(METHODS) * len(levels)
-    for method in METHODS:
-        scores = [c.nonconformity[method] for c in cases]
+    helped = _helped()
+    total = len(helped) * len(levels)
+    for spec in helped:
+        scores = [c.nonconformity[spec.prompts] for c in cases]
         for level in levels:
             mean, per_draw = averaged(
                 subsets,
                 scores,
                 round(1.0 - level, 12),
-                _with_help(bench, cases, method),
+                _with_help(bench, cases, spec.name),
             )
-            rows.append(_rates_row(method, level, mean, per_draw))
+            rows.append(_rates_row(spec.name, level, mean, per_draw))
             report("runs with help", len(rows), total)
     return rows
 
@@ -255,26 +257,22 @@ def _no_help(
     settings: Settings,
     report: Report,
 ) -> dict[str, Any]:
-    """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo,
-    and the generative CMAS and ProgPrompt, with how each generative run failed."""
-    plans: tuple[tuple[str, PlannerName, bool], ...] = (
-        ("heracles_no_cp", PlannerName.HERACLES, False),
-        ("saycan", PlannerName.SAYCAN, False),
-        ("knowno_no_help", PlannerName.KNOWNO, True),
-    )
-    names = [*(name for name, _, _ in plans), *generative.PLANNERS]
+    """Mission success without any help, by difficulty: every registered planner (the scoring
+    ones as their variant without help, then the generative ones), with how each generative
+    run failed."""
+    names = [*(s.without_help.key for s in PLANNERS.values()), *GENERATIVE]
     outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name in names}
-    written: dict[str, list[GenerativeOutcome]] = {name: [] for name in generative.PLANNERS}
+    written: dict[str, list[GenerativeOutcome]] = {name: [] for name in GENERATIVE}
     for done, (i, case) in enumerate(enumerate(cases)):
-        for name, planner, conformal in plans:
+        for spec in PLANNERS.values():
             calibration = None
-            if conformal:
-                pool = [cases[j].nonconformity["knowno"] for j in subsets[0][i]]
+            if spec.without_help.sets:
+                pool = [cases[j].nonconformity[spec.prompts] for j in subsets[0][i]]
                 calibration = calibrate(pool, settings.no_help_alpha)
-            outcome = bench.without_help(case.mission, planner, calibration)
-            outcomes[name].append((case.difficulty, outcome))
-        for name, plan in generative.PLANNERS.items():
-            result = generative.run(bench, case.mission, plan)
+            outcome = bench.without_help(case.mission, spec.name, calibration)
+            outcomes[spec.without_help.key].append((case.difficulty, outcome))
+        for name, writer in GENERATIVE.items():
+            result = generative.run(bench, case.mission, writer.plan)
             written[name].append(result)
             outcomes[name].append((case.difficulty, generative.as_outcome(result)))
         report("runs without help", done + 1, len(cases))
@@ -387,12 +385,17 @@ def _heracles_with_help(
     return averaged(subsets, scores, alpha, _with_help(bench, cases, "heracles"))
 
 
+def _helped() -> list[ScoringPlanner]:
+    """The registered planners with prediction sets, which the tables with help compare."""
+    return [spec for spec in PLANNERS.values() if spec.conformal]
+
+
 def _with_help(
-    bench: Bench, cases: Sequence[Case], method: Method, policy: Knowing = HelpPolicy.ORACLE
+    bench: Bench, cases: Sequence[Case], planner: str, policy: Knowing = HelpPolicy.ORACLE
 ) -> Callable[[int, float], Outcome]:
-    """Case ``i``'s run with the oracle user (or ``policy``) at threshold ``q``, as
-    :func:`averaged` wants."""
-    return lambda i, q: bench.with_help(cases[i].mission, PlannerName(method), q, policy)
+    """Case ``i``'s run of ``planner`` with the oracle user (or ``policy``) at threshold
+    ``q``, as :func:`averaged` wants."""
+    return lambda i, q: bench.with_help(cases[i].mission, planner, q, policy)
 
 
 def _runtime(

@@ -9,9 +9,8 @@ S) or wrong valid actions (:class:`core.generative.episode.Failure`).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 
-from core.generative import cmas, progprompt
 from core.generative.episode import Failure, GenerativeOutcome, GenerativeSetup
 from core.grounding import ground_mission
 from core.scenario.model import Mission
@@ -20,9 +19,7 @@ from heracles_bench.paper.protocol import Bench
 from heracles_bench.paper.rates import Outcome
 
 Planner = Callable[[GenerativeSetup], GenerativeOutcome]
-
-PLANNERS: Mapping[str, Planner] = {"cmas": cmas.plan, "progprompt": progprompt.plan}
-"""The generative planners by their method name in the record."""
+"""A generative planner's algorithm (:attr:`core.planners.registry.GenerativePlanner.plan`)."""
 
 
 def run(bench: Bench, mission: Mission, planner: Planner) -> GenerativeOutcome:

@@ -1,4 +1,7 @@
-"""The figures, as PNG files, drawn with matplotlib's Agg canvas (no display, no pyplot)."""
+"""The figures, as PNG files, drawn with matplotlib's Agg canvas (no display, no pyplot).
+
+Each method's label, colour and hatch are its planner's (:func:`core.planners.look`).
+"""
 
 from __future__ import annotations
 
@@ -11,25 +14,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from core import atomic_file
-
-COLOURS = {
-    "heracles": "#1f77b4",
-    "knowno": "#d62728",
-    "heracles_no_cp": "#1f77b4",
-    "saycan": "#2ca02c",
-    "knowno_no_help": "#d62728",
-    "cmas": "#9467bd",
-    "progprompt": "#8c564b",
-}
-LABELS = {
-    "heracles": "HERACLEs",
-    "knowno": "KnowNo",
-    "heracles_no_cp": "HERACLEs (no CP)",
-    "saycan": "SayCan",
-    "knowno_no_help": "KnowNo (no help)",
-    "cmas": "CMAS (N = 1)",
-    "progprompt": "ProgPrompt",
-}
+from core.planners import look
 
 
 def _figure() -> Figure:
@@ -75,8 +60,8 @@ def success_plot(results: Mapping[str, Any], path: Path) -> Path:
             marker="o",
             markersize=size,
             capsize=3,
-            color=COLOURS[method],
-            label=LABELS[method],
+            color=look(method).colour,
+            label=look(method).label,
         )
     axes.set_xlabel("target mission success 1 - alpha")
     axes.set_ylabel("empirical mission success (mean over draws, ±1 sd)")
@@ -107,8 +92,8 @@ def help_plot(results: Mapping[str, Any], path: Path) -> Path:
                 [r[key] for r in rows],
                 "o-",
                 markersize=size,
-                color=COLOURS[method],
-                label=LABELS[method],
+                color=look(method).colour,
+                label=look(method).label,
             )
         axes.set_title(f"help rate: {name}")
         axes.set_xlabel("target mission success 1 - alpha")
@@ -134,8 +119,8 @@ def accuracy_plot(results: Mapping[str, Any], path: Path) -> Path:
         }
         xs = [d + (k - (len(methods) - 1) / 2) * width for d in range(len(difficulties))]
         values = [cells.get(d, 0.0) for d in difficulties]
-        hatch = "//" if method == "knowno_no_help" else None
-        bars = axes.bar(xs, values, width, color=COLOURS[method], hatch=hatch, label=LABELS[method])
+        shown = look(method)
+        bars = axes.bar(xs, values, width, color=shown.colour, hatch=shown.hatch, label=shown.label)
         axes.bar_label(bars, labels=[f"{v:.0%}" for v in values], fontsize="small")
     axes.set_xticks(range(len(difficulties)), [d.capitalize() for d in difficulties])
     axes.set_ylabel("mission success without help")
@@ -159,7 +144,7 @@ def granularity_plot(results: Mapping[str, Any], path: Path) -> Path:
     for k, (key, name, hatch) in enumerate(rates):
         xs = [i + (k - 0.5) * 0.4 for i in range(len(rows))]
         values = [r[key] for r in rows]
-        bars = axes.bar(xs, values, 0.4, color=COLOURS["heracles"], hatch=hatch, label=name)
+        bars = axes.bar(xs, values, 0.4, color=look("heracles").colour, hatch=hatch, label=name)
         axes.bar_label(bars, labels=[f"{v:.0%}" for v in values], fontsize="small")
     axes.set_xticks(range(len(rows)), [f"{r['formula']}\n({r['grouping']})" for r in rows])
     axes.set_ylabel(f"help rate at 1 - alpha = {rows[0]['target']:.2f}" if rows else "help rate")

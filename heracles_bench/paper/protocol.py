@@ -21,13 +21,14 @@ from dataclasses import dataclass, replace
 from typing import Any, Literal
 
 from core.calibration import ground_truth_scores
-from core.choices import HelpPolicy, PlannerName
+from core.choices import HelpPolicy
 from core.conformal import Calibration, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event, MissionEnded, PromptBuilt, Scored, UncChanged
 from core.grounding import Grounding, ground_mission, ground_scenario
 from core.help import ExpertHelp, HelpProvider, HelpRequest, NoHelp, OracleHelp
 from core.llm.backend import ScoringBackend
+from core.planners import PLANNERS
 from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
 from core.prompt.walk import Method
@@ -41,7 +42,10 @@ from core.truth.reachability import unreachable_locations
 from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")
-METHODS: tuple[Method, ...] = ("heracles", "knowno")
+METHODS: tuple[Method, ...] = tuple(
+    dict.fromkeys(s.prompts for s in PLANNERS.values() if s.conformal)
+)
+"""The prompt styles of the planners with prediction sets, whose cases are scored."""
 
 Progress = Callable[[int, int], None]
 """Called with (done, total) as work advances."""
@@ -149,9 +153,9 @@ class Bench:
         self.builder = PromptBuilder(
             scenario, self.grounded.decisions, load_templates(scorer.templates)
         )
-        self._setups: dict[tuple[str, PlannerName], Setup] = {}
+        self._setups: dict[tuple[str, str], Setup] = {}
         self._oracles: dict[tuple[str, Knowing], _MemoOracle] = {}
-        self._runs: dict[tuple[str, PlannerName, float, Knowing], Outcome] = {}
+        self._runs: dict[tuple[str, str, float, Knowing], Outcome] = {}
         self.seconds: dict[str, float] = {}
         """The model time of each distinct prompt's score in the runs, for the runtime table."""
 
@@ -191,7 +195,7 @@ class Bench:
     def with_help(
         self,
         mission: Mission,
-        planner: PlannerName,
+        planner: str,
         q_bar: float,
         policy: Knowing = HelpPolicy.ORACLE,
     ) -> Outcome:
@@ -209,7 +213,7 @@ class Bench:
         return self._runs[key]
 
     def without_help(
-        self, mission: Mission, planner: PlannerName, calibration: Calibration | None
+        self, mission: Mission, planner: str, calibration: Calibration | None
     ) -> Outcome:
         """The run where nobody helps: the robot takes its top-scored decision."""
         return self.run(mission, planner, calibration, NoHelp())
@@ -217,7 +221,7 @@ class Bench:
     def run(
         self,
         mission: Mission,
-        planner: PlannerName,
+        planner: str,
         calibration: Calibration | None,
         helper: HelpProvider,
     ) -> Outcome:
@@ -234,7 +238,7 @@ class Bench:
         self.seconds.update(zip(prompts, scores, strict=True))
         return outcome_of(events)
 
-    def _setup(self, mission: Mission, planner: PlannerName) -> Setup:
+    def _setup(self, mission: Mission, planner: str) -> Setup:
         key = (mission.id, planner)
         if key not in self._setups:
             config = RunConfig(self.scenario, mission, planner=planner, padded=self.padded)

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from core import atomic_file
-from heracles_bench.paper.plots import LABELS as NAMES
+from core.planners import look
 from heracles_bench.paper.plots import draw_all
 
 PAPER_SCENARIOS = 111
@@ -50,7 +50,7 @@ def help_table(results: Mapping[str, Any]) -> str:
         "|---|---:|---:|---:|---:|",
     ]
     lines.extend(
-        f"| {NAMES[r['method']]} | {r['target']:.2f} | {_pct(r['success'])} | "
+        f"| {look(r['method']).label} | {r['target']:.2f} | {_pct(r['success'])} | "
         f"{_pct(r['help_mission'])} | {_pct(r['help_step'])} |"
         for r in results["help"]
     )
@@ -119,7 +119,7 @@ def no_help_table(results: Mapping[str, Any]) -> str:
         row = " | ".join(_pct(cells.get(d)) for d in ("easy", "medium", "hard"))
         kinds = failures.get(method)
         failed = "chooses from S" if kinds is None else _failures(kinds)
-        lines.append(f"| {NAMES[method]} | {row} | {seconds:.1f} | {failed} |")
+        lines.append(f"| {look(method).label} | {row} | {seconds:.1f} | {failed} |")
     return "\n".join(lines)
 
 
@@ -184,14 +184,13 @@ def runtime_table(results: Mapping[str, Any]) -> str:
         + f" over {r['decisions_timed']} decisions |",
     ]
     lines.extend(
-        f"| LLM time per plan, {NAMES[m]}, no help | {s:.1f} s |"
+        f"| LLM time per plan, {look(m).label}, no help | {s:.1f} s |"
         for m, s in r["llm_seconds_per_plan"].items()
     )
     for key, seconds in r["llm_seconds_per_plan_with_help"].items():
         method, target = key.split("@")
-        lines.append(
-            f"| LLM time per plan, {NAMES[method]}, oracle user at {target} | {seconds:.1f} s |"
-        )
+        label = look(method).label
+        lines.append(f"| LLM time per plan, {label}, oracle user at {target} | {seconds:.1f} s |")
     lines.append(
         f"| symbolic planner per sub-task | {r['planner_seconds_per_subtask'] * 1e6:.1f} µs |"
     )
