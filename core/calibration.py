@@ -35,7 +35,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import MISSING, asdict, dataclass, field, fields
 from importlib import resources
 from pathlib import Path
-from typing import Any, get_args
+from typing import Any
 
 from core import atomic_file
 from core.bounded_read import digest_into, read_bytes
@@ -44,7 +44,8 @@ from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, option_text
-from core.prompt.walk import Method, ground_truth_prompts
+from core.prompt.style import PromptStyle
+from core.prompt.walk import ground_truth_prompts
 from core.scenario.model import Mission, Scenario
 from core.signing import (
     UNSIGNED,
@@ -77,7 +78,8 @@ _SIGNED_TAIL = re.compile(
 class Provenance:
     """What calibration scores depend on; a run checks its own against a file's."""
 
-    method: Method
+    method: PromptStyle
+    """The prompt style the scores were made in."""
     model: str
     mode: str
     templates: str
@@ -122,7 +124,7 @@ def ground_truth_steps(
     scorer: ScoringBackend,
     builder: PromptBuilder,
     *,
-    method: Method = "heracles",
+    method: PromptStyle = PromptStyle.SUBTASKS,
     truth: MissionTruth | None = None,
     mode: ScoringMode = DEFAULT_MODE,
     padded: bool = True,
@@ -151,7 +153,7 @@ def ground_truth_scores(
     scorer: ScoringBackend,
     builder: PromptBuilder,
     *,
-    method: Method = "heracles",
+    method: PromptStyle = PromptStyle.SUBTASKS,
     padded: bool = True,
 ) -> tuple[float, ...]:
     """g(ground-truth decision | l(t)) at every step of the mission's ground-truth plan."""
@@ -229,8 +231,9 @@ class CalibrationFile:
         record, signature = _calibration_record(path)
         try:
             provenance = _provenance(record)
-            if provenance["method"] not in get_args(Method):
-                raise ValueError(f"'method' must be one of {', '.join(get_args(Method))}")
+            if provenance["method"] not in set(PromptStyle):
+                raise ValueError(f"'method' must be one of {', '.join(PromptStyle)}")
+            provenance["method"] = PromptStyle(provenance["method"])
             made = cls(
                 calibration=Calibration(
                     alpha=_finite(record["alpha"], "alpha"),
@@ -471,7 +474,7 @@ def calibrate_missions(
     builder: PromptBuilder,
     alpha: float,
     *,
-    method: Method = "heracles",
+    method: PromptStyle = PromptStyle.SUBTASKS,
     progress: Callable[[int, int], None] | None = None,
     padded: bool = True,
 ) -> tuple[Calibration, tuple[tuple[float, ...], ...]]:

@@ -33,7 +33,7 @@ from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
-from core.prompt.walk import Method
+from core.prompt.style import PromptStyle
 from core.scenario.model import Mission, Scenario
 from core.truth.alternatives import right_decisions
 from core.truth.distributions import draw
@@ -41,7 +41,7 @@ from core.truth.ground_truth import mission_truth
 from core.world.decisions import decisions
 
 DIFFICULTIES = ("easy", "medium", "hard")
-METHODS: tuple[Method, ...] = ("heracles", "knowno")
+METHODS: tuple[PromptStyle, ...] = tuple(PromptStyle)
 Source = Literal["distribution", "file"]
 
 
@@ -50,7 +50,7 @@ class Row:
     """Accuracy of one difficulty and prompt style."""
 
     difficulty: str
-    method: Method
+    method: PromptStyle
     missions: int
     steps: int
     top1: float
@@ -84,7 +84,7 @@ def measure(
     groups: Sequence[tuple[str, Sequence[Mission]]],
     *,
     templates: PromptTemplates | None = None,
-    methods: Sequence[Method] = METHODS,
+    methods: Sequence[PromptStyle] = METHODS,
     mode: ScoringMode = DEFAULT_MODE,
 ) -> list[Row]:
     """Score the ground-truth plans of every group of missions in each method.
@@ -104,7 +104,7 @@ def measure(
                 scored = ground_truth_steps(
                     scenario, mission, scorer, builder, method=method, truth=truth, mode=mode
                 )
-                right = right_decisions(scenario, mission, truth, cut=method == "knowno")
+                right = right_decisions(scenario, mission, truth, cut=method == PromptStyle.MISSION)
                 assert len(right) == len(scored), "one set of right decisions per step"
                 steps.extend(
                     (s, frozenset(index[d] for d in r)) for s, r in zip(scored, right, strict=True)
@@ -115,7 +115,7 @@ def measure(
 
 def _row(
     difficulty: str,
-    method: Method,
+    method: PromptStyle,
     missions: int,
     steps: Sequence[tuple[GroundTruthStep, frozenset[int]]],
 ) -> Row:

@@ -30,7 +30,8 @@ from core.finetune import rooms, split
 from core.finetune.recipe import DIFFICULTY_MIX, Recipe
 from core.finetune.vocabulary import phrasings
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
-from core.prompt.walk import Method, PromptedPlan, ground_truth_prompts, walk_plan
+from core.prompt.style import PromptStyle
+from core.prompt.walk import PromptedPlan, ground_truth_prompts, walk_plan
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
 from core.truth.distributions import sample
@@ -52,7 +53,7 @@ class Walk:
 
     scenario: str
     mission: split.MissionKey
-    method: Method
+    method: PromptStyle
     padded: bool
     text: str
     targets: tuple[tuple[int, int], ...]
@@ -61,7 +62,7 @@ class Walk:
 def walk_of(
     scenario: str,
     mission: split.MissionKey,
-    method: Method,
+    method: PromptStyle,
     padded: bool,
     plan: PromptedPlan,
     *,
@@ -247,9 +248,16 @@ def _drawn_walks(
     key = split.mission_key(room.scenario.name, drawn)
     if rng.random() < recipe.mission_share:
         plans = ground_truth_prompts(
-            room.scenario, drawn, room.builder, method="knowno", truth=truth, padded=False
+            room.scenario,
+            drawn,
+            room.builder,
+            method=PromptStyle.MISSION,
+            truth=truth,
+            padded=False,
         )
-        return tuple(walk_of(room.scenario.name, key, "knowno", False, p) for p in plans if p.plan)
+        return tuple(
+            walk_of(room.scenario.name, key, PromptStyle.MISSION, False, p) for p in plans if p.plan
+        )
     keep_padding = rng.random() < 0.5
     both = [
         ground_truth_prompts(room.scenario, drawn, room.builder, truth=truth, padded=padded)
@@ -271,9 +279,12 @@ def _drawn_walks(
         grab_share=recipe.grab_share,
     )
     walk = walk_of(
-        room.scenario.name, key, "heracles", keep_padding, padded if keep_padding else cut
+        room.scenario.name, key, PromptStyle.SUBTASKS, keep_padding, padded if keep_padding else cut
     )
     if found is None:
         return (walk,)
     plan, slip = found
-    return (walk, walk_of(room.scenario.name, key, "heracles", keep_padding, plan, untrained=slip))
+    return (
+        walk,
+        walk_of(room.scenario.name, key, PromptStyle.SUBTASKS, keep_padding, plan, untrained=slip),
+    )

@@ -9,6 +9,7 @@ Without help (no calibration) it takes the top-scored decision: "HERACLEs (no CP
 from __future__ import annotations
 
 from core.planners.registry import Look, ScoringPlanner, WithoutHelp
+from core.prompt.style import PromptStyle
 from core.set_rules import CONFORMAL
 
 COLOUR = "#1f77b4"
@@ -16,7 +17,7 @@ COLOUR = "#1f77b4"
 SPEC = ScoringPlanner(
     name="heracles",
     look=Look("HERACLEs", COLOUR),
-    prompts="heracles",
+    prompts=PromptStyle.SUBTASKS,
     loop=lambda run: run.heracles(),
     sets=CONFORMAL,
     asks=True,

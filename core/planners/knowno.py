@@ -7,6 +7,7 @@ still forms its sets at the benchmark's level and takes the top-scored decision.
 from __future__ import annotations
 
 from core.planners.registry import Look, ScoringPlanner, WithoutHelp
+from core.prompt.style import PromptStyle
 from core.set_rules import CONFORMAL
 
 COLOUR = "#d62728"
@@ -14,7 +15,7 @@ COLOUR = "#d62728"
 SPEC = ScoringPlanner(
     name="knowno",
     look=Look("KnowNo", COLOUR),
-    prompts="knowno",
+    prompts=PromptStyle.MISSION,
     loop=lambda run: run.whole_mission(),
     sets=CONFORMAL,
     asks=True,

@@ -1,14 +1,14 @@
 """The planner registry: each planner is one object that carries its algorithm and its look.
 
 A planner module builds one spec, which :mod:`core.planners` registers (:func:`register`);
-nothing else in the program lists planners by name. A scoring planner (:class:`ScoringPlanner`) scores the
-decisions of S at every step of the runner's shared step loop (:class:`core.runner.Run`): it
-names the loop it runs, the prompt style its scores and calibration use, its prediction-set
-rule (:mod:`core.set_rules`) and whether it asks for help. A generative planner
-(:class:`GenerativePlanner`) writes its actions as new tokens instead
-(:mod:`core.generative`), so it has no set and no help: it is one function from a mission's
-set-up to how the mission ended, and only the paper benchmark runs it. Both carry how tables
-and figures show them (:class:`Look`).
+nothing else in the program lists planners by name. A scoring planner
+(:class:`ScoringPlanner`) scores the decisions of S at every step of the runner's shared
+step loop (:class:`core.runner.Run`): it names the loop it runs, the prompt style its
+scores and calibration use, its prediction-set rule (:mod:`core.set_rules`) and whether it
+asks for help. A generative planner (:class:`GenerativePlanner`) writes its actions as new
+tokens instead (:mod:`core.generative`), so it has no set and no help: it is one function
+from a mission's set-up to how the mission ended, and only the paper benchmark runs it.
+Both carry how tables and figures show them (:class:`Look`).
 
 Naming a planner must stay cheap (the command line offers the names in its help, which loads
 no model stack), so this module and the planner modules import the runner and the generative
@@ -23,12 +23,12 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, TypeVar
 
 from core.errors import UserError
+from core.prompt.style import PromptStyle
 from core.set_rules import SetRule
 
 if TYPE_CHECKING:
     from core.events import Event
     from core.generative.episode import GenerativeOutcome, GenerativeSetup
-    from core.prompt.walk import Method
     from core.runner import Run
 
 
@@ -61,10 +61,9 @@ class ScoringPlanner:
     name: str
     """What ``--planner``, the run configuration and the session log call it."""
     look: Look
-    prompts: Method
-    """The prompt style its scores and its calibration use: sub-task prompts
-    (``"heracles"``) or the whole mission in one prompt (``"knowno"``); it must be the style
-    :attr:`loop` prompts in."""
+    prompts: PromptStyle
+    """The prompt style its scores and its calibration use; it must be the style :attr:`loop`
+    prompts in."""
     loop: Callable[[Run], Iterator[Event]]
     """Its algorithm over the runner's shared steps, e.g. ``Run.heracles`` (Algorithm 1)."""
     sets: SetRule
@@ -82,7 +81,7 @@ class ScoringPlanner:
     def subtask_prompts(self) -> bool:
         """Whether it prompts sub-task by sub-task (so a run has sub-tasks, Sigma_unsafe and
         Sigma_unc to show)."""
-        return self.prompts == "heracles"
+        return self.prompts == PromptStyle.SUBTASKS
 
     def events(self, run: Run) -> Iterator[Event]:
         """The run's events under this planner."""

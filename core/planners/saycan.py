@@ -7,6 +7,7 @@ It needs no calibration and asks nobody, whatever the help policy
 from __future__ import annotations
 
 from core.planners.registry import Look, ScoringPlanner, WithoutHelp
+from core.prompt.style import PromptStyle
 from core.set_rules import TOP_DECISION
 
 LOOK = Look("SayCan", "#2ca02c")
@@ -14,7 +15,7 @@ LOOK = Look("SayCan", "#2ca02c")
 SPEC = ScoringPlanner(
     name="saycan",
     look=LOOK,
-    prompts="knowno",
+    prompts=PromptStyle.MISSION,
     loop=lambda run: run.whole_mission(),
     sets=TOP_DECISION,
     asks=False,

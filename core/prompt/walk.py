@@ -15,20 +15,17 @@ all score these prompts.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 from core.errors import UserError
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder
+from core.prompt.style import PromptStyle
 from core.scenario.model import Goal, Mission, Scenario
 from core.truth.ground_truth import MissionTruth, mission_truth
 from core.world.decisions import Decision
 from core.world.state import SymbolicState, initial_state
 from core.world.symbolic import attempt
-
-Method = Literal["heracles", "knowno"]
-"""Sub-task prompts (HERACLEs) or the whole mission in one prompt (KnowNo, SayCan)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,7 +50,7 @@ def ground_truth_prompts(
     mission: Mission,
     builder: PromptBuilder,
     *,
-    method: Method = "heracles",
+    method: PromptStyle = PromptStyle.SUBTASKS,
     truth: MissionTruth | None = None,
     padded: bool = True,
 ) -> tuple[PromptedPlan, ...]:
@@ -69,7 +66,7 @@ def ground_truth_prompts(
             "(its sub-tasks cannot all be completed), so it cannot calibrate."
         )
     state = initial_state(scenario)
-    if method == "knowno":
+    if method == PromptStyle.MISSION:
         english = to_english(
             parse(mission.formula), {n: p.text for n, p in mission.predicates.items()}
         )

@@ -22,6 +22,7 @@ from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
 from core.planners import GENERATIVE, PLANNERS
 from core.planners.registry import ScoringPlanner
+from core.prompt.style import PromptStyle
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.truth.distributions import GRANULARITY, sample
@@ -240,7 +241,7 @@ def _expert(
     policy) instead of the oracle user: the same validation scenarios, draws and sets, but
     every request answered with the ground truth from all decisions, so that a set which
     misses it (or is empty) no longer means a halt."""
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     helped = _with_help(bench, cases, "heracles", HelpPolicy.EXPERT)
     rows = []
     for done, target in enumerate(settings.targets):
@@ -310,12 +311,12 @@ def _subtask_modes(
     same way on the same validation missions and draws."""
     finishing = Bench(load("kitchen"), scorer, padded=False, workers=workers)
     cases = finishing.cases(
-        missions, ("heracles",), lambda d, n: report("finish-at-goal truth", d, n)
+        missions, (PromptStyle.SUBTASKS,), lambda d, n: report("finish-at-goal truth", d, n)
     )
     subsets = calibration_subsets(
         len(cases), range(len(cases)), settings.m, settings.draws, settings.seed
     )
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     rows = [{**row, "mode": "padded"} for row in help_rows if row["method"] == "heracles"]
     for done, target in enumerate(settings.targets):
         alpha = round(1.0 - target, 12)
@@ -332,7 +333,9 @@ def _city(
     city = load("city")
     bench = Bench(city, scorer, workers=workers)
     missions = feasible_missions(city, settings.city_scenarios, settings.seed)
-    cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
+    cases = bench.cases(
+        missions, (PromptStyle.SUBTASKS,), lambda d, n: report("city ground truth", d, n)
+    )
     mean, per_draw = _heracles_with_help(bench, cases, settings.city_m, settings)
     report("city runs", 1, 1)
     return {
@@ -356,7 +359,9 @@ def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[
             (formula, sample(bench.scenario, formula, settings.seed, i).mission)
             for i in range(settings.granularity_missions)
         ]
-        cases = bench.cases(missions, ("heracles",), partial(report, f"{formula} ground truth"))
+        cases = bench.cases(
+            missions, (PromptStyle.SUBTASKS,), partial(report, f"{formula} ground truth")
+        )
         mean, per_draw = _heracles_with_help(bench, cases, settings.m, settings)
         rows.append(
             {
@@ -380,7 +385,7 @@ def _heracles_with_help(
 ) -> tuple[Rates, list[Rates]]:
     """HERACLEs with the oracle user at the first target, calibrated leave-one-out on cases."""
     subsets = calibration_subsets(len(cases), range(len(cases)), m, settings.draws, settings.seed)
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     alpha = round(1.0 - settings.targets[0], 12)
     return averaged(subsets, scores, alpha, _with_help(bench, cases, "heracles"))
 

@@ -31,7 +31,7 @@ from core.llm.backend import ScoringBackend
 from core.planners import PLANNERS
 from core.planners import planner as planner_spec
 from core.prompt.builder import PromptBuilder, load_templates
-from core.prompt.walk import Method
+from core.prompt.style import PromptStyle
 from core.runner import Run, Setup
 from core.scenario.model import Mission, Scenario
 from core.session import RunConfig, build_setup
@@ -42,7 +42,7 @@ from core.truth.reachability import unreachable_locations
 from heracles_bench.paper.rates import Outcome
 
 DIFFICULTIES = ("easy", "medium", "hard")
-METHODS: tuple[Method, ...] = tuple(
+METHODS: tuple[PromptStyle, ...] = tuple(
     dict.fromkeys(s.prompts for s in PLANNERS.values() if s.conformal)
 )
 """The prompt styles of the planners with prediction sets, whose cases are scored."""
@@ -60,7 +60,7 @@ class Case:
 
     mission: Mission
     difficulty: str
-    nonconformity: Mapping[Method, float]
+    nonconformity: Mapping[PromptStyle, float]
 
 
 def kitchen_missions(
@@ -159,7 +159,7 @@ class Bench:
         self.seconds: dict[str, float] = {}
         """The model time of each distinct prompt's score in the runs, for the runtime table."""
 
-    def case(self, difficulty: str, mission: Mission, methods: Sequence[Method]) -> Case:
+    def case(self, difficulty: str, mission: Mission, methods: Sequence[PromptStyle]) -> Case:
         """Score the mission's ground truth in each method's prompt style."""
         nonconformity = {
             method: sequence_nonconformity(
@@ -179,7 +179,7 @@ class Bench:
     def cases(
         self,
         missions: Sequence[tuple[str, Mission]],
-        methods: Sequence[Method] = METHODS,
+        methods: Sequence[PromptStyle] = METHODS,
         progress: Progress | None = None,
     ) -> list[Case]:
         """:meth:`case` for every mission, reporting progress; :attr:`workers` at once."""

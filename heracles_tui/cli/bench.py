@@ -250,6 +250,7 @@ def accuracy_bench_command(
     """Per-step top-1 accuracy of the LLM along ground-truth plans, by difficulty."""
     from core.llm.choice import backend_for
     from core.prompt.builder import load_templates
+    from core.prompt.style import PromptStyle
     from core.scenario.loader import load
     from core.seeds import ACCURACY
     from heracles_bench import accuracy
@@ -262,8 +263,8 @@ def accuracy_bench_command(
         )
     methods = {
         Prompts.both: accuracy.METHODS,
-        Prompts.subtask: ("heracles",),
-        Prompts.mission: ("knowno",),
+        Prompts.subtask: (PromptStyle.SUBTASKS,),
+        Prompts.mission: (PromptStyle.MISSION,),
     }[prompts]
     world = load(scenario)
     groups = accuracy.missions_of(world, source.value, missions, seed)

@@ -11,7 +11,6 @@ import pytest
 
 from core.calibration import (
     CalibrationFile,
-    Method,
     Provenance,
     calibrate_missions,
     ground_truth_scores,
@@ -23,6 +22,7 @@ from core.help import NoHelp
 from core.ltl.natural import to_english
 from core.ltl.parser import parse
 from core.prompt.builder import PromptBuilder, load_templates, option_text
+from core.prompt.style import PromptStyle
 from core.runner import Run, Setup
 from core.scenario.loader import load
 from core.scenario.model import Mission as ScenarioMission
@@ -90,10 +90,10 @@ def _run_prompts(
 
 
 @pytest.mark.parametrize("padded", [True, False])
-@pytest.mark.parametrize("method", ["heracles", "knowno"])
+@pytest.mark.parametrize("method", list(PromptStyle))
 @pytest.mark.parametrize("mission_id", ["water_bottle_to_B", "coke_before_apple"])
 def test_calibration_prompts_are_the_prompts_of_a_run_along_the_ground_truth(
-    kitchen: Scenario, mission_id: str, method: Method, padded: bool
+    kitchen: Scenario, mission_id: str, method: PromptStyle, padded: bool
 ) -> None:
     mission = kitchen.mission(mission_id)
     script = _truth_script if method == "heracles" else _mission_script
