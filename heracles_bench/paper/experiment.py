@@ -13,21 +13,22 @@ from dataclasses import asdict, dataclass, replace
 from functools import partial
 from typing import Any
 
-from core.choices import HelpPolicy, PlannerName
+from core.choices import HelpPolicy
 from core.conformal import calibrate
 from core.generative.episode import GenerativeOutcome
 from core.llm.cached_backend import CachedBackend
 from core.ltl.dfa import build_dfa
 from core.ltl.parser import parse
 from core.ltl.planner import SymbolicPlanner
-from core.prompt.walk import Method
+from core.planners import GENERATIVE, PLANNERS
+from core.planners.registry import ScoringPlanner
+from core.prompt.style import PromptStyle
 from core.scenario.loader import load
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 from core.truth.distributions import GRANULARITY, sample
 from heracles_bench.paper import generative, spec_length
 from heracles_bench.paper.protocol import (
     DIFFICULTIES,
-    METHODS,
     Bench,
     Case,
     Knowing,
@@ -210,19 +211,21 @@ def _sweep(
     levels: Sequence[float],
     report: Report,
 ) -> list[dict[str, Any]]:
-    """Success and help of both methods with the oracle user at every level."""
+    """Success and help of the planners with prediction sets, with the oracle user at every
+    level."""
     rows = []
-    total = len(METHODS) * len(levels)
-    for method in METHODS:
-        scores = [c.nonconformity[method] for c in cases]
+    helped = _helped()
+    total = len(helped) * len(levels)
+    for spec in helped:
+        scores = [c.nonconformity[spec.prompts] for c in cases]
         for level in levels:
             mean, per_draw = averaged(
                 subsets,
                 scores,
                 round(1.0 - level, 12),
-                _with_help(bench, cases, method),
+                _with_help(bench, cases, spec.name),
             )
-            rows.append(_rates_row(method, level, mean, per_draw))
+            rows.append(_rates_row(spec.name, level, mean, per_draw))
             report("runs with help", len(rows), total)
     return rows
 
@@ -238,7 +241,7 @@ def _expert(
     policy) instead of the oracle user: the same validation scenarios, draws and sets, but
     every request answered with the ground truth from all decisions, so that a set which
     misses it (or is empty) no longer means a halt."""
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     helped = _with_help(bench, cases, "heracles", HelpPolicy.EXPERT)
     rows = []
     for done, target in enumerate(settings.targets):
@@ -255,26 +258,22 @@ def _no_help(
     settings: Settings,
     report: Report,
 ) -> dict[str, Any]:
-    """Mission success without any help, by difficulty: HERACLEs without CP, SayCan, KnowNo,
-    and the generative CMAS and ProgPrompt, with how each generative run failed."""
-    plans: tuple[tuple[str, PlannerName, bool], ...] = (
-        ("heracles_no_cp", PlannerName.HERACLES, False),
-        ("saycan", PlannerName.SAYCAN, False),
-        ("knowno_no_help", PlannerName.KNOWNO, True),
-    )
-    names = [*(name for name, _, _ in plans), *generative.PLANNERS]
+    """Mission success without any help, by difficulty: every registered planner (the scoring
+    ones as their variant without help, then the generative ones), with how each generative
+    run failed."""
+    names = [*(s.without_help.key for s in PLANNERS.values()), *GENERATIVE]
     outcomes: dict[str, list[tuple[str, Any]]] = {name: [] for name in names}
-    written: dict[str, list[GenerativeOutcome]] = {name: [] for name in generative.PLANNERS}
+    written: dict[str, list[GenerativeOutcome]] = {name: [] for name in GENERATIVE}
     for done, (i, case) in enumerate(enumerate(cases)):
-        for name, planner, conformal in plans:
+        for spec in PLANNERS.values():
             calibration = None
-            if conformal:
-                pool = [cases[j].nonconformity["knowno"] for j in subsets[0][i]]
+            if spec.without_help.sets:
+                pool = [cases[j].nonconformity[spec.prompts] for j in subsets[0][i]]
                 calibration = calibrate(pool, settings.no_help_alpha)
-            outcome = bench.without_help(case.mission, planner, calibration)
-            outcomes[name].append((case.difficulty, outcome))
-        for name, plan in generative.PLANNERS.items():
-            result = generative.run(bench, case.mission, plan)
+            outcome = bench.without_help(case.mission, spec.name, calibration)
+            outcomes[spec.without_help.key].append((case.difficulty, outcome))
+        for name, writer in GENERATIVE.items():
+            result = generative.run(bench, case.mission, writer.plan)
             written[name].append(result)
             outcomes[name].append((case.difficulty, generative.as_outcome(result)))
         report("runs without help", done + 1, len(cases))
@@ -312,12 +311,12 @@ def _subtask_modes(
     same way on the same validation missions and draws."""
     finishing = Bench(load("kitchen"), scorer, padded=False, workers=workers)
     cases = finishing.cases(
-        missions, ("heracles",), lambda d, n: report("finish-at-goal truth", d, n)
+        missions, (PromptStyle.SUBTASKS,), lambda d, n: report("finish-at-goal truth", d, n)
     )
     subsets = calibration_subsets(
         len(cases), range(len(cases)), settings.m, settings.draws, settings.seed
     )
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     rows = [{**row, "mode": "padded"} for row in help_rows if row["method"] == "heracles"]
     for done, target in enumerate(settings.targets):
         alpha = round(1.0 - target, 12)
@@ -334,7 +333,9 @@ def _city(
     city = load("city")
     bench = Bench(city, scorer, workers=workers)
     missions = feasible_missions(city, settings.city_scenarios, settings.seed)
-    cases = bench.cases(missions, ("heracles",), lambda d, n: report("city ground truth", d, n))
+    cases = bench.cases(
+        missions, (PromptStyle.SUBTASKS,), lambda d, n: report("city ground truth", d, n)
+    )
     mean, per_draw = _heracles_with_help(bench, cases, settings.city_m, settings)
     report("city runs", 1, 1)
     return {
@@ -358,7 +359,9 @@ def _granularity(bench: Bench, settings: Settings, report: Report) -> list[dict[
             (formula, sample(bench.scenario, formula, settings.seed, i).mission)
             for i in range(settings.granularity_missions)
         ]
-        cases = bench.cases(missions, ("heracles",), partial(report, f"{formula} ground truth"))
+        cases = bench.cases(
+            missions, (PromptStyle.SUBTASKS,), partial(report, f"{formula} ground truth")
+        )
         mean, per_draw = _heracles_with_help(bench, cases, settings.m, settings)
         rows.append(
             {
@@ -382,17 +385,22 @@ def _heracles_with_help(
 ) -> tuple[Rates, list[Rates]]:
     """HERACLEs with the oracle user at the first target, calibrated leave-one-out on cases."""
     subsets = calibration_subsets(len(cases), range(len(cases)), m, settings.draws, settings.seed)
-    scores = [c.nonconformity["heracles"] for c in cases]
+    scores = [c.nonconformity[PromptStyle.SUBTASKS] for c in cases]
     alpha = round(1.0 - settings.targets[0], 12)
     return averaged(subsets, scores, alpha, _with_help(bench, cases, "heracles"))
 
 
+def _helped() -> list[ScoringPlanner]:
+    """The registered planners with prediction sets, which the tables with help compare."""
+    return [spec for spec in PLANNERS.values() if spec.conformal]
+
+
 def _with_help(
-    bench: Bench, cases: Sequence[Case], method: Method, policy: Knowing = HelpPolicy.ORACLE
+    bench: Bench, cases: Sequence[Case], planner: str, policy: Knowing = HelpPolicy.ORACLE
 ) -> Callable[[int, float], Outcome]:
-    """Case ``i``'s run with the oracle user (or ``policy``) at threshold ``q``, as
-    :func:`averaged` wants."""
-    return lambda i, q: bench.with_help(cases[i].mission, PlannerName(method), q, policy)
+    """Case ``i``'s run of ``planner`` with the oracle user (or ``policy``) at threshold
+    ``q``, as :func:`averaged` wants."""
+    return lambda i, q: bench.with_help(cases[i].mission, planner, q, policy)
 
 
 def _runtime(
