@@ -30,10 +30,12 @@ from core.events import (
     PromptBuilt,
 )
 from core.grounding import ground
+from core.operation.gate import DecisionGate, RunCancelledError
+from core.operation.offer import rows
+from core.operation.run_view import advance
 from core.terminal_text import printable
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import counted, in_event_log, log_line, outcome_text
-from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.key_table import KeyTable, bindings, key
 from heracles_tui.messages import (
     HelpNeeded,
@@ -43,9 +45,7 @@ from heracles_tui.messages import (
     StageChanged,
 )
 from heracles_tui.mission_run import MissionSession, drive
-from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
-from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel

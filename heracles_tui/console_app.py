@@ -20,9 +20,9 @@ from textual.screen import ModalScreen
 from textual.widgets import Footer
 
 from core.ltl.dfa import Dfa
+from core.operation.run_view import RunView
 from core.planners import planner
 from heracles_tui.key_table import KeyTable, bindings, key, listed_keys
-from heracles_tui.run_view import RunView
 from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
 from heracles_tui.widgets.decisions import DecisionsPanel

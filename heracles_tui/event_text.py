@@ -23,9 +23,9 @@ from core.events import (
     SubtaskAssigned,
     UncChanged,
 )
+from core.operation.digits import threshold_text
+from core.operation.run_view import RunView, mission_step
 from core.terminal_text import first_unsafe, printable
-from heracles_tui.digits import threshold_text
-from heracles_tui.run_view import RunView, mission_step
 
 
 def in_event_log(event: Event) -> bool:
@@ -39,7 +39,7 @@ STEP_WIDTH = 3
 
 def log_line(event: Event, before: RunView | None = None) -> Text:
     """The event as a short line, prefixed with the mission step it belongs to (the plan's
-    numbering, :func:`~heracles_tui.run_view.mission_step`); ``before`` is the run as it was
+    numbering, :func:`~core.operation.run_view.mission_step`); ``before`` is the run as it was
     when the event happened, which names the sub-task whose step it is."""
     line = Text(f"{mission_step(event):>{STEP_WIDTH}} ", style="dim")
     match event:

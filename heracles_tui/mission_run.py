@@ -21,6 +21,8 @@ from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.grounding import Grounding
 from core.help import HelpProvider
 from core.llm.backend import ScoringBackend
+from core.operation.gate import DecisionGate, RunCancelledError
+from core.operation.worlds import WorldOpener, symbolic_world
 from core.replay.recording import Recording
 from core.replay.resume import resume
 from core.session import (
@@ -31,9 +33,7 @@ from core.session import (
     logged_run,
     prompt_builder,
 )
-from heracles_tui.gate import DecisionGate, RunCancelledError
 from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
-from heracles_tui.worlds import WorldOpener, symbolic_world
 
 
 @dataclass(frozen=True, slots=True)

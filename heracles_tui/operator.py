@@ -14,7 +14,7 @@ import time
 from collections.abc import Callable
 
 from core.help import HelpAnswer, HelpProvider, HelpRequest
-from heracles_tui.gate import RunCancelledError
+from core.operation.gate import RunCancelledError
 from heracles_tui.messages import HelpNeeded
 
 _CANCEL = object()

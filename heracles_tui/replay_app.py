@@ -4,7 +4,7 @@ The screen is the live console's (:class:`ConsoleApp`); the events come from a
 :class:`Timeline` instead of a run, and no model is loaded. ``position`` says how many of
 the log's events have happened; every pane shows the folded view at that position. When the
 session ran in the physical world, its map is rebuilt in a thread worker by carrying the
-logged decisions out again (:mod:`heracles_tui.map_rebuild`).
+logged decisions out again (:mod:`core.operation.map_rebuild`).
 """
 
 from __future__ import annotations
@@ -20,14 +20,14 @@ from textual.worker import get_current_worker
 
 from core.choices import WorldKind
 from core.errors import UserError
+from core.operation.map_rebuild import rebuilt_pictures, recorded_scenario
+from core.operation.timeline import Timeline, read_timeline
 from core.simulation.snapshot import WorldPicture
 from core.terminal_text import printable
 from heracles_tui.console_app import ConsoleApp
 from heracles_tui.event_text import in_event_log, log_line
 from heracles_tui.key_table import Key, KeyTable, bindings, key
-from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.messages import MapChanged, MapUnavailable
-from heracles_tui.timeline import Timeline, read_timeline
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase, RunStatus, timings_text

@@ -37,8 +37,8 @@ class TerminalOperator(HelpProvider):
 
     def answer(self, request: HelpRequest) -> HelpAnswer:
         """Show the set with scores and read a choice from standard input."""
+        from core.operation.offer import halt_text, rows
         from heracles_tui.event_text import on_screen
-        from heracles_tui.offer import halt_text, rows
 
         start = time.perf_counter()
         why = "no decision is confident enough" if not request.members else "the LLM is unsure"

@@ -43,11 +43,11 @@ def replay(
     """Step through a session log on the operator screen (→ ← one event, n p one decision);
     with --verify or --recorded, re-run it and check that every event matches."""
     from core.errors import UserError
+    from core.operation.worlds import world_opener
     from core.replay.recording import model_backend, recording_of
     from core.replay.scorer import RecordedScorer
     from core.replay.verify import verify as verify_run
     from core.session_log import read_session_log
-    from heracles_tui.worlds import world_opener
 
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")

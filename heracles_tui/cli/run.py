@@ -27,10 +27,10 @@ if TYPE_CHECKING:
     from core.events import Event
     from core.help import HelpProvider
     from core.llm.backend import ScoringBackend
+    from core.operation.run_view import RunView
     from core.session import RunConfig
     from core.signing import Signature
     from heracles_tui.mission_run import MissionSession
-    from heracles_tui.run_view import RunView
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -313,12 +313,12 @@ def run(
     """
     if not headless:
         require_terminal()
+    from core.operation.worlds import world_opener
     from core.planners import PLANNERS
     from core.scenario.loader import load
     from core.session import RunConfig, automatic_helper, provenance, select_mission
     from core.session_log import default_log_path
     from heracles_tui.terminal_operator import TerminalOperator
-    from heracles_tui.worlds import world_opener
 
     if resume is not None:
         resume_run(resume, model, server_model, headless, bell=not no_bell)
@@ -371,6 +371,7 @@ def _headless(
 ) -> None:
     """The run without the console: progress on stderr, each step on stdout, help asked on
     the terminal (or answered by the automatic helper)."""
+    from core.operation.worlds import world_opener
     from core.planners import PLANNERS
     from core.session import (
         build_setup,
@@ -380,7 +381,6 @@ def _headless(
         prompt_builder,
     )
     from heracles_tui.event_text import ending_text
-    from heracles_tui.worlds import world_opener
 
     err = typer.echo
     err(f"Session log: {log_path}", err=True)
@@ -494,11 +494,11 @@ def resume_run(
     log: Path, model: str | None, server_model: str, headless: bool, *, bell: bool = True
 ) -> NoReturn:
     """Continue the killed run in ``log``: replay what it recorded, then go on live."""
+    from core.operation.worlds import world_opener
     from core.replay.recording import model_backend
     from core.replay.resume import resumable, resume
     from core.session import automatic_helper
     from heracles_tui.terminal_operator import TerminalOperator
-    from heracles_tui.worlds import world_opener
 
     recording = resumable(log)
     report_log(log, recording.chained, recording.signature)
@@ -548,7 +548,7 @@ def report_calibration(path: Path, signature: Signature) -> None:
 
 def _print_run(events: Iterable[Event]) -> Event | None:
     """Print each event a person following the run wants to see; the last event."""
-    from heracles_tui.run_view import RunView, advance
+    from core.operation.run_view import RunView, advance
 
     last = None
     view = RunView(dfa_state="")

@@ -32,11 +32,11 @@ from textual.widgets import OptionList, Static
 from textual.widgets.option_list import Option
 
 from core.help import HelpRequest
-from heracles_tui.digits import agreeing_decimals
+from core.operation.digits import agreeing_decimals
+from core.operation.offer import Row, halt_text, offered, question, rows, typed_pick
 from heracles_tui.event_text import on_screen
 from heracles_tui.flow import Flow, Item, words
 from heracles_tui.key_table import Key, KeyTable, bindings, key
-from heracles_tui.offer import Row, halt_text, offered, question, rows, typed_pick
 from heracles_tui.widgets.decisions import score_bar
 
 BAR = 6

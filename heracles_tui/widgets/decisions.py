@@ -8,9 +8,9 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.operation.digits import agreeing_decimals
+from core.operation.run_view import Decisions
 from core.terminal_text import printable
-from heracles_tui.digits import agreeing_decimals
-from heracles_tui.run_view import Decisions
 
 BAR = 10
 SHORT_BAR = 6

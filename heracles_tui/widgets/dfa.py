@@ -11,8 +11,8 @@ from textual.widget import Widget
 from core.events import UncReason
 from core.ltl.dfa import Dfa
 from core.ltl.planner import SymbolicPlanner
+from core.operation.run_view import RunView
 from core.terminal_text import printable
-from heracles_tui.run_view import RunView
 
 
 def distance_label(distance: int | None) -> str:

@@ -11,8 +11,8 @@ from rich.text import Text
 from textual.reactive import reactive
 from textual.widget import Widget
 
+from core.operation.digits import threshold_text
 from core.terminal_text import printable
-from heracles_tui.digits import threshold_text
 
 
 @dataclass(frozen=True, slots=True)

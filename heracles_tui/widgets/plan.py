@@ -10,8 +10,8 @@ from textual.containers import VerticalScroll
 from textual.reactive import reactive
 from textual.widgets import Static
 
+from core.operation.run_view import PlanStep
 from core.terminal_text import printable
-from heracles_tui.run_view import PlanStep
 
 
 class PlanPanel(VerticalScroll):

@@ -11,8 +11,8 @@ from textual.reactive import reactive
 from textual.widget import Widget
 
 from core.events import UncReason
+from core.operation.run_view import RunView
 from core.terminal_text import printable
-from heracles_tui.run_view import RunView
 
 _WHY = {
     UncReason.HALT: "halted at a help request, until another sub-task completes",

@@ -17,11 +17,11 @@ from typer.testing import CliRunner
 from core.calibration import CalibrationFile
 from core.grounding import ground
 from core.llm.backend import ScoringBackend, ScoringSession
+from core.operation.gate import DecisionGate
 from core.scenario.loader import load
 from core.session import RunConfig, calibration_for, prompt_builder
 from heracles_tui.app import operator_app
 from heracles_tui.cli import app
-from heracles_tui.gate import DecisionGate
 from heracles_tui.messages import StageChanged
 from heracles_tui.mission_run import MissionSession, _calibration
 from heracles_tui.widgets.status import Phase

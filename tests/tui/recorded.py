@@ -20,9 +20,13 @@ from core.calibration import CalibrationFile
 from core.choices import WorldKind
 from core.help import HelpAnswer, HelpProvider, HelpRequest
 from core.session import build_setup, logged_run
+from tests.planner.replayed import lines, relog
 from tests.tui.console import session
 
 FIXTURE = Path(__file__).parent / "fixtures" / "city_session.jsonl"
+BLOCKED, HALT_ASKED, PICK_ASKED, PICKED, END = 5, 11, 18, 20, 89
+"""Positions just past the fixture's blocked step, its two help requests, the operator's
+pick being carried out, and its last event."""
 
 SCRIPT = {
     "Deliver traffic cone 1 to location A": [["go to location C"]],
@@ -71,6 +75,13 @@ def record(log: Path) -> None:
         for _ in logged_run(config, setup, made.log, calibration):
             pass
         shutil.copyfile(made.log, log)
+
+
+def damaged(folder: Path, line: int, change: dict[str, object]) -> Path:
+    """The fixture, copied into ``folder``, with the record on ``line`` (1-based) changed."""
+    records = lines(FIXTURE)
+    records[line - 1].update(change)
+    return relog(folder / "damaged.jsonl", records)
 
 
 if __name__ == "__main__":

@@ -17,12 +17,12 @@ from textual.widgets import OptionList, Static
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
 from core.grounding import ground
+from core.operation.gate import DecisionGate
 from core.replay.resume import resumable
 from core.scenario.loader import load
 from core.session import automatic_helper
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
-from heracles_tui.gate import DecisionGate
 from heracles_tui.messages import RunEventPosted, StageChanged
 from heracles_tui.mission_run import RESUMING, MissionSession, drive
 from heracles_tui.screens.help import HelpScreen

@@ -13,6 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from rich.text import Text
 
+from core.operation.worlds import OpenWorld
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.simulation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
@@ -29,7 +30,6 @@ from heracles_tui.widgets.occupancy import (
     robot_glyph,
     unique_labels,
 )
-from heracles_tui.worlds import OpenWorld
 from tests.tui.console import APPLE, APPLE_TASK, session, until
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

@@ -9,39 +9,31 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 
-import numpy as np
 import pytest
 from textual.content import Content
 
-from core.errors import UserError
 from core.events import UncReason
 from core.scenario.loader import load
-from core.scenario.model import Scenario
-from core.session_header import read_header
 from core.session_log import read_session_log
-from core.simulation.grid import OccupancyGrid
-from core.simulation.snapshot import WorldPicture
-from core.truth.executor import SymbolicExecutor
-from core.world.decisions import Decision
-from core.world.outcome import Outcome
-from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
 from heracles_tui.replay_app import replay_app
 from heracles_tui.screens.keys import KeysScreen
-from heracles_tui.timeline import read_timeline
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase
-from heracles_tui.worlds import OpenWorld, WorldOpener
-from tests.planner.replayed import lines, relog
 from tests.tui.console import until
-from tests.tui.recorded import FIXTURE, record
+from tests.tui.recorded import (
+    BLOCKED,
+    END,
+    FIXTURE,
+    HALT_ASKED,
+    PICK_ASKED,
+    PICKED,
+    damaged,
+    record,
+)
 
 SIZE = (100, 30)
-BLOCKED, HALT_ASKED, PICK_ASKED, PICKED, END = 5, 11, 18, 20, 89
-"""Positions just past the fixture's blocked step, its two help requests, the operator's
-pick being carried out, and its last event."""
 
 
 def _stable(record: dict[str, object]) -> dict[str, object]:
@@ -63,19 +55,6 @@ def test_the_committed_fixture_is_what_the_script_records(tmp_path: Path) -> Non
     assert [_stable(e) for e in recorded.events] == [_stable(e) for e in committed.events], (
         "the fixture is stale: run python -m tests.tui.recorded"
     )
-
-
-def test_jumps_stop_after_decisions_help_requests_and_the_end() -> None:
-    recording = read_timeline(FIXTURE)
-    assert recording.size == END
-    assert recording.next_mark(0) == BLOCKED
-    assert recording.next_mark(BLOCKED) == HALT_ASKED
-    assert recording.next_mark(HALT_ASKED) == PICK_ASKED
-    assert recording.next_mark(PICK_ASKED) == PICKED
-    assert recording.next_mark(END) == END
-    assert recording.previous_mark(PICKED) == PICK_ASKED
-    assert recording.previous_mark(BLOCKED) == 0 and recording.previous_mark(0) == 0
-    assert recording.previous_mark(END) < END
 
 
 @pytest.mark.anyio
@@ -214,24 +193,6 @@ async def test_a_log_whose_name_looks_like_markup_is_shown_by_its_name(tmp_path:
         assert Content.from_markup(str(title)).plain == "Events: [b]odd\\x1b[2J.jsonl"
 
 
-def _damaged(tmp_path: Path, line: int, change: dict[str, object]) -> Path:
-    """The fixture with the record on ``line`` (1-based) changed."""
-    records = lines(FIXTURE)
-    records[line - 1].update(change)
-    return relog(tmp_path / "damaged.jsonl", records)
-
-
-def test_a_damaged_record_is_an_error_naming_its_line(tmp_path: Path) -> None:
-    with pytest.raises(UserError, match=r"damaged.jsonl, line 7: Unknown event type 'gossip'"):
-        read_timeline(_damaged(tmp_path, 7, {"type": "gossip"}))
-    with pytest.raises(
-        UserError, match=r"line 14: A 'unc' event's 'reason' is 'boredom', where one"
-    ):
-        read_timeline(_damaged(tmp_path, 14, {"reason": "boredom"}))
-    with pytest.raises(UserError, match=r"line 1: the recorded mission is not valid"):
-        read_timeline(_damaged(tmp_path, 1, {"mission": "none"}))
-
-
 def test_the_cli_reports_a_corrupt_log_with_exit_status_2(tmp_path: Path) -> None:
     corrupt = tmp_path / "corrupt.jsonl"
     lines = FIXTURE.read_text().splitlines()
@@ -247,60 +208,10 @@ def test_the_cli_reports_a_corrupt_log_with_exit_status_2(tmp_path: Path) -> Non
     assert "Traceback" not in done.stderr
 
 
-def _drawn_symbolic_world(executed: list[str]) -> WorldOpener:
-    """The symbolic world with a stand-in picture whose ``scans`` counts the steps done."""
-
-    class Recording(SymbolicExecutor):
-        def execute(self, decision: Decision) -> Outcome:
-            executed.append(decision.text)
-            return super().execute(decision)
-
-    def picture(scenario: Scenario) -> WorldPicture:
-        grid = OccupancyGrid(np.zeros((2, 2), dtype=np.int8), 1.0)
-        return WorldPicture(
-            scenario, grid, (0.0, 0.0, 0.0), {}, None, frozenset(), frozenset(), (), len(executed)
-        )
-
-    def opened(scenario: Scenario) -> AbstractContextManager[OpenWorld]:
-        return nullcontext(OpenWorld(Recording(scenario), lambda: picture(scenario)))
-
-    return opened
-
-
-def test_the_map_is_rebuilt_step_by_step_and_stops_where_the_world_disagrees(
-    tmp_path: Path,
-) -> None:
-    recording = read_timeline(FIXTURE)
-    scenario = recorded_scenario(recording.header, FIXTURE)
-    executed: list[str] = []
-    pictures = list(rebuilt_pictures(scenario, recording.events, _drawn_symbolic_world(executed)))
-    steps = [s.text for s in recording.views[-1].plan]
-    assert executed == steps and [p.scans for p in pictures] == list(range(len(steps) + 1))
-
-    tampered = read_timeline(_damaged(tmp_path, 26, {"type": "blocked", "reason": "rubble"}))
-    world = _drawn_symbolic_world([])
-    with pytest.raises(UserError, match="The map stops at step 3: the log says 'pick up traffic"):
-        list(rebuilt_pictures(scenario, tampered.events, world))
-
-
-def test_the_map_needs_the_scenario_the_session_ran_in() -> None:
-    header = read_header(read_session_log(FIXTURE))
-    assert recorded_scenario(header, FIXTURE) == load("city")
-    changed = header.model_copy(update={"scenario_digest": "0" * 64})
-    with pytest.raises(UserError, match="does not match its recorded digest"):
-        recorded_scenario(changed, FIXTURE)
-    older = header.model_copy(update={"scenario_model": None})
-    assert recorded_scenario(older, FIXTURE) == load("city")
-    with pytest.raises(UserError, match=r"has changed since city_session\.jsonl was recorded"):
-        recorded_scenario(older.model_copy(update={"scenario_digest": "0" * 64}), FIXTURE)
-    with pytest.raises(UserError, match="'atlantis', which cannot be loaded"):
-        recorded_scenario(older.model_copy(update={"scenario": "atlantis"}), FIXTURE)
-
-
 @pytest.mark.slow
 @pytest.mark.anyio
 async def test_a_session_in_the_physical_world_gets_its_map_back(tmp_path: Path) -> None:
-    physical = _damaged(tmp_path, 1, {"world": "physical"})
+    physical = damaged(tmp_path, 1, {"world": "physical"})
     app = replay_app(physical)
     async with app.run_test(size=(160, 48)) as pilot:
         panel = app.query_one(OccupancyPanel)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import threading
 
-from heracles_tui.gate import DecisionGate
+from core.operation.gate import DecisionGate
 
 
 def _passes(gate: DecisionGate, seconds: float = 0.2) -> bool | None:

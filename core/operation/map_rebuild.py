@@ -18,13 +18,13 @@ from pathlib import Path
 from core.calibration import scenario_digest
 from core.errors import UserError
 from core.events import ActionBlocked, ActionExecuted, Event
+from core.operation.worlds import WorldOpener, physical_world
 from core.scenario.loader import load
 from core.scenario.model import Scenario
 from core.session_header import SessionHeader, embedded_scenario
 from core.simulation.snapshot import WorldPicture
 from core.world.decisions import decisions
 from core.world.outcome import Blocked
-from heracles_tui.worlds import WorldOpener, physical_world
 
 
 def recorded_scenario(header: SessionHeader, path: Path) -> Scenario:

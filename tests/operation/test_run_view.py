@@ -20,9 +20,9 @@ from core.events import (
     UncReason,
 )
 from core.help import HelpAnswer, HelpProvider, HelpRequest, NoHelp
+from core.operation.run_view import RunView, advance, mission_step
 from core.runner import Run
 from core.session import build_setup
-from heracles_tui.run_view import RunView, advance, mission_step
 from tests.tui.console import APPLE, APPLE_TASK, LOST, TORN, session
 
 COKE_TASK = "Deliver Coke can 2 to location A"

@@ -2,7 +2,7 @@
 
 :func:`read_timeline` checks the whole log up front (a damaged line is a :class:`UserError`
 naming the file and line), rebuilds the events with :func:`recorded_events`, and folds them
-with :func:`~heracles_tui.run_view.advance`, so that moving to any position is a look-up. Nothing
+with :func:`~core.operation.run_view.advance`, so that moving to any position is a look-up. Nothing
 here loads a model or opens a world.
 """
 
@@ -14,11 +14,11 @@ from pathlib import Path
 from core.events import ActionBlocked, ActionExecuted, Event, HelpRequested, MissionEnded
 from core.ltl.dfa import Dfa, build_dfa
 from core.ltl.parser import parse
+from core.operation.run_view import RunView, advance
 from core.replay.recording import recorded_events
 from core.scenario.model import Mission
 from core.session_header import SessionHeader, read_header
 from core.session_log import SessionLog, read_session_log
-from heracles_tui.run_view import RunView, advance
 
 MARKS = (ActionExecuted, ActionBlocked, HelpRequested, MissionEnded)
 """The events a jump stops at: a decision carried out or blocked, a help request, the end."""
