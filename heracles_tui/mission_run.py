@@ -11,8 +11,6 @@ recorded events go by without waiting.
 from __future__ import annotations
 
 from collections.abc import Callable, Generator
-from dataclasses import dataclass
-from pathlib import Path
 
 from textual.message import Message
 
@@ -20,13 +18,10 @@ from core.calibration import CalibrationFile, shipped_folder
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.grounding import Grounding
 from core.help import HelpProvider
-from core.llm.backend import ScoringBackend
+from core.operation.driver import MissionSession
 from core.operation.gate import DecisionGate, RunCancelledError
-from core.operation.worlds import WorldOpener, symbolic_world
-from core.replay.recording import Recording
 from core.replay.resume import resume
 from core.session import (
-    RunConfig,
     build_setup,
     calibration_for,
     calibration_source,
@@ -34,21 +29,6 @@ from core.session import (
     prompt_builder,
 )
 from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
-
-
-@dataclass(frozen=True, slots=True)
-class MissionSession:
-    """What the console runs: the run's configuration, its scorer, log and world."""
-
-    config: RunConfig
-    scorer: ScoringBackend
-    log: Path
-    """The session log to write; it must not exist yet (unless the run is resumed)."""
-    open_world: WorldOpener = symbolic_world
-    helper: HelpProvider | None = None
-    """Who answers help requests; None is the operator at this console."""
-    resume: Recording | None = None
-    """A killed run's recording to continue (``log`` is its file); None: a new run."""
 
 
 def _calibration(

@@ -9,7 +9,6 @@ prompt. Both build the run the same way. Exit status of ``run``: 0 mission accom
 from __future__ import annotations
 
 import sys
-import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import replace
@@ -21,16 +20,14 @@ import typer
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable
-
     from core.calibration import CalibrationFile
     from core.events import Event
-    from core.help import HelpProvider
-    from core.llm.backend import ScoringBackend
+    from core.operation.driver import MissionSession
     from core.operation.run_view import RunView
+    from core.operation.stages import Happening, Stage
+    from core.operation.summary import RunSummary
     from core.session import RunConfig
     from core.signing import Signature
-    from heracles_tui.mission_run import MissionSession
 
 DEFAULT_SCENARIO = "kitchen"
 
@@ -313,12 +310,12 @@ def run(
     """
     if not headless:
         require_terminal()
+    from core.operation.driver import MissionSession
     from core.operation.worlds import world_opener
     from core.planners import PLANNERS
     from core.scenario.loader import load
     from core.session import RunConfig, automatic_helper, provenance, select_mission
     from core.session_log import default_log_path
-    from heracles_tui.terminal_operator import TerminalOperator
 
     if resume is not None:
         resume_run(resume, model, server_model, headless, bell=not no_bell)
@@ -358,65 +355,91 @@ def run(
         expected = provenance(config, scorer, load_templates(scorer.templates).digest)
         given.check(expected, calibration, alpha)
         report_calibration(calibration, given.signature)
+    session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
     if not headless:
-        from heracles_tui.mission_run import MissionSession
-
-        session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
         operate(session, bell=not no_bell)
-    _headless(config, scorer, automatic or TerminalOperator(loaded, grounded), log_path)
+    _headless(session)
 
 
-def _headless(
-    config: RunConfig, scorer: ScoringBackend, helper: HelpProvider, log_path: Path
-) -> None:
+def _headless(session: MissionSession) -> NoReturn:
     """The run without the console: progress on stderr, each step on stdout, help asked on
-    the terminal (or answered by the automatic helper)."""
-    from core.operation.worlds import world_opener
-    from core.planners import PLANNERS
-    from core.session import (
-        build_setup,
-        calibration_for,
-        calibration_source,
-        logged_run,
-        prompt_builder,
-    )
-    from heracles_tui.event_text import ending_text
+    the terminal (or answered by the automatic helper), then the summary."""
+    from core.operation.driver import drive
+    from heracles_tui.terminal_operator import TerminalOperator
 
-    err = typer.echo
-    err(f"Session log: {log_path}", err=True)
-    err(f"Loading {scorer.model} ...", err=True)
-    if PLANNERS[config.planner].subtask_prompts:
-        err(f"Planning sub-task by sub-task: {ending_text(config.padded)}.", err=True)
-    scorer.load()
-    result = None
-    if config.use_conformal:
-        builder = prompt_builder(config, scorer)
-        found = calibration_source(config, scorer, builder.digest)
-        if found is None:
-            err(
-                f"Calibrating on {config.calibration_m} missions drawn from "
-                f"{config.distribution!r} ...",
-                err=True,
-            )
-        else:
-            err(f"Reading the calibration file {found} ...", err=True)
-        result = calibration_for(config, scorer, builder)
-        given = config.calibration is not None
-        source = "" if found is None or given else f" (read from {found})"
-        if found is not None and not given:
-            report_calibration(found, result.signature)
-        err(
-            f"q_bar = {result.calibration.q_bar:.4f}, threshold "
-            f"{result.calibration.threshold:.4f}{source}.",
-            err=True,
+    config = session.config
+    helper = session.helper or TerminalOperator(config.scenario, config.mission)
+    typer.echo(f"Session log: {session.log}", err=True)
+    with log_named_on_exit(session.log):
+        summary = drive(session, helper, [HeadlessPrinter(session)])
+    _summarise(summary)
+
+
+class HeadlessPrinter:
+    """The headless run's subscriber: what a person following it wants to see, with the
+    preparation on stderr and the run's steps on stdout."""
+
+    def __init__(self, session: MissionSession) -> None:
+        from core.operation.run_view import RunView
+
+        self.session = session
+        self.view = RunView(dfa_state="")
+        """The run so far, which names what a line of the event log is about."""
+
+    def __call__(self, happening: Happening) -> None:
+        from core.events import Event
+        from core.operation.run_view import advance
+
+        if isinstance(happening, Event):
+            line = describe(happening, self.view)
+            self.view = advance(self.view, happening)
+            if line:
+                typer.echo(line)
+            return
+        said = self.stage_text(happening)
+        if said:
+            typer.echo(said, err=True)
+
+    def stage_text(self, stage: Stage) -> str:
+        """The stderr line for a stage of preparation; "" for those it does not name. A new
+        run says how it plans and that it builds the physical world; a resumed one, what it
+        replays."""
+        from core.operation.stages import (
+            Calibrated,
+            CalibrationStarted,
+            ModelLoading,
+            Prepared,
+            WorldOpening,
         )
-    if config.world is WorldKind.PHYSICAL:
-        err("Building the pybullet world ...", err=True)
-    with world_opener(config.world)(config.scenario) as opened, log_named_on_exit(log_path):
-        setup = build_setup(config, scorer, helper, result, opened.executor)
-        start = time.perf_counter()
-        ended = _print_run(logged_run(config, setup, log_path, result))
-    _summarise(ended, time.perf_counter() - start, log_path)
+        from core.planners import PLANNERS
+        from heracles_tui.event_text import ending_text
+
+        config, new = self.session.config, self.session.resume is None
+        match stage:
+            case WorldOpening(world=WorldKind.PHYSICAL) if new:
+                return "Building the pybullet world ..."
+            case ModelLoading(model=model):
+                planning = PLANNERS[config.planner].subtask_prompts and new
+                how = f"\nPlanning sub-task by sub-task: {ending_text(config.padded)}."
+                return f"Loading {model} ...{how if planning else ''}"
+            case CalibrationStarted(source=None):
+                return (
+                    f"Calibrating on {config.calibration_m} missions drawn from "
+                    f"{config.distribution!r} ..."
+                )
+            case CalibrationStarted(source=found):
+                return f"Reading the calibration file {found} ..."
+            case Calibrated(calibration=result, source=found):
+                source = ""
+                if found is not None and config.calibration is None:
+                    report_calibration(found, result.signature)
+                    source = f" (read from {found})"
+                c = result.calibration
+                return f"q_bar = {c.q_bar:.4f}, threshold {c.threshold:.4f}{source}."
+            case Prepared(replayed=replayed) if not new:
+                return f"Replaying the {replayed} events {self.session.log} recorded ..."
+            case _:
+                return ""
 
 
 def check_before_loading(config: RunConfig, log: Path | None = None) -> CalibrationFile | None:
@@ -494,11 +517,11 @@ def resume_run(
     log: Path, model: str | None, server_model: str, headless: bool, *, bell: bool = True
 ) -> NoReturn:
     """Continue the killed run in ``log``: replay what it recorded, then go on live."""
+    from core.operation.driver import MissionSession
     from core.operation.worlds import world_opener
     from core.replay.recording import model_backend
-    from core.replay.resume import resumable, resume
+    from core.replay.resume import resumable
     from core.session import automatic_helper
-    from heracles_tui.terminal_operator import TerminalOperator
 
     recording = resumable(log)
     report_log(log, recording.chained, recording.signature)
@@ -507,21 +530,12 @@ def resume_run(
     automatic = automatic_helper(
         recording.help_policy, config.scenario, config.mission, config.planner
     )
+    session = MissionSession(
+        config, scorer, log, world_opener(config.world), automatic, resume=recording
+    )
     if not headless:
-        from heracles_tui.mission_run import MissionSession
-
-        opener = world_opener(config.world)
-        operate(MissionSession(config, scorer, log, opener, automatic, resume=recording), bell=bell)
-    typer.echo(f"Session log: {log}", err=True)
-    typer.echo(f"Loading {scorer.model} ...", err=True)
-    scorer.load()
-    helper = automatic or TerminalOperator(config.scenario, config.mission)
-    with world_opener(config.world)(config.scenario) as opened, log_named_on_exit(log):
-        start = time.perf_counter()
-        resumed = resume(recording, scorer, helper, opened.executor)
-        typer.echo(f"Replaying the {len(recording.events)} events {log} recorded ...", err=True)
-        ended = _print_run(resumed)
-    _summarise(ended, time.perf_counter() - start, log)
+        operate(session, bell=bell)
+    _headless(session)
 
 
 def report_log(log: Path, chained: bool, signature: Signature) -> None:
@@ -546,33 +560,27 @@ def report_calibration(path: Path, signature: Signature) -> None:
     typer.echo(f"{'' if mine else 'heracles: warning: '}{path}: {signature.describe()}.", err=True)
 
 
-def _print_run(events: Iterable[Event]) -> Event | None:
-    """Print each event a person following the run wants to see; the last event."""
-    from core.operation.run_view import RunView, advance
-
-    last = None
-    view = RunView(dfa_state="")
-    for last in events:
-        line = describe(last, view)
-        view = advance(view, last)
-        if line:
-            typer.echo(line)
-    return last
-
-
-def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
-    """The headless summary line; exit 0 if the mission was accomplished, 1 otherwise."""
-    from core.events import MissionEnded
+def _summarise(summary: RunSummary) -> NoReturn:
+    """How the run ended, on stdout, for the console and the headless run alike; exit 0 if
+    the mission was accomplished, 1 otherwise."""
     from heracles_tui.event_text import counted, outcome_text
 
-    if not isinstance(ended, MissionEnded):
-        typer.echo(f"The run stopped before the mission ended.\nSession log: {log}")
+    log, end = summary.log, summary.end
+    if end is None and not log.exists():
+        typer.echo("Quit before the mission started; no session log was written.")
         raise typer.Exit(1)
+    if end is None:
+        typer.echo(
+            f"Mission not finished: quit after {counted(summary.steps, 'step')}.\n"
+            f"Session log: {log} (heracles run --resume {log} continues it)"
+        )
+        raise typer.Exit(1)
+    timed = "" if summary.seconds is None else f", {summary.seconds:.1f} s"
     typer.echo(
-        f"{outcome_text(ended)} {counted(ended.steps, 'step')}, "
-        f"{counted(ended.help_requests, 'help request')}, {elapsed:.1f} s.\nSession log: {log}"
+        f"{outcome_text(end)} {counted(end.steps, 'step')}, "
+        f"{counted(end.help_requests, 'help request')}{timed}.\nSession log: {log}"
     )
-    raise typer.Exit(0 if ended.success else 1)
+    raise typer.Exit(0 if end.success else 1)
 
 
 def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
