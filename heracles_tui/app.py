@@ -30,7 +30,8 @@ from core.events import (
     PromptBuilt,
 )
 from core.grounding import ground
-from core.operation.gate import DecisionGate, RunCancelledError
+from core.operation.driver import MissionSession, drive
+from core.operation.gate import DecisionGate
 from core.operation.offer import rows
 from core.operation.run_view import advance
 from core.terminal_text import printable
@@ -44,7 +45,7 @@ from heracles_tui.messages import (
     RunEventPosted,
     StageChanged,
 )
-from heracles_tui.mission_run import MissionSession, drive
+from heracles_tui.mission_run import posting
 from heracles_tui.operator import TuiOperator
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
@@ -131,10 +132,13 @@ class OperatorApp(ConsoleApp):
     @work(thread=True, exclusive=True, exit_on_error=False)
     def run_mission(self) -> None:
         """Prepare and run the mission in this worker thread."""
-        try:
-            drive(self.session, self.helper, self.gate, self.post_message, self.grounding)
-        except RunCancelledError:
-            return
+        drive(
+            self.session,
+            self.helper,
+            [posting(self.post_message)],
+            gate=self.gate,
+            grounding=self.grounding,
+        )
 
     def on_stage_changed(self, message: StageChanged) -> None:
         calibrating = message.stage.startswith(("Reading the", "Calibrating"))

@@ -1,114 +1,58 @@
-"""The run behind the console: prepare, then drive the runner, posting what happens.
+"""The run behind the console: the core's one driver, its happenings posted as the app's
+messages.
 
-:func:`drive` is the body of the app's worker thread. It loads the model and the
-calibration (posting progress), opens the world, and iterates the logged run (or a killed
-run resumed from its log), posting each event. Before each decision is scored it waits at
-the :class:`DecisionGate`, so stepping really pauses the robot. A help request waits for its
-answer (the help provider blocks), and auto-running goes on after it. A resumed run's
-recorded events go by without waiting.
+The app's worker thread calls :func:`~core.operation.driver.drive` with the subscriber
+:func:`posting` makes; each stage of preparation becomes the status line's stage, each
+event of the run and each new picture of the world a message the app folds or draws.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Generator
+from collections.abc import Callable
 
 from textual.message import Message
 
-from core.calibration import CalibrationFile, shipped_folder
-from core.events import ActionBlocked, ActionExecuted, PromptBuilt
-from core.grounding import Grounding
-from core.help import HelpProvider
-from core.operation.driver import MissionSession
-from core.operation.gate import DecisionGate, RunCancelledError
-from core.replay.resume import resume
-from core.session import (
-    build_setup,
-    calibration_for,
-    calibration_source,
-    logged_run,
-    prompt_builder,
-)
+from core.events import Event
+from core.operation import stages
+from core.operation.driver import Subscriber
 from heracles_tui.messages import MapChanged, Prepared, RunEventPosted, StageChanged
-
-
-def _calibration(
-    session: MissionSession,
-    gate: DecisionGate,
-    post: Callable[[Message], object],
-    grounding: Grounding,
-) -> CalibrationFile | None:
-    """The run's calibration, read or computed (posting its progress); None without
-    prediction sets or when resuming (the log has it)."""
-    config, scorer = session.config, session.scorer
-    if not config.use_conformal or session.resume is not None:
-        return None
-    builder = prompt_builder(config, scorer, grounding.scenario.decisions)
-    found = calibration_source(config, scorer, builder.digest)
-    if found is not None:
-        shipped = found.parent.resolve() == shipped_folder().resolve()
-        post(StageChanged(f"Reading the {'shipped ' if shipped else ''}calibration {found.name}"))
-
-    def progress(done: int, count: int) -> None:
-        if gate.closed:
-            raise RunCancelledError
-        post(StageChanged("Calibrating", done, count))
-
-    return calibration_for(config, scorer, builder, progress)
-
 
 RESUMING = "Resuming: replaying the recorded events"
 """The stage a resumed run shows while its log's events go by, counted."""
 
 
-def drive(
-    session: MissionSession,
-    helper: HelpProvider,
-    gate: DecisionGate,
-    post: Callable[[Message], object],
-    grounding: Grounding,
-) -> None:
-    """Prepare and run the mission (grounded as ``grounding``), posting progress and events;
-    returns when it is over or the gate is closed (raises :class:`RunCancelledError` when
-    closed while calibrating)."""
-    config, scorer = session.config, session.scorer
-    post(StageChanged("Opening the world"))
-    # The world first: its map is on screen, beside the DFA, while the model loads and
-    # calibrates, which can take minutes for a scenario of one's own.
-    with session.open_world(config.scenario) as opened:
-        if opened.picture is not None:
-            post(MapChanged(opened.picture()))
-        post(StageChanged(f"Loading {scorer.model}"))
-        scorer.load()
-        calibration = _calibration(session, gate, post, grounding)
-        if session.resume is None:
-            setup = build_setup(
-                config, scorer, helper, calibration, opened.executor, grounding=grounding
+def posting(post: Callable[[Message], object]) -> Subscriber:
+    """The console's subscriber: posts the message each happening becomes, if any."""
+
+    def hear(happening: stages.Happening) -> None:
+        message = console_message(happening)
+        if message is not None:
+            post(message)
+
+    return hear
+
+
+def console_message(happening: stages.Happening) -> Message | None:
+    """What the console is told of ``happening``; None for what it does not show (where a
+    computed calibration comes from, the calibration once made)."""
+    match happening:
+        case Event():
+            return RunEventPosted(happening)
+        case stages.WorldOpening():
+            return StageChanged("Opening the world")
+        case stages.WorldPictured(picture=picture):
+            return MapChanged(picture)
+        case stages.ModelLoading(model=model):
+            return StageChanged(f"Loading {model}")
+        case stages.CalibrationStarted(source=found, shipped=shipped) if found is not None:
+            return StageChanged(
+                f"Reading the {'shipped ' if shipped else ''}calibration {found.name}"
             )
-            conformal = setup.calibration
-            events = logged_run(config, setup, session.log, calibration)
-            replayed = 0
-        else:
-            conformal = session.resume.calibration
-            events = resume(session.resume, scorer, helper, opened.executor)
-            replayed = len(session.resume.records)
-        post(
-            Prepared(
-                scorer.model,
-                None if conformal is None else conformal.threshold,
-                None if conformal is None else conformal.q_bar,
-            )
-        )
-        try:
-            for index, event in enumerate(events):
-                post(RunEventPosted(event))
-                if opened.picture is not None and isinstance(event, ActionExecuted | ActionBlocked):
-                    post(MapChanged(opened.picture()))
-                if index < replayed:  # what the log recorded goes by without stopping
-                    post(StageChanged(RESUMING, index + 1, replayed))
-                    continue
-                if gate.closed or (isinstance(event, PromptBuilt) and not gate.wait()):
-                    return
-        finally:
-            # Stopping early must close the run now, so the session log is closed with it.
-            if isinstance(events, Generator):
-                events.close()
+        case stages.Calibrating(done=done, total=total):
+            return StageChanged("Calibrating", done, total)
+        case stages.Prepared(model=model, threshold=threshold, q_bar=q_bar):
+            return Prepared(model, threshold, q_bar)
+        case stages.Replayed(done=done, total=total):
+            return StageChanged(RESUMING, done, total)
+        case _:
+            return None

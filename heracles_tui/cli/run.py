@@ -372,7 +372,7 @@ def _headless(session: MissionSession) -> NoReturn:
     typer.echo(f"Session log: {session.log}", err=True)
     with log_named_on_exit(session.log):
         summary = drive(session, helper, [HeadlessPrinter(session)])
-    _summarise(summary)
+    summarise(summary)
 
 
 class HeadlessPrinter:
@@ -560,7 +560,7 @@ def report_calibration(path: Path, signature: Signature) -> None:
     typer.echo(f"{'' if mine else 'heracles: warning: '}{path}: {signature.describe()}.", err=True)
 
 
-def _summarise(summary: RunSummary) -> NoReturn:
+def summarise(summary: RunSummary) -> NoReturn:
     """How the run ended, on stdout, for the console and the headless run alike; exit 0 if
     the mission was accomplished, 1 otherwise."""
     from heracles_tui.event_text import counted, outcome_text
@@ -588,9 +588,9 @@ def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
 
     ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``)."""
     from core.errors import UserError
+    from core.operation.summary import summary_of
     from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
-    from heracles_tui.event_text import counted, outcome_text
 
     require_terminal()
     app = operator_app(session, bell=bell)
@@ -603,22 +603,7 @@ def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
             f"heracles: the run stopped: {app.error!r}.\nSession log: {session.log}", err=True
         )
         raise typer.Exit(1)
-    end = app.view.end
-    if end is None and not session.log.exists():
-        typer.echo("Quit before the mission started; no session log was written.")
-        raise typer.Exit(1)
-    if end is None:
-        quit_after = counted(app.view.steps, "step")
-        typer.echo(
-            f"Mission not finished: quit after {quit_after}.\nSession log: {session.log} "
-            f"(heracles run --resume {session.log} continues it)"
-        )
-        raise typer.Exit(1)
-    typer.echo(
-        f"{outcome_text(end)} {counted(end.steps, 'step')}, "
-        f"{counted(end.help_requests, 'help request')}.\nSession log: {session.log}"
-    )
-    raise typer.Exit(0 if end.success else 1)
+    summarise(summary_of(app.view, session.log))
 
 
 def require_terminal() -> None:

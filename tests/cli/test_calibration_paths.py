@@ -17,13 +17,14 @@ from typer.testing import CliRunner
 from core.calibration import CalibrationFile
 from core.grounding import ground
 from core.llm.backend import ScoringBackend, ScoringSession
+from core.operation.driver import Audience, MissionSession, prepared_calibration
 from core.operation.gate import DecisionGate
 from core.scenario.loader import load
 from core.session import RunConfig, calibration_for, prompt_builder
 from heracles_tui.app import operator_app
 from heracles_tui.cli import app
 from heracles_tui.messages import StageChanged
-from heracles_tui.mission_run import MissionSession, _calibration
+from heracles_tui.mission_run import posting
 from heracles_tui.widgets.status import Phase
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.tui.console import until
@@ -74,8 +75,10 @@ def test_the_console_and_heracles_calibrate_build_the_same_calibration(
     session = _console_session(own_scenario, tmp_path / "run.jsonl", scorer, monkeypatch)
     posted: list[Message] = []
     config = session.config
-    by_console = _calibration(
-        session, DecisionGate(), posted.append, ground(config.scenario, config.mission)
+    by_console = prepared_calibration(
+        session,
+        ground(config.scenario, config.mission),
+        Audience([posting(posted.append)], DecisionGate()),
     )
     assert by_console is not None
     assert by_console.provenance == by_command.provenance

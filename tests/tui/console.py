@@ -18,10 +18,10 @@ from textual.pilot import Pilot
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
 from core.conformal import calibrate, sequence_nonconformity
+from core.operation.driver import MissionSession
 from core.scenario.loader import load
 from core.session import RunConfig, prompt_builder, provenance, select_mission
 from heracles_tui.cli.run import operate
-from heracles_tui.mission_run import MissionSession
 from tests.planner.scripted import Script, ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"

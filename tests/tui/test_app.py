@@ -17,6 +17,7 @@ from textual.widgets import OptionList, Static
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
 from core.grounding import ground
+from core.operation.driver import MissionSession, drive
 from core.operation.gate import DecisionGate
 from core.replay.resume import resumable
 from core.scenario.loader import load
@@ -24,7 +25,7 @@ from core.session import automatic_helper
 from core.session_log import read_session_log
 from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.messages import RunEventPosted, StageChanged
-from heracles_tui.mission_run import RESUMING, MissionSession, drive
+from heracles_tui.mission_run import RESUMING, posting
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.screens.keys import KeysScreen
 from heracles_tui.screens.quit import QuitScreen
@@ -290,7 +291,8 @@ def test_a_resumed_run_says_so_and_counts_the_recorded_events_going_by(tmp_path:
         ):
             gate.close()  # caught up: stop before the first new decision
 
-    drive(session, oracle, gate, post, ground(recording.config.scenario, recording.config.mission))
+    grounding = ground(recording.config.scenario, recording.config.mission)
+    drive(session, oracle, [posting(post)], gate=gate, grounding=grounding)
     counts = [
         (m.done, m.total) for m in posted if isinstance(m, StageChanged) and m.stage == RESUMING
     ]
