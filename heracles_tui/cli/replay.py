@@ -66,11 +66,11 @@ def replay(
     with --verify or --recorded, re-run it and check that every event matches; with --mcap
     or --snapshot, draw it."""
     from core.errors import UserError
+    from core.operation.worlds import world_opener
     from core.replay.recording import model_backend, recording_of
     from core.replay.scorer import RecordedScorer
     from core.replay.verify import verify as verify_run
     from core.session_log import read_session_log
-    from heracles_tui.worlds import world_opener
 
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")
@@ -120,8 +120,8 @@ def replay(
 
 def _draw(log: Path, mcap: Path | None, snapshot: Path | None, step: int | None) -> None:
     """Write the recording and the picture the options ask for, and say what was written."""
+    from core.operation.timeline import read_timeline
     from heracles_tui.cli.session_views import world_note, write_recording, write_snapshot
-    from heracles_tui.timeline import read_timeline
 
     timeline = read_timeline(log)
     report_log(log, timeline.log.chained, timeline.log.signature)

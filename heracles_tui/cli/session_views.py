@@ -3,7 +3,7 @@ for Foxglove (``heracles replay LOG --mcap FILE``) and a top-down picture of one
 (``heracles replay LOG --snapshot FILE [--step N]``).
 
 Both need the world after each step, rebuilt by carrying the logged decisions out again in
-the physical world (:mod:`heracles_tui.map_rebuild`). A session run in the symbolic world
+the physical world (:mod:`core.operation.map_rebuild`). A session run in the symbolic world
 kept no map, so its decisions are carried out in the physical world to draw one; if the
 physical world comes out otherwise at some step, the rebuild stops there with a sentence.
 """
@@ -18,10 +18,10 @@ from pathlib import Path
 from core.choices import WorldKind
 from core.errors import UserError
 from core.events import ActionBlocked, ActionExecuted
+from core.operation.map_rebuild import rebuilt_pictures, recorded_scenario
+from core.operation.timeline import Timeline
+from core.operation.worlds import WorldOpener, physical_world
 from core.simulation.snapshot import WorldPicture
-from heracles_tui.map_rebuild import rebuilt_pictures, recorded_scenario
-from heracles_tui.timeline import Timeline
-from heracles_tui.worlds import WorldOpener, physical_world
 
 
 def session_pictures(

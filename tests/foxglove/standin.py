@@ -9,13 +9,13 @@ from contextlib import AbstractContextManager, nullcontext
 
 import numpy as np
 
+from core.operation.worlds import OpenWorld, WorldOpener
 from core.scenario.model import Scenario
 from core.simulation.grid import OCCUPIED, UNKNOWN, OccupancyGrid
 from core.simulation.snapshot import WorldPicture
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision
 from core.world.outcome import Outcome
-from heracles_tui.worlds import OpenWorld, WorldOpener
 
 
 class Counting(SymbolicExecutor):
@@ -71,4 +71,4 @@ def opener(executor: type[Counting] = Counting) -> WorldOpener:
 
 
 stand_in_world = opener()
-"""The stand-in world (a :data:`~heracles_tui.worlds.WorldOpener`)."""
+"""The stand-in world (a :data:`~core.operation.worlds.WorldOpener`)."""

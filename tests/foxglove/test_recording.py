@@ -24,10 +24,10 @@ from core.events import (
 from core.foxglove.publisher import MISSION_TOPICS, WORLD_TOPICS
 from core.foxglove.recording import TICK, start_time, write_mcap
 from core.foxglove.scene import MAP_RGBA, OCCUPANCY_VALUES
+from core.operation.timeline import Timeline, read_timeline
 from core.world.decisions import Decision
 from core.world.outcome import Blocked, Outcome
 from heracles_tui.cli.session_views import session_pictures, write_recording
-from heracles_tui.timeline import Timeline, read_timeline
 from tests.foxglove.standin import Counting, map_after, opener, stand_in_world
 from tests.foxglove.wire import fields
 

@@ -11,9 +11,9 @@ from matplotlib import image
 from typer.testing import CliRunner
 
 from core.errors import UserError
+from core.operation.timeline import Timeline, read_timeline
 from heracles_tui.cli import app
 from heracles_tui.cli.session_views import write_snapshot
-from heracles_tui.timeline import Timeline, read_timeline
 from tests.foxglove.standin import stand_in_world
 
 TITLE_ROWS = 80
