@@ -52,6 +52,10 @@ from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase, RunStatus, stage_timings, timings_text
 
 PAUSED_HINT = "space: step, a: run"
+SAVE_TITLE = "\x1b[22;0t"
+"""Push the terminal's title on its title stack (xterm, VTE terminals, tmux 3.x)."""
+RESTORE_TITLE = "\x1b[23;0t"
+"""Pop the title :data:`SAVE_TITLE` pushed: the terminal's own title again."""
 
 
 class OperatorApp(ConsoleApp):
@@ -104,8 +108,10 @@ class OperatorApp(ConsoleApp):
         self.helper = session.helper or self.operator
         self.ring = bell
         """Whether the terminal bell rings when the robot starts waiting for help."""
-        self.terminal_title = ""
-        """What the terminal's title was last set to (it says when the robot waits)."""
+        self.terminal_title: str | None = None
+        """What the terminal's title was last set to (it says when the robot waits); None
+        while it is the terminal's own, before the console sets it and once it is restored
+        on exit."""
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
@@ -123,10 +129,23 @@ class OperatorApp(ConsoleApp):
         return f"HERACLEs: {printable(self.session.config.scenario.name)} {printable(mission.id)}"
 
     def _set_terminal_title(self, title: str) -> None:
-        """Set the terminal window's (and tmux pane's) title, where there is a terminal."""
+        """Set the terminal window's (and tmux pane's) title, where there is a terminal; the
+        first time, save the terminal's own title for :meth:`_restore_terminal_title`."""
+        if self.terminal_title is None:
+            self._write_terminal(SAVE_TITLE)
         self.terminal_title = title
+        self._write_terminal(f"\x1b]2;{title}\x07")
+
+    def _restore_terminal_title(self) -> None:
+        """Give the terminal its own title back, if the console changed it."""
+        if self.terminal_title is not None:
+            self._write_terminal(RESTORE_TITLE)
+            self.terminal_title = None
+
+    def _write_terminal(self, sequence: str) -> None:
+        """Write a control sequence to the terminal, where there is one."""
         if not self.is_headless and self._driver is not None:
-            self._driver.write(f"\x1b]2;{title}\x07")
+            self._driver.write(sequence)
 
     @work(thread=True, exclusive=True, exit_on_error=False)
     def run_mission(self) -> None:
@@ -313,6 +332,9 @@ class OperatorApp(ConsoleApp):
             )
 
     def on_unmount(self) -> None:
+        """However the console ends (q, Ctrl-Q, Ctrl-C, an error), the run stops and the
+        terminal gets its title back (the driver still writes until after unmounting)."""
+        self._restore_terminal_title()
         self.gate.close()
         self.operator.cancel()
 

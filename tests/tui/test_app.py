@@ -5,6 +5,7 @@ Each test asserts on what the run did (the app's folded view) and on the session
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable
 from dataclasses import replace
 from pathlib import Path
@@ -484,6 +485,34 @@ async def test_the_bell_rings_and_the_title_says_so_when_the_robot_waits(
             await pilot.press("2")
             await until(pilot, _done(app))
             assert app.terminal_title == "HERACLEs: kitchen apple_to_A"
+        assert app.terminal_title is None, "the terminal did not get its own title back"
+
+
+class _BrokenError(Exception):
+    """An error inside the console itself."""
+
+
+@pytest.mark.parametrize("ending", [("q", "y"), ("ctrl+q", "ctrl+q"), ("ctrl+c", "y"), ()])
+async def test_the_terminal_gets_its_title_back_however_the_console_ends(
+    tmp_path: Path, ending: tuple[str, ...]
+) -> None:
+    # Set while the robot waits for help; q, Ctrl-Q, Ctrl-C, or an error (no keys) end it.
+    app = operator_app(session(tmp_path, {APPLE_TASK: TORN + APPLE[1:]}))
+
+    def broken() -> None:
+        raise _BrokenError
+
+    with pytest.raises(_BrokenError) if not ending else contextlib.nullcontext():
+        async with app.run_test(size=SIZE) as pilot:
+            await pilot.press("a")
+            await until(pilot, lambda: isinstance(app.screen, HelpScreen))
+            assert app.terminal_title == "HERACLEs: the robot asks for help (pi1)"
+            if ending:
+                await pilot.press(*ending)
+            else:
+                app.call_later(broken)
+            await until(pilot, lambda: not app.is_running)
+    assert app.terminal_title is None
 
 
 async def test_ctrl_q_and_ctrl_c_ask_first_as_q_does_and_twice_quit(tmp_path: Path) -> None:

@@ -101,7 +101,9 @@ def test_at_80x24_a_help_request_rings_the_bell_and_keys_and_ctrl_c_work_over_it
 ) -> None:
     log = tmp_path / "run.jsonl"
     name = f"heracles-test-{os.getpid()}-{tmp_path.name}-bell"
-    _session(name, f"{sys.executable} -m tests.tui.console {log}", size=(80, 24))
+    # The pane has a title of its own first, which the console must give back on exit.
+    titled = f"printf '\\033]2;%s\\007' own-title; exec {sys.executable} -m tests.tui.console {log}"
+    _session(name, f'sh -c "{titled}"', size=(80, 24))
     try:
         _screen_shows(name, "PAUSED")
         assert _tmux("display-message", "-p", "-t", name, "#{window_bell_flag}").strip() == "0"
@@ -121,6 +123,7 @@ def test_at_80x24_a_help_request_rings_the_bell_and_keys_and_ctrl_c_work_over_it
         unwrapped = "".join(screen.split())  # the terminal breaks the long path anywhere
         assert "".join(f"heracles run --resume {log} continues it".split()) in unwrapped
         assert "Traceback" not in screen
+        assert _tmux("display-message", "-p", "-t", name, "#{pane_title}").strip() == "own-title"
     finally:
         subprocess.run(["tmux", "kill-session", "-t", name], capture_output=True, check=False)
     kinds = [e["type"] for e in read_session_log(log).events]
