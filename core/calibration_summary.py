@@ -88,7 +88,7 @@ def facts(summary: CalibrationSummary) -> tuple[tuple[str, str], ...]:
         ("M", f"{c.m} calibration missions"),
         ("alpha", f"{c.alpha:g}: a mission succeeds with probability at least {1 - c.alpha:g}"),
         ("q̄", q_bar),
-        ("threshold", f"1 - q̄ = {c.threshold:.4f}: a decision scored at least this enters C"),
+        ("threshold", f"1 - q̄ = {c.threshold:.4f}: decisions scored at least this enter C"),
     ]
     file = summary.file
     if file is not None:
@@ -135,7 +135,7 @@ class Bin:
 
 @dataclass(frozen=True, slots=True)
 class Histogram:
-    """Equal bins from the lowest score's up to 1."""
+    """Equal bins from the lowest score's to the highest's."""
 
     bins: tuple[Bin, ...]
     first: int
@@ -144,7 +144,8 @@ class Histogram:
     """Each bin's width, in thousandths."""
 
     def index(self, value: float) -> int | None:
-        """The bin that holds ``value``, as the counts were made; None below the first."""
+        """The bin that holds ``value``, as the counts were made (the last bin for one
+        above it); None below the first."""
         at = _position(value, self.first, self.width)
         return None if at < 0 else min(at, len(self.bins) - 1)
 
@@ -166,23 +167,24 @@ def _position(value: float, first: int, width: int) -> int:
 
 
 def histogram(scores: Sequence[float], most_bins: int = 10) -> Histogram:
-    """Bin scores in [0, 1]: the narrowest of :data:`WIDTHS` whose bins, from the one
-    holding the lowest score up to 1, number at most ``most_bins`` (0.1 wide at most, so
-    never more than ten are needed)."""
+    """Bin scores in [0, 1]: the narrowest of :data:`WIDTHS` whose bins, from the one that
+    holds the lowest score to the one that holds the highest, number at most ``most_bins``
+    (0.1 wide at most, so never more than ten are needed)."""
     if not scores:
         raise ValueError("a histogram needs at least one score")
     if not all(0.0 <= s <= 1.0 for s in scores):
         raise ValueError("scores must lie in [0, 1]")
     if most_bins < 10:
         raise ValueError("a histogram from 0 to 1 in bins of 0.1 needs up to 10 bins")
-    lowest = _thousandths(min(scores))
+    lowest, highest = _thousandths(min(scores)), _thousandths(max(scores))
     for width in WIDTHS:
-        first = min(math.floor(lowest / width), 1000 // width - 1)
-        count = math.ceil(1000 / width) - first
+        top = 1000 // width - 1  # the last bin below 1, which also holds 1
+        first = min(math.floor(lowest / width), top)
+        count = min(math.floor(highest / width), top) - first + 1
         if count <= most_bins:
             break
     counts = [0] * count
-    for score in scores:  # the first bin holds the lowest score, the last 1
+    for score in scores:
         counts[min(_position(score, first, width), count - 1)] += 1
     bins = tuple(
         Bin((first + i) * width / 1000, min((first + i + 1) * width / 1000, 1.0), n)

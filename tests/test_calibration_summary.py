@@ -46,7 +46,9 @@ def _file(scores: tuple[float, ...], alpha: float = 0.1) -> CalibrationFile:
     )
 
 
-def test_the_bins_are_the_narrowest_that_reach_from_the_lowest_score_to_1_in_ten() -> None:
+def test_the_bins_are_the_narrowest_that_reach_from_the_lowest_score_to_the_highest_in_ten() -> (
+    None
+):
     shown = histogram(KITCHEN)
     assert [shown.label(b) for b in shown.bins] == [
         "0.80-0.82",
@@ -71,6 +73,11 @@ def test_scores_close_together_get_narrow_bins_and_spread_ones_wide_bins() -> No
     spread = histogram((0.0, 0.5, 1.0))
     assert [spread.label(b) for b in spread.bins][:2] == ["0.0-0.1", "0.1-0.2"]
     assert [b.count for b in spread.bins] == [1, 0, 0, 0, 0, 1, 0, 0, 0, 1]
+    alike = histogram((0.3, 0.3))
+    assert alike.bins == (Bin(0.3, 0.301, 2),) and alike.label(alike.bins[0]) == "0.300-0.301"
+    low = histogram((0.41, 0.53))
+    assert [low.label(b) for b in low.bins][::3] == ["0.40-0.42", "0.46-0.48", "0.52-0.54"]
+    assert [b.count for b in low.bins] == [1, 0, 0, 0, 0, 0, 1]
     perfect = histogram((1.0, 1.0))
     assert perfect.bins == (Bin(0.999, 1.0, 2),) and perfect.label(perfect.bins[0]) == "0.999-1.000"
 
@@ -79,6 +86,7 @@ def test_a_score_a_rounding_error_under_an_edge_is_counted_in_the_bin_the_edge_o
     edge = 0.1 + 0.7  # 0.7999999999999999
     shown = histogram((edge, 0.9))
     assert shown.label(shown.bins[0]) == "0.80-0.82" and shown.bins[0].count == 1
+    assert shown.label(shown.bins[-1]) == "0.90-0.92" and shown.bins[-1].count == 1
     assert shown.index(edge) == 0 and shown.index(0.8) == 0
 
 
