@@ -83,7 +83,7 @@ def facts(summary: CalibrationSummary) -> tuple[tuple[str, str], ...]:
             f"the {ordinal(rank)} smallest score), so every set is all decisions"
         )
     else:
-        q_bar = f"{c.q_bar:.4f}: the {ordinal(rank)} smallest of the {c.m} non-conformity scores"
+        q_bar = f"{c.q_bar:.4f}, the {ordinal(rank)} smallest of {c.m} non-conformity scores"
     rows = [
         ("M", f"{c.m} calibration missions"),
         ("alpha", f"{c.alpha:g}: a mission succeeds with probability at least {1 - c.alpha:g}"),

@@ -20,6 +20,7 @@ from textual.binding import BindingType
 from textual.geometry import Region
 from textual.worker import Worker, WorkerState
 
+from core.calibration_summary import CalibrationSummary
 from core.errors import UserError
 from core.events import (
     ActionBlocked,
@@ -46,6 +47,7 @@ from heracles_tui.mission_run import MissionSession, drive
 from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
 from heracles_tui.run_view import advance
+from heracles_tui.screens.calibration import CalibrationScreen
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
@@ -73,6 +75,13 @@ class OperatorApp(ConsoleApp):
         key("a", "auto", "auto-run until the robot next asks for help", "auto-run"),
         key("p", "pause", "pause before the next decision", "pause"),
         key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
+        key(
+            "c",
+            "calibration",
+            "the calibration: M, alpha, q̄, its draw, its file and signature, its scores",
+            "calibration",
+            show=False,
+        ),
         key("q", "quit_console", "quit (asks first while a mission runs)", "quit"),
     )
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
@@ -112,6 +121,9 @@ class OperatorApp(ConsoleApp):
         """What the terminal's title was last set to (it says when the robot waits); None
         while it is the terminal's own, before the console sets it and once it is restored
         on exit."""
+        self.calibration: CalibrationSummary | None = None
+        """The run's calibration and where it came from, once prepared (the ``c`` screen);
+        None before, or when the run forms no prediction sets."""
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
@@ -179,6 +191,7 @@ class OperatorApp(ConsoleApp):
         )
 
     def on_prepared(self, message: Prepared) -> None:
+        self.calibration = message.calibration
         if self.info is not None:
             self.info = replace(
                 self.info, model=message.model, threshold=message.threshold, calibrated=True
@@ -245,6 +258,23 @@ class OperatorApp(ConsoleApp):
                 self.status = self._stage_status(self._stage[0])
         elif self.view.end is None:
             self.status = replace(self.status, timings=self._timings())
+
+    def action_calibration(self) -> None:
+        """Show the calibration (over a help request too, which waits underneath)."""
+        if isinstance(self.screen, CalibrationScreen):
+            return
+        info = self.info
+        if info is not None and not info.calibrated:
+            waiting = (
+                f"The run is not calibrated yet: {info.calibrating or 'loading the model'} "
+                "... This screen shows the calibration once it is known."
+            )
+        else:
+            waiting = (
+                "This run forms no prediction sets (SayCan, or --help-policy none), so it "
+                "has no calibration."
+            )
+        self.push_screen(CalibrationScreen(self.calibration, waiting))
 
     def on_map_changed(self, message: MapChanged) -> None:
         self.query_one(OccupancyPanel).picture = message.picture

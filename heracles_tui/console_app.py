@@ -141,7 +141,8 @@ class ConsoleApp(App[None]):
         self._show_view(view)
 
     def watch_status(self, status: RunStatus) -> None:
-        self.query_one(StatusLine).status = status
+        for line in self.query(StatusLine):  # none while closing: the panes go first
+            line.status = status
 
     def watch_info(self, info: MissionInfo | None) -> None:
         self.query_one(MissionPanel).info = info

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from textual.message import Message
 
+from core.calibration_summary import CalibrationSummary
 from core.events import Event
 from core.help import HelpRequest
 from core.simulation.snapshot import WorldPicture
@@ -35,6 +36,8 @@ class Prepared(Message):
     threshold: float | None
     """1 - q_bar, or None when the run forms no prediction sets."""
     q_bar: float | None
+    calibration: CalibrationSummary | None = None
+    """The calibration and where it came from; None without prediction sets."""
 
 
 @dataclass

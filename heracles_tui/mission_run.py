@@ -16,7 +16,7 @@ from pathlib import Path
 
 from textual.message import Message
 
-from core.calibration import CalibrationFile, shipped_folder
+from core.calibration_summary import CalibrationSummary, Source, new_run_summary, source_of
 from core.events import ActionBlocked, ActionExecuted, PromptBuilt
 from core.grounding import Grounding
 from core.help import HelpProvider
@@ -56,16 +56,17 @@ def _calibration(
     gate: DecisionGate,
     post: Callable[[Message], object],
     grounding: Grounding,
-) -> CalibrationFile | None:
-    """The run's calibration, read or computed (posting its progress); None without
-    prediction sets or when resuming (the log has it)."""
+) -> CalibrationSummary | None:
+    """The run's calibration, read or computed (posting its progress), and where it came
+    from; None without prediction sets or when resuming (the log has it)."""
     config, scorer = session.config, session.scorer
     if not config.use_conformal or session.resume is not None:
         return None
     builder = prompt_builder(config, scorer, grounding.scenario.decisions)
     found = calibration_source(config, scorer, builder.digest)
+    given = config.calibration is not None
     if found is not None:
-        shipped = found.parent.resolve() == shipped_folder().resolve()
+        shipped = source_of(found, given=given) is Source.SHIPPED
         post(StageChanged(f"Reading the {'shipped ' if shipped else ''}calibration {found.name}"))
 
     def progress(done: int, count: int) -> None:
@@ -73,7 +74,8 @@ def _calibration(
             raise RunCancelledError
         post(StageChanged("Calibrating", done, count))
 
-    return calibration_for(config, scorer, builder, progress)
+    made = calibration_for(config, scorer, builder, progress)
+    return new_run_summary(made, found, given=given, saved=config.calibration_out)
 
 
 RESUMING = "Resuming: replaying the recorded events"
@@ -99,7 +101,8 @@ def drive(
             post(MapChanged(opened.picture()))
         post(StageChanged(f"Loading {scorer.model}"))
         scorer.load()
-        calibration = _calibration(session, gate, post, grounding)
+        summary = _calibration(session, gate, post, grounding)
+        calibration = None if summary is None else summary.file
         if session.resume is None:
             setup = build_setup(
                 config, scorer, helper, calibration, opened.executor, grounding=grounding
@@ -109,6 +112,8 @@ def drive(
             replayed = 0
         else:
             conformal = session.resume.calibration
+            if conformal is not None:
+                summary = CalibrationSummary(conformal, Source.LOG, session.log)
             events = resume(session.resume, scorer, helper, opened.executor)
             replayed = len(session.resume.records)
         post(
@@ -116,6 +121,7 @@ def drive(
                 scorer.model,
                 None if conformal is None else conformal.threshold,
                 None if conformal is None else conformal.q_bar,
+                None if conformal is None else summary,
             )
         )
         try:

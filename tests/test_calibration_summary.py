@@ -138,7 +138,7 @@ def test_the_facts_of_a_shipped_calibration() -> None:
     c = read.calibration
     assert rows["M"] == "20 calibration missions"
     assert rows["alpha"] == "0.1: a mission succeeds with probability at least 0.9"
-    assert rows["q̄"] == f"{c.q_bar:.4f}: the 19th smallest of the 20 non-conformity scores"
+    assert rows["q̄"] == f"{c.q_bar:.4f}, the 19th smallest of 20 non-conformity scores"
     assert rows["threshold"].startswith(f"1 - q̄ = {c.threshold:.4f}")
     assert rows["draw"].startswith("20 missions of kitchen drawn from 'paper', seed 0")
     assert rows["file"] == f"{path}, shipped with heracles"

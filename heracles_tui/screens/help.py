@@ -8,8 +8,8 @@ once, each decision's text wrapping under its own text, never under the numbers.
 beyond 9 are typed digit by digit, Enter ending a number that could go on. Two answers are
 confirmed first: a halt that leaves the planner no other sub-task (it ends the mission), and
 a pick marked ⚠ (its precondition fails, or it completes a Sigma_unsafe predicate).
-Meanwhile ``?`` lists the keys, ``v`` shows the mission, DFA, map or events on a small
-terminal, and the mouse wheel scrolls the panes around the box.
+Meanwhile ``?`` lists the keys, ``c`` shows the calibration, ``v`` shows the mission, DFA,
+map or events on a small terminal, and the mouse wheel scrolls the panes around the box.
 """
 
 from __future__ import annotations
@@ -89,6 +89,13 @@ class HelpScreen(ModalScreen[int | None]):
         ),
         key("question_mark", "app.keys", "list the keys (the request waits)", "keys", names="?"),
         key(
+            "c",
+            "app.calibration",
+            "the calibration behind the threshold (the request waits)",
+            "calibration",
+            show=False,
+        ),
+        key(
             "v",
             "app.next_side",
             "on a small terminal: show the mission, DFA, map or events",
@@ -98,9 +105,11 @@ class HelpScreen(ModalScreen[int | None]):
     )
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
 
-    APP_ACTIONS: ClassVar[frozenset[str]] = frozenset({"quit_console", "keys", "next_side"})
+    APP_ACTIONS: ClassVar[frozenset[str]] = frozenset(
+        {"quit_console", "keys", "calibration", "next_side"}
+    )
     """The app's actions this screen's keys still reach: q asks whether to quit, ? lists the
-    keys, v changes the side pane."""
+    keys, c shows the calibration, v changes the side pane."""
 
     typed: reactive[str] = reactive("")
     """The digits of a number being typed."""

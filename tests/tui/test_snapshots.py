@@ -9,13 +9,17 @@ from __future__ import annotations
 import shutil
 import tempfile
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from textual.pilot import Pilot
 
+from core.calibration import CalibrationFile, shipped_folder
+from core.calibration_summary import new_run_summary
 from heracles_tui.app import OperatorApp, operator_app
 from heracles_tui.replay_app import replay_app
+from heracles_tui.screens.calibration import CalibrationScreen
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.status import Phase
 from tests.tui.console import APPLE, APPLE_TASK, session, until
@@ -85,6 +89,22 @@ def test_blocked(snap_compare: Compare, tmp_path: Path) -> None:
         await _settled(pilot, lambda: app.status.phase is Phase.BLOCKED)
 
     assert snap_compare(app, terminal_size=(100, 30), run_before=block)
+
+
+def test_calibration_screen(snap_compare: Compare, tmp_path: Path) -> None:
+    # The shipped kitchen calibration's facts and scores at 80x24 (its path relative, so that
+    # it is the same in every checkout).
+    app = _app(tmp_path, {APPLE_TASK: APPLE})
+    shipped = shipped_folder() / "kitchen-heracles.json"
+    summary = new_run_summary(CalibrationFile.read(shipped), shipped, given=False, saved=None)
+
+    async def open_it(pilot: Pilot[None]) -> None:
+        await _settled(pilot, lambda: app.status.phase is Phase.PAUSED)
+        app.calibration = replace(summary, path=Path("scenarios/calibrations", shipped.name))
+        await pilot.press("c")
+        await _settled(pilot, lambda: isinstance(app.screen, CalibrationScreen))
+
+    assert snap_compare(app, terminal_size=(80, 24), run_before=open_it)
 
 
 def test_done(snap_compare: Compare, tmp_path: Path) -> None:
