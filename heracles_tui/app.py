@@ -58,6 +58,9 @@ SAVE_TITLE = "\x1b[22;0t"
 """Push the terminal's title on its title stack (xterm, VTE terminals, tmux 3.x)."""
 RESTORE_TITLE = "\x1b[23;0t"
 """Pop the title :data:`SAVE_TITLE` pushed: the terminal's own title again."""
+NOTE_SECONDS = 30
+"""How long the note about a practice run stays: time to read it while the model
+loads (the mission pane's title keeps saying it)."""
 
 
 class OperatorApp(ConsoleApp):
@@ -93,6 +96,7 @@ class OperatorApp(ConsoleApp):
         clock: Callable[[], float] = time.perf_counter,
         *,
         bell: bool = True,
+        practice: str = "",
     ) -> None:
         config = session.config
         predicates = {name: p.text for name, p in config.mission.predicates.items()}
@@ -117,6 +121,8 @@ class OperatorApp(ConsoleApp):
         self.helper = session.helper or self.operator
         self.ring = bell
         """Whether the terminal bell rings when the robot starts waiting for help."""
+        self.practice = practice
+        """What to say about a practice run at its start; empty: a real mission."""
         self.terminal_title: str | None = None
         """What the terminal's title was last set to (it says when the robot waits); None
         while it is the terminal's own, before the console sets it and once it is restored
@@ -132,6 +138,9 @@ class OperatorApp(ConsoleApp):
         began: its clock ticks every second, not only when a mission is done."""
 
     def begin(self) -> None:
+        if self.practice:
+            self.query_one("#mission").border_title = "Mission: a practice run"
+            self.notify(self.practice, title="Practice run", timeout=NOTE_SECONDS)
         self.set_interval(1.0, self._tick)
         self._set_terminal_title(self._idle_title())
         self.run_mission()
@@ -370,11 +379,16 @@ class OperatorApp(ConsoleApp):
 
 
 def operator_app(
-    session: MissionSession, clock: Callable[[], float] = time.perf_counter, *, bell: bool = True
+    session: MissionSession,
+    clock: Callable[[], float] = time.perf_counter,
+    *,
+    bell: bool = True,
+    practice: str = "",
 ) -> OperatorApp:
     """The console for ``session``; the one way the CLI and the tests build it.
 
     ``clock`` is for snapshot tests, whose elapsed time must not move; ``bell`` False keeps
-    the terminal bell quiet when the robot asks for help (``--no-bell``).
+    the terminal bell quiet when the robot asks for help (``--no-bell``); ``practice``: what
+    to say about a practice run at its start (``--practice``).
     """
-    return OperatorApp(session, clock, bell=bell)
+    return OperatorApp(session, clock, bell=bell, practice=practice)

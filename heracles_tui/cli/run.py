@@ -306,6 +306,15 @@ def run(
             "(its title still says so).",
         ),
     ] = False,
+    practice: Annotated[
+        bool,
+        typer.Option(
+            "--practice",
+            help="A practice mission over the kitchen whose sub-tasks do not name their "
+            "objects, so the robot asks for help: meet the help box (pick, halt, confirm) "
+            "before a real mission.",
+        ),
+    ] = False,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
@@ -313,8 +322,10 @@ def run(
     """
     if not headless:
         require_terminal()
+    from core.errors import UserError
     from core.planners import PLANNERS
     from core.scenario.loader import load
+    from core.scenario.practice import NOTE, practice_mission
     from core.session import RunConfig, automatic_helper, provenance, select_mission
     from core.session_log import default_log_path
     from heracles_tui.terminal_operator import TerminalOperator
@@ -327,7 +338,13 @@ def run(
     check_alpha(grounding_alpha)
     loaded = load(scenario)
     named = named_predicates(pred or [])
-    chosen = select_mission(loaded, mission, formula, named)
+    if practice and (mission or formula or named):
+        raise UserError(
+            "--practice runs a mission of its own; leave out --mission, --formula and --pred."
+        )
+    chosen = (
+        practice_mission(loaded) if practice else select_mission(loaded, mission, formula, named)
+    )
     log_path = log or default_log_path(loaded.name, chosen.id)
     config = RunConfig(
         scenario=loaded,
@@ -362,7 +379,9 @@ def run(
         from heracles_tui.mission_run import MissionSession
 
         session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
-        operate(session, bell=not no_bell)
+        operate(session, bell=not no_bell, practice=NOTE if practice else "")
+    if practice:
+        typer.echo(f"Practice run: {NOTE}", err=True)
     _headless(config, scorer, automatic or TerminalOperator(loaded, grounded), log_path)
 
 
@@ -575,17 +594,18 @@ def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
     raise typer.Exit(0 if ended.success else 1)
 
 
-def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
+def operate(session: MissionSession, *, bell: bool = True, practice: str = "") -> NoReturn:
     """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise.
 
-    ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``)."""
+    ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``);
+    ``practice``: what the console says about a practice run at its start."""
     from core.errors import UserError
     from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
     from heracles_tui.event_text import counted, outcome_text
 
     require_terminal()
-    app = operator_app(session, bell=bell)
+    app = operator_app(session, bell=bell, practice=practice)
     with terminal_reserved(), log_named_on_exit(session.log):
         app.run()
     if isinstance(app.error, UserError):
