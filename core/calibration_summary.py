@@ -107,7 +107,7 @@ def facts(summary: CalibrationSummary) -> tuple[tuple[str, str], ...]:
     where = summary.source.value
     if summary.path is not None:
         saved = summary.source is Source.COMPUTED
-        where = f"{where}; saved to {summary.path}" if saved else f"{summary.path}, {where}"
+        where = f"{where}; saved to {summary.path}" if saved else f"{where}: {summary.path}"
     rows.append(("file", where))
     if summary.signature is not None:
         rows.append(("signature", summary.signature.describe()))

@@ -141,7 +141,7 @@ def test_the_facts_of_a_shipped_calibration() -> None:
     assert rows["q̄"] == f"{c.q_bar:.4f}, the 19th smallest of 20 non-conformity scores"
     assert rows["threshold"].startswith(f"1 - q̄ = {c.threshold:.4f}")
     assert rows["draw"].startswith("20 missions of kitchen drawn from 'paper', seed 0")
-    assert rows["file"] == f"{path}, shipped with heracles"
+    assert rows["file"] == f"shipped with heracles: {path}"
     assert rows["signature"].startswith("shipped with heracles")
 
 
@@ -163,7 +163,7 @@ def test_a_resumed_run_says_its_calibration_is_the_logs_and_counts_what_it_cover
     summary = CalibrationSummary(made.calibration, Source.LOG, Path("run.jsonl"))
     rows = dict(facts(summary))
     assert rows["draw"] == "not recorded in the session log (only the scores are)"
-    assert rows["file"] == "run.jsonl, recorded in the session log this run continues"
+    assert rows["file"] == "recorded in the session log this run continues: run.jsonl"
     assert "signature" not in rows and "model" not in rows
     assert summary.scores == pytest.approx(KITCHEN)
     threshold = made.calibration.threshold
