@@ -20,6 +20,7 @@ from textual.binding import BindingType
 from textual.geometry import Region
 from textual.worker import Worker, WorkerState
 
+from core.calibration_summary import CalibrationSummary
 from core.errors import UserError
 from core.events import (
     ActionBlocked,
@@ -47,12 +48,20 @@ from heracles_tui.messages import (
 )
 from heracles_tui.mission_run import posting
 from heracles_tui.operator import TuiOperator
+from heracles_tui.screens.calibration import CalibrationScreen
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase, RunStatus, stage_timings, timings_text
 
 PAUSED_HINT = "space: step, a: run"
+SAVE_TITLE = "\x1b[22;0t"
+"""Push the terminal's title on its title stack (xterm, VTE terminals, tmux 3.x)."""
+RESTORE_TITLE = "\x1b[23;0t"
+"""Pop the title :data:`SAVE_TITLE` pushed: the terminal's own title again."""
+NOTE_SECONDS = 30
+"""How long the note about a practice run stays: time to read it while the model
+loads (the mission pane's title keeps saying it)."""
 
 
 class OperatorApp(ConsoleApp):
@@ -70,6 +79,13 @@ class OperatorApp(ConsoleApp):
         key("a", "auto", "auto-run until the robot next asks for help", "auto-run"),
         key("p", "pause", "pause before the next decision", "pause"),
         key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
+        key(
+            "c",
+            "calibration",
+            "the calibration: M, alpha, q̄, its draw, its file and signature, its scores",
+            "calibration",
+            show=False,
+        ),
         key("q", "quit_console", "quit (asks first while a mission runs)", "quit"),
     )
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)
@@ -81,6 +97,7 @@ class OperatorApp(ConsoleApp):
         clock: Callable[[], float] = time.perf_counter,
         *,
         bell: bool = True,
+        practice: str = "",
     ) -> None:
         config = session.config
         predicates = {name: p.text for name, p in config.mission.predicates.items()}
@@ -105,8 +122,15 @@ class OperatorApp(ConsoleApp):
         self.helper = session.helper or self.operator
         self.ring = bell
         """Whether the terminal bell rings when the robot starts waiting for help."""
-        self.terminal_title = ""
-        """What the terminal's title was last set to (it says when the robot waits)."""
+        self.practice = practice
+        """What to say about a practice run at its start; empty: a real mission."""
+        self.terminal_title: str | None = None
+        """What the terminal's title was last set to (it says when the robot waits); None
+        while it is the terminal's own, before the console sets it and once it is restored
+        on exit."""
+        self.calibration: CalibrationSummary | None = None
+        """The run's calibration and where it came from, once prepared (the ``c`` screen);
+        None before, or when the run forms no prediction sets."""
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
         self._started: float | None = None
@@ -115,6 +139,9 @@ class OperatorApp(ConsoleApp):
         began: its clock ticks every second, not only when a mission is done."""
 
     def begin(self) -> None:
+        if self.practice:
+            self.query_one("#mission").border_title = "Mission: a practice run"
+            self.notify(self.practice, title="Practice run", timeout=NOTE_SECONDS)
         self.set_interval(1.0, self._tick)
         self._set_terminal_title(self._idle_title())
         self.run_mission()
@@ -124,10 +151,23 @@ class OperatorApp(ConsoleApp):
         return f"HERACLEs: {printable(self.session.config.scenario.name)} {printable(mission.id)}"
 
     def _set_terminal_title(self, title: str) -> None:
-        """Set the terminal window's (and tmux pane's) title, where there is a terminal."""
+        """Set the terminal window's (and tmux pane's) title, where there is a terminal; the
+        first time, save the terminal's own title for :meth:`_restore_terminal_title`."""
+        if self.terminal_title is None:
+            self._write_terminal(SAVE_TITLE)
         self.terminal_title = title
+        self._write_terminal(f"\x1b]2;{title}\x07")
+
+    def _restore_terminal_title(self) -> None:
+        """Give the terminal its own title back, if the console changed it."""
+        if self.terminal_title is not None:
+            self._write_terminal(RESTORE_TITLE)
+            self.terminal_title = None
+
+    def _write_terminal(self, sequence: str) -> None:
+        """Write a control sequence to the terminal, where there is one."""
         if not self.is_headless and self._driver is not None:
-            self._driver.write(f"\x1b]2;{title}\x07")
+            self._driver.write(sequence)
 
     @work(thread=True, exclusive=True, exit_on_error=False)
     def run_mission(self) -> None:
@@ -164,6 +204,7 @@ class OperatorApp(ConsoleApp):
         )
 
     def on_prepared(self, message: Prepared) -> None:
+        self.calibration = message.calibration
         if self.info is not None:
             self.info = replace(
                 self.info, model=message.model, threshold=message.threshold, calibrated=True
@@ -230,6 +271,23 @@ class OperatorApp(ConsoleApp):
                 self.status = self._stage_status(self._stage[0])
         elif self.view.end is None:
             self.status = replace(self.status, timings=self._timings())
+
+    def action_calibration(self) -> None:
+        """Show the calibration (over a help request too, which waits underneath)."""
+        if isinstance(self.screen, CalibrationScreen):
+            return
+        info = self.info
+        if info is not None and not info.calibrated:
+            waiting = (
+                f"The run is not calibrated yet: {info.calibrating or 'loading the model'} "
+                "... This screen shows the calibration once it is known."
+            )
+        else:
+            waiting = (
+                "This run forms no prediction sets (SayCan, or --help-policy none), so it "
+                "has no calibration."
+            )
+        self.push_screen(CalibrationScreen(self.calibration, waiting))
 
     def on_map_changed(self, message: MapChanged) -> None:
         self.query_one(OccupancyPanel).picture = message.picture
@@ -317,16 +375,24 @@ class OperatorApp(ConsoleApp):
             )
 
     def on_unmount(self) -> None:
+        """However the console ends (q, Ctrl-Q, Ctrl-C, an error), the run stops and the
+        terminal gets its title back (the driver still writes until after unmounting)."""
+        self._restore_terminal_title()
         self.gate.close()
         self.operator.cancel()
 
 
 def operator_app(
-    session: MissionSession, clock: Callable[[], float] = time.perf_counter, *, bell: bool = True
+    session: MissionSession,
+    clock: Callable[[], float] = time.perf_counter,
+    *,
+    bell: bool = True,
+    practice: str = "",
 ) -> OperatorApp:
     """The console for ``session``; the one way the CLI and the tests build it.
 
     ``clock`` is for snapshot tests, whose elapsed time must not move; ``bell`` False keeps
-    the terminal bell quiet when the robot asks for help (``--no-bell``).
+    the terminal bell quiet when the robot asks for help (``--no-bell``); ``practice``: what
+    to say about a practice run at its start (``--practice``).
     """
-    return OperatorApp(session, clock, bell=bell)
+    return OperatorApp(session, clock, bell=bell, practice=practice)

@@ -50,8 +50,8 @@ def console_message(happening: stages.Happening) -> Message | None:
             )
         case stages.Calibrating(done=done, total=total):
             return StageChanged("Calibrating", done, total)
-        case stages.Prepared(model=model, threshold=threshold, q_bar=q_bar):
-            return Prepared(model, threshold, q_bar)
+        case stages.Prepared(model=model, threshold=threshold, q_bar=q_bar, calibration=c):
+            return Prepared(model, threshold, q_bar, c)
         case stages.Replayed(done=done, total=total):
             return StageChanged(RESUMING, done, total)
         case _:

@@ -18,7 +18,7 @@ from collections.abc import Callable, Generator, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from core.calibration import CalibrationFile, shipped_folder
+from core.calibration_summary import CalibrationSummary, Source, new_run_summary, source_of
 from core.events import ActionBlocked, ActionExecuted, Event, PromptBuilt
 from core.grounding import Grounding, ground
 from core.help import HelpProvider
@@ -143,7 +143,8 @@ def _events(
     calibration is read or computed first, and :class:`Prepared` told."""
     config, scorer = session.config, session.scorer
     if session.resume is None:
-        calibration = prepared_calibration(session, grounding, audience)
+        summary = prepared_calibration(session, grounding, audience)
+        calibration = None if summary is None else summary.file
         setup = build_setup(
             config, scorer, helper, calibration, opened.executor, grounding=grounding
         )
@@ -152,6 +153,9 @@ def _events(
         replayed = 0
     else:
         conformal = session.resume.calibration
+        summary = (
+            None if conformal is None else CalibrationSummary(conformal, Source.LOG, session.log)
+        )
         events = resume(session.resume, scorer, helper, opened.executor)
         replayed = len(session.resume.records)
     audience.notify(
@@ -160,6 +164,7 @@ def _events(
             None if conformal is None else conformal.threshold,
             None if conformal is None else conformal.q_bar,
             replayed,
+            None if conformal is None else summary,
         )
     )
     return events, replayed
@@ -181,17 +186,17 @@ def _delivered(
 
 def prepared_calibration(
     session: MissionSession, grounding: Grounding, audience: Audience
-) -> CalibrationFile | None:
+) -> CalibrationSummary | None:
     """The run's calibration, read or computed (telling ``audience`` where from and how far
-    it got); None without prediction sets or when resuming (the log has it). A closed gate
-    stops the calibration with :class:`RunCancelledError`."""
+    it got), with where it came from; None without prediction sets or when resuming (the
+    log has it). A closed gate stops the calibration with :class:`RunCancelledError`."""
     config, scorer = session.config, session.scorer
     if not config.use_conformal or session.resume is not None:
         return None
     builder = prompt_builder(config, scorer, grounding.scenario.decisions)
     found = calibration_source(config, scorer, builder.digest)
-    shipped = found is not None and found.parent.resolve() == shipped_folder().resolve()
-    audience.notify(CalibrationStarted(found, shipped))
+    given = config.calibration is not None
+    audience.notify(CalibrationStarted(found, source_of(found, given=given) is Source.SHIPPED))
 
     def progress(done: int, count: int) -> None:
         if audience.gate is not None and audience.gate.closed:
@@ -200,4 +205,4 @@ def prepared_calibration(
 
     calibration = calibration_for(config, scorer, builder, progress)
     audience.notify(Calibrated(calibration, found))
-    return calibration
+    return new_run_summary(calibration, found, given=given, saved=config.calibration_out)

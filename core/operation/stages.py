@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from core.calibration import CalibrationFile
+from core.calibration_summary import CalibrationSummary
 from core.choices import WorldKind
 from core.events import Event
 from core.simulation.snapshot import WorldPicture
@@ -72,6 +73,8 @@ class Prepared:
     q_bar: float | None
     replayed: int = 0
     """How many recorded events a resumed run replays before it goes on live; 0: a new run."""
+    calibration: CalibrationSummary | None = None
+    """The calibration and where it came from; None without prediction sets."""
 
 
 @dataclass(frozen=True, slots=True)
