@@ -110,12 +110,7 @@ def select_mission(
                     "texts are plain text, without control characters, bidirectional "
                     "overrides or invisible characters, and each word in one script."
                 )
-    known: dict[str, Predicate] = {}
-    clashing: set[str] = set()
-    for mission in scenario.missions:
-        for name, predicate in mission.predicates.items():
-            if known.setdefault(name, predicate) != predicate:
-                clashing.add(name)
+    known, clashing = scenario_predicates(scenario)
     used = sorted(atoms(parse(formula)))
     unused = sorted(set(named) - set(used))
     if unused:
@@ -151,6 +146,18 @@ def select_mission(
             f"{names}: not a predicate name; names are letters, digits and underscores, "
             "starting with a letter."
         ) from None
+
+
+def scenario_predicates(scenario: Scenario) -> tuple[dict[str, Predicate], frozenset[str]]:
+    """The predicates the scenario's missions define, by name, and the names that some of
+    them define differently (a formula must say which of those it means)."""
+    known: dict[str, Predicate] = {}
+    clashing: set[str] = set()
+    for mission in scenario.missions:
+        for name, predicate in mission.predicates.items():
+            if known.setdefault(name, predicate) != predicate:
+                clashing.add(name)
+    return known, frozenset(clashing)
 
 
 def predicate_by_text(scenario: Scenario, text: str) -> Predicate:

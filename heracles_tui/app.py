@@ -4,7 +4,9 @@ The run lives in a thread worker that posts messages back; the screen itself is 
 :class:`ConsoleApp`. Between decisions the worker waits at a :class:`DecisionGate` the keys
 open: ``space``/``s`` one decision, ``a`` until the next help request, ``p`` pause. Help
 requests become a :class:`HelpScreen` whose answer goes back to the worker; an answer while
-auto-running lets the run go on.
+auto-running lets the run go on. ``n`` writes a new mission (:class:`NewMissionScreen`):
+starting it closes the console with :attr:`OperatorApp.next_mission` set, for the command
+line to run it next.
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ from core.events import (
     MissionEnded,
     PromptBuilt,
 )
+from core.goal_grounding.calibration import DEFAULT_GROUNDING_ALPHA
+from core.goal_grounding.confirm import WrittenMission
 from core.grounding import ground
 from core.terminal_text import printable
 from heracles_tui.console_app import ConsoleApp
@@ -47,6 +51,7 @@ from heracles_tui.offer import rows
 from heracles_tui.operator import TuiOperator
 from heracles_tui.run_view import advance
 from heracles_tui.screens.help import HelpScreen
+from heracles_tui.screens.new_mission import NewMissionScreen
 from heracles_tui.widgets.mission import MissionInfo
 from heracles_tui.widgets.occupancy import OccupancyPanel
 from heracles_tui.widgets.status import Phase, RunStatus, stage_timings, timings_text
@@ -68,6 +73,7 @@ class OperatorApp(ConsoleApp):
         ),
         key("a", "auto", "auto-run until the robot next asks for help", "auto-run"),
         key("p", "pause", "pause before the next decision", "pause"),
+        key("n", "new_mission", "write a new mission: its formula and sub-task texts", "new"),
         key("question_mark", "keys", "show this list", "keys", names="?", key_display="?"),
         key("q", "quit_console", "quit (asks first while a mission runs)", "quit"),
     )
@@ -80,6 +86,7 @@ class OperatorApp(ConsoleApp):
         clock: Callable[[], float] = time.perf_counter,
         *,
         bell: bool = True,
+        grounding_alpha: float = DEFAULT_GROUNDING_ALPHA,
     ) -> None:
         config = session.config
         predicates = {name: p.text for name, p in config.mission.predicates.items()}
@@ -108,6 +115,10 @@ class OperatorApp(ConsoleApp):
         """What the terminal's title was last set to (it says when the robot waits)."""
         self.error: BaseException | None = None
         """What stopped the run, when it did not end by itself."""
+        self.grounding_alpha = grounding_alpha
+        """The level of the grounding of a new mission's texts is 1 - this."""
+        self.next_mission: WrittenMission | None = None
+        """A mission written with ``n`` to run next, when the console closed for it."""
         self._started: float | None = None
         self._stage: tuple[StageChanged, float] | None = None
         """The countable stage under way (calibrating), as last reported, and when it
@@ -285,6 +296,8 @@ class OperatorApp(ConsoleApp):
         """Stepping, auto-running and pausing show dimmed once the mission is over."""
         if action in ("step", "auto", "pause") and not self.mission_running:
             return None
+        if action == "new_mission" and self.status.phase is Phase.LOADING:
+            return None  # the run is loading the model, which the new mission's grounding uses
         return True
 
     def action_step(self) -> None:
@@ -312,17 +325,41 @@ class OperatorApp(ConsoleApp):
                 timings=self._timings(),
             )
 
+    def action_new_mission(self) -> None:
+        """Write a new mission; starting it ends this console's run (its log can resume)."""
+        note = ""
+        if self.mission_running:
+            self.action_pause()
+            log = self.session.log
+            note = f"Starting it stops this mission; heracles run --resume {log} continues it."
+        config = self.session.config
+        screen = NewMissionScreen(
+            config.scenario, self.session.scorer, self.grounding_alpha, note=note
+        )
+        self.push_screen(screen, self._written)
+
+    def _written(self, written: WrittenMission | None) -> None:
+        """A mission to start closes this console for the next (see :attr:`next_mission`)."""
+        if written is not None:
+            self.next_mission = written
+            self.exit()
+
     def on_unmount(self) -> None:
         self.gate.close()
         self.operator.cancel()
 
 
 def operator_app(
-    session: MissionSession, clock: Callable[[], float] = time.perf_counter, *, bell: bool = True
+    session: MissionSession,
+    clock: Callable[[], float] = time.perf_counter,
+    *,
+    bell: bool = True,
+    grounding_alpha: float = DEFAULT_GROUNDING_ALPHA,
 ) -> OperatorApp:
     """The console for ``session``; the one way the CLI and the tests build it.
 
     ``clock`` is for snapshot tests, whose elapsed time must not move; ``bell`` False keeps
-    the terminal bell quiet when the robot asks for help (``--no-bell``).
+    the terminal bell quiet when the robot asks for help (``--no-bell``); a new mission's
+    texts are grounded at 1 - ``grounding_alpha`` (``--grounding-alpha``).
     """
-    return OperatorApp(session, clock, bell=bell)
+    return OperatorApp(session, clock, bell=bell, grounding_alpha=grounding_alpha)

@@ -21,8 +21,8 @@ import typer
 from core.errors import UserError
 
 if TYPE_CHECKING:
-    from core.conformal import Calibration
-    from core.goal_grounding.grounder import GoalGrounding, GroundingTemplate
+    from core.goal_grounding.confirm import Grounder, Taken
+    from core.goal_grounding.grounder import GoalGrounding
     from core.llm.backend import ScoringBackend
     from core.scenario.model import Goal, Mission, Scenario
     from core.session_header import GroundingNote
@@ -39,14 +39,6 @@ class Terminal:
     def write(self, text: str) -> None:
         """Show ``text`` on a line of its own."""
         typer.echo(text)
-
-
-@dataclass(frozen=True, slots=True)
-class Taken:
-    """The operator took a goal (or ``--yes`` did), with the header's note of it."""
-
-    goal: Goal
-    note: GroundingNote
 
 
 @dataclass(frozen=True, slots=True)
@@ -69,8 +61,7 @@ def ground_mission(
     """``mission`` with a confirmed goal for each predicate it has without one, and the
     header's notes of them; ``free`` names the ``--pred`` free texts among them. The scorer
     is loaded here when there is anything to ground."""
-    from core.goal_grounding.calibration import grounding_calibration
-    from core.goal_grounding.grounder import load_grounding_template
+    from core.goal_grounding.confirm import prepare_grounder
     from core.goal_grounding.mission import grounded_mission
 
     names = mission.operator_judged
@@ -79,20 +70,19 @@ def ground_mission(
     asked = terminal or Terminal()
     err = _err
     err(f"Loading {scorer.model} to ground {', '.join(names)} ...")
-    scorer.load()
-    template = load_grounding_template(scorer.templates)
     err("Calibrating goal grounding (cached after the first run in a scenario) ...")
-    calibration = grounding_calibration(scenario, scorer, template).calibration(alpha)
+    grounder = prepare_grounder(scenario, scorer, alpha)
+    calibration = grounder.calibration
     err(f"Grounding: q_bar = {calibration.q_bar:.4f}, threshold {calibration.threshold:.4f}.")
     texts: dict[str, str] = {}
     goals: dict[str, Goal] = {}
     notes: list[GroundingNote] = []
     for name in names:
         text = mission.predicates[name].text
-        answer = _confirmed(scenario, name, text, scorer, template, calibration, yes, asked)
+        answer = _confirmed(grounder, name, text, yes, asked)
         while isinstance(answer, Rewritten):
             text = texts[name] = answer.text
-            answer = _confirmed(scenario, name, text, scorer, template, calibration, yes, asked)
+            answer = _confirmed(grounder, name, text, yes, asked)
         if answer is not None:
             goals[name] = answer.goal
             notes.append(answer.note)
@@ -108,36 +98,29 @@ def ground_mission(
 
 
 def _confirmed(
-    scenario: Scenario,
-    name: str,
-    text: str,
-    scorer: ScoringBackend,
-    template: GroundingTemplate,
-    calibration: Calibration,
-    yes: bool,
-    terminal: Terminal,
+    grounder: Grounder, name: str, text: str, yes: bool, terminal: Terminal
 ) -> Taken | Rewritten | None:
     """The operator's answer for one text; None when declined."""
-    from core.goal_grounding.grounder import ground_text
-    from core.goal_grounding.mission import grounding_note
+    from core.goal_grounding.confirm import take
 
     try:
-        grounding = ground_text(scenario, text, scorer, template, calibration)
+        grounding = grounder.ground(text)
     except UserError as error:
         terminal.write(f"{name}: {error.message}")
         new = _ask(terminal, "Type the text anew, or an empty line to give up: ", name)
         if not new.strip():
             return None
         return Rewritten(new.strip())
-    offered = grounding.offered
+    count = len(grounding.offered)
     terminal.write(_shown(name, text, grounding))
     if yes and grounding.proposed is not None:
-        chosen = grounding.scores.candidates[offered[0]]
-        terminal.write(f"{name}: taking {chosen.sentence!r} (--yes, a set of one goal).")
-        return Taken(chosen.goal, grounding_note(name, grounding, chosen, confirmed_by_flag=True))
+        taken = take(name, grounding, 1, by_flag=True)
+        sentence = grounding.proposed.sentence
+        terminal.write(f"{name}: taking {sentence!r} (--yes, a set of one goal).")
+        return taken
     single = grounding.proposed is not None
     question = (
-        f"Choose 1-{len(offered)}"
+        f"Choose 1-{count}"
         + (" (Enter takes 1)" if single else "")
         + ", t to type the text anew, or n for no goal: "
     )
@@ -145,36 +128,25 @@ def _confirmed(
         line = _ask(terminal, question, name).strip().lower()
         if line == "" and single:
             line = "1"
-        if line.isdigit() and 1 <= int(line) <= len(offered):
-            chosen = grounding.scores.candidates[offered[int(line) - 1]]
-            note = grounding_note(name, grounding, chosen, confirmed_by_flag=False)
-            return Taken(chosen.goal, note)
+        if line.isdigit() and 1 <= int(line) <= count:
+            return take(name, grounding, int(line))
         if line == "n":
             return None
         if line == "t":
             new = _ask(terminal, f"New text for {name}: ", name).strip()
             if new:
                 return Rewritten(new)
-        terminal.write(f"Please type a number from 1 to {len(offered)}, t or n.")
+        terminal.write(f"Please type a number from 1 to {count}, t or n.")
 
 
 def _shown(name: str, text: str, grounding: GoalGrounding) -> str:
     """The prediction set (or the best candidates, when it is empty) as numbered lines."""
-    members = set(grounding.members)
-    size = len(grounding.members)
-    if size == 1:
-        head = "one goal"
-    elif size:
-        head = f"{size} goals; the model is unsure which"
-    else:
-        head = "empty: no goal is confident enough; the best-scored candidates are"
-    level = 1 - grounding.calibration.alpha
-    lines = [f"\n{name} = {text!r}: grounding set at {level:.0%} is {head}:"]
-    for number, index in enumerate(grounding.offered, start=1):
-        candidate = grounding.scores.candidates[index]
-        score = grounding.scores.probabilities[index]
-        outside = "" if index in members else "  (outside the set)"
-        lines.append(f"  {number}. {candidate.sentence}  {score:.3f}{outside}")
+    from core.goal_grounding.confirm import offered_goals, set_heading
+
+    lines = [f"\n{name} = {text!r}: {set_heading(grounding)}:"]
+    for goal in offered_goals(grounding):
+        outside = "" if goal.in_set else "  (outside the set)"
+        lines.append(f"  {goal.number}. {goal.sentence}  {goal.score:.3f}{outside}")
     return "\n".join(lines)
 
 

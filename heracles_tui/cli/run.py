@@ -25,10 +25,12 @@ if TYPE_CHECKING:
 
     from core.calibration import CalibrationFile
     from core.events import Event
+    from core.goal_grounding.confirm import WrittenMission
     from core.help import HelpProvider
     from core.llm.backend import ScoringBackend
     from core.session import RunConfig
     from core.signing import Signature
+    from heracles_tui.app import OperatorApp
     from heracles_tui.mission_run import MissionSession
     from heracles_tui.run_view import RunView
 
@@ -335,7 +337,7 @@ def run(
         planner=planner,
         alpha=alpha,
         calibration=calibration,
-        calibration_out=None if calibration else log_path.with_suffix(".calibration.json"),
+        calibration_out=calibration_beside(calibration, log_path),
         calibration_m=m,
         distribution=distribution,
         seed=seed,
@@ -362,7 +364,7 @@ def run(
         from heracles_tui.mission_run import MissionSession
 
         session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
-        operate(session, bell=not no_bell)
+        operate(session, bell=not no_bell, grounding_alpha=grounding_alpha)
     _headless(config, scorer, automatic or TerminalOperator(loaded, grounded), log_path)
 
 
@@ -575,19 +577,30 @@ def _summarise(ended: Event | None, elapsed: float, log: Path) -> NoReturn:
     raise typer.Exit(0 if ended.success else 1)
 
 
-def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
-    """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise.
+def operate(
+    session: MissionSession, *, bell: bool = True, grounding_alpha: float | None = None
+) -> NoReturn:
+    """Run the mission in the operator console, then each mission written in it (``n``);
+    exit 0 if the last was accomplished, 1 otherwise.
 
-    ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``)."""
+    ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``);
+    ``grounding_alpha``: a written mission's texts are grounded at 1 - this (default
+    :data:`~core.goal_grounding.calibration.DEFAULT_GROUNDING_ALPHA`)."""
     from core.errors import UserError
+    from core.goal_grounding.calibration import DEFAULT_GROUNDING_ALPHA
     from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
-    from heracles_tui.event_text import counted, outcome_text
 
     require_terminal()
-    app = operator_app(session, bell=bell)
-    with terminal_reserved(), log_named_on_exit(session.log):
-        app.run()
+    alpha = DEFAULT_GROUNDING_ALPHA if grounding_alpha is None else grounding_alpha
+    while True:
+        app = operator_app(session, bell=bell, grounding_alpha=alpha)
+        with terminal_reserved(), log_named_on_exit(session.log):
+            app.run()
+        if app.next_mission is None:
+            break
+        typer.echo(_outcome(app, session)[0])
+        session = next_session(session, app.next_mission)
     if isinstance(app.error, UserError):
         raise app.error
     if app.error is not None:
@@ -595,22 +608,58 @@ def operate(session: MissionSession, *, bell: bool = True) -> NoReturn:
             f"heracles: the run stopped: {app.error!r}.\nSession log: {session.log}", err=True
         )
         raise typer.Exit(1)
+    text, status = _outcome(app, session)
+    typer.echo(text)
+    raise typer.Exit(status)
+
+
+def _outcome(app: OperatorApp, session: MissionSession) -> tuple[str, int]:
+    """What became of the console's mission, and the exit status it gives."""
+    from heracles_tui.event_text import counted, outcome_text
+
     end = app.view.end
     if end is None and not session.log.exists():
-        typer.echo("Quit before the mission started; no session log was written.")
-        raise typer.Exit(1)
+        return "Quit before the mission started; no session log was written.", 1
     if end is None:
         quit_after = counted(app.view.steps, "step")
-        typer.echo(
+        return (
             f"Mission not finished: quit after {quit_after}.\nSession log: {session.log} "
-            f"(heracles run --resume {session.log} continues it)"
+            f"(heracles run --resume {session.log} continues it)",
+            1,
         )
-        raise typer.Exit(1)
-    typer.echo(
+    return (
         f"{outcome_text(end)} {counted(end.steps, 'step')}, "
-        f"{counted(end.help_requests, 'help request')}.\nSession log: {session.log}"
+        f"{counted(end.help_requests, 'help request')}.\nSession log: {session.log}",
+        0 if end.success else 1,
     )
-    raise typer.Exit(0 if end.success else 1)
+
+
+def next_session(session: MissionSession, written: WrittenMission) -> MissionSession:
+    """The session of a mission written in the console: the same scenario, model, world and
+    choices as ``session``'s, a log of its own, and the goals grounded for its texts in the
+    header as ``--pred`` records them."""
+    from core.session import automatic_helper
+    from core.session_log import default_log_path
+    from heracles_tui.mission_run import MissionSession
+
+    config = session.config
+    log = default_log_path(config.scenario.name, written.mission.id)
+    config = replace(
+        config,
+        mission=written.mission,
+        groundings=written.groundings,
+        calibration_out=calibration_beside(config.calibration, log),
+    )
+    check_before_loading(config, log)
+    policy = HelpPolicy.OPERATOR if session.helper is None else HelpPolicy(session.helper.name)
+    helper = automatic_helper(policy, config.scenario, config.mission, config.planner)
+    return MissionSession(config, session.scorer, log, session.open_world, helper)
+
+
+def calibration_beside(given: Path | None, log: Path) -> Path | None:
+    """Where a run writes the calibration it made or reused: beside its log, unless it was
+    given one."""
+    return None if given else log.with_suffix(".calibration.json")
 
 
 def require_terminal() -> None:

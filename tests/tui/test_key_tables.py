@@ -51,7 +51,7 @@ def test_a_screen_binds_exactly_the_keys_of_its_table(screen: type[DOMNode]) -> 
 
 def test_the_console_lists_its_own_keys_then_the_shared_ones() -> None:
     listed = [row.names for row in listed_keys(OperatorApp)]
-    assert listed == ["space, s", "a", "p", "?", "q", "v", "l", "Ctrl-Q, Ctrl-C"]
+    assert listed == ["space, s", "a", "p", "n", "?", "q", "v", "l", "Ctrl-Q, Ctrl-C"]
     assert listed_keys(ConsoleApp) == ConsoleApp.KEYS
 
 
