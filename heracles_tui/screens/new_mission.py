@@ -28,9 +28,10 @@ from textual.message import Message
 from textual.screen import ModalScreen
 from textual.widgets import Button, Footer, Input, OptionList, Static
 from textual.widgets.option_list import Option
+from textual.worker import get_current_worker
 
 from core.errors import UserError
-from core.goal_grounding.candidates import canonical_sentence
+from core.goal_grounding.candidates import candidates_of, canonical_sentence
 from core.goal_grounding.confirm import (
     Grounder,
     Taken,
@@ -56,6 +57,10 @@ FORMULA_HINT = (
     "Formula: co-safe LTL over atom names, e.g. F a & (!a U b) (docs/ltl-syntax.md). "
     "Enter checks it."
 )
+
+
+class _ScreenClosedError(Exception):
+    """The screen closed while its grounding was being calibrated."""
 
 
 @dataclass
@@ -296,7 +301,14 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
             self._focus_after(row)
             return
         row.offer(None)
-        row.about(Text("Grounding ...", style="yellow"))
+        try:
+            candidates_of(self.scenario, text)  # a word the scenario lacks is said at once
+        except UserError as error:
+            self.groundings.pop(row.atom, None)
+            row.about(shown_message(error.message))
+            return
+        waiting = "" if self.grounder is not None else " (once the grounding is ready, below)"
+        row.about(Text(f"Grounding{waiting} ...", style="yellow"))
         self._ground(row.atom, text)
 
     def _describe(self, row: AtomRow) -> None:
@@ -382,15 +394,20 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
     def _grounder_ready(self) -> Grounder | None:
         """The grounder, prepared now if it is not yet (in a worker thread); None, with the
         reason posted, when it cannot be."""
+        worker = get_current_worker()
         with self._scoring:
-            if self.grounder is not None:
+            if self.grounder is not None or worker.is_cancelled:
                 return self.grounder
 
             def progress(done: int, total: int) -> None:
+                if worker.is_cancelled:  # the screen closed: the console must not wait
+                    raise _ScreenClosedError
                 self.post_message(GroundingStage(f"Calibrating goal grounding {done}/{total} ..."))
 
             try:
                 self.grounder = prepare_grounder(self.scenario, self.scorer, self.alpha, progress)
+            except _ScreenClosedError:
+                return None
             except UserError as error:
                 self.post_message(GroundingStage(error.message, failed=True))
                 return None
