@@ -24,6 +24,7 @@ from core.planners import PLANNERS
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
     from core.events import Event
+    from core.goal_grounding.confirm import WrittenMission
     from core.operation.driver import MissionSession
     from core.operation.run_view import RunView
     from core.operation.stages import Happening, Stage
@@ -354,7 +355,7 @@ def run(
         planner=planner,
         alpha=alpha,
         calibration=calibration,
-        calibration_out=None if calibration else log_path.with_suffix(".calibration.json"),
+        calibration_out=calibration_beside(calibration, log_path),
         calibration_m=m,
         distribution=distribution,
         seed=seed,
@@ -379,7 +380,12 @@ def run(
         report_calibration(calibration, given.signature)
     session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
     if not headless:
-        operate(session, bell=not no_bell, practice=NOTE if practice else "")
+        operate(
+            session,
+            bell=not no_bell,
+            practice=NOTE if practice else "",
+            grounding_alpha=grounding_alpha,
+        )
     if practice:
         typer.echo(f"Practice run: {NOTE}", err=True)
     _headless(session)
@@ -587,40 +593,62 @@ def report_calibration(path: Path, signature: Signature) -> None:
 def summarise(summary: RunSummary) -> NoReturn:
     """How the run ended, on stdout, for the console and the headless run alike; exit 0 if
     the mission was accomplished, 1 otherwise."""
+    text, status = ending(summary)
+    typer.echo(text)
+    raise typer.Exit(status)
+
+
+def ending(summary: RunSummary) -> tuple[str, int]:
+    """What became of a run's mission, and the exit status it gives."""
     from heracles_tui.event_text import counted, outcome_text
 
     log, end = summary.log, summary.end
     if end is None and not log.exists():
-        typer.echo("Quit before the mission started; no session log was written.")
-        raise typer.Exit(1)
+        return "Quit before the mission started; no session log was written.", 1
     if end is None:
-        typer.echo(
+        return (
             f"Mission not finished: quit after {counted(summary.steps, 'step')}.\n"
-            f"Session log: {log} (heracles run --resume {log} continues it)"
+            f"Session log: {log} (heracles run --resume {log} continues it)",
+            1,
         )
-        raise typer.Exit(1)
     timed = "" if summary.seconds is None else f", {summary.seconds:.1f} s"
-    typer.echo(
+    return (
         f"{outcome_text(end)} {counted(end.steps, 'step')}, "
-        f"{counted(end.help_requests, 'help request')}{timed}.\nSession log: {log}"
+        f"{counted(end.help_requests, 'help request')}{timed}.\nSession log: {log}",
+        0 if end.success else 1,
     )
-    raise typer.Exit(0 if end.success else 1)
 
 
-def operate(session: MissionSession, *, bell: bool = True, practice: str = "") -> NoReturn:
-    """Run the mission in the operator console; exit 0 if accomplished, 1 otherwise.
+def operate(
+    session: MissionSession,
+    *,
+    bell: bool = True,
+    practice: str = "",
+    grounding_alpha: float | None = None,
+) -> NoReturn:
+    """Run the mission in the operator console, then each mission written in it (``n``);
+    exit 0 if the last was accomplished, 1 otherwise.
 
     ``bell`` False: no terminal bell when the robot asks for help (``--no-bell``);
-    ``practice``: what the console says about a practice run at its start."""
+    ``practice``: what the console says about a practice run at its start;
+    ``grounding_alpha``: a written mission's texts are grounded at 1 - this (default
+    :data:`~core.goal_grounding.calibration.DEFAULT_GROUNDING_ALPHA`)."""
     from core.errors import UserError
+    from core.goal_grounding.calibration import DEFAULT_GROUNDING_ALPHA
     from core.operation.summary import summary_of
     from core.simulation.quiet import terminal_reserved
     from heracles_tui.app import operator_app
 
     require_terminal()
-    app = operator_app(session, bell=bell, practice=practice)
-    with terminal_reserved(), log_named_on_exit(session.log):
-        app.run()
+    alpha = DEFAULT_GROUNDING_ALPHA if grounding_alpha is None else grounding_alpha
+    while True:
+        app = operator_app(session, bell=bell, practice=practice, grounding_alpha=alpha)
+        with terminal_reserved(), log_named_on_exit(session.log):
+            app.run()
+        if app.next_mission is None:
+            break
+        typer.echo(ending(summary_of(app.view, session.log))[0])
+        session, practice = next_session(session, app.next_mission), ""
     if isinstance(app.error, UserError):
         raise app.error
     if app.error is not None:
@@ -629,6 +657,34 @@ def operate(session: MissionSession, *, bell: bool = True, practice: str = "") -
         )
         raise typer.Exit(1)
     summarise(summary_of(app.view, session.log))
+
+
+def next_session(session: MissionSession, written: WrittenMission) -> MissionSession:
+    """The session of a mission written in the console: the same scenario, model, world and
+    choices as ``session``'s, a log of its own, and the goals grounded for its texts in the
+    header as ``--pred`` records them."""
+    from core.operation.driver import MissionSession
+    from core.session import automatic_helper
+    from core.session_log import default_log_path
+
+    config = session.config
+    log = default_log_path(config.scenario.name, written.mission.id)
+    config = replace(
+        config,
+        mission=written.mission,
+        groundings=written.groundings,
+        calibration_out=calibration_beside(config.calibration, log),
+    )
+    check_before_loading(config, log)
+    policy = HelpPolicy.OPERATOR if session.helper is None else HelpPolicy(session.helper.name)
+    helper = automatic_helper(policy, config.scenario, config.mission, config.planner)
+    return MissionSession(config, session.scorer, log, session.open_world, helper)
+
+
+def calibration_beside(given: Path | None, log: Path) -> Path | None:
+    """Where a run writes the calibration it made or reused: beside its log, unless it was
+    given one."""
+    return None if given else log.with_suffix(".calibration.json")
 
 
 def require_terminal() -> None:
