@@ -57,7 +57,8 @@ COMMANDS: dict[str, Command] = {
     ),
     "serve": Command(
         "heracles_tui.cli.serve:serve",
-        "Serve /v1/completions with echo and logprobs for consoles on other machines.",
+        "Serve /v1/completions with echo and logprobs for consoles on other machines, and "
+        "greedy generation with stop strings for the generative baselines.",
     ),
     "calibrate": Command(
         "heracles_tui.cli.run:calibrate",
