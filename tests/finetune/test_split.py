@@ -31,8 +31,10 @@ def test_the_seed_ranges_are_disjoint_and_hold_their_defaults() -> None:
     assert not seeds.disjoint((seeds.CALIBRATION, seeds.SeedRange("x", 999, 1001, 1000)))
 
 
-def _evaluated() -> list[tuple[str, Mission]]:
-    """The missions the project's commands really score, at their largest default sizes."""
+@pytest.fixture(scope="module")
+def evaluated() -> list[tuple[str, Mission]]:
+    """The missions the project's commands really score, at their largest default sizes
+    (drawn once: two tests check them, and drawing them with unique plans takes a minute)."""
     kitchen, city = load("kitchen"), load("city")
     found: list[tuple[str, Mission]] = []
     for scenario in (kitchen, city):
@@ -63,21 +65,37 @@ def walks() -> tuple[Walk, ...]:
     return training_walks(Recipe(walks=150, rooms=8, shipped_share=0.6), templates)
 
 
-def test_every_evaluated_draw_lies_inside_the_excluded_draws() -> None:
+def test_every_evaluated_draw_lies_inside_the_excluded_draws(
+    evaluated: list[tuple[str, Mission]],
+) -> None:
     excluded = split.evaluation_keys()
-    for name, mission in _evaluated():
+    for name, mission in evaluated:
         assert split.mission_key(name, mission) in excluded, (name, mission.id)
 
 
-def test_no_evaluated_mission_occurs_in_the_training_data(walks: tuple[Walk, ...]) -> None:
-    evaluated = {split.mission_key(name, m) for name, m in _evaluated()}
+def test_no_evaluated_mission_occurs_in_the_training_data(
+    walks: tuple[Walk, ...], evaluated: list[tuple[str, Mission]]
+) -> None:
+    keys = {split.mission_key(name, m) for name, m in evaluated}
     trained = {w.mission for w in walks}
     assert any(key[0] in ("kitchen", "city") for key in trained), "the shipped rooms train too"
-    assert not trained & evaluated
+    assert not trained & keys
+
+
+_PATTERNS: dict[tuple[str, str], re.Pattern[str]] = {}
+"""Compiled patterns by scenario name and phrasing: the walks ask for the same few hundred
+again and again, more than the ``re`` module's own cache holds."""
 
 
 def _pattern(scenario: Scenario, phrasing: str) -> re.Pattern[str]:
     """What ``phrasing`` can write in ``scenario``: each placeholder any of its names."""
+    key = (scenario.name, phrasing)
+    if key not in _PATTERNS:
+        _PATTERNS[key] = _compiled(scenario, phrasing)
+    return _PATTERNS[key]
+
+
+def _compiled(scenario: Scenario, phrasing: str) -> re.Pattern[str]:
 
     def anyof(names: set[str]) -> str:
         return "(?:" + "|".join(re.escape(n) for n in sorted(names, key=len, reverse=True)) + ")"
@@ -111,8 +129,9 @@ def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> 
     """Every predicate text of every kind is written by a training phrasing, and by no
     held-out phrasing that a training one does not also write."""
     scenarios = {"kitchen": load("kitchen"), "city": load("city")}
-    training = [t for texts in asdict(phrasings(held_out=False)).values() for t in texts]
-    held_out = [t for texts in asdict(phrasings(held_out=True)).values() for t in texts]
+    by_kind = asdict(phrasings(held_out=False))
+    training = tuple(t for texts in by_kind.values() for t in texts)
+    held_out = tuple(t for texts in asdict(phrasings(held_out=True)).values() for t in texts)
     kinds: set[str] = set()
     for walk in walks:
         name = walk.mission[0]
@@ -120,13 +139,9 @@ def test_training_texts_use_training_phrasings_only(walks: tuple[Walk, ...]) -> 
             scenarios[name] = rooms.room(int(name.removeprefix("room_")))
         scenario = scenarios[name]
         for _, text in walk.mission[2]:
-            assert _written_by(scenario, text, tuple(training)), text
-            assert not _written_by(scenario, text, tuple(held_out)), text
-            kinds |= {
-                kind
-                for kind, texts in asdict(phrasings(held_out=False)).items()
-                if _written_by(scenario, text, texts)
-            }
+            assert _written_by(scenario, text, training), text
+            assert not _written_by(scenario, text, held_out), text
+            kinds |= {kind for kind, texts in by_kind.items() if _written_by(scenario, text, texts)}
     assert kinds == {"deliver", "group", "group_one_place", "open", "at", "holding"}
 
 
