@@ -41,29 +41,11 @@ def test_cached_scores_equal_naive_scores_across_the_steps_of_a_subtask(
     _check_subtask(embedded_backend, PROMPTS[0], STEPS)
 
 
-def test_cached_scores_equal_naive_scores_on_a_built_kitchen_prompt(
+def test_a_built_kitchen_prompt_scores_as_the_naive_path_and_reuses_an_earlier_preamble(
     embedded_backend: TransformersBackend,
 ) -> None:
-    kitchen = load("kitchen")
-    builder = PromptBuilder(kitchen, decisions(kitchen), load_templates())
-    start = initial_state(kitchen)
-    prompt = builder.subtask_prompt(
-        start, "Deliver the water bottle to the table", ["Deliver the pen to location A"]
-    )
-    go = by_text(kitchen, "go to the fridge")
-    moved = apply(kitchen, start, go)
-    assert isinstance(moved, Done)
-    prompt += builder.step_text(0, go, moved.perception, start, moved.state, goal=None)
-    options = [option_text(d) for d in decisions(kitchen)]
-    cached = embedded_backend.open_session(prompt).score(options)
-    naive = embedded_backend.open_session(prompt, cached=False).score(options)
-    assert len(options) == 17
-    assert _max_diff(cached, naive) < 1e-4
-
-
-def test_a_new_session_starts_from_the_preamble_an_earlier_one_encoded(
-    embedded_backend: TransformersBackend,
-) -> None:
+    """On a built kitchen prompt after a step, cached scores equal the naive ones, and the
+    session reused what an earlier one encoded (one naive pass over |S| = 17 checks both)."""
     kitchen = load("kitchen")
     builder = PromptBuilder(kitchen, decisions(kitchen), load_templates())
     start = initial_state(kitchen)
@@ -71,9 +53,14 @@ def test_a_new_session_starts_from_the_preamble_an_earlier_one_encoded(
     embedded_backend.open_session(
         builder.subtask_prompt(start, "Deliver the water bottle to the table", [])
     ).score(options)
+    go = by_text(kitchen, "go to the fridge")
+    moved = apply(kitchen, start, go)
+    assert isinstance(moved, Done)
     prompt = builder.subtask_prompt(start, "Deliver the apple to location A", ["Deliver the pen"])
+    prompt += builder.step_text(0, go, moved.perception, start, moved.state, goal=None)
     second = embedded_backend.open_session(prompt).score(options)
     naive = embedded_backend.open_session(prompt, cached=False).score(options)
+    assert len(options) == 17
     assert _max_diff(second, naive) < 1e-4
     assert second.logprobs == pytest.approx(naive.logprobs, abs=1e-3)
     # The shared system text, environment and examples are not encoded again.
