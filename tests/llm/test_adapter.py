@@ -14,7 +14,7 @@ import torch
 
 from core.errors import UserError
 from core.finetune import train
-from core.finetune.data import training_walks
+from core.finetune.data import Walk, training_walks
 from core.finetune.manifest import Manifest
 from core.finetune.pipeline import write_adapter
 from core.finetune.recipe import Recipe
@@ -37,11 +37,16 @@ def sequences(embedded_backend: TransformersBackend) -> list[train.TokenWalk]:
     return [e for e in encoded if e is not None]
 
 
+@pytest.fixture(scope="module")
+def walk() -> Walk:
+    (one,) = training_walks(Recipe(walks=1, rooms=1), load_templates(TEMPLATES))
+    return one
+
+
 def test_the_labels_are_the_tokens_the_scorer_scores(
-    embedded_backend: TransformersBackend,
+    embedded_backend: TransformersBackend, walk: Walk
 ) -> None:
     _, tokenizer = embedded_backend.loaded()
-    (walk,) = training_walks(Recipe(walks=1, rooms=1), load_templates(TEMPLATES))
     encoded = train.encode(tokenizer, walk)
     assert encoded is not None
     labelled = [encoded.ids[position] for position, _ in encoded.targets]
@@ -56,10 +61,9 @@ def test_the_labels_are_the_tokens_the_scorer_scores(
 
 
 def test_the_first_decision_weighs_more_and_equal_weights_give_the_library_loss(
-    embedded_backend: TransformersBackend,
+    embedded_backend: TransformersBackend, walk: Walk
 ) -> None:
     model, tokenizer = embedded_backend.loaded()
-    (walk,) = training_walks(Recipe(walks=1, rooms=1), load_templates(TEMPLATES))
     plain, weighted = train.encode(tokenizer, walk), train.encode(tokenizer, walk, 4.0)
     assert plain is not None and weighted is not None
     _, (first,) = embedded_backend.continuation_tokens(
@@ -88,7 +92,9 @@ def test_the_loss_falls_and_a_resumed_run_ends_where_an_unbroken_one_does(
     embedded_backend: TransformersBackend, sequences: list[train.TokenWalk], tmp_path: Path
 ) -> None:
     torch.set_num_threads(1)
-    data = [sequences[0]] * 6
+    # The shortest walk, four times: the steps' cost grows with its tokens, and four steps
+    # leave three to resume after the broken run's first.
+    data = [min(sequences, key=lambda s: len(s.ids))] * 4
     settings = train.Settings(learning_rate=2e-3, warmup=1, checkpoint_every=2, seed=3)
     seen: list[float] = []
     whole, result = train.train(
@@ -98,7 +104,7 @@ def test_the_loss_falls_and_a_resumed_run_ends_where_an_unbroken_one_does(
         tmp_path / "a",
         progress=lambda p: seen.append(p.loss),
     )
-    assert result.steps == 6 and seen[-1] < seen[0]
+    assert result.steps == 4 and seen[-1] < seen[0]
     broken = replace(settings, minutes=1e-6)
     _, first = train.train(_fresh(embedded_backend), data, broken, tmp_path / "b")
     assert first.steps == 1
@@ -108,7 +114,7 @@ def test_the_loss_falls_and_a_resumed_run_ends_where_an_unbroken_one_does(
     a, b = get_peft_model_state_dict(whole), get_peft_model_state_dict(resumed)
     assert all(torch.allclose(a[k], b[k], atol=1e-5) for k in a)
     with pytest.raises(UserError, match="other data or settings"):
-        train.train(_fresh(embedded_backend), data[:4], settings, tmp_path / "b", resume=True)
+        train.train(_fresh(embedded_backend), data[:3], settings, tmp_path / "b", resume=True)
 
 
 def test_a_written_adapter_loads_changes_scores_and_names_itself(
