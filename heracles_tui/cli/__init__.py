@@ -72,7 +72,7 @@ COMMANDS: dict[str, Command] = {
         "heracles_tui.cli.replay:replay",
         "Step through a session log on the operator screen (→ ← one event, n p one "
         "decision); with --verify or --recorded, re-run it and check that every event "
-        "matches.",
+        "matches; with --mcap or --snapshot, draw it.",
     ),
     "sessions": Command(
         "heracles_tui.cli.sessions:sessions",
