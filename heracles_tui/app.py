@@ -216,6 +216,10 @@ class OperatorApp(ConsoleApp):
 
     def on_prepared(self, message: Prepared) -> None:
         self.calibration = message.calibration
+        if message.uncovered:
+            self.notify(message.uncovered, title="Outside the guarantee", severity="warning")
+            if self.event_log is not None:
+                self.event_log.add(Text(f"⚠ {message.uncovered}", style="bold yellow"))
         if self.info is not None:
             self.info = replace(
                 self.info, model=message.model, threshold=message.threshold, calibrated=True

@@ -38,6 +38,8 @@ class Prepared(Message):
     q_bar: float | None
     calibration: CalibrationSummary | None = None
     """The calibration and where it came from; None without prediction sets."""
+    uncovered: str = ""
+    """The sub-tasks outside the calibration's kinds, as a sentence; "" if none."""
 
 
 @dataclass

@@ -50,8 +50,10 @@ def console_message(happening: stages.Happening) -> Message | None:
             )
         case stages.Calibrating(done=done, total=total):
             return StageChanged("Calibrating", done, total)
-        case stages.Prepared(model=model, threshold=threshold, q_bar=q_bar, calibration=c):
-            return Prepared(model, threshold, q_bar, c)
+        case stages.Prepared(
+            model=model, threshold=threshold, q_bar=q_bar, calibration=c, uncovered=warning
+        ):
+            return Prepared(model, threshold, q_bar, c, warning)
         case stages.Replayed(done=done, total=total):
             return StageChanged(RESUMING, done, total)
         case _:

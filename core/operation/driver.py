@@ -18,6 +18,7 @@ from collections.abc import Callable, Generator, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from core.calibration import CalibrationFile
 from core.calibration_summary import CalibrationSummary, Source, new_run_summary, source_of
 from core.events import ActionBlocked, ActionExecuted, Event, PromptBuilt
 from core.grounding import Grounding, ground
@@ -48,6 +49,7 @@ from core.session import (
     logged_run,
     prompt_builder,
 )
+from core.truth.coverage import coverage_warning, uncovered
 
 Subscriber = Callable[[Happening], object]
 """Hears what happens in a run, one happening at a time, in the driver's thread."""
@@ -165,9 +167,16 @@ def _events(
             None if conformal is None else conformal.q_bar,
             replayed,
             None if conformal is None else summary,
+            "" if summary is None or summary.file is None else _uncovered(config, summary.file),
         )
     )
     return events, replayed
+
+
+def _uncovered(config: RunConfig, calibration: CalibrationFile) -> str:
+    """What :attr:`Prepared.uncovered` says for a new run calibrated on ``calibration``."""
+    found = uncovered(config.mission, calibration.distribution)
+    return coverage_warning(found, calibration.distribution, config.alpha) if found else ""
 
 
 def _delivered(

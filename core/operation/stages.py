@@ -75,6 +75,9 @@ class Prepared:
     """How many recorded events a resumed run replays before it goes on live; 0: a new run."""
     calibration: CalibrationSummary | None = None
     """The calibration and where it came from; None without prediction sets."""
+    uncovered: str = ""
+    """A new run's sentence on the sub-tasks whose kind the calibration's draws do not
+    hold, where the guarantee does not reach (:mod:`core.truth.coverage`); "" if none."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -468,6 +468,8 @@ class HeadlessPrinter:
                 return f"q_bar = {c.q_bar:.4f}, threshold {c.threshold:.4f}{source}."
             case Prepared(replayed=replayed) if not new:
                 return f"Replaying the {replayed} events {self.session.log} recorded ..."
+            case Prepared(uncovered=warning) if warning:
+                return f"heracles: warning: {warning}"
             case _:
                 return ""
 

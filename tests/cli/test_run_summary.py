@@ -50,3 +50,14 @@ def test_a_run_stopped_before_its_end_names_the_log_that_resumes_it_or_says_ther
         f"Mission not finished: quit after 2 steps.\n"
         f"Session log: {log} (heracles run --resume {log} continues it)\n"
     )
+
+
+def test_the_headless_run_warns_of_sub_tasks_outside_its_calibration(tmp_path: Path) -> None:
+    from core.operation.stages import Prepared
+    from heracles_tui.cli.run import HeadlessPrinter
+    from tests.tui.console import session
+
+    printer = HeadlessPrinter(session(tmp_path, {}, "open_fridge_before_pen"))
+    warned = printer.stage_text(Prepared("m", 0.9, 0.1, uncovered="pi1 is outside."))
+    assert warned == "heracles: warning: pi1 is outside."
+    assert printer.stage_text(Prepared("m", 0.9, 0.1)) == ""

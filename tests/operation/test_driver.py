@@ -77,3 +77,23 @@ def test_a_run_cancelled_while_preparing_writes_no_log_and_is_not_timed(tmp_path
 
     summary = drive(run, NoHelp(), [quit_while_loading])
     assert summary.end is None and summary.seconds is None and not run.log.exists()
+
+
+def test_a_new_run_hears_which_sub_tasks_its_calibration_does_not_cover(tmp_path: Path) -> None:
+    def prepared(mission: str) -> Prepared:
+        heard: list[Happening] = []
+
+        def stop_once_prepared(happening: Happening) -> None:
+            heard.append(happening)
+            if isinstance(happening, Prepared):
+                raise RunCancelledError
+
+        folder = tmp_path / mission
+        folder.mkdir()
+        drive(session(folder, {}, mission), NoHelp(), [stop_once_prepared])
+        return next(h for h in heard if isinstance(h, Prepared))
+
+    opening = prepared("open_fridge_before_pen").uncovered
+    assert "90% guarantee does not cover this sub-task: pi1 (an opening" in opening
+    assert "'paper' missions hold only a single delivery" in opening
+    assert prepared("apple_to_A").uncovered == ""
