@@ -138,7 +138,8 @@ class ConsoleApp(App[None]):
         raise NotImplementedError
 
     def watch_view(self, view: RunView) -> None:
-        self._show_view(view)
+        if self.query(DfaPanel):  # none while closing: the run may still post an event
+            self._show_view(view)
 
     def watch_status(self, status: RunStatus) -> None:
         for line in self.query(StatusLine):  # none while closing: the panes go first

@@ -75,12 +75,13 @@ def test_the_console_and_heracles_calibrate_build_the_same_calibration(
     session = _console_session(own_scenario, tmp_path / "run.jsonl", scorer, monkeypatch)
     posted: list[Message] = []
     config = session.config
-    by_console = prepared_calibration(
+    summary = prepared_calibration(
         session,
         ground(config.scenario, config.mission),
         Audience([posting(posted.append)], DecisionGate()),
     )
-    assert by_console is not None
+    assert summary is not None and summary.file is not None
+    by_console = summary.file
     assert by_console.provenance == by_command.provenance
     assert (by_console.distribution, by_console.seed) == (by_command.distribution, 0)
     assert by_console.missions == by_command.missions
