@@ -153,11 +153,14 @@ def _touching(
     """The decisions on the objects, places and containers the conditions name, and put down.
 
     An object in the robot's hand that the conditions do not name must go down somewhere
-    first, and where is free, so then every "go to" is kept.
+    first, and where is free, so then every "go to" is kept; so too when the robot already
+    stands where an ``at`` condition wants it, since the goal must become true (leave, come
+    back) and where it goes meanwhile is free.
     """
     found: set[_Target] = {(Skill.PUT_DOWN, None)}
     named = {c.object for c in conditions if isinstance(c, Deliver | Holding)}
-    if state.holding is not None and state.holding not in named:
+    there = any(isinstance(c, At) and c.location == state.robot for c in conditions)
+    if there or (state.holding is not None and state.holding not in named):
         found |= {(Skill.GO_TO, location.id) for location in scenario.locations}
     for condition in conditions:
         match condition:

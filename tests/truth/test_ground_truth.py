@@ -1,7 +1,7 @@
 """Ground truth of sub-tasks: shortest plans, padding, unsafe sets, blocks and ties."""
 
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from core.errors import UserError
@@ -255,6 +255,7 @@ def _every_shortest_plan(
 
 
 @settings(max_examples=10, deadline=None)
+@example(walk=[0, 0, 12, 1, 0, 2, 8], target="at_shelf", unsafe=set())  # already standing there
 @given(
     walk=st.lists(st.integers(0, 16), max_size=8),
     target=st.sampled_from(["apple_and_pen", "coke_and_fridge", *sorted(ALL_GOALS)[::7]]),
