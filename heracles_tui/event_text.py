@@ -22,9 +22,10 @@ from core.events import (
     Scored,
     SubtaskAssigned,
     UncChanged,
+    mission_step,
 )
 from core.operation.digits import threshold_text
-from core.operation.run_view import RunView, mission_step
+from core.operation.run_view import RunView
 from core.terminal_text import first_unsafe, printable
 
 

@@ -25,6 +25,7 @@ from core.terminal_text import printable
 
 if TYPE_CHECKING:
     from typer._click import Command as ClickCommand
+    from typer._click import Context as ClickContext
     from typer._click import HelpFormatter
 
 
@@ -117,14 +118,14 @@ class _LazyGroup(TyperGroup):
         self._listing = False
         self._loaded: dict[str, ClickCommand] = {}
 
-    def get_command(self, ctx: typer.Context, cmd_name: str) -> ClickCommand | None:
+    def get_command(self, ctx: ClickContext, cmd_name: str) -> ClickCommand | None:
         if self._listing or cmd_name not in COMMANDS:
             return super().get_command(ctx, cmd_name)
         if cmd_name not in self._loaded:
             self._loaded[cmd_name] = load_command(cmd_name)
         return self._loaded[cmd_name]
 
-    def invoke(self, ctx: typer.Context) -> Any:
+    def invoke(self, ctx: ClickContext) -> Any:
         try:
             return super().invoke(ctx)
         except KeyboardInterrupt:
@@ -134,7 +135,7 @@ class _LazyGroup(TyperGroup):
                 raise Interrupted() from None
             raise
 
-    def format_help(self, ctx: typer.Context, formatter: HelpFormatter) -> None:
+    def format_help(self, ctx: ClickContext, formatter: HelpFormatter) -> None:
         self._listing = True
         try:
             super().format_help(ctx, formatter)

@@ -66,6 +66,7 @@ def replay(
     with --verify or --recorded, re-run it and check that every event matches; with --mcap
     or --snapshot, draw it."""
     from core.errors import UserError
+    from core.llm.backend import ScoringBackend
     from core.operation.worlds import world_opener
     from core.replay.recording import model_backend, recording_of
     from core.replay.scorer import RecordedScorer
@@ -102,6 +103,7 @@ def replay(
     report_log(log, recording.chained, recording.signature)
     if recording.truncated_tail:
         typer.echo(f"{log}: the last line was cut (a crash mid-write); checking the rest.")
+    scorer: ScoringBackend
     if recorded:
         scorer = RecordedScorer(recording)
     else:

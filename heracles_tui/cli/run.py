@@ -372,7 +372,7 @@ def run(
     grounded, notes = ground_mission(loaded, chosen, free, scorer, alpha=grounding_alpha, yes=yes)
     config = replace(config, mission=grounded, groundings=notes)
     automatic = automatic_helper(help_policy, loaded, grounded, planner)
-    if given is not None:
+    if given is not None and calibration is not None:
         from core.prompt.builder import load_templates
 
         expected = provenance(config, scorer, load_templates(scorer.templates).digest)
