@@ -52,6 +52,7 @@ from core.foxglove.scene import (
     robot_transform,
     scene_update,
 )
+from core.operation.run_view import unc_after
 from core.simulation.grid import OccupancyGrid
 from core.simulation.snapshot import WorldPicture
 
@@ -151,8 +152,7 @@ class SessionPublisher:
             case DfaTransition():
                 return "/mission/dfa", dfa_message(event)
             case UncChanged():
-                kept = tuple((a, r) for a, r in self._unc if a != event.atom)
-                self._unc = (*kept, (event.atom, event.reason)) if event.added else kept
+                self._unc = unc_after(self._unc, event)
                 return "/mission/unc", unc_message(self._unc, event)
             case Scored():
                 self._scored = event

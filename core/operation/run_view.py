@@ -151,10 +151,18 @@ def advance(view: RunView, event: Event) -> RunView:
                 moved = (*moved, Transition(event.source, event.target, event.letter))
             return replace(view, dfa_state=event.target, transitions=moved)
         case UncChanged():
-            kept = tuple((a, r) for a, r in view.unc if a != event.atom)
-            return replace(view, unc=(*kept, (event.atom, event.reason)) if event.added else kept)
+            return replace(view, unc=unc_after(view.unc, event))
         case MissionEnded():
             # The last sub-task, and the Sigma_unsafe it came with, no longer apply.
             return replace(view, end=event, help=None, subtask=None)
         case _:
             return view
+
+
+def unc_after(
+    unc: tuple[tuple[str, UncReason], ...], event: UncChanged
+) -> tuple[tuple[str, UncReason], ...]:
+    """Sigma_unc (each sub-task with why it is there, in the order they entered) after
+    ``event``: a sub-task added goes last, one removed leaves."""
+    kept = tuple((a, r) for a, r in unc if a != event.atom)
+    return (*kept, (event.atom, event.reason)) if event.added else kept
