@@ -137,6 +137,12 @@ class ConsoleApp(App[None]):
         """Start feeding the screen events, once it is mounted."""
         raise NotImplementedError
 
+    def refresh_bindings(self) -> None:
+        """Refresh the footer's keys, unless the screens are gone (closing while the run
+        posts a status)."""
+        if self.screen_stack:
+            super().refresh_bindings()
+
     def watch_view(self, view: RunView) -> None:
         if self.query(DfaPanel):  # none while closing: the run may still post an event
             self._show_view(view)

@@ -17,6 +17,7 @@ from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
+from core.events import HelpReason, HelpRequested
 from core.grounding import ground
 from core.operation.driver import MissionSession, drive
 from core.operation.gate import DecisionGate
@@ -189,6 +190,17 @@ async def test_quitting_after_the_mission_needs_no_confirmation(tmp_path: Path) 
         await until(pilot, _done(app))
         await pilot.press("q")
         await until(pilot, lambda: not app.is_running)
+
+
+async def test_an_event_the_run_posts_after_the_screens_closed_is_dropped(tmp_path: Path) -> None:
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await pilot.press("a")
+        await until(pilot, _done(app))
+    assert not app.screen_stack
+    late = HelpRequested(t=9, k=0, reason=HelpReason.AMBIGUOUS, members=(0, 1))
+    app.on_run_event_posted(RunEventPosted(late))
+    assert app.status.phase is Phase.HELP
 
 
 async def test_a_run_that_cannot_start_says_why_and_quits_without_asking(tmp_path: Path) -> None:
