@@ -57,8 +57,9 @@ and drops every mission they draw (:mod:`core.finetune.split`)."""
 
 GROUNDINGS: tuple[SeedRange, ...] = (GROUNDING, GROUNDING_BENCH)
 """The ranges of (text, goal) pair draws: single predicates, not missions, so they are not
-among :data:`EVALUATION`'s mission draws. Training uses no grounding pairs yet; when it
-does, it must keep out the pairs these draw."""
+among :data:`EVALUATION`'s mission draws. Training groundings keep out the pairs a shipped
+scenario's calibration draws, and are written in the training phrasings where the benchmark's
+are in the held-out ones (:mod:`core.finetune.groundings`)."""
 
 ALL: tuple[SeedRange, ...] = (*EVALUATION, *GROUNDINGS, TRAINING)
 

@@ -2,7 +2,7 @@
 
 For each scenario (the shipped kitchen and city, and the held-out files of
 ``heracles_bench/heldout``), texts of every kind of goal are drawn with the held-out part of
-the phrasings (:mod:`core.finetune.vocabulary`; the held-out files also hold only held-out
+the phrasings (:mod:`core.truth.vocabulary`; the held-out files also hold only held-out
 objects and places) and seeds of :data:`core.seeds.GROUNDING_BENCH`. The grounding is
 calibrated as a run calibrates it (training phrasings, :data:`core.seeds.GROUNDING`), so the
 held-out texts are not exchangeable with the calibration's: the coverage column is measured,
@@ -19,7 +19,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from core.errors import UserError
-from core.finetune.vocabulary import phrasings
 from core.goal_grounding.calibration import (
     DEFAULT_GROUNDING_ALPHA,
     GROUNDING_M,
@@ -31,6 +30,7 @@ from core.goal_grounding.grounder import ground_text, load_grounding_template
 from core.llm.backend import ScoringBackend
 from core.scenario.model import Goal, Scenario
 from core.seeds import GROUNDING_BENCH
+from core.truth.vocabulary import phrasings
 
 HELD_OUT = Path(__file__).parent / "heldout"
 

@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.recipe import DIFFICULTY_MIX, Recipe
-from core.finetune.vocabulary import phrasings
 from core.prompt.builder import PromptBuilder, PromptTemplates, option_text
 from core.prompt.style import PromptStyle
 from core.prompt.walk import PromptedPlan, ground_truth_prompts, walk_plan
@@ -37,6 +36,7 @@ from core.scenario.model import Scenario, Skill
 from core.truth.distributions import sample
 from core.truth.ground_truth import mission_truth
 from core.truth.reachability import unreachable_locations
+from core.truth.vocabulary import phrasings
 from core.world.decisions import Decision, decisions
 from core.world.outcome import Blocked
 from core.world.state import SymbolicState

@@ -23,16 +23,20 @@ from core.calibration import GroundTruthStep, ground_truth_steps
 from core.errors import UserError
 from core.finetune import rooms, train
 from core.finetune.data import training_walks
+from core.finetune.groundings import interleaved, training_groundings
 from core.finetune.manifest import Manifest
 from core.finetune.recipe import Recipe
 from core.finetune.settings import Settings
-from core.finetune.vocabulary import phrasings
+from core.goal_grounding.calibration import draw_pairs
+from core.goal_grounding.candidates import same_goal
+from core.goal_grounding.grounder import load_grounding_template, score_text
 from core.llm import adapter
 from core.llm.dtype import native_bf16
 from core.llm.transformers_backend import TransformersBackend
 from core.prompt.builder import PromptBuilder, PromptTemplates, load_templates
-from core.seeds import ACCURACY
+from core.seeds import ACCURACY, GROUNDING_BENCH
 from core.truth.distributions import draw
+from core.truth.vocabulary import phrasings
 from core.world.decisions import decisions
 
 HELD_OUT = phrasings(held_out=True)
@@ -69,10 +73,16 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
     model, tokenizer = base.loaded()
     say(f"Making {job.recipe.walks} training walks over {job.recipe.rooms} rooms ...")
     walks = training_walks(job.recipe, templates)
-    encoded = [train.encode(tokenizer, w, job.settings.first_weight) for w in walks]
+    grounding = load_grounding_template(job.templates)
+    if job.recipe.groundings:
+        say(f"Making {job.recipe.groundings} training groundings ...")
+    groundings = training_groundings(job.recipe, grounding)
+    examples = interleaved(walks, groundings, job.recipe.seed)
+    encoded = [train.encode(tokenizer, e, job.settings.first_weight) for e in examples]
     sequences = [s for s in encoded if s is not None]
     tokens = sum(len(s.ids) for s in sequences)
-    say(f"{len(sequences)} walks, {tokens} tokens; training ...")
+    learnt = f", {len(groundings)} of them groundings" if groundings else ""
+    say(f"{len(sequences)} sequences{learnt}, {tokens} tokens; training ...")
     peft_model, result = train.train(
         model, sequences, job.settings, job.out, resume=job.resume, progress=progress
     )
@@ -80,6 +90,8 @@ def finetune(job: Job, progress: Callable[[train.Progress], None] | None, say: R
     say("Checking the written adapter on held-out rooms and phrasings ...")
     checked = TransformersBackend(None, adapter=job.out, threads=job.threads)
     held_out = held_out_accuracy(checked, job.held_out_rooms)
+    if groundings:
+        held_out |= held_out_grounding(checked, job.held_out_rooms)
     manifest = Manifest(
         model=adapter.model_name(base.base_model, job.out),
         base_model=base.base_model,
@@ -164,3 +176,27 @@ def held_out_accuracy(scorer: TransformersBackend, count: int) -> dict[str, floa
                 steps.extend(ground_truth_steps(room, each.sample.mission, scorer, builder))
     top1 = sum(s.top1 for s in steps) / len(steps) if steps else float("nan")
     return {"rooms": count, "steps": len(steps), "top1": round(top1, 4)}
+
+
+HELD_OUT_GROUNDINGS = 10
+"""Texts the held-out grounding check draws in each held-out room."""
+
+
+def held_out_grounding(scorer: TransformersBackend, count: int) -> dict[str, float | int]:
+    """Grounding top-1 (the best-scored candidate is the text's goal) on ``count`` held-out
+    rooms, :data:`HELD_OUT_GROUNDINGS` texts each in the held-out phrasings, with the model's
+    own grounding template."""
+    scorer.load()
+    template = load_grounding_template(scorer.templates)
+    right = total = 0
+    for index in range(count):
+        room = rooms.room(ACCURACY.default + index, held_out=True)
+        for pair in draw_pairs(room, GROUNDING_BENCH.default, HELD_OUT_GROUNDINGS, HELD_OUT):
+            try:
+                scores = score_text(room, pair.text, scorer, template)
+            except UserError:
+                scores = None
+            total += 1
+            right += scores is not None and same_goal(scores.candidates[scores.top].goal, pair.goal)
+    top1 = right / total if total else float("nan")
+    return {"grounding_texts": total, "grounding_top1": round(top1, 4)}

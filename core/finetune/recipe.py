@@ -11,9 +11,9 @@ from importlib import resources
 from pathlib import Path
 
 from core.errors import UserError
-from core.finetune.vocabulary import phrasings
 from core.seeds import TRAINING
 from core.truth.predicate_kinds import Kind, Mix
+from core.truth.vocabulary import phrasings
 
 DIFFICULTY_MIX = (("easy", 0.25), ("medium", 0.3), ("hard", 0.45))
 KIND_MIX: Mix = (
@@ -41,6 +41,10 @@ SLIP_SHARE = 0.1
 GRAB_SHARE = 0.5
 """Share of sub-task walks that open a container and also enter with the slip of picking up
 what lies in it."""
+GROUNDINGS = 400
+"""Training groundings (:mod:`core.finetune.groundings`) learnt beside the walks: each is a
+short text (about a third of a walk's tokens), so 400 cost about an eighth of 1,250 walks'
+training time."""
 STANDING_WEIGHT = 3.0
 """How much likelier a mission's sub-task is to become its walk when its first decision acts
 where the robot already stands (opens the fridge it is at, picks up the can there) rather than
@@ -65,6 +69,8 @@ class Recipe:
     slip_share: float = SLIP_SHARE
     grab_share: float = GRAB_SHARE
     standing_weight: float = STANDING_WEIGHT
+    groundings: int = GROUNDINGS
+    """Training groundings; 0 trains planning only, as every adapter before session 14."""
 
     def __post_init__(self) -> None:
         if self.seed not in TRAINING:
@@ -74,6 +80,8 @@ class Recipe:
             )
         if self.walks < 1 or self.rooms < 1:
             raise UserError("Training needs at least one walk and one room.")
+        if self.groundings < 0:
+            raise UserError("The number of training groundings cannot be negative.")
 
     def as_json(self) -> dict[str, object]:
         """The recipe as recorded in the adapter's manifest."""
@@ -87,6 +95,7 @@ class Recipe:
             "slip_share": self.slip_share,
             "grab_share": self.grab_share,
             "standing_weight": self.standing_weight,
+            "groundings": self.groundings,
             "difficulty_mix": dict(DIFFICULTY_MIX),
             "phrasings": {
                 kind: len(texts) for kind, texts in asdict(phrasings(held_out=False)).items()

@@ -15,8 +15,8 @@ from __future__ import annotations
 import random
 from typing import Any
 
-from core.finetune.vocabulary import CONTAINERS, LETTERED, OBJECTS, PLACES, Words
 from core.scenario.model import Scenario
+from core.truth.vocabulary import CONTAINERS, LETTERED, OBJECTS, PLACES, Words
 
 _PLACE_SIZE = 1.0
 _GAP = 0.9

@@ -33,6 +33,7 @@ import torch
 from core import atomic_file
 from core.errors import UserError
 from core.finetune.data import Walk
+from core.finetune.groundings import TrainingGrounding
 from core.finetune.settings import Settings
 from core.llm.dtype import native_bf16
 
@@ -71,7 +72,9 @@ class Result:
     seconds: float
 
 
-def encode(tokenizer: Any, walk: Walk, first_weight: float = 1.0) -> TokenWalk | None:
+def encode(
+    tokenizer: Any, walk: Walk | TrainingGrounding, first_weight: float = 1.0
+) -> TokenWalk | None:
     """The walk's tokens, and the tokens that make up its decisions, the first decision's
     weighted ``first_weight``.
 

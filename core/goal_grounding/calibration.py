@@ -2,7 +2,7 @@
 
 The pairs are single predicates drawn over the run's scenario as the ``mixed`` distribution
 draws them (every kind: deliveries, groups, openings, being at a place, holding), written
-with the training part of the phrasings (:mod:`core.finetune.vocabulary`), with seeds of
+with the training part of the phrasings (:mod:`core.truth.vocabulary`), with seeds of
 :data:`core.seeds.GROUNDING`. A pair's non-conformity is ``1 - g(true goal | text)``, 1
 when the true goal is not among the text's candidates at all (the lexical step missed it),
 and q_bar their finite-sample quantile (:func:`core.conformal.calibrate`). A goal that
@@ -32,7 +32,6 @@ from core.cache_dir import cache_root
 from core.calibration import scenario_digest
 from core.conformal import Calibration, calibrate
 from core.errors import UserError
-from core.finetune.vocabulary import phrasings
 from core.goal_grounding.candidates import holds_at_start
 from core.goal_grounding.grounder import GroundingTemplate, score_text
 from core.llm.backend import ScoringBackend
@@ -41,6 +40,7 @@ from core.seeds import GROUNDING
 from core.truth import predicate_kinds
 from core.truth.distributions import KIND_MIXES
 from core.truth.predicate_kinds import Phrasings
+from core.truth.vocabulary import phrasings
 
 GROUNDING_M = 100
 """(text, goal) pairs a grounding is calibrated on by default."""

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from functools import cache
 
 from core.errors import UserError
-from core.finetune import vocabulary
 from core.scenario.model import Scenario
 from core.terminal_text import clip
+from core.truth import vocabulary
 from core.truth.predicate_kinds import DEFAULT
 
 ARTICLES = frozenset({"the", "a", "an"})

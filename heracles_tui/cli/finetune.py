@@ -26,6 +26,12 @@ def finetune(
         RECIPE.walks
     ),
     rooms: Annotated[int, typer.Option("--rooms", min=1, help="Generated rooms.")] = RECIPE.rooms,
+    groundings: Annotated[
+        int,
+        typer.Option(
+            "--groundings", min=0, help="Goal groundings learnt beside the walks (0: none)."
+        ),
+    ] = RECIPE.groundings,
     seed: Annotated[
         int,
         typer.Option("--seed", help=f"Training seed, in [{TRAINING.start}, {TRAINING.stop})."),
@@ -88,7 +94,13 @@ def finetune(
 
     job = Job(
         out=out,
-        recipe=Recipe(walks=walks, rooms=rooms, seed=seed, mission_share=mission_share),
+        recipe=Recipe(
+            walks=walks,
+            rooms=rooms,
+            seed=seed,
+            mission_share=mission_share,
+            groundings=groundings,
+        ),
         settings=Settings(
             rank=rank,
             lora_alpha=2 * rank,
@@ -107,13 +119,13 @@ def finetune(
     columns = (
         TextColumn("training"),
         BarColumn(),
-        TextColumn("{task.completed}/{task.total} walks, loss {task.fields[loss]}"),
+        TextColumn("{task.completed}/{task.total} steps, loss {task.fields[loss]}"),
         TimeElapsedColumn(),
         TextColumn("ETA"),
         TimeRemainingColumn(),
     )
     with Progress(*columns, transient=False) as bar:
-        task = bar.add_task("train", total=walks, loss="-")
+        task = bar.add_task("train", total=walks + groundings, loss="-")
 
         def update(progress: Step) -> None:
             loss = f"{progress.loss:.3f}"

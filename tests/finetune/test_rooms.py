@@ -6,15 +6,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.finetune import rooms
-from core.finetune.vocabulary import (
+from core.seeds import TRAINING
+from core.truth.reachability import unreachable_locations
+from core.truth.vocabulary import (
     CONTAINERS,
     DELIVERY_PHRASINGS,
     LETTERED,
     OBJECTS,
     PLACES,
 )
-from core.seeds import TRAINING
-from core.truth.reachability import unreachable_locations
 from core.world.decisions import decisions
 
 

@@ -12,12 +12,12 @@ from core.errors import UserError
 from core.finetune import rooms, split
 from core.finetune.data import Walk, training_walks
 from core.finetune.recipe import Recipe
-from core.finetune.vocabulary import phrasings
 from core.llm import adapter
 from core.prompt.builder import load_templates
 from core.scenario.loader import load
 from core.scenario.model import Mission, Scenario
 from core.truth.distributions import DISTRIBUTIONS, draw
+from core.truth.vocabulary import phrasings
 from heracles_bench.paper.experiment import FULL
 from heracles_bench.paper.protocol import feasible_missions, kitchen_missions
 

@@ -15,9 +15,12 @@ import torch
 from core.errors import UserError
 from core.finetune import train
 from core.finetune.data import Walk, training_walks
+from core.finetune.groundings import training_groundings
 from core.finetune.manifest import Manifest
 from core.finetune.pipeline import write_adapter
 from core.finetune.recipe import Recipe
+from core.finetune.recipe import templates as recipe_templates
+from core.goal_grounding.grounder import load_grounding_template
 from core.llm import adapter
 from core.llm.choice import EMBEDDED_BASE, backend_for
 from core.llm.transformers_backend import TransformersBackend
@@ -35,6 +38,22 @@ def sequences(embedded_backend: TransformersBackend) -> list[train.TokenWalk]:
     encoded = [train.encode(tokenizer, w) for w in walks]
     assert all(e is not None for e in encoded), "decision spans fall on token boundaries"
     return [e for e in encoded if e is not None]
+
+
+def test_a_groundings_labels_are_the_tokens_the_grounder_scores(
+    embedded_backend: TransformersBackend,
+) -> None:
+    _, tokenizer = embedded_backend.loaded()
+    template = load_grounding_template(recipe_templates())
+    made = training_groundings(Recipe(walks=1, rooms=2, groundings=8), template)
+    for grounding in made:
+        encoded = train.encode(tokenizer, grounding)
+        assert encoded is not None, grounding.text
+        ((start, end),) = grounding.targets
+        _, (tokens,) = embedded_backend.continuation_tokens(
+            grounding.text[:start], [grounding.text[start:end]]
+        )
+        assert [encoded.ids[position] for position, _ in encoded.targets] == tokens
 
 
 @pytest.fixture(scope="module")

@@ -16,7 +16,6 @@ from core.cache_dir import cache_root
 from core.choices import HelpPolicy
 from core.conformal import Calibration, calibrate
 from core.errors import UserError
-from core.finetune.vocabulary import phrasings
 from core.goal_grounding.calibration import (
     GroundingCalibrationFile,
     draw_pairs,
@@ -41,6 +40,7 @@ from core.scenario.model import At, Deliver, Goal, Holding, Open, Scenario
 from core.session import RunConfig, automatic_helper, build_setup, logged_run, select_mission
 from core.session_log import read_session_log
 from core.truth.executor import SymbolicExecutor
+from core.truth.vocabulary import phrasings
 from heracles_tui.cli.grounding import Terminal, ground_mission
 from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.replayed import WIDE, lines, relog

@@ -3,7 +3,7 @@ training never saw their words or phrasings, and only if their ground truth is s
 
 For every file: it loads; every predicate has a goal; every mission's ground truth completes
 it (unless its description says it is meant to fail); no object label, place name or
-container name is in a training part of :mod:`core.finetune.vocabulary`; no predicate text is
+container name is in a training part of :mod:`core.truth.vocabulary`; no predicate text is
 a training phrasing of any kind filled in with the file's names; every group's horizon is the
 scenario's horizon per delivery. The newer files together cover every kind of predicate.
 """
@@ -19,11 +19,11 @@ from pathlib import Path
 
 import pytest
 
-from core.finetune.vocabulary import CONTAINERS, LETTERED, OBJECTS, PLACES, phrasings
 from core.scenario.loader import load
 from core.scenario.model import Goal, Mission, Scenario
 from core.truth.ground_truth import mission_truth
 from core.truth.predicate_kinds import DEFAULT
+from core.truth.vocabulary import CONTAINERS, LETTERED, OBJECTS, PLACES, phrasings
 
 HELDOUT = Path(__file__).parents[2] / "heracles_bench" / "heldout"
 FILES = sorted(HELDOUT.glob("*.yaml"))
