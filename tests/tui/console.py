@@ -18,10 +18,14 @@ from textual.pilot import Pilot
 from core.calibration import CalibrationFile
 from core.choices import PlannerName
 from core.conformal import calibrate, sequence_nonconformity
+from core.goal_grounding.confirm import Grounder
+from core.goal_grounding.grounder import load_grounding_template
 from core.operation.driver import MissionSession
 from core.scenario.loader import load
+from core.scenario.model import Scenario
 from core.session import RunConfig, prompt_builder, provenance, select_mission
 from heracles_tui.cli.run import operate
+from tests.llm.deterministic import DeterministicTestBackend
 from tests.planner.scripted import Script, ScriptedBackend
 
 SCENARIOS = Path(__file__).parents[2] / "scenarios"
@@ -38,6 +42,8 @@ LOST = [["go to the shelf", "go to the counter"]]
 """Two wrong decisions in C: the operator should halt."""
 
 APPLE_TASK = "Deliver the apple to location A"
+SURE = calibrate([0.02] * 19, 0.05)
+"""A grounding calibration whose set holds only a goal of confidence 0.98 or more."""
 
 
 async def until(pilot: Pilot[None], condition: Callable[[], bool], seconds: float = 20) -> None:
@@ -79,6 +85,21 @@ def session(
         scores=CALIBRATION_SCORES,
     ).save(calibration)
     return MissionSession(replace(config, calibration=calibration), scorer, folder / "run.jsonl")
+
+
+def sure_grounder(scenario: Scenario) -> Grounder:
+    """A grounder in ``scenario`` whose fake scorer is sure that a text naming the apple and
+    location A means delivering the apple there (no language model)."""
+    scorer = DeterministicTestBackend({APPLE_TASK: 60.0})
+    return Grounder(scenario, scorer, load_grounding_template(), SURE)
+
+
+def without_missions(folder: Path) -> Path:
+    """The kitchen's file without its missions, named 'bare': a scenario of one's own."""
+    text = (SCENARIOS / "kitchen.yaml").read_text(encoding="utf-8")
+    path = folder / "bare.yaml"
+    path.write_text(text[: text.index("\nmissions:")].replace("name: kitchen", "name: bare", 1))
+    return path
 
 
 if __name__ == "__main__":

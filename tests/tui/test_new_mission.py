@@ -6,17 +6,19 @@ place of the model's grounder (no language model is loaded).
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 from textual.geometry import Region
 from textual.pilot import Pilot
 from textual.widgets import Button, Input, OptionList, Static
+from textual.worker import Worker
 
-from core.conformal import calibrate
 from core.errors import UserError
-from core.goal_grounding.confirm import Grounder
-from core.goal_grounding.grounder import load_grounding_template
+from core.goal_grounding.confirm import Grounder, prepare_grounder
+from core.llm.backend import ScoringSession
 from core.ltl.parser import parse
 from core.replay.recording import recording_of
 from core.replay.scorer import RecordedScorer
@@ -30,7 +32,7 @@ from heracles_tui.screens import new_mission
 from heracles_tui.screens.new_mission import AtomRow, NewMissionScreen
 from heracles_tui.widgets.status import Phase
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.tui.console import APPLE, session, until
+from tests.tui.console import APPLE, APPLE_TASK, session, until
 
 pytestmark = pytest.mark.anyio
 
@@ -39,20 +41,6 @@ FREE = "Bring the apple over to location A"
 OWN = "Deliver Coke can 2 to location A"
 """A sub-task text of the kitchen's own: it takes the scenario's goal, ungrounded."""
 COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
-SURE = calibrate([0.02] * 19, 0.05)
-"""Only a goal of confidence 0.98 or more is in the grounding set."""
-
-
-@pytest.fixture
-def fixed_grounder(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
-    """The screen grounds with a scorer sure that a text means the apple to location A."""
-    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
-    scorer = DeterministicTestBackend({"Deliver the apple to location A": 60.0})
-
-    def prepared(scenario: Scenario, *_: object, **__: object) -> Grounder:
-        return Grounder(scenario, scorer, load_grounding_template(), SURE)
-
-    monkeypatch.setattr(new_mission, "prepare_grounder", prepared)
 
 
 def _shown(widget: Static) -> str:
@@ -162,3 +150,66 @@ async def test_escape_leaves_the_run_as_it_was(tmp_path: Path, fixed_grounder: N
         assert not isinstance(app.screen, NewMissionScreen) and app.next_mission is None
         await pilot.press("a")
         await until(pilot, lambda: app.view.end is not None)
+
+
+Progress = Callable[[int, int], None] | None
+
+
+class _Held(DeterministicTestBackend):
+    """The fake scorer, holding the third text it scores until the test lets it go."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.scored = 0
+        self.holding = threading.Event()
+        self.go = threading.Event()
+
+    def open_session(self, prompt: str, *, cached: bool = True) -> ScoringSession:
+        self.scored += 1
+        if self.scored == 3:
+            self.holding.set()
+            assert self.go.wait(10), "the test never let the scorer go"
+        return super().open_session(prompt, cached=cached)
+
+
+async def test_closing_the_screen_while_grounding_calibrates_stops_the_calibration(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The first grounding in a scenario scores 100 pairs: Escape during them stops the
+    scoring at the pair under way, writes no calibration file, and the run goes on."""
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(cache))
+    held = _Held()
+
+    def prepared(scenario: Scenario, _: object, alpha: float, progress: Progress) -> Grounder:
+        return prepare_grounder(scenario, held, alpha, progress)
+
+    monkeypatch.setattr(new_mission, "prepare_grounder", prepared)
+    app = operator_app(session(tmp_path, {APPLE_TASK: APPLE}))
+    async with app.run_test(size=SIZE) as pilot:
+        await until(pilot, lambda: app.status.phase is Phase.PAUSED)
+        await pilot.press("n")
+        await until(pilot, held.holding.is_set)
+        screen = app.screen
+        assert isinstance(screen, NewMissionScreen)
+        await until(pilot, lambda: "Calibrating goal grounding" in _text(screen, "#grounder-state"))
+        await pilot.press(*"F a", "enter")
+        await until(pilot, lambda: len(screen.query(AtomRow)) == 1)
+        _row(screen, "a").query_one(Input).value = FREE
+        await pilot.press("enter")  # its grounding waits for the calibration
+        assert "once the grounding is ready" in _about(_row(screen, "a"))
+        workers: list[Worker[None]] = [w for w in app.workers if w.node is screen]
+        assert {w.group for w in workers} == {"prepare", "ground"}
+
+        await pilot.press("escape")
+        assert not isinstance(app.screen, NewMissionScreen)
+        held.go.set()
+        await until(pilot, lambda: all(w.is_finished for w in workers))
+        scored = held.scored
+        await pilot.pause(0.3)
+        assert held.scored == scored <= 4, "the calibration went on scoring"
+        assert not (cache / "heracles" / "grounding").exists(), "a calibration was written"
+
+        await pilot.press("a")
+        await until(pilot, lambda: app.view.end is not None)
+        assert app.view.end is not None and app.view.end.success
