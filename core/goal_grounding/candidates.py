@@ -142,6 +142,21 @@ def same_goal(a: Goal, b: Goal) -> bool:
     return (a.all is None) == (b.all is None) and set(a.conditions) == set(b.conditions)
 
 
+def example_goal(scenario: Scenario) -> Goal | None:
+    """A goal to show in an example of a sub-task: the first object delivered to the first
+    place it is not at, else being at the first place the robot does not start at; None when
+    the scenario can give neither."""
+    goals = [
+        *(
+            Goal(deliver=Deliver(object=o.id, to=p.id))
+            for o in scenario.objects[:1]
+            for p in scenario.locations
+        ),
+        *(Goal(at=At(location=p.id)) for p in scenario.locations),
+    ]
+    return next((g for g in goals if not holds_at_start(scenario, g)), None)
+
+
 def holds_at_start(scenario: Scenario, goal: Goal) -> bool:
     """Whether ``goal``, or a delivery of a group, holds in the initial state."""
     start = initial_state(scenario)

@@ -8,6 +8,7 @@ prompt. Both build the run the same way. Exit status of ``run``: 0 mission accom
 
 from __future__ import annotations
 
+import shlex
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -25,10 +26,12 @@ if TYPE_CHECKING:
     from core.calibration import CalibrationFile
     from core.events import Event
     from core.goal_grounding.confirm import WrittenMission
+    from core.llm.backend import ScoringBackend
     from core.operation.driver import MissionSession
     from core.operation.run_view import RunView
     from core.operation.stages import Happening, Stage
     from core.operation.summary import RunSummary
+    from core.scenario.model import Mission, Scenario
     from core.session import RunConfig
     from core.signing import Signature
 
@@ -325,13 +328,13 @@ def run(
     """
     if not headless:
         require_terminal()
-    from core.errors import UserError
+    from core.goal_grounding.confirm import WRITTEN_MISSION_ID
     from core.operation.driver import MissionSession
     from core.operation.worlds import world_opener
     from core.planners import PLANNERS
     from core.scenario.loader import load
-    from core.scenario.practice import NOTE, practice_mission
-    from core.session import RunConfig, automatic_helper, provenance, select_mission
+    from core.scenario.practice import NOTE
+    from core.session import RunConfig, automatic_helper, provenance
     from core.session_log import default_log_path
 
     if resume is not None:
@@ -341,36 +344,40 @@ def run(
     check_alpha(grounding_alpha)
     loaded = load(scenario)
     named = named_predicates(pred or [])
-    if practice and (mission or formula or named):
-        raise UserError(
-            "--practice runs a mission of its own; leave out --mission, --formula and --pred."
-        )
-    chosen = (
-        practice_mission(loaded) if practice else select_mission(loaded, mission, formula, named)
+    chosen = chosen_mission(loaded, mission, formula, named, practice=practice, headless=headless)
+    log_path = log or default_log_path(loaded.name, chosen.id if chosen else WRITTEN_MISSION_ID)
+    use_conformal = help_policy is not HelpPolicy.NONE and PLANNERS[planner].conformal
+    calibration_out = calibration_beside(calibration, log_path)
+    given = check_options(
+        alpha, distribution, calibration, calibration_out, use_conformal, log_path
     )
-    log_path = log or default_log_path(loaded.name, chosen.id)
-    config = RunConfig(
-        scenario=loaded,
-        mission=chosen,
-        planner=planner,
-        alpha=alpha,
-        calibration=calibration,
-        calibration_out=calibration_beside(calibration, log_path),
-        calibration_m=m,
-        distribution=distribution,
-        seed=seed,
-        use_conformal=help_policy is not HelpPolicy.NONE and PLANNERS[planner].conformal,
-        world=world,
-        padded=pad_to_horizon,
-    )
-    given = check_before_loading(config, log_path)
     from core.llm.choice import backend_for
     from heracles_tui.cli.grounding import ground_mission
 
     scorer = backend_for(model, server_model=server_model, dtype=dtype)
-    free = {n for n in named if chosen.predicates[n].goal is None}
-    grounded, notes = ground_mission(loaded, chosen, free, scorer, alpha=grounding_alpha, yes=yes)
-    config = replace(config, mission=grounded, groundings=notes)
+    if chosen is None:
+        written = write_first_mission(loaded, scorer, grounding_alpha)
+        grounded, notes = written.mission, written.groundings
+    else:
+        free = {n for n in named if chosen.predicates[n].goal is None}
+        grounded, notes = ground_mission(
+            loaded, chosen, free, scorer, alpha=grounding_alpha, yes=yes
+        )
+    config = RunConfig(
+        scenario=loaded,
+        mission=grounded,
+        planner=planner,
+        alpha=alpha,
+        calibration=calibration,
+        calibration_out=calibration_out,
+        calibration_m=m,
+        distribution=distribution,
+        seed=seed,
+        use_conformal=use_conformal,
+        world=world,
+        padded=pad_to_horizon,
+        groundings=notes,
+    )
     automatic = automatic_helper(help_policy, loaded, grounded, planner)
     if given is not None and calibration is not None:
         from core.prompt.builder import load_templates
@@ -475,12 +482,31 @@ class HeadlessPrinter:
 
 
 def check_before_loading(config: RunConfig, log: Path | None = None) -> CalibrationFile | None:
+    """:func:`check_options` of ``config``, whose session log is ``log``."""
+    return check_options(
+        config.alpha,
+        config.distribution,
+        config.calibration,
+        config.calibration_out,
+        config.use_conformal,
+        log,
+    )
+
+
+def check_options(
+    alpha: float,
+    distribution: str,
+    calibration: Path | None,
+    calibration_out: Path | None,
+    use_conformal: bool,
+    log: Path | None = None,
+) -> CalibrationFile | None:
     """Refuse every argument and file that can be checked before the model's code is even
-    imported (torch alone takes seconds), let alone the model loaded: alpha, the
-    distribution's name, ``log`` and the calibration the run writes next to it, and the
-    calibration file's ranges and q_bar. The file, when the run uses one, is returned for the
-    caller to check against the model's name. The installation's signing key is made or
-    checked here too."""
+    imported (torch alone takes seconds), let alone the model loaded, or a mission written in
+    the console: alpha, the distribution's name, ``log`` and the calibration the run writes
+    next to it, and the calibration file's ranges and q_bar. The file, when the run uses one
+    (it forms prediction sets, ``use_conformal``), is returned for the caller to check against
+    the model's name. The installation's signing key is made or checked here too."""
     from core.calibration import CalibrationFile, check_new_file
     from core.conformal import check_alpha
     from core.errors import UserError
@@ -488,24 +514,79 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
     from core.signing import installation_key
     from core.truth.distributions import DISTRIBUTIONS
 
-    check_alpha(config.alpha)
+    check_alpha(alpha)
     installation_key()  # what the run writes is signed: a key that cannot be had stops it now
-    if config.calibration is None and config.distribution not in DISTRIBUTIONS:
+    if calibration is None and distribution not in DISTRIBUTIONS:
         raise UserError(
-            f"--distribution {config.distribution!r}: there is no such mission distribution; "
+            f"--distribution {distribution!r}: there is no such mission distribution; "
             f"choose one of {', '.join(DISTRIBUTIONS)}."
         )
     if log is not None:
         check_new_log(log)
-        if config.calibration_out is not None and config.use_conformal:
+        if calibration_out is not None and use_conformal:
             check_new_file(
-                config.calibration_out,
+                calibration_out,
                 f"the run writes its calibration there, next to its log {log.name}; choose "
                 "another --log file, or move that one away.",
             )
-    if config.calibration is None or not config.use_conformal:
+    if calibration is None or not use_conformal:
         return None
-    return CalibrationFile.read(config.calibration)
+    return CalibrationFile.read(calibration)
+
+
+def chosen_mission(
+    scenario: Scenario,
+    mission: str | None,
+    formula: str | None,
+    named: dict[str, str],
+    *,
+    practice: bool,
+    headless: bool,
+) -> Mission | None:
+    """The mission ``heracles run``'s options choose (:func:`core.session.select_mission`,
+    or the practice mission); None when the scenario has no missions and none is given, for
+    the console to write one. Headless, that is a :class:`UserError` saying how to give one,
+    with a sub-task of the scenario's own for an example."""
+    from core.errors import UserError
+    from core.goal_grounding.candidates import canonical_sentence, example_goal
+    from core.scenario.practice import practice_mission
+    from core.session import select_mission
+
+    if practice and (mission or formula or named):
+        raise UserError(
+            "--practice runs a mission of its own; leave out --mission, --formula and --pred."
+        )
+    if practice:
+        return practice_mission(scenario)
+    if scenario.missions or mission or formula or named:
+        return select_mission(scenario, mission, formula, named)
+    if not headless:
+        return None
+    goal = example_goal(scenario)
+    text = "TEXT" if goal is None else shlex.quote(canonical_sentence(scenario, goal))
+    raise UserError(
+        f"Scenario {scenario.name!r} has no missions of its own, and none was given. Give one "
+        f"with --formula and a --pred for each of its atoms, e.g. --formula 'F a' --pred "
+        f"a={text}; or run without --headless to write it in the console; or add one to the "
+        "file's missions (docs/scenarios.md)."
+    )
+
+
+def write_first_mission(
+    scenario: Scenario, scorer: ScoringBackend, grounding_alpha: float
+) -> WrittenMission:
+    """The mission the operator writes in the console over ``scenario``, which has none of
+    its own; quitting instead ends the command (exit status 1)."""
+    from core.simulation.quiet import terminal_reserved
+    from heracles_tui.first_mission_app import first_mission_app
+
+    app = first_mission_app(scenario, scorer, grounding_alpha)
+    with terminal_reserved():
+        written = app.run()
+    if written is None:
+        typer.echo("Quit before writing a mission; nothing ran and no session log was written.")
+        raise typer.Exit(1)
+    return written
 
 
 @contextmanager

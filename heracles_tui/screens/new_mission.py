@@ -53,6 +53,8 @@ from core.terminal_text import printable
 from heracles_tui.cli.ltl_render import dfa_table
 from heracles_tui.key_table import KeyTable, bindings, key
 
+START_KEY = key("ctrl+r", "start", "start the mission once every atom has its goal", "start")
+
 FORMULA_HINT = (
     "Formula: co-safe LTL over atom names, e.g. F a & (!a U b) (docs/ltl-syntax.md). "
     "Enter checks it."
@@ -175,7 +177,7 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
     """
 
     KEYS: ClassVar[KeyTable] = (
-        key("ctrl+r", "start", "start the mission once every atom has its goal", "start"),
+        START_KEY,
         key("escape", "cancel", "back, without a new mission", "back", names="Esc"),
     )
     BINDINGS: ClassVar[list[BindingType]] = bindings(KEYS)

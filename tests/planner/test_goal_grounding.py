@@ -25,6 +25,8 @@ from core.goal_grounding.candidates import (
     MAX_CANDIDATES,
     candidates_of,
     canonical_sentence,
+    example_goal,
+    holds_at_start,
     same_goal,
 )
 from core.goal_grounding.grounder import ground_text, load_grounding_template
@@ -140,6 +142,17 @@ def test_a_text_done_at_the_start_gets_a_sentence(kitchen: Scenario) -> None:
         candidates_of(load("city"), "Wait at the depot")  # where the robot starts
     left = {c.sentence for c in candidates_of(kitchen, "Deliver the apple to the table")}
     assert left == {"Go to the table and stay there", "Pick up the apple and keep holding it"}
+
+
+def test_the_example_goal_is_one_the_scenario_can_still_give(kitchen: Scenario) -> None:
+    """Headless, a scenario without missions is answered with an example sub-task."""
+    first = kitchen.objects[0]
+    assert example_goal(kitchen) == Goal(deliver=Deliver(object=first.id, to="table"))
+    assert first.location == kitchen.locations[0].id  # where it is already: passed over
+    where = kitchen.model_copy(update={"objects": ()})
+    goal = example_goal(where)
+    assert goal is not None and goal.at is not None and not holds_at_start(where, goal)
+    assert example_goal(where.model_copy(update={"locations": ()})) is None
 
 
 def test_conflicting_and_overlong_texts_get_sentences(kitchen: Scenario) -> None:

@@ -23,16 +23,22 @@ from core.ltl.parser import parse
 from core.replay.recording import recording_of
 from core.replay.scorer import RecordedScorer
 from core.replay.verify import verify
-from core.scenario.model import Scenario
+from core.scenario.loader import load
+from core.scenario.model import Deliver, Goal, Scenario
 from core.session_log import read_session_log
 from core.truth.executor import SymbolicExecutor
 from heracles_tui.app import operator_app
 from heracles_tui.cli.run import next_session
+from heracles_tui.first_mission_app import (
+    FirstMissionApp,
+    FirstMissionScreen,
+    first_mission_app,
+)
 from heracles_tui.screens import new_mission
 from heracles_tui.screens.new_mission import AtomRow, NewMissionScreen
 from heracles_tui.widgets.status import Phase
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.tui.console import APPLE, APPLE_TASK, session, until
+from tests.tui.console import APPLE, APPLE_TASK, session, until, without_missions
 
 pytestmark = pytest.mark.anyio
 
@@ -41,6 +47,7 @@ FREE = "Bring the apple over to location A"
 OWN = "Deliver Coke can 2 to location A"
 """A sub-task text of the kitchen's own: it takes the scenario's goal, ungrounded."""
 COKE = [["go to the table"], ["pick up Coke can 2"], ["go to location A"], ["put down"]]
+_APPLE_TO_A = Goal(deliver=Deliver(object="apple", to="location_A"))
 
 
 def _shown(widget: Static) -> str:
@@ -213,3 +220,45 @@ async def test_closing_the_screen_while_grounding_calibrates_stops_the_calibrati
         await pilot.press("a")
         await until(pilot, lambda: app.view.end is not None)
         assert app.view.end is not None and app.view.end.success
+
+
+def _first_mission(folder: Path) -> FirstMissionApp:
+    """The console over the kitchen without its missions, opening on writing one."""
+    return first_mission_app(load(without_missions(folder)), DeterministicTestBackend(), 0.05)
+
+
+async def test_a_scenario_without_missions_opens_on_writing_one(
+    tmp_path: Path, fixed_grounder: None
+) -> None:
+    app = _first_mission(tmp_path)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await until(pilot, lambda: isinstance(app.screen, FirstMissionScreen))
+        screen = app.screen
+        assert isinstance(screen, FirstMissionScreen)
+        assert "Scenario 'bare' has no missions of its own" in " ".join(
+            _text(screen, "#start-note").split()
+        )
+        shown = {k: a.binding.description for k, a in screen.active_bindings.items()}
+        assert shown["escape"] == "quit" and shown["ctrl+r"] == "start"
+        await until(pilot, lambda: "Grounding with" in _text(screen, "#grounder-state"))
+        await pilot.press(*"F a", "enter")
+        await until(pilot, lambda: len(screen.query(AtomRow)) == 1)
+        _row(screen, "a").query_one(Input).value = FREE
+        await pilot.press("enter")
+        await until(pilot, lambda: screen.query_one(OptionList).has_focus)
+        await pilot.press("enter", "ctrl+r")
+        await until(pilot, lambda: not app.is_running)
+    written = app.return_value
+    assert written is not None and written.mission.formula == "F a"
+    assert written.mission.predicates["a"].goal == _APPLE_TO_A
+    [note] = written.groundings
+    assert (note.text, note.confirmed) == (FREE, "operator")
+
+
+async def test_escape_quits_the_first_mission(tmp_path: Path, fixed_grounder: None) -> None:
+    app = _first_mission(tmp_path)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await until(pilot, lambda: isinstance(app.screen, FirstMissionScreen))
+        await pilot.press("escape")
+        await until(pilot, lambda: not app.is_running)
+    assert app.return_value is None

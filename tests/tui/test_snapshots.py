@@ -14,15 +14,19 @@ from pathlib import Path
 
 import pytest
 from textual.pilot import Pilot
+from textual.widgets import Input, OptionList
 
 from core.calibration import CalibrationFile, shipped_folder
 from core.calibration_summary import new_run_summary
+from core.scenario.loader import load
 from heracles_tui.app import OperatorApp, operator_app
+from heracles_tui.first_mission_app import FirstMissionScreen, first_mission_app
 from heracles_tui.replay_app import replay_app
 from heracles_tui.screens.calibration import CalibrationScreen
 from heracles_tui.screens.help import HelpScreen
 from heracles_tui.widgets.status import Phase
-from tests.tui.console import APPLE, APPLE_TASK, session, until
+from tests.llm.deterministic import DeterministicTestBackend
+from tests.tui.console import APPLE, APPLE_TASK, session, until, without_missions
 from tests.tui.recorded import FIXTURE
 from tests.tui.test_replay import PICKED
 
@@ -130,3 +134,19 @@ def test_replay(
         await _settled(pilot, lambda: app.position == PICKED)
 
     assert snap_compare(app, terminal_size=size, run_before=to_the_operators_pick)
+
+
+def test_first_mission(snap_compare: Compare, tmp_path: Path, fixed_grounder: None) -> None:
+    # A scenario without missions opens on writing one: its formula checked, its text
+    # grounded, the one goal of the set offered.
+    app = first_mission_app(load(without_missions(tmp_path)), DeterministicTestBackend(), 0.05)
+
+    async def write(pilot: Pilot[None]) -> None:
+        await _settled(pilot, lambda: isinstance(app.screen, FirstMissionScreen))
+        await pilot.press(*"F a", "enter")
+        await _settled(pilot, lambda: bool(app.screen.query(".atom-text")))
+        app.screen.query_one(".atom-text", Input).value = "Bring the apple over to location A"
+        await pilot.press("enter")
+        await _settled(pilot, lambda: app.screen.query_one(OptionList).has_focus)
+
+    assert snap_compare(app, terminal_size=(80, 24), run_before=write)
