@@ -207,6 +207,8 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         """Each atom's last grounding, for the text it was made for."""
         self.taken: dict[str, Taken] = {}
         """The goals taken, by atom, each for the text its note names."""
+        self._pending: dict[str, str] = {}
+        """The text each atom is being grounded for, until its grounding comes."""
         self._scoring = threading.Lock()
         """One scoring at a time: the grounding workers share the scorer."""
         known, clashing = scenario_predicates(scenario)
@@ -258,6 +260,7 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         await place.remove_children()
         self.taken = {a: t for a, t in self.taken.items() if a in atoms}
         self.groundings = {a: g for a, g in self.groundings.items() if a in atoms}
+        self._pending = {a: t for a, t in self._pending.items() if a in atoms}
         rows = [
             AtomRow(atom, typed.get(atom) or self._known_texts.get(atom, ""), index)
             for index, atom in enumerate(atoms)
@@ -278,11 +281,21 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
 
     @on(Input.Changed, ".atom-text")
     def text_changed(self, event: Input.Changed) -> None:
-        """A goal taken for another text no longer counts."""
+        """What was found for another text no longer counts: a goal taken, the goals
+        offered, a grounding under way."""
         row = next(a for a in event.input.ancestors if isinstance(a, AtomRow))
+        text = row.typed
         taken = self.taken.get(row.atom)
-        if taken is not None and taken.note.text != row.typed:
-            del self.taken[row.atom]
+        grounding = self.groundings.get(row.atom)
+        stale = (
+            (taken is not None and taken.note.text != text)
+            or (grounding is not None and grounding.scores.text != text)
+            or self._pending.get(row.atom, text) != text
+        )
+        if stale:
+            self.taken.pop(row.atom, None)
+            self.groundings.pop(row.atom, None)
+            self._pending.pop(row.atom, None)
             row.offer(None)
             row.about(Text("Changed: Enter grounds the new text.", style="yellow"))
             self._update_start()
@@ -309,9 +322,13 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
             self.groundings.pop(row.atom, None)
             row.about(shown_message(error.message))
             return
-        waiting = "" if self.grounder is not None else " (once the grounding is ready, below)"
-        row.about(Text(f"Grounding{waiting} ...", style="yellow"))
+        self._pending[row.atom] = text
         self._ground(row.atom, text)
+        if self.grounder is not None:
+            row.about(Text("Grounding ...", style="yellow"))
+            return
+        row.about(Text("Grounding once the grounding is ready (below) ...", style="yellow"))
+        self._focus_after(row)  # the next text can be written meanwhile
 
     def _describe(self, row: AtomRow) -> None:
         """Say where the row's goal comes from, if it has one."""
@@ -326,6 +343,8 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         elif row.atom in self.taken and self.taken[row.atom].note.text == text:
             sentence = canonical_sentence(self.scenario, self.taken[row.atom].goal)
             row.about(Text(f"✓ goal taken: {printable(sentence)}", style="green"))
+        elif self._pending.get(row.atom) == text:
+            row.about(Text("Grounding ...", style="yellow"))
         else:
             row.about(Text("Enter grounds this text to a goal of the scenario.", style="dim"))
 
@@ -333,10 +352,14 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         row = self._row(message.atom)
         if row is None or row.typed != message.text:
             return  # the text changed meanwhile; Enter grounds the new one
+        self._pending.pop(message.atom, None)
+        # The goals take focus if the operator waits at this row, not where they type on.
+        here = self.focused is None or row in self.focused.ancestors_with_self
         if isinstance(message.result, str):
             self.groundings.pop(message.atom, None)
             row.about(shown_message(message.result))
-            row.query_one(Input).focus()
+            if here:
+                row.query_one(Input).focus()
             return
         grounding = message.result
         self.groundings[message.atom] = grounding
@@ -347,7 +370,8 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         )
         row.about(Text(f"The {set_heading(grounding)}: {choose}."))
         row.offer(grounding)
-        row.query_one(OptionList).focus()
+        if here:
+            row.query_one(OptionList).focus()
 
     @on(OptionList.OptionSelected, ".atom-goals")
     def goal_chosen(self, event: OptionList.OptionSelected) -> None:
@@ -361,14 +385,16 @@ class NewMissionScreen(ModalScreen[WrittenMission | None]):
         self._update_start()
 
     def _focus_after(self, row: AtomRow) -> None:
-        """On to the next atom's text, or to the start button when every atom has a goal."""
+        """On to the next atom that waits for the operator (its text, or the goals offered
+        for it), or to the start button when every atom has a goal; while the others are
+        being grounded, focus stays."""
         rows = list(self.query(AtomRow))
-        later = [r for r in rows if r.index > row.index and not self._has_goal(r)]
-        earlier = [r for r in rows if not self._has_goal(r)]
-        following = later or earlier
+        waiting = [r for r in rows if not self._has_goal(r) and r.atom not in self._pending]
+        following = [r for r in waiting if r.index > row.index] or waiting
         if following:
-            following[0].query_one(Input).focus()
-        else:
+            goals = following[0].query_one(OptionList)
+            (goals if goals.display else following[0].query_one(Input)).focus()
+        elif all(map(self._has_goal, rows)):
             self._update_start()
             self.query_one("#start", Button).focus()
 

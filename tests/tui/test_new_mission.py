@@ -38,7 +38,7 @@ from heracles_tui.screens import new_mission
 from heracles_tui.screens.new_mission import AtomRow, NewMissionScreen
 from heracles_tui.widgets.status import Phase
 from tests.llm.deterministic import DeterministicTestBackend
-from tests.tui.console import APPLE, APPLE_TASK, session, until, without_missions
+from tests.tui.console import APPLE, APPLE_TASK, session, sure_grounder, until, without_missions
 
 pytestmark = pytest.mark.anyio
 
@@ -262,3 +262,37 @@ async def test_escape_quits_the_first_mission(tmp_path: Path, fixed_grounder: No
         await pilot.press("escape")
         await until(pilot, lambda: not app.is_running)
     assert app.return_value is None
+
+
+async def test_a_text_entered_before_the_grounding_is_ready_lets_the_next_be_written(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """While the calibration runs, Enter on a text moves on to the next atom; the goals
+    found for the first do not take the focus from where the operator types."""
+    ready = threading.Event()
+
+    def prepared(scenario: Scenario, *_: object, **__: object) -> Grounder:
+        assert ready.wait(10), "the test never let the grounding be ready"
+        return sure_grounder(scenario)
+
+    monkeypatch.setattr(new_mission, "prepare_grounder", prepared)
+    app = _first_mission(tmp_path)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await until(pilot, lambda: isinstance(app.screen, FirstMissionScreen))
+        screen = app.screen
+        await pilot.press(*"F a & F b", "enter")
+        await until(pilot, lambda: len(screen.query(AtomRow)) == 2)
+        row_a, row_b = _row(screen, "a"), _row(screen, "b")
+        row_a.query_one(Input).value = FREE
+        await pilot.press("enter")
+        assert "once the grounding is ready" in _about(row_a)
+        assert row_b.query_one(Input).has_focus
+        await pilot.press(*"Open")
+        ready.set()
+        await until(pilot, lambda: row_a.query_one(OptionList).display)
+        assert row_b.query_one(Input).has_focus and row_b.typed == "Open"
+        await pilot.press("shift+tab")  # back to a's goals
+        assert row_a.query_one(OptionList).has_focus
+        await pilot.press("enter")
+        assert "✓ goal taken" in _about(row_a)
+        assert row_b.query_one(Input).has_focus
