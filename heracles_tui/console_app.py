@@ -162,7 +162,6 @@ class ConsoleApp(App[None]):
 
     def on_resize(self, event: Resize) -> None:
         self._arrange(event.size.width, event.size.height)
-        self.call_after_refresh(self._title_decisions, self.view)
 
     def _arrange(self, width: int, height: int) -> None:
         """A small terminal shows the sub-task first, the chosen side pane under it; a large
@@ -234,24 +233,21 @@ class ConsoleApp(App[None]):
 
     def _title_decisions(self, view: RunView) -> None:
         """The set's pane names the step two ways: the sub-task's and the mission's."""
-        decisions = self.query_one("#decisions")
+        decisions = self.query_one(DecisionsPanel)
         if view.decisions is None:
-            decisions.border_title = TITLES["decisions"]
+            decisions.titles = (TITLES["decisions"],)
             return
         size = len(view.decisions.members or ())
         step, k = view.decisions.step, view.decisions.k + 1
         subtask = view.subtask.next if view.subtask is not None else None
         if subtask is None:
-            titles = [f"Prediction set C, mission step {step}: |C| = {size}"]
-        else:
-            titles = [
-                f"Prediction set C, {subtask} step {k} (mission step {step}): |C| = {size}",
-                f"C, {subtask} step {k} (mission step {step}): |C| = {size}",
-                f"C, {subtask} step {k} (mission {step}): |C| = {size}",
-            ]
-        width = decisions.size.width
-        title = next((t for t in titles if len(t) + 4 <= width or not width), titles[-1])
-        decisions.border_title = title
+            decisions.titles = (f"Prediction set C, mission step {step}: |C| = {size}",)
+            return
+        decisions.titles = (
+            f"Prediction set C, {subtask} step {k} (mission step {step}): |C| = {size}",
+            f"C, {subtask} step {k} (mission step {step}): |C| = {size}",
+            f"C, {subtask} step {k} (mission {step}): |C| = {size}",
+        )
 
     @property
     def event_log(self) -> EventLog | None:

@@ -33,6 +33,23 @@ class DecisionsPanel(Widget):
 
     decisions: reactive[Decisions | None] = reactive(None)
     """The step's scores and set; None before the first scoring."""
+    titles: reactive[tuple[str, ...]] = reactive((), init=False)
+    """The pane's titles, longest first: it shows the longest that fits its width, chosen
+    again whenever the pane's own width changes (not only the terminal's)."""
+
+    def watch_titles(self) -> None:
+        self._fit_title()
+
+    def on_resize(self) -> None:
+        self._fit_title()
+
+    def _fit_title(self) -> None:
+        if not self.titles:
+            return
+        width = self.size.width
+        self.border_title = next(
+            (t for t in self.titles if len(t) + 4 <= width or not width), self.titles[-1]
+        )
 
     def render(self) -> RenderableType:
         decisions = self.decisions
