@@ -13,11 +13,17 @@ from rich.console import Console
 from rich.table import Table
 
 from core.errors import UserError
-from heracles_tui.cli.run import DtypeOption, ServerModelOption
+from heracles_tui.cli.options import (
+    SHIPPED_SCENARIOS,
+    DtypeOption,
+    LocalModelOption,
+    ServerModelOption,
+    ThreadsOption,
+    local_backend,
+)
 
 if TYPE_CHECKING:
     from core.llm.scoring_mode import ScoringMode
-    from core.llm.transformers_backend import TransformersBackend
     from heracles_bench.ltl import BuildFigures
 
 bench_app = typer.Typer(
@@ -148,7 +154,8 @@ def ground_truth_bench_command(
     repeats: int = typer.Option(5, "--repeats", min=1, help="Runs per median."),
     samples: int = typer.Option(20, "--samples", min=1, help="Mission samples for uniqueness."),
 ) -> None:
-    """Reachability, whole-mission ground truth and uniqueness checks on kitchen and city."""
+    """Reachability, whole-mission ground truth and uniqueness checks on each shipped
+    scenario."""
     from heracles_bench import ground_truth as ground_truth_bench
 
     typer.echo(ground_truth_bench.table(ground_truth_bench.measure(repeats, samples)))
@@ -160,7 +167,7 @@ def world_bench_command(
     repeats: int = typer.Option(3, "--repeats", min=1, help="Runs of each whole plan."),
     scans: int = typer.Option(36, "--scans", min=1, help="Depth scans timed per scenario."),
 ) -> None:
-    """Depth scan, map integration, "go to" and whole-plan times in the kitchen and city."""
+    """Depth scan, map integration, "go to" and whole-plan times in each shipped scenario."""
     from heracles_bench import world as world_bench
 
     rows = world_bench.measure(repeats=repeats, scans=scans)
@@ -172,17 +179,6 @@ def world_bench_command(
 
 def _ms(seconds: float) -> str:
     return f"{seconds * 1e3:.2f}"
-
-
-LocalModelOption = Annotated[
-    str | None,
-    typer.Option(
-        "--model",
-        help="A local model (default: embedded, adapted; embedded-base: pre-trained; an "
-        "adapter directory, a model directory or .gguf file).",
-    ),
-]
-ThreadsOption = Annotated[int | None, typer.Option("--threads", min=1, help="Torch CPU threads.")]
 
 
 class ModeName(StrEnum):
@@ -224,7 +220,7 @@ class Source(StrEnum):
 @bench_app.command("accuracy")
 def accuracy_bench_command(
     scenario: str = typer.Option(
-        "kitchen", "--scenario", help="Scenario file or shipped name (kitchen, city)."
+        "kitchen", "--scenario", help=f"Scenario file or shipped name ({SHIPPED_SCENARIOS})."
     ),
     source: Annotated[
         Source,
@@ -286,8 +282,8 @@ def grounding_bench_command(
         str | None,
         typer.Option(
             "--scenario",
-            help="Scenario file or shipped name (default: kitchen, city and every held-out "
-            "file of heracles_bench/heldout).",
+            help=f"Scenario file or shipped name (default: {SHIPPED_SCENARIOS} and every "
+            "held-out file of heracles_bench/heldout).",
         ),
     ] = None,
     texts: int = typer.Option(200, "--texts", min=1, help="Held-out texts per scenario."),
@@ -323,20 +319,6 @@ def grounding_bench_command(
         typer.echo(json.dumps(document))
         return
     typer.echo(grounding.table(rows, scorer.model, DEFAULT_GROUNDING_ALPHA))
-
-
-def local_backend(model: str | None, threads: int | None, dtype: str) -> TransformersBackend:
-    """The local model ``model`` names (see ``--model``); a server URL is refused."""
-    from core.llm.choice import backend_for
-    from core.llm.transformers_backend import TransformersBackend
-
-    backend = backend_for(model, threads=threads, dtype=dtype)
-    if not isinstance(backend, TransformersBackend):
-        raise UserError(
-            f"{model} is a server; this command runs a local model. Pass --model with a local "
-            "model (embedded, embedded-base, an adapter, a model directory or .gguf file)."
-        )
-    return backend
 
 
 @bench_app.command("scoring")
@@ -404,7 +386,7 @@ def paper_bench_command(
             "cache).",
         ),
     ] = None,
-    threads: int | None = typer.Option(None, "--threads", min=1, help="Torch CPU threads."),
+    threads: ThreadsOption = None,
     scenarios: int = typer.Option(
         111,
         "--scenarios",

@@ -19,7 +19,8 @@ from typing import Annotated
 
 import typer
 
-from heracles_tui.cli.run import ModelOption, ServerModelOption, report_log
+from heracles_tui.cli.options import ModelOption, ServerModelOption
+from heracles_tui.cli.run import report_log
 
 
 def replay(

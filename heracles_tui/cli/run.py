@@ -17,10 +17,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
-from typer._types import TyperChoice
 
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
-from core.planners import PLANNERS
+from heracles_tui.cli.options import (
+    AlphaOption,
+    DtypeOption,
+    ModelOption,
+    MOption,
+    PadOption,
+    PlannerOption,
+    ScenarioArgument,
+    ServerModelOption,
+)
 
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
@@ -36,53 +44,6 @@ if TYPE_CHECKING:
     from core.signing import Signature
 
 DEFAULT_SCENARIO = "kitchen"
-
-
-ScenarioArgument = Annotated[
-    str,
-    typer.Argument(help="Scenario file, or the name of a shipped one (kitchen, city)."),
-]
-ModelOption = Annotated[
-    str | None,
-    typer.Option(
-        "--model",
-        help="embedded (the default: SmolLM2-135M-Instruct with the adapter trained for this "
-        "job), embedded-base (pre-trained, as in the paper), an adapter directory, a local "
-        "model directory or .gguf file, or an OpenAI-compatible server URL ending in /v1.",
-    ),
-]
-DtypeOption = Annotated[
-    str,
-    typer.Option(
-        "--dtype",
-        help="What a local model computes in: auto (the default: bfloat16 where the CPU runs "
-        "it natively, else float32), float32 (the reference) or bfloat16 (about twice as "
-        "fast on CPUs with AMX or AVX-512 bf16). Calibrations ship in both.",
-    ),
-]
-ServerModelOption = Annotated[
-    str, typer.Option("--server-model", help="Model id to ask an OpenAI-compatible server for.")
-]
-AlphaOption = Annotated[
-    float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
-]
-MAX_CALIBRATION_MISSIONS = 10_000
-"""The largest --m: the paper calibrates on 20 missions; 10,000 take hours to score."""
-MOption = Annotated[
-    int,
-    typer.Option("--m", min=1, max=MAX_CALIBRATION_MISSIONS, help="Calibration missions M."),
-]
-PlannerOption = Annotated[str, typer.Option("--planner", click_type=TyperChoice(list(PLANNERS)))]
-"""The registered scoring planners (:mod:`core.planners`), as typer's own choice type, whose
-errors typer reports (typer is pinned below 0.29 in pyproject.toml)."""
-PadOption = Annotated[
-    bool,
-    typer.Option(
-        "--pad-to-horizon",
-        help="The paper's exact runs: each sub-task takes its T steps, idling after its goal "
-        "(default: a sub-task ends at its goal, the mission when the DFA accepts).",
-    ),
-]
 
 
 def calibrate(
@@ -215,9 +176,7 @@ def verify_file(
 
 
 def run(
-    scenario: Annotated[
-        str, typer.Argument(help="Scenario file, or a shipped one's name (kitchen, city).")
-    ] = DEFAULT_SCENARIO,
+    scenario: ScenarioArgument = DEFAULT_SCENARIO,
     mission: Annotated[
         str | None, typer.Option("--mission", help="Mission id in the scenario (default: first).")
     ] = None,

@@ -11,6 +11,7 @@ import typer
 
 from core.errors import UserError
 from core.terminal_text import printable
+from heracles_tui.cli.options import ScenarioArgument
 
 if TYPE_CHECKING:
     from core.scenario.model import Scenario
@@ -23,7 +24,6 @@ scenario_app = typer.Typer(
     no_args_is_help=True,
 )
 
-FILE = typer.Argument(..., help="A scenario YAML file, or a shipped scenario's name (kitchen).")
 JSON = typer.Option(False, "--json", help="Print JSON instead of text.")
 
 
@@ -41,7 +41,7 @@ def _load(source: str) -> Scenario:
 
 
 @scenario_app.command()
-def validate(file: str = FILE) -> None:
+def validate(file: ScenarioArgument) -> None:
     """Check a scenario file and summarise it; problems are listed with file, line and field.
 
     The summary names the locations that no path reaches once the obstacles unknown to the
@@ -63,7 +63,7 @@ def validate(file: str = FILE) -> None:
 
 
 @scenario_app.command()
-def decisions(file: str = FILE, as_json: bool = JSON) -> None:
+def decisions(file: ScenarioArgument, as_json: bool = JSON) -> None:
     """List the decision set S in its stable order, with the texts the LLM scores."""
     from core.world.decisions import decisions as decision_set
 
@@ -89,7 +89,7 @@ def schema() -> None:
 
 @scenario_app.command()
 def missions(
-    file: str = FILE,
+    file: ScenarioArgument,
     *,
     distribution: str | None = typer.Option(
         None,
@@ -178,7 +178,7 @@ def _draw_json(item: Draw) -> dict[str, object]:
 
 @scenario_app.command("ground-truth")
 def ground_truth(
-    file: str = FILE,
+    file: ScenarioArgument,
     mission: str = typer.Option(..., "--mission", help="The id of a mission in the file."),
     as_json: bool = JSON,
 ) -> None:

@@ -9,8 +9,7 @@ import typer
 
 from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.limits import Limits
-from heracles_tui.cli.bench import LocalModelOption, ThreadsOption, local_backend
-from heracles_tui.cli.run import DtypeOption
+from heracles_tui.cli.options import DtypeOption, LocalModelOption, ThreadsOption, local_backend
 
 
 def serve(

@@ -6,16 +6,15 @@ from pathlib import Path
 
 import typer
 
-SCENARIO = typer.Argument(
-    ..., help="A scenario YAML file, or a shipped scenario's name (kitchen, city)."
-)
+from heracles_tui.cli.options import ScenarioArgument
+
 SNAPSHOT = typer.Option(
     ..., "--snapshot", help="Write a top-down PNG of the world and the robot's map here."
 )
 EXPLORE = typer.Option(False, "--explore", help="Drive to every location first, so the map grows.")
 
 
-def world(scenario: str = SCENARIO, snapshot: Path = SNAPSHOT, explore: bool = EXPLORE) -> None:
+def world(scenario: ScenarioArgument, snapshot: Path = SNAPSHOT, explore: bool = EXPLORE) -> None:
     """Simulate a scenario headless and draw locations, objects, obstacles, robot and map."""
     # Imported here: the physics and mapping libraries take a second to load.
     from core.scenario.loader import load
