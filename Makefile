@@ -68,13 +68,14 @@ adapter: install
 # SHA256SUMS.txt lists their digests, made last: a run reports a listed calibration as shipped
 # and refuses one that differs from its digest (core/calibration.py).
 CALIBRATIONS := scenarios/calibrations
+SHIPPED_SCENARIOS = $(shell $(PYTHON) -c 'import scenarios; print(*scenarios.names())')
 DTYPES ?= float32 bfloat16
 calibrations: install
 	mkdir -p $(CALIBRATIONS)
 	rm -f $(CALIBRATIONS)/*.json $(CALIBRATIONS)/SHA256SUMS.txt
 	export OMP_NUM_THREADS=1; for d in $(DTYPES); do \
 		if [ $$d = float32 ]; then tag=; else tag=-$$d; fi; \
-		for s in kitchen city; do \
+		for s in $(SHIPPED_SCENARIOS); do \
 			out=$(CALIBRATIONS)/$$s$$tag; \
 			$(BIN)/heracles calibrate $$s --dtype $$d --out $$out-heracles.json || exit 1; \
 			$(BIN)/heracles calibrate $$s --dtype $$d --pad-to-horizon --out $$out-heracles-padded.json || exit 1; \

@@ -15,6 +15,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from functools import partial
 
+import scenarios
 from core.scenario.loader import load
 from core.scenario.model import Mission, Scenario
 from core.truth.distributions import sample
@@ -45,9 +46,9 @@ def _timed(run: Callable[[], object], repeats: int) -> tuple[float, float, float
 
 
 def measure(repeats: int = 5, samples: int = 20) -> list[Row]:
-    """Time every measured task on the kitchen and the city."""
+    """Time every measured task on every shipped scenario."""
     rows: list[Row] = []
-    for name in ("kitchen", "city"):
+    for name in scenarios.names():
         scenario = load(name)
         blocked = unreachable_locations(scenario)
         rows.append(

@@ -1,6 +1,6 @@
 """Goal grounding on held-out phrasings: top-1 and how often the set is a single goal.
 
-For each scenario (the shipped kitchen and city, and the held-out files of
+For each scenario (the shipped ones, and the held-out files of
 ``heracles_bench/heldout``), texts of every kind of goal are drawn with the held-out part of
 the phrasings (:mod:`core.truth.vocabulary`; the held-out files also hold only held-out
 objects and places) and seeds of :data:`core.seeds.GROUNDING_BENCH`. The grounding is
@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import scenarios
 from core.errors import UserError
 from core.goal_grounding.calibration import (
     DEFAULT_GROUNDING_ALPHA,
@@ -39,7 +40,7 @@ def scenarios_of(name: str | None) -> list[str | Path]:
     """The scenarios to judge: the one named, or the shipped ones and every held-out file."""
     if name is not None:
         return [name]
-    return ["kitchen", "city", *sorted(HELD_OUT.glob("*.yaml"))]
+    return [*scenarios.names(), *sorted(HELD_OUT.glob("*.yaml"))]
 
 
 def kind_of(goal: Goal) -> str:

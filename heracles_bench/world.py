@@ -1,6 +1,6 @@
 """How fast the physical world runs: depth scans, "go to" with planning, whole plans.
 
-Measured on the shipped kitchen and city, as medians:
+Measured on every shipped scenario, as medians:
 
 - *depth scan*: one 128x96 TinyRenderer image from the robot's camera, back-projected;
 - *integrate*: adding that scan to the map (open3d voxels, rays traced free);
@@ -24,6 +24,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from functools import partial
 
+import scenarios
 from core.scenario.loader import load
 from core.scenario.model import Scenario, Skill
 from core.simulation.grid import OccupancyGrid
@@ -31,8 +32,6 @@ from core.simulation.mapping import VoxelMap, integrate
 from core.simulation.physical import PhysicalWorld
 from core.truth.ground_truth import mission_truth
 from core.world.outcome import Done
-
-SCENARIOS = ("kitchen", "city")
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,9 +103,9 @@ def _plan_rows(scenario: Scenario, repeats: int) -> list[Row]:
 
 
 def measure(repeats: int = 3, scans: int = 36) -> list[Row]:
-    """All figures, for every scenario in :data:`SCENARIOS`."""
+    """All figures, for every shipped scenario."""
     rows: list[Row] = []
-    for name in SCENARIOS:
+    for name in scenarios.names():
         scenario = load(name)
         rows += _scan_rows(scenario, scans)
         rows += _plan_rows(scenario, repeats)

@@ -2,10 +2,10 @@
 
 Evaluation draws are the missions the project scores to judge a model: calibration
 (``heracles run`` / ``calibrate``), the accuracy benchmark, the paper benchmark's
-validation scenarios and the tuning draw, all over the shipped kitchen and city, plus the
-missions written in the scenario files. Their seed ranges (:mod:`core.seeds`) never meet the
-training range, but two seeds can still draw the same small mission, so training also drops
-every mission whose content (scenario, formula and predicate texts) one of those draws has.
+validation scenarios and the tuning draw, all over the shipped scenarios, plus the missions
+written in their files. Their seed ranges (:mod:`core.seeds`) never meet the training range,
+but two seeds can still draw the same small mission, so training also drops every mission
+whose content (scenario, formula and predicate texts) one of those draws has.
 
 The draws covered are every sample index below :data:`INDICES` of every distribution with
 each evaluation range's default seed, and the seeds 2001-2020 the city's validation uses as
@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from functools import cache
 
+import scenarios
 from core.scenario.loader import load
 from core.scenario.model import Mission
 from core.seeds import EVALUATION, VALIDATION
@@ -25,6 +26,10 @@ MissionKey = tuple[str, str, tuple[tuple[str, str], ...]]
 """What makes two missions the same: scenario name, formula, and each predicate's text."""
 
 SHIPPED = ("kitchen", "city")
+"""The shipped scenarios in the order training draws its shipped rooms from
+(:mod:`core.finetune.data` picks a room by its place here, so a recipe's seeds give the walks
+they gave the shipped adapter only in this order; :func:`scenarios.names` sorts them the other
+way). A test checks that it names every shipped scenario."""
 INDICES = 1000
 """Sample indices covered per (scenario, distribution, seed)."""
 CITY_BATCHES = range(VALIDATION.default + 1, VALIDATION.default + 21)
@@ -41,7 +46,7 @@ def mission_key(scenario: str, mission: Mission) -> MissionKey:
 def evaluation_keys() -> frozenset[MissionKey]:
     """Every mission an evaluation draw or a shipped scenario file holds."""
     keys: set[MissionKey] = set()
-    for name in SHIPPED:
+    for name in scenarios.names():
         scenario = load(name)
         keys.update(mission_key(name, m) for m in scenario.missions)
         for distribution in DISTRIBUTIONS:

@@ -7,6 +7,7 @@ from dataclasses import asdict
 
 import pytest
 
+import scenarios
 from core import seeds
 from core.errors import UserError
 from core.finetune import rooms, split
@@ -29,6 +30,13 @@ def test_the_seed_ranges_are_disjoint_and_hold_their_defaults() -> None:
         seeds.EVALUATION
     )
     assert not seeds.disjoint((seeds.CALIBRATION, seeds.SeedRange("x", 999, 1001, 1000)))
+
+
+def test_training_and_the_wall_cover_every_shipped_scenario() -> None:
+    """Training keeps its own order of the shipped rooms (a recipe's walks depend on it), but
+    a scenario shipped later must not be left out of it nor out of the evaluation draws."""
+    assert sorted(split.SHIPPED) == sorted(scenarios.names())
+    assert {key[0] for key in split.evaluation_keys()} == set(scenarios.names())
 
 
 @pytest.fixture(scope="module")
@@ -78,7 +86,7 @@ def test_no_evaluated_mission_occurs_in_the_training_data(
 ) -> None:
     keys = {split.mission_key(name, m) for name, m in evaluated}
     trained = {w.mission for w in walks}
-    assert any(key[0] in ("kitchen", "city") for key in trained), "the shipped rooms train too"
+    assert any(key[0] in scenarios.names() for key in trained), "the shipped rooms train too"
     assert not trained & keys
 
 
@@ -153,7 +161,7 @@ def test_a_training_seed_outside_its_range_is_refused() -> None:
 def test_each_shipped_room_gets_its_share_of_the_walks(walks: tuple[Walk, ...]) -> None:
     """Most city draws have no plan; the stream redraws in the room instead of moving on, so
     the city is not starved (a share of 0.6 over two rooms names about 45 of 150 walks each)."""
-    for name in ("kitchen", "city"):
+    for name in scenarios.names():
         assert sum(w.scenario == name for w in walks) >= 0.2 * len(walks), name
 
 
