@@ -1,24 +1,14 @@
-"""The choices a run is made of: which planner, which world, who answers help requests.
+"""The choices a run is made of besides its planner: which world, who answers help requests.
 
 One definition of each, as string enums: the command line offers their values, the run
 configuration holds them, and the session log header records them (a member equals its
-string, so JSON and comparisons need no conversion). The planners are registered in
-:mod:`core.planners`.
+string, so JSON and comparisons need no conversion). The planner is named by its registered
+name (:mod:`core.planners`), which the registry checks.
 """
 
 from __future__ import annotations
 
 from enum import StrEnum
-
-
-class PlannerName(StrEnum):
-    """The names of the shipped scoring planners. Runs take any registered planner's name
-    (:data:`core.planners.PLANNERS`, the one list); this enum is left only for
-    ``heracles calibrate --verify``, which names a calibration's planner by its method."""
-
-    HERACLES = "heracles"
-    KNOWNO = "knowno"
-    SAYCAN = "saycan"
 
 
 class WorldKind(StrEnum):

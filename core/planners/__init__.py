@@ -8,9 +8,9 @@ variant is the same planner with the help policy ``none`` (:class:`core.choices.
 from __future__ import annotations
 
 from core.planners import cmas, heracles, knowno, progprompt, saycan
-from core.planners.registry import GENERATIVE, PLANNERS, look, planner, register
+from core.planners.registry import GENERATIVE, PLANNERS, calibrated_in, look, planner, register
 
 for _module in (heracles, saycan, knowno, cmas, progprompt):
     register(_module.SPEC)
 
-__all__ = ["GENERATIVE", "PLANNERS", "look", "planner", "register"]
+__all__ = ["GENERATIVE", "PLANNERS", "calibrated_in", "look", "planner", "register"]

@@ -129,6 +129,18 @@ def planner(name: str) -> ScoringPlanner:
     return found
 
 
+def calibrated_in(style: PromptStyle) -> ScoringPlanner:
+    """The first registered planner whose sets come from a calibration scored in prompt style
+    ``style``: the planner a calibration file's method (its prompt style) stands for."""
+    found = next((s for s in _SCORING.values() if s.conformal and s.prompts == style), None)
+    if found is None:
+        raise UserError(
+            f"No registered planner calibrates with {style.value!r} prompts; the calibration "
+            "was made by a planner this heracles does not have."
+        )
+    return found
+
+
 def look(key: str) -> Look:
     """How the benchmark's record key ``key`` is shown: a planner's name (with help, or a
     generative planner) or a planner's name in the table without help."""

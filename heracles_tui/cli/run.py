@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
-from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
+from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
 from heracles_tui.cli.options import (
     AlphaOption,
     DtypeOption,
@@ -133,6 +133,7 @@ def verify_file(
     from core.calibration_verify import DEFAULT_TOLERANCE, verify
     from core.errors import UserError
     from core.llm.choice import backend_for
+    from core.planners import calibrated_in
     from core.scenario.loader import load
     from core.session import RunConfig, prompt_builder, provenance, select_mission
 
@@ -141,7 +142,7 @@ def verify_file(
     config = RunConfig(
         scenario=loaded,
         mission=select_mission(loaded, None, None),
-        planner=PlannerName(stored.provenance.method),
+        planner=calibrated_in(stored.provenance.method).name,
         alpha=stored.calibration.alpha,
         calibration_m=stored.calibration.m,
         distribution=stored.distribution,

@@ -13,7 +13,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import HelpPolicy, WorldKind
 from core.conformal import calibrate
 from core.replay.resume import resumable, resume
 from core.scenario.loader import load
@@ -49,9 +49,7 @@ def main(command: str, log: Path) -> None:
             )
             return
         recording = resumable(log)
-        helper = automatic_helper(
-            HelpPolicy.ORACLE, city, recording.config.mission, PlannerName.HERACLES
-        )
+        helper = automatic_helper(HelpPolicy.ORACLE, city, recording.config.mission, "heracles")
         assert helper is not None
         for _ in resume(recording, ScriptedBackend(SCRIPT), helper, executor):
             pass

@@ -7,7 +7,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from core.choices import HelpPolicy, PlannerName, WorldKind
+from core.choices import HelpPolicy, WorldKind
 from core.conformal import Calibration
 from core.help import HelpProvider
 from core.llm.backend import ScoringBackend
@@ -44,7 +44,7 @@ def record(
     helper: HelpProvider | None = None,
     executor: Executor | None = None,
     world: WorldKind = WorldKind.SYMBOLIC,
-    planner: PlannerName = PlannerName.HERACLES,
+    planner: str = "heracles",
     padded: bool = True,
     policy: HelpPolicy = HelpPolicy.ORACLE,
 ) -> list[dict[str, Any]]:

@@ -9,13 +9,14 @@ from pathlib import Path
 
 import pytest
 
-from core.choices import HelpPolicy, PlannerName
+from core.choices import HelpPolicy
 from core.conformal import Calibration
 from core.errors import UserError
 from core.events import HelpRequested, MissionEnded, PredictionSetFormed, Scored
 from core.llm.score import Score
-from core.planners import GENERATIVE, PLANNERS, look, planner, register
+from core.planners import GENERATIVE, PLANNERS, calibrated_in, look, planner, register
 from core.planners.registry import _SCORING, Look, ScoringPlanner, WithoutHelp
+from core.prompt.style import PromptStyle
 from core.scenario.loader import load
 from core.session import (
     RunConfig,
@@ -39,7 +40,16 @@ def test_every_planner_is_in_the_registry_with_what_it_needs() -> None:
     assert heracles.conformal and heracles.asks
     assert knowno.prompts == "knowno" and knowno.conformal and knowno.asks
     assert saycan.prompts == "knowno" and not saycan.conformal and not saycan.asks
-    assert {n.value for n in PlannerName} == set(PLANNERS)
+
+
+def test_a_calibration_s_prompt_style_names_the_planner_that_calibrated_it(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    assert calibrated_in(PromptStyle.SUBTASKS).name == "heracles"
+    assert calibrated_in(PromptStyle.MISSION).name == "knowno", "SayCan needs no calibration"
+    monkeypatch.delitem(_SCORING, "knowno")
+    with pytest.raises(UserError, match="No registered planner calibrates with 'knowno' prompts"):
+        calibrated_in(PromptStyle.MISSION)
 
 
 def test_the_bench_names_every_planner_and_its_variant_without_help() -> None:
@@ -115,9 +125,7 @@ def test_a_planner_registered_in_one_place_runs_a_mission(toy: ScoringPlanner) -
 
 
 def _is_planner_name(node: ast.expr) -> bool:
-    if isinstance(node, ast.Constant):
-        return node.value in {*PLANNERS, *GENERATIVE}
-    return ast.unparse(node) in {f"PlannerName.{n.name}" for n in PlannerName}
+    return isinstance(node, ast.Constant) and node.value in {*PLANNERS, *GENERATIVE}
 
 
 def _planner_name_tests(source: str) -> list[str]:
@@ -134,7 +142,6 @@ def _planner_name_tests(source: str) -> list[str]:
 
 def test_the_check_finds_a_planner_name_test() -> None:
     assert _planner_name_tests('x = 1 if config.planner == "saycan" else 2') != []
-    assert _planner_name_tests("ok = planner is PlannerName.HERACLES") != []
     assert _planner_name_tests('ok = planner.name == "cmas"') != []
     assert _planner_name_tests('ok = method == "heracles"') == [], "a prompt style is no planner"
 

@@ -9,7 +9,6 @@ from typing import Any
 
 import pytest
 
-from core.choices import PlannerName
 from core.errors import UserError
 from core.llm.backend import DEFAULT_MODE, ScoringSession
 from core.prompt.builder import load_templates
@@ -67,9 +66,7 @@ def test_recorded_scores_replay_every_event(example_1_log: Path, city: Scenario)
 
 
 @pytest.mark.parametrize("planner", ["knowno", "saycan"])
-def test_whole_mission_baselines_replay_too(
-    city: Scenario, tmp_path: Path, planner: PlannerName
-) -> None:
+def test_whole_mission_baselines_replay_too(city: Scenario, tmp_path: Path, planner: str) -> None:
     log = tmp_path / f"{planner}.jsonl"
     calibration = WIDE if planner == "knowno" else None
     scorer = DeterministicTestBackend()

@@ -16,7 +16,6 @@ import typer
 from textual.pilot import Pilot
 
 from core.calibration import CalibrationFile
-from core.choices import PlannerName
 from core.conformal import calibrate, sequence_nonconformity
 from core.goal_grounding.confirm import Grounder
 from core.goal_grounding.grounder import load_grounding_template
@@ -63,7 +62,7 @@ def session(
     scenario: str = "kitchen",
     *,
     padded: bool = False,
-    planner: PlannerName = PlannerName.HERACLES,
+    planner: str = "heracles",
 ) -> MissionSession:
     """A session whose LLM follows ``script``, logging to ``folder/run.jsonl``; its
     sub-tasks end at their goal, as the console's do by default, unless ``padded``."""

@@ -16,7 +16,6 @@ from textual import events
 from textual.widgets import OptionList, Static
 
 from core.calibration import CalibrationFile
-from core.choices import PlannerName
 from core.events import HelpReason, HelpRequested
 from core.grounding import ground
 from core.operation.driver import MissionSession, drive
@@ -439,7 +438,7 @@ async def test_a_whole_mission_planner_asks_for_the_mission_step_not_a_sub_task(
     tmp_path: Path,
 ) -> None:
     mission = "Eventually complete the task 'deliver the apple to location A'"
-    made = session(tmp_path, {mission: TORN + APPLE[1:]}, planner=PlannerName.KNOWNO)
+    made = session(tmp_path, {mission: TORN + APPLE[1:]}, planner="knowno")
     app = operator_app(made)
     async with app.run_test(size=SIZE) as pilot:
         await pilot.press("a")
