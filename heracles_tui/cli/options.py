@@ -1,9 +1,11 @@
-"""The arguments and options several commands share, defined once.
+"""The arguments and options that more than one command module takes, defined once.
 
-Every command module takes its shared options from here, and none from another command's
-module. Importing it must stay cheap (each command's ``--help`` imports it): the planners are
-named through the registry, which loads no model stack, and the model is only named here,
-loaded by the commands (:func:`local_backend` imports its back end when called).
+A command module takes these from here and never from another command's module; options
+only its own commands take stay with them (``--planner``, ``--alpha``, ``--m`` and
+``--pad-to-horizon`` in :mod:`heracles_tui.cli.run`, whose choices need the planner
+registry). Importing it must stay cheap, since the ``--help`` of every command that takes
+these imports it: the shipped scenarios are named from their file names, and a model only by
+its option (:func:`local_backend` imports the back end when called).
 """
 
 from __future__ import annotations
@@ -11,11 +13,9 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Annotated
 
 import typer
-from typer._types import TyperChoice
 
 import scenarios
 from core.errors import UserError
-from core.planners import PLANNERS
 
 if TYPE_CHECKING:
     from core.llm.transformers_backend import TransformersBackend
@@ -59,26 +59,6 @@ DtypeOption = Annotated[
     ),
 ]
 ThreadsOption = Annotated[int | None, typer.Option("--threads", min=1, help="Torch CPU threads.")]
-AlphaOption = Annotated[
-    float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
-]
-MAX_CALIBRATION_MISSIONS = 10_000
-"""The largest --m: the paper calibrates on 20 missions; 10,000 take hours to score."""
-MOption = Annotated[
-    int,
-    typer.Option("--m", min=1, max=MAX_CALIBRATION_MISSIONS, help="Calibration missions M."),
-]
-PlannerOption = Annotated[str, typer.Option("--planner", click_type=TyperChoice(list(PLANNERS)))]
-"""The registered scoring planners (:mod:`core.planners`), as typer's own choice type, whose
-errors typer reports (typer is pinned below 0.29 in pyproject.toml)."""
-PadOption = Annotated[
-    bool,
-    typer.Option(
-        "--pad-to-horizon",
-        help="The paper's exact runs: each sub-task takes its T steps, idling after its goal "
-        "(default: a sub-task ends at its goal, the mission when the DFA accepts).",
-    ),
-]
 
 
 def local_backend(model: str | None, threads: int | None, dtype: str) -> TransformersBackend:

@@ -17,18 +17,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
+from typer._types import TyperChoice
 
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
-from heracles_tui.cli.options import (
-    AlphaOption,
-    DtypeOption,
-    ModelOption,
-    MOption,
-    PadOption,
-    PlannerOption,
-    ScenarioArgument,
-    ServerModelOption,
-)
+from core.planners import PLANNERS
+from heracles_tui.cli.options import DtypeOption, ModelOption, ScenarioArgument, ServerModelOption
 
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
@@ -44,6 +37,27 @@ if TYPE_CHECKING:
     from core.signing import Signature
 
 DEFAULT_SCENARIO = "kitchen"
+
+AlphaOption = Annotated[
+    float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
+]
+MAX_CALIBRATION_MISSIONS = 10_000
+"""The largest --m: the paper calibrates on 20 missions; 10,000 take hours to score."""
+MOption = Annotated[
+    int,
+    typer.Option("--m", min=1, max=MAX_CALIBRATION_MISSIONS, help="Calibration missions M."),
+]
+PlannerOption = Annotated[str, typer.Option("--planner", click_type=TyperChoice(list(PLANNERS)))]
+"""The registered scoring planners (:mod:`core.planners`), as typer's own choice type, whose
+errors typer reports (typer is pinned below 0.29 in pyproject.toml)."""
+PadOption = Annotated[
+    bool,
+    typer.Option(
+        "--pad-to-horizon",
+        help="The paper's exact runs: each sub-task takes its T steps, idling after its goal "
+        "(default: a sub-task ends at its goal, the mission when the DFA accepts).",
+    ),
+]
 
 
 def calibrate(
