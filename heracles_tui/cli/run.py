@@ -19,8 +19,9 @@ from typing import TYPE_CHECKING, Annotated, NoReturn
 import typer
 from typer._types import TyperChoice
 
-from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
+from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
 from core.planners import PLANNERS
+from heracles_tui.cli.options import DtypeOption, ModelOption, ScenarioArgument, ServerModelOption
 
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
@@ -37,32 +38,6 @@ if TYPE_CHECKING:
 
 DEFAULT_SCENARIO = "kitchen"
 
-
-ScenarioArgument = Annotated[
-    str,
-    typer.Argument(help="Scenario file, or the name of a shipped one (kitchen, city)."),
-]
-ModelOption = Annotated[
-    str | None,
-    typer.Option(
-        "--model",
-        help="embedded (the default: SmolLM2-135M-Instruct with the adapter trained for this "
-        "job), embedded-base (pre-trained, as in the paper), an adapter directory, a local "
-        "model directory or .gguf file, or an OpenAI-compatible server URL ending in /v1.",
-    ),
-]
-DtypeOption = Annotated[
-    str,
-    typer.Option(
-        "--dtype",
-        help="What a local model computes in: auto (the default: bfloat16 where the CPU runs "
-        "it natively, else float32), float32 (the reference) or bfloat16 (about twice as "
-        "fast on CPUs with AMX or AVX-512 bf16). Calibrations ship in both.",
-    ),
-]
-ServerModelOption = Annotated[
-    str, typer.Option("--server-model", help="Model id to ask an OpenAI-compatible server for.")
-]
 AlphaOption = Annotated[
     float, typer.Option("--alpha", help="1 - alpha is the mission success rate to reach.")
 ]
@@ -172,6 +147,7 @@ def verify_file(
     from core.calibration_verify import DEFAULT_TOLERANCE, verify
     from core.errors import UserError
     from core.llm.choice import backend_for
+    from core.planners import calibrated_in
     from core.scenario.loader import load
     from core.session import RunConfig, prompt_builder, provenance, select_mission
 
@@ -180,7 +156,7 @@ def verify_file(
     config = RunConfig(
         scenario=loaded,
         mission=select_mission(loaded, None, None),
-        planner=PlannerName(stored.provenance.method),
+        planner=calibrated_in(stored.provenance.method).name,
         alpha=stored.calibration.alpha,
         calibration_m=stored.calibration.m,
         distribution=stored.distribution,
@@ -215,9 +191,7 @@ def verify_file(
 
 
 def run(
-    scenario: Annotated[
-        str, typer.Argument(help="Scenario file, or a shipped one's name (kitchen, city).")
-    ] = DEFAULT_SCENARIO,
+    scenario: ScenarioArgument = DEFAULT_SCENARIO,
     mission: Annotated[
         str | None, typer.Option("--mission", help="Mission id in the scenario (default: first).")
     ] = None,
