@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import errno
 from typing import Annotated
 
 import typer
 
 from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.limits import Limits
+from heracles_tui.cli.address import check_address
 from heracles_tui.cli.bench import LocalModelOption, ThreadsOption, local_backend
 from heracles_tui.cli.run import DtypeOption
 
@@ -98,49 +98,3 @@ def serve(
             err=True,
         )
         server.serve_forever()
-
-
-def check_address(host: str, port: int) -> None:
-    """Refuse, before the model loads, an address the server could not listen on: a port
-    outside 0-65535, a host name that does not resolve or is not this machine's, a port that
-    is taken. The port is bound and released at once (as the server binds it, with address
-    reuse), so what it finds is what the server would meet a few seconds later."""
-    import socket
-
-    from core.errors import UserError
-
-    if not 0 <= port <= 65535:
-        raise UserError(
-            f"--port {port}: a port is a number from 1 to 65535 (0: any free port); choose one "
-            "in that range, such as 8000."
-        )
-    if ":" in host:
-        raise UserError(
-            f"--host {host}: the server listens on IPv4 addresses only; give one, such as "
-            "127.0.0.1 (this machine only) or 0.0.0.0 (every interface)."
-        )
-    try:
-        found = socket.getaddrinfo(host, port, socket.AF_INET, socket.SOCK_STREAM)
-    except (socket.gaierror, UnicodeError) as error:
-        reason = error.strerror if isinstance(error, socket.gaierror) else str(error)
-        raise UserError(
-            f"--host {host}: no such host ({reason}); give an IPv4 address of this machine or "
-            "a name that resolves to one, such as 127.0.0.1 (this machine only) or 0.0.0.0 "
-            "(every interface)."
-        ) from None
-    address = found[0][4]
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        try:
-            probe.bind(address)
-        except OSError as error:
-            if error.errno == errno.EADDRINUSE:
-                raise UserError(
-                    f"--port {port}: another program is already listening on {host}:{port}; "
-                    "stop it, or choose another port (--port 0 picks a free one)."
-                ) from None
-            raise UserError(
-                f"--host {host} --port {port}: cannot listen there ({error.strerror}); give an "
-                "address of this machine (127.0.0.1, 0.0.0.0) and a port above 1023 unless "
-                "running as root."
-            ) from None
