@@ -4,7 +4,8 @@ mission's state after each event.
 :class:`SessionChannels` are the channels, made on one Foxglove context; every sink opened on
 that context (an MCAP file, a WebSocket server) receives what is logged on them.
 :class:`SessionPublisher` is told the world's picture before the first step and after each
-one, and every event of the run, in order, each with the time to log it at; it turns them
+one, and every event of the run, in order, each with the time to log it at (as the run's
+driver tells its subscribers, :meth:`SessionPublisher.happening`); it turns them
 into messages with the pure builders of :mod:`core.foxglove.scene` and
 :mod:`core.foxglove.mission`.
 """
@@ -53,6 +54,7 @@ from core.foxglove.scene import (
     scene_update,
 )
 from core.operation.run_view import unc_after
+from core.operation.stages import Happening, WorldPictured
 from core.simulation.grid import OccupancyGrid
 from core.simulation.snapshot import WorldPicture
 
@@ -132,6 +134,14 @@ class SessionPublisher:
         if self._grid is None or not np.array_equal(self._grid.cells, grid.cells):
             channels.map.log(occupancy_grid(grid, nanoseconds), log_time=nanoseconds)
             self._grid = grid
+
+    def happening(self, happening: Happening, nanoseconds: int) -> None:
+        """What a run's driver tells its subscribers: an event, or a new picture of the
+        world, logged; the stages of preparation are not."""
+        if isinstance(happening, WorldPictured):
+            self.picture(happening.picture, nanoseconds)
+        elif isinstance(happening, Event):
+            self.event(happening, nanoseconds)
 
     def event(self, event: Event, nanoseconds: int) -> None:
         """One event of the run: its log record, and the mission message it makes."""

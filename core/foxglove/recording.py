@@ -10,6 +10,7 @@ step, and the picture after a step shares the time of the step's event.
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from foxglove.mcap import MCAPWriteOptions
 from core import atomic_file
 from core.events import ActionBlocked, ActionExecuted, Event
 from core.foxglove.publisher import SessionChannels, SessionPublisher
+from core.operation.stages import Happening, WorldPictured
 from core.session_header import STARTED_FORMAT
 from core.simulation.snapshot import WorldPicture
 
@@ -36,20 +38,32 @@ def start_time(started: str) -> int:
     return int(datetime.strptime(started, STARTED_FORMAT).timestamp()) * 1_000_000_000
 
 
-def publish_session(
-    publisher: SessionPublisher,
-    events: Sequence[Event],
-    pictures: Iterator[WorldPicture],
-    start: int,
-) -> None:
-    """Log the world before the first step, then every event, and the world again after
-    each step (``pictures`` yields one picture before the first step and one after each)."""
-    publisher.picture(next(pictures), start)
+def recorded_happenings(
+    events: Sequence[Event], pictures: Iterator[WorldPicture], start: int
+) -> Iterator[tuple[int, Happening]]:
+    """The session as its driver told it, each happening with the time the recording logs it
+    at: the world before the first step at ``start``, then every event, and the world again
+    after each step (``pictures`` yields one picture before the first step and one after
+    each)."""
+    yield start, WorldPictured(next(pictures))
     for number, event in enumerate(events, start=1):
         time = start + number * TICK
-        publisher.event(event, time)
+        yield time, event
         if isinstance(event, ActionExecuted | ActionBlocked):
-            publisher.picture(next(pictures), time)
+            yield time, WorldPictured(next(pictures))
+
+
+@contextmanager
+def mcap_recording(out: Path, context: Context, metadata: dict[str, str]) -> Iterator[None]:
+    """Record to the MCAP file ``out`` what the block logs on ``context``'s channels: the file
+    replaces ``out`` whole when the block ends, and ``out`` is left as it was if the block
+    raises; ``metadata`` names the session (a ``session`` metadata record)."""
+    atomic_file.check_folder(out, "recording")
+    with atomic_file.replacing(out) as temporary:
+        options = MCAPWriteOptions(profile=PROFILE, compression_threads=0)
+        with open_mcap(temporary, context=context, writer_options=options) as writer:
+            writer.write_metadata("session", metadata)
+            yield
 
 
 def write_mcap(
@@ -61,13 +75,9 @@ def write_mcap(
     metadata: dict[str, str],
 ) -> None:
     """Write the session of ``events`` (and the world's ``pictures``) to the MCAP file
-    ``out``, replacing it whole or leaving it as it was; ``metadata`` names the session
-    (a ``session`` metadata record)."""
-    atomic_file.check_folder(out, "recording")
+    ``out``, replacing it whole or leaving it as it was; ``metadata`` names the session."""
     context = Context()
-    channels = SessionChannels.on(context)
-    with atomic_file.replacing(out) as temporary:
-        options = MCAPWriteOptions(profile=PROFILE, compression_threads=0)
-        with open_mcap(temporary, context=context, writer_options=options) as writer:
-            writer.write_metadata("session", metadata)
-            publish_session(SessionPublisher(channels), events, pictures, start_time(started))
+    publisher = SessionPublisher(SessionChannels.on(context))
+    with mcap_recording(out, context, metadata):
+        for time, happening in recorded_happenings(events, pictures, start_time(started)):
+            publisher.happening(happening, time)

@@ -68,6 +68,9 @@ class MissionSession:
     """Who answers help requests; None is the operator at the front end."""
     resume: Recording | None = None
     """A killed run's recording to continue (``log`` is its file); None: a new run."""
+    observers: Sequence[Subscriber] = ()
+    """Subscribers that follow the run whatever front end drives it (a Foxglove view), told
+    every happening after the front end's own."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -103,10 +106,11 @@ def drive(
     clock: Callable[[], float] = time.perf_counter,
 ) -> RunSummary:
     """Prepare and run the mission (grounded as ``grounding``, by default here), telling
-    ``subscribers`` what happens, ``helper`` answering help requests, paced by ``gate``;
-    returns how it ended, also when it was stopped (the summary then has no end). ``clock``
-    times the mission from its first event on (a run stopped before it is not timed)."""
-    audience = Audience(subscribers, gate)
+    ``subscribers`` (then the session's observers) what happens, ``helper`` answering help
+    requests, paced by ``gate``; returns how it ended, also when it was stopped (the summary
+    then has no end). ``clock`` times the mission from its first event on (a run stopped
+    before it is not timed)."""
+    audience = Audience([*subscribers, *session.observers], gate)
     config, scorer = session.config, session.scorer
     grounded = grounding or ground(config.scenario, config.mission)
     view = RunView(dfa_state=grounded.mission.dfa.initial)

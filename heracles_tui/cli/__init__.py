@@ -73,7 +73,7 @@ COMMANDS: dict[str, Command] = {
         "heracles_tui.cli.replay:replay",
         "Step through a session log on the operator screen (→ ← one event, n p one "
         "decision); with --verify or --recorded, re-run it and check that every event "
-        "matches; with --mcap or --snapshot, draw it.",
+        "matches; with --mcap, --snapshot or --foxglove, draw it.",
     ),
     "sessions": Command(
         "heracles_tui.cli.sessions:sessions",

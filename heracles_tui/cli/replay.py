@@ -15,11 +15,15 @@ line), 2 bad input. ``--mcap`` writes the session as an MCAP recording for Foxgl
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from heracles_tui.cli.live_view import FoxgloveOption, view_request
 from heracles_tui.cli.run import ModelOption, ServerModelOption, report_log
+
+if TYPE_CHECKING:
+    from core.foxglove.view import ViewRequest
 
 
 def replay(
@@ -61,10 +65,20 @@ def replay(
             "blocked (0: before the first; default: after the last).",
         ),
     ] = None,
+    foxglove: FoxgloveOption = None,
+    speed: Annotated[
+        float | None,
+        typer.Option(
+            "--speed",
+            min=0.01,
+            help="With --foxglove: play this many times as fast as recorded (default 1: one "
+            "event a second).",
+        ),
+    ] = None,
 ) -> None:
     """Step through a session log on the operator screen (→ ← one event, n p one decision);
-    with --verify or --recorded, re-run it and check that every event matches; with --mcap
-    or --snapshot, draw it."""
+    with --verify or --recorded, re-run it and check that every event matches; with --mcap,
+    --snapshot or --foxglove, draw it."""
     from core.errors import UserError
     from core.llm.backend import ScoringBackend
     from core.operation.worlds import world_opener
@@ -75,20 +89,26 @@ def replay(
 
     if verify and recorded:
         raise UserError("Pass one of --verify and --recorded, not both.")
-    if (mcap or snapshot) and (verify or recorded):
+    drawn = mcap or snapshot or foxglove
+    if drawn and (verify or recorded):
         raise UserError(
-            "--mcap and --snapshot draw a log, --verify and --recorded check one; pass one kind."
+            "--mcap, --snapshot and --foxglove draw a log, --verify and --recorded check one; "
+            "pass one kind."
         )
     if step is not None and snapshot is None:
         raise UserError("--step chooses the step --snapshot draws; pass --snapshot FILE with it.")
+    if speed is not None and foxglove is None:
+        raise UserError(
+            "--speed sets how fast --foxglove plays the log; pass --foxglove [HOST:]PORT with it."
+        )
     if not read_session_log(log).chained and not allow_unsigned:
         raise UserError(
             f"{log}: this log was written before session logs were hash-chained (schema "
             "version 1), so nothing shows whether it was changed since the run; pass "
             "--allow-unsigned to replay it anyway."
         )
-    if mcap or snapshot:
-        _draw(log, mcap, snapshot, step)
+    if drawn:
+        _draw(log, view_request(foxglove, mcap), snapshot, step, speed or 1.0)
         return
     if not (verify or recorded):
         from core.simulation.quiet import terminal_reserved
@@ -120,19 +140,37 @@ def replay(
     typer.echo(f"Replay matches: {verdict.checked} events checked {how}.{ending}")
 
 
-def _draw(log: Path, mcap: Path | None, snapshot: Path | None, step: int | None) -> None:
-    """Write the recording and the picture the options ask for, and say what was written."""
+def _draw(
+    log: Path, view: ViewRequest, snapshot: Path | None, step: int | None, speed: float
+) -> None:
+    """Draw the picture, write the recording and play the live view the options ask for,
+    saying what was done, from one rebuild of the world."""
+    from contextlib import closing
+    from itertools import tee
+
     from core.operation.timeline import read_timeline
-    from heracles_tui.cli.session_views import world_note, write_recording, write_snapshot
+    from heracles_tui.cli.live_view import play_live
+    from heracles_tui.cli.session_views import (
+        session_pictures,
+        world_note,
+        write_recording,
+        write_snapshot,
+    )
 
     timeline = read_timeline(log)
     report_log(log, timeline.log.chained, timeline.log.signature)
     note = world_note(timeline)
     if note is not None:
         typer.echo(note, err=True)
-    if snapshot is not None:
-        drawn = write_snapshot(timeline, snapshot, step)
-        typer.echo(f"wrote {snapshot}: the world after step {drawn}")
-    if mcap is not None:
-        write_recording(timeline, mcap)
-        typer.echo(f"wrote {mcap}: {timeline.size} events, the world after every step")
+    views = sum(wanted is not None for wanted in (snapshot, view.mcap, view.live))
+    with closing(session_pictures(timeline)) as rebuilt:
+        # One rebuild for every view: each copy replays what the rebuild gave the first.
+        copies = iter(tee(rebuilt, views))
+        if snapshot is not None:
+            drawn = write_snapshot(timeline, snapshot, step, next(copies))
+            typer.echo(f"wrote {snapshot}: the world after step {drawn}")
+        if view.mcap is not None:
+            write_recording(timeline, view.mcap, next(copies))
+            typer.echo(f"wrote {view.mcap}: {timeline.size} events, the world after every step")
+        if view.live is not None:
+            play_live(timeline, next(copies), view.live, speed)

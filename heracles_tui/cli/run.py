@@ -20,10 +20,12 @@ from typer._types import TyperChoice
 
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, PlannerName, WorldKind
 from core.planners import PLANNERS
+from heracles_tui.cli.live_view import FoxgloveOption
 
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
     from core.events import Event
+    from core.foxglove.view import ViewRequest
     from core.goal_grounding.confirm import WrittenMission
     from core.operation.driver import MissionSession
     from core.operation.run_view import RunView
@@ -318,6 +320,15 @@ def run(
             "before a real mission.",
         ),
     ] = False,
+    foxglove: FoxgloveOption = None,
+    mcap: Annotated[
+        Path | None,
+        typer.Option(
+            "--mcap",
+            help="Record the run as it goes to this MCAP file for Foxglove, written when the "
+            "run ends, however it ends (docs/foxglove.md).",
+        ),
+    ] = None,
 ) -> None:
     """Run a mission: plan with the LLM, ask for help when the prediction set says so.
 
@@ -333,9 +344,11 @@ def run(
     from core.scenario.practice import NOTE, practice_mission
     from core.session import RunConfig, automatic_helper, provenance, select_mission
     from core.session_log import default_log_path
+    from heracles_tui.cli.live_view import view_request, watched
 
+    view = view_request(foxglove, mcap)
     if resume is not None:
-        resume_run(resume, model, server_model, headless, bell=not no_bell)
+        resume_run(resume, model, server_model, headless, bell=not no_bell, view=view)
     from core.conformal import check_alpha
 
     check_alpha(grounding_alpha)
@@ -379,16 +392,17 @@ def run(
         given.check(expected, calibration, alpha)
         report_calibration(calibration, given.signature)
     session = MissionSession(config, scorer, log_path, world_opener(world), automatic)
-    if not headless:
-        operate(
-            session,
-            bell=not no_bell,
-            practice=NOTE if practice else "",
-            grounding_alpha=grounding_alpha,
-        )
-    if practice:
-        typer.echo(f"Practice run: {NOTE}", err=True)
-    _headless(session)
+    with watched(session, view) as session:
+        if not headless:
+            operate(
+                session,
+                bell=not no_bell,
+                practice=NOTE if practice else "",
+                grounding_alpha=grounding_alpha,
+            )
+        if practice:
+            typer.echo(f"Practice run: {NOTE}", err=True)
+        _headless(session)
 
 
 def _headless(session: MissionSession) -> NoReturn:
@@ -546,14 +560,23 @@ def named_predicates(given: list[str]) -> dict[str, str]:
 
 
 def resume_run(
-    log: Path, model: str | None, server_model: str, headless: bool, *, bell: bool = True
+    log: Path,
+    model: str | None,
+    server_model: str,
+    headless: bool,
+    *,
+    bell: bool = True,
+    view: ViewRequest | None = None,
 ) -> NoReturn:
-    """Continue the killed run in ``log``: replay what it recorded, then go on live."""
+    """Continue the killed run in ``log``: replay what it recorded, then go on live,
+    followed by the Foxglove ``view`` if one is asked for."""
+    from core.foxglove.view import ViewRequest
     from core.operation.driver import MissionSession
     from core.operation.worlds import world_opener
     from core.replay.recording import model_backend
     from core.replay.resume import resumable
     from core.session import automatic_helper
+    from heracles_tui.cli.live_view import watched
 
     recording = resumable(log)
     report_log(log, recording.chained, recording.signature)
@@ -565,9 +588,10 @@ def resume_run(
     session = MissionSession(
         config, scorer, log, world_opener(config.world), automatic, resume=recording
     )
-    if not headless:
-        operate(session, bell=bell)
-    _headless(session)
+    with watched(session, view or ViewRequest()) as session:
+        if not headless:
+            operate(session, bell=bell)
+        _headless(session)
 
 
 def report_log(log: Path, chained: bool, signature: Signature) -> None:
@@ -680,7 +704,9 @@ def next_session(session: MissionSession, written: WrittenMission) -> MissionSes
     check_before_loading(config, log)
     policy = HelpPolicy.OPERATOR if session.helper is None else HelpPolicy(session.helper.name)
     helper = automatic_helper(policy, config.scenario, config.mission, config.planner)
-    return MissionSession(config, session.scorer, log, session.open_world, helper)
+    return MissionSession(
+        config, session.scorer, log, session.open_world, helper, observers=session.observers
+    )
 
 
 def calibration_beside(given: Path | None, log: Path) -> Path | None:

@@ -10,8 +10,7 @@ physical world comes out otherwise at some step, the rebuild stops there with a 
 
 from __future__ import annotations
 
-from collections.abc import Generator
-from contextlib import closing
+from collections.abc import Generator, Iterator
 from itertools import islice
 from pathlib import Path
 
@@ -44,14 +43,10 @@ def world_note(timeline: Timeline) -> str | None:
     )
 
 
-def write_recording(
-    timeline: Timeline, out: Path, open_world: WorldOpener = physical_world
-) -> None:
-    """Write the recorded session to the MCAP file ``out``."""
-    from core.foxglove.recording import write_mcap
-
+def session_metadata(timeline: Timeline) -> dict[str, str]:
+    """What a recording's ``session`` metadata record says of the recorded session."""
     header = timeline.header
-    metadata = {
+    return {
         "log": timeline.log.path.name,
         "scenario": header.scenario,
         "mission": header.mission.id,
@@ -60,8 +55,15 @@ def write_recording(
         "model": header.model,
         "started": header.started,
     }
-    with closing(session_pictures(timeline, open_world)) as pictures:
-        write_mcap(out, timeline.events, pictures, started=header.started, metadata=metadata)
+
+
+def write_recording(timeline: Timeline, out: Path, pictures: Iterator[WorldPicture]) -> None:
+    """Write the recorded session to the MCAP file ``out``, with the world's ``pictures``
+    (:func:`session_pictures`)."""
+    from core.foxglove.recording import write_mcap
+
+    started = timeline.header.started
+    write_mcap(out, timeline.events, pictures, started=started, metadata=session_metadata(timeline))
 
 
 def steps_of(timeline: Timeline) -> tuple[ActionExecuted | ActionBlocked, ...]:
@@ -70,10 +72,12 @@ def steps_of(timeline: Timeline) -> tuple[ActionExecuted | ActionBlocked, ...]:
 
 
 def write_snapshot(
-    timeline: Timeline, out: Path, step: int | None, open_world: WorldOpener = physical_world
+    timeline: Timeline, out: Path, step: int | None, pictures: Iterator[WorldPicture]
 ) -> int:
     """Draw the world at ``step`` (0: before the first; None: after the last) into the PNG
-    file ``out``; the step drawn."""
+    file ``out``, taking it from the world's ``pictures`` (:func:`session_pictures`, read
+    only as far as the step, and only once the step and the path are found good); the step
+    drawn."""
     from core.simulation.snapshot import check_snapshot_path, draw_png
 
     steps = steps_of(timeline)
@@ -85,8 +89,7 @@ def write_snapshot(
             f"first) to {len(steps)} (after the last), not {step}."
         )
     check_snapshot_path(out)
-    with closing(session_pictures(timeline, open_world)) as pictures:
-        picture = next(islice(pictures, step, None))
+    picture = next(islice(pictures, step, None))
     draw_png(picture, out, _title(timeline, steps, step, picture.scans))
     return step
 

@@ -43,7 +43,7 @@ def timeline(example_1_log: Path) -> Timeline:
 @pytest.fixture(scope="module")
 def recording(timeline: Timeline, tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("mcap") / "example_1.mcap"
-    write_recording(timeline, out, stand_in_world)
+    write_recording(timeline, out, session_pictures(timeline, stand_in_world))
     return out
 
 
@@ -130,9 +130,11 @@ def test_the_last_map_is_the_rebuilt_worlds_final_map(recording: Path, timeline:
 
 def test_bad_paths_get_a_sentence(timeline: Timeline, tmp_path: Path) -> None:
     with pytest.raises(UserError, match=r"the folder .*nowhere does not exist; create it first"):
-        write_recording(timeline, tmp_path / "nowhere" / "x.mcap", stand_in_world)
+        write_recording(
+            timeline, tmp_path / "nowhere" / "x.mcap", session_pictures(timeline, stand_in_world)
+        )
     with pytest.raises(UserError, match=r"cannot write the file \(Is a directory\)"):
-        write_recording(timeline, tmp_path, stand_in_world)
+        write_recording(timeline, tmp_path, session_pictures(timeline, stand_in_world))
 
 
 def test_a_rebuild_that_disagrees_with_the_log_leaves_the_old_file(
@@ -146,7 +148,7 @@ def test_a_rebuild_that_disagrees_with_the_log_leaves_the_old_file(
             return Blocked("a wall")
 
     with pytest.raises(UserError, match=r"The map stops at step .*was carried out"):
-        write_recording(timeline, out, opener(Blocking))
+        write_recording(timeline, out, session_pictures(timeline, opener(Blocking)))
     assert out.read_bytes() == b"old"
     assert [p.name for p in tmp_path.iterdir()] == ["kept.mcap"]
 

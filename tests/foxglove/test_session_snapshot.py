@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from core.errors import UserError
 from core.operation.timeline import Timeline, read_timeline
 from heracles_tui.cli import app
-from heracles_tui.cli.session_views import write_snapshot
+from heracles_tui.cli.session_views import session_pictures, write_snapshot
 from tests.foxglove.standin import stand_in_world
 
 TITLE_ROWS = 80
@@ -28,7 +28,7 @@ def timeline(example_1_log: Path) -> Timeline:
 def _drawn(timeline: Timeline, folder: Path, step: int) -> np.ndarray:
     """The picture below the title of the snapshot at ``step``."""
     out = folder / f"step-{step}.png"
-    assert write_snapshot(timeline, out, step, stand_in_world) == step
+    assert write_snapshot(timeline, out, step, session_pictures(timeline, stand_in_world)) == step
     return np.asarray(image.imread(out))[TITLE_ROWS:]
 
 
@@ -49,8 +49,18 @@ def test_without_a_step_the_last_is_drawn_and_the_title_names_it(
     monkeypatch.setattr(
         "core.simulation.snapshot.draw_png", lambda _p, _o, title: titles.append(title)
     )
-    assert write_snapshot(timeline, tmp_path / "last.png", None, stand_in_world) == 14
-    assert write_snapshot(timeline, tmp_path / "first.png", 0, stand_in_world) == 0
+    assert (
+        write_snapshot(
+            timeline, tmp_path / "last.png", None, session_pictures(timeline, stand_in_world)
+        )
+        == 14
+    )
+    assert (
+        write_snapshot(
+            timeline, tmp_path / "first.png", 0, session_pictures(timeline, stand_in_world)
+        )
+        == 0
+    )
     assert titles == [
         "city, mission example_1, after step 14 of 14: remain idle\n"
         "(the robot's map after 14 depth scans)",
@@ -62,11 +72,13 @@ def test_a_step_past_the_end_or_an_unwritable_path_gets_a_sentence(
     timeline: Timeline, tmp_path: Path
 ) -> None:
     with pytest.raises(UserError, match=r"has 14 steps; --step takes 0 .* to 14 .*, not 15\."):
-        write_snapshot(timeline, tmp_path / "x.png", 15, stand_in_world)
+        write_snapshot(timeline, tmp_path / "x.png", 15, session_pictures(timeline, stand_in_world))
     with pytest.raises(UserError, match=r"the folder '.*nowhere' does not exist"):
-        write_snapshot(timeline, tmp_path / "nowhere" / "x.png", 2, stand_in_world)
+        write_snapshot(
+            timeline, tmp_path / "nowhere" / "x.png", 2, session_pictures(timeline, stand_in_world)
+        )
     with pytest.raises(UserError, match="is a folder; --snapshot names the PNG file"):
-        write_snapshot(timeline, tmp_path, 2, stand_in_world)
+        write_snapshot(timeline, tmp_path, 2, session_pictures(timeline, stand_in_world))
     assert list(tmp_path.iterdir()) == []
 
 
@@ -74,7 +86,10 @@ def test_a_step_past_the_end_or_an_unwritable_path_gets_a_sentence(
     ("options", "message"),
     [
         (["--step", "2"], "--step chooses the step --snapshot draws"),
-        (["--mcap", "x.mcap", "--recorded"], "--mcap and --snapshot draw a log"),
+        (["--mcap", "x.mcap", "--recorded"], "--mcap, --snapshot and --foxglove draw a log"),
+        (["--foxglove", "0", "--verify"], "--mcap, --snapshot and --foxglove draw a log"),
+        (["--speed", "2"], "--speed sets how fast --foxglove plays the log"),
+        (["--foxglove", "0", "--speed", "0"], "Invalid value for '--speed'"),
         (["--snapshot", "x.png", "--step", "-1"], "Invalid value for '--step'"),
     ],
 )

@@ -1,0 +1,72 @@
+"""Where a session's Foxglove view goes: a live server, an MCAP file, or both, fed from one
+context's channels, opened for a block and closed with it however it ends."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import AbstractContextManager, ExitStack, contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+from foxglove import Context
+
+from core.foxglove.publisher import SessionChannels
+from core.foxglove.recording import mcap_recording
+from core.foxglove.server import LiveServer
+
+
+@dataclass(frozen=True, slots=True)
+class ViewRequest:
+    """The sinks a command asks for, checked before anything loads."""
+
+    live: tuple[str, int] | None = None
+    """The live server's host and port (0: a free one); None: no live view."""
+    mcap: Path | None = None
+    """The MCAP file to record to; None: no recording."""
+
+    def __bool__(self) -> bool:
+        return self.live is not None or self.mcap is not None
+
+
+@dataclass(frozen=True, slots=True)
+class OpenView:
+    """The sinks while they are open: the channels to log on, and the live server if any."""
+
+    channels: SessionChannels
+    server: LiveServer | None
+
+
+@contextmanager
+def opened_view(
+    request: ViewRequest, metadata: dict[str, str], *, keep: bool = False
+) -> Iterator[OpenView]:
+    """The sinks ``request`` asks for, on one context, for the block: the server stops when
+    the block ends, and the recording (whose ``session`` metadata is ``metadata``) is
+    finished and moved to its path. A block that raises leaves the path as it was, unless
+    ``keep``: then the recording of what was logged until then is finished and kept (a live
+    run stopped by Ctrl-C, a quit or an error), and the exception goes on."""
+    context = Context()
+    channels = SessionChannels.on(context)
+    with ExitStack() as stack:
+        server = None
+        if request.live is not None:
+            server = LiveServer(context, *request.live)
+            stack.callback(server.stop)
+        if request.mcap is not None:
+            recording = mcap_recording(request.mcap, context, metadata)
+            stack.enter_context(_finished_anyway(recording) if keep else recording)
+        yield OpenView(channels, server)
+
+
+@contextmanager
+def _finished_anyway(recording: AbstractContextManager[None]) -> Iterator[None]:
+    """``recording`` around the block, ended as a block that went well even when it raised,
+    so that what was logged is kept; then the block's exception goes on."""
+    failure: BaseException | None = None
+    with recording:
+        try:
+            yield
+        except BaseException as error:  # any end of a run keeps its recording
+            failure = error
+    if failure is not None:
+        raise failure
