@@ -3,8 +3,9 @@ session played back at the pace it was recorded.
 
 :class:`RunObserver` is a subscriber of the run's driver
 (:attr:`~core.operation.driver.MissionSession.observers`): it logs each event and each new
-picture of the world at the wall clock's time, on whatever sinks the channels' context has
-(a live server, an MCAP file). :func:`play` logs a recorded session's happenings
+picture of the world at the wall clock's time on the sinks of a view (a live server, an MCAP
+file), and sends a late viewer the last message of each channel it subscribes to.
+:func:`play` logs a recorded session's happenings
 (:func:`~core.foxglove.recording.recorded_happenings`) at their recorded times, waiting
 between them as the recording spaces them.
 """
@@ -14,25 +15,45 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Iterable
 
-from core.foxglove.publisher import SessionChannels, SessionPublisher
+from core.foxglove.publisher import SessionPublisher
 from core.foxglove.recording import TICK
+from core.foxglove.view import OpenView
 from core.operation.stages import Happening, WorldOpening
 
 
 class RunObserver:
-    """Logs what a run's driver tells it on ``channels``, at ``clock``'s time (nanoseconds
-    since the epoch). Each mission the driver runs (it opens the world first) starts with a
-    publisher of its own, so nothing of one mission's state leaks into the next."""
+    """Logs what a run's driver tells it on the sinks of ``view``, at ``clock``'s time
+    (nanoseconds since the epoch); a viewer that subscribes to a channel of the live server
+    is sent its last message at once. Each mission the driver runs (it opens the world
+    first) starts with publishers of its own, so nothing of one mission's state leaks into
+    the next."""
 
-    def __init__(self, channels: SessionChannels, clock: Callable[[], int] = time.time_ns) -> None:
-        self.channels = channels
+    def __init__(self, view: OpenView, clock: Callable[[], int] = time.time_ns) -> None:
+        self.view = view
         self._clock = clock
-        self._publisher = SessionPublisher(channels)
+        self._live, self._recording = self._publishers()
+        if view.server is not None:
+            view.server.on_subscribe(self._repeat)
+
+    def _publishers(self) -> tuple[SessionPublisher | None, SessionPublisher | None]:
+        live, recording = self.view.live, self.view.recording
+        return (
+            None if live is None else SessionPublisher(live),
+            None if recording is None else SessionPublisher(recording),
+        )
 
     def __call__(self, happening: Happening) -> None:
         if isinstance(happening, WorldOpening):
-            self._publisher = SessionPublisher(self.channels)
-        self._publisher.happening(happening, self._clock())
+            self._live, self._recording = self._publishers()
+        at = self._clock()
+        for publisher in (self._live, self._recording):
+            if publisher is not None:
+                publisher.happening(happening, at)
+
+    def _repeat(self, topic: str) -> None:
+        live = self._live
+        if live is not None:
+            live.repeat(topic)
 
 
 def play(

@@ -12,7 +12,10 @@ into messages with the pure builders of :mod:`core.foxglove.scene` and
 
 from __future__ import annotations
 
+import threading
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from foxglove import Channel, Context
@@ -66,6 +69,9 @@ WORLD_TOPICS = {
     "/map": "foxglove.Grid",
 }
 """The world's channels and the Foxglove schema each carries."""
+EVENTS_TOPIC = "/mission/events"
+"""The channel of every event, a stream rather than a state: :meth:`SessionPublisher.repeat`
+does not repeat it."""
 MISSION_TOPICS = {
     "/mission/subtask": "subtask",
     "/mission/dfa": "dfa",
@@ -73,7 +79,7 @@ MISSION_TOPICS = {
     "/mission/prediction_set": "prediction_set",
     "/mission/help": "help",
     "/mission/end": "end",
-    "/mission/events": "event",
+    EVENTS_TOPIC: "event",
 }
 """The mission's JSON channels and the kind of message (:data:`SCHEMAS`) each carries."""
 
@@ -114,7 +120,9 @@ class SessionPublisher:
 
     It keeps what later messages need of earlier events: the last scores (a prediction
     set and a help request name their decisions by the scored options), Sigma_unc, and
-    the last map logged (the map is logged only when it changed).
+    the last map logged (the map is logged only when it changed). It also keeps the last
+    message of each channel but the event stream, which :meth:`repeat` logs again for a
+    viewer that subscribed late. Its methods may be called from several threads.
     """
 
     def __init__(self, channels: SessionChannels) -> None:
@@ -122,18 +130,25 @@ class SessionPublisher:
         self._scored: Scored | None = None
         self._unc: tuple[tuple[str, UncReason], ...] = ()
         self._grid: OccupancyGrid | None = None
+        self._latest: dict[str, Callable[[], None]] = {}
+        self._lock = threading.Lock()
 
     def picture(self, picture: WorldPicture, nanoseconds: int) -> None:
         """The world as it is now: the scene, the robot, and the map when it changed."""
-        channels = self.channels
-        channels.scene.log(scene_update(picture, nanoseconds), log_time=nanoseconds)
-        channels.tf.log(robot_transform(picture, nanoseconds), log_time=nanoseconds)
-        channels.pose.log(robot_pose(picture, nanoseconds), log_time=nanoseconds)
-        channels.path.log(robot_path(picture, nanoseconds), log_time=nanoseconds)
-        grid = picture.grid
-        if self._grid is None or not np.array_equal(self._grid.cells, grid.cells):
-            channels.map.log(occupancy_grid(grid, nanoseconds), log_time=nanoseconds)
-            self._grid = grid
+        channels, at = self.channels, nanoseconds
+        with self._lock:
+            self._log("/scene", partial(channels.scene.log, scene_update(picture, at), log_time=at))
+            self._log("/tf", partial(channels.tf.log, robot_transform(picture, at), log_time=at))
+            self._log(
+                "/robot/pose", partial(channels.pose.log, robot_pose(picture, at), log_time=at)
+            )
+            self._log(
+                "/robot/path", partial(channels.path.log, robot_path(picture, at), log_time=at)
+            )
+            grid = picture.grid
+            if self._grid is None or not np.array_equal(self._grid.cells, grid.cells):
+                self._log("/map", partial(channels.map.log, occupancy_grid(grid, at), log_time=at))
+                self._grid = grid
 
     def happening(self, happening: Happening, nanoseconds: int) -> None:
         """What a run's driver tells its subscribers: an event, or a new picture of the
@@ -146,11 +161,25 @@ class SessionPublisher:
     def event(self, event: Event, nanoseconds: int) -> None:
         """One event of the run: its log record, and the mission message it makes."""
         mission = self.channels.mission
-        mission["/mission/events"].log(event.to_record(), log_time=nanoseconds)
-        made = self._message(event)
-        if made is not None:
-            topic, message = made
-            mission[topic].log(message, log_time=nanoseconds)
+        with self._lock:
+            mission[EVENTS_TOPIC].log(event.to_record(), log_time=nanoseconds)
+            made = self._message(event)
+            if made is not None:
+                topic, message = made
+                self._log(topic, partial(mission[topic].log, message, log_time=nanoseconds))
+
+    def repeat(self, topic: str) -> None:
+        """Log the last message of ``topic`` again, as it was (the event stream's are not
+        kept); nothing before its first."""
+        with self._lock:
+            log = self._latest.get(topic)
+            if log is not None:
+                log()
+
+    def _log(self, topic: str, log: Callable[[], None]) -> None:
+        """Log a message on ``topic`` by calling ``log``, kept for :meth:`repeat`."""
+        log()
+        self._latest[topic] = log
 
     def _message(self, event: Event) -> tuple[str, Json] | None:
         """The mission channel ``event`` goes to and its message; None for an event that

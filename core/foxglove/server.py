@@ -4,9 +4,9 @@ to every Foxglove app connected to it (``ws://HOST:PORT``).
 The server speaks the Foxglove WebSocket protocol, subprotocol ``foxglove.sdk.v1`` in this
 SDK (0.30; it refuses a client that offers only the older ``foxglove.websocket.v1``, while
 the Foxglove app offers both). A viewer receives the messages logged after it subscribed to
-a channel; nothing is kept for one that connects later. The protocol has no password, so
-anyone who can reach the port sees the run: :func:`exposure_warning` says so for an address
-beyond loopback.
+a channel; :meth:`LiveServer.on_subscribe` lets the publisher send it the last one at once.
+The protocol has no password, so anyone who can reach the port sees the run:
+:func:`exposure_warning` says so for an address beyond loopback.
 """
 
 from __future__ import annotations
@@ -28,16 +28,20 @@ SDK_LOGGER = "foxglove"
 
 
 class _Viewers(ServerListener):
-    """Counts the subscriptions the server's viewers hold, for those who wait on them."""
+    """Counts the subscriptions the server's viewers hold, for those who wait on them, and
+    tells the hooks the topic of each new one (in the server's thread)."""
 
     def __init__(self) -> None:
         self.changed = threading.Condition()
         self.subscriptions = 0
+        self.hooks: list[Callable[[str], object]] = []
 
     def on_subscribe(self, client: Client, channel: ChannelView) -> None:
         with self.changed:
             self.subscriptions += 1
             self.changed.notify_all()
+        for hook in self.hooks:
+            hook(channel.topic)
 
     def on_unsubscribe(self, client: Client, channel: ChannelView) -> None:
         with self.changed:
@@ -80,6 +84,11 @@ class LiveServer:
     def url(self) -> str:
         """The address a Foxglove app opens a connection to, ``ws://HOST:PORT``."""
         return f"ws://{self.host}:{self.port}"
+
+    def on_subscribe(self, hook: Callable[[str], object]) -> None:
+        """Call ``hook`` with the topic of each channel a viewer subscribes to from now on,
+        in the server's own thread (to send a late viewer the last message of a channel)."""
+        self._viewers.hooks.append(hook)
 
     def wait_for_viewer(self, subscriptions: int = 1) -> None:
         """Return once the viewers hold ``subscriptions`` subscriptions to channels, by

@@ -1,5 +1,5 @@
-"""Where a session's Foxglove view goes: a live server, an MCAP file, or both, fed from one
-context's channels, opened for a block and closed with it however it ends."""
+"""Where a session's Foxglove view goes: a live server, an MCAP file, or both, opened for a
+block and closed with it however it ends."""
 
 from __future__ import annotations
 
@@ -30,32 +30,40 @@ class ViewRequest:
 
 @dataclass(frozen=True, slots=True)
 class OpenView:
-    """The sinks while they are open: the channels to log on, and the live server if any."""
+    """The sinks while they are open, each on channels of its own context: a viewer who
+    subscribes late to the live server is sent the last message of a channel again, which
+    the recording must not hold twice."""
 
-    channels: SessionChannels
     server: LiveServer | None
+    live: SessionChannels | None
+    """The channels the live server serves; None without one."""
+    recording: SessionChannels | None
+    """The channels the MCAP file records; None without one."""
 
 
 @contextmanager
 def opened_view(
     request: ViewRequest, metadata: dict[str, str], *, keep: bool = False
 ) -> Iterator[OpenView]:
-    """The sinks ``request`` asks for, on one context, for the block: the server stops when
+    """The sinks ``request`` asks for, for the block: the server stops when
     the block ends, and the recording (whose ``session`` metadata is ``metadata``) is
     finished and moved to its path. A block that raises leaves the path as it was, unless
     ``keep``: then the recording of what was logged until then is finished and kept (a live
     run stopped by Ctrl-C, a quit or an error), and the exception goes on."""
-    context = Context()
-    channels = SessionChannels.on(context)
+    # Each context is held until the block ends: the SDK lets go of a context's channels and
+    # sinks once Python holds it no more.
+    live_context, recording_context = Context(), Context()
     with ExitStack() as stack:
-        server = None
+        server = live = recorded = None
         if request.live is not None:
-            server = LiveServer(context, *request.live)
+            live = SessionChannels.on(live_context)
+            server = LiveServer(live_context, *request.live)
             stack.callback(server.stop)
         if request.mcap is not None:
-            recording = mcap_recording(request.mcap, context, metadata)
+            recorded = SessionChannels.on(recording_context)
+            recording = mcap_recording(request.mcap, recording_context, metadata)
             stack.enter_context(_finished_anyway(recording) if keep else recording)
-        yield OpenView(channels, server)
+        yield OpenView(server, live, recorded)
 
 
 @contextmanager

@@ -83,7 +83,7 @@ def watched(session: MissionSession, request: ViewRequest) -> Iterator[MissionSe
             _announce(view.server)
         if request.mcap is not None:
             typer.echo(f"Recording to {request.mcap} (written when the run ends).", err=True)
-        yield replace(session, observers=(*session.observers, RunObserver(view.channels)))
+        yield replace(session, observers=(*session.observers, RunObserver(view)))
 
 
 def play_live(
@@ -100,15 +100,16 @@ def play_live(
     from core.foxglove.server import LiveServer
 
     context = Context()
-    channels = SessionChannels.on(context)
+    publisher = SessionPublisher(SessionChannels.on(context))
     server = LiveServer(context, *live)
+    server.on_subscribe(publisher.repeat)
     try:
         _announce(server)
         typer.echo("The session plays once a viewer subscribes; Ctrl-C stops.", err=True)
         server.wait_for_viewer()
         start = start_time(timeline.header.started)
         happenings = recorded_happenings(timeline.events, pictures, start)
-        play(happenings, SessionPublisher(channels), speed)
+        play(happenings, publisher, speed)
         typer.echo(
             f"Played {timeline.size} events; the server stops when the last viewer leaves "
             "(Ctrl-C stops it now).",

@@ -7,19 +7,21 @@ from __future__ import annotations
 import json
 import socket
 import threading
+from collections import Counter
 from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from foxglove import Context
+from mcap.reader import make_reader
 
 from core.choices import HelpPolicy, WorldKind
-from core.events import PredictionSetFormed
+from core.events import MissionEnded, PredictionSetFormed
 from core.foxglove.live import RunObserver, play
 from core.foxglove.publisher import MISSION_TOPICS, WORLD_TOPICS, SessionChannels, SessionPublisher
 from core.foxglove.view import ViewRequest, opened_view
 from core.operation.driver import MissionSession, drive
-from core.operation.stages import Happening, WorldOpening
+from core.operation.stages import Happening, WorldOpening, WorldPictured
 from core.operation.timeline import read_timeline
 from core.session import automatic_helper
 from heracles_tui.cli.live_view import play_live
@@ -80,7 +82,7 @@ def test_a_viewer_of_the_live_run_gets_the_channels_the_world_and_the_prediction
             assert (client.status, client.protocol) == (101, "foxglove.sdk.v1")
             topics = _subscribed(client)
             view.server.wait_for_viewer(len(topics))
-            watched = replace(run, observers=(RunObserver(view.channels),))
+            watched = replace(run, observers=(RunObserver(view),))
             assert run.helper is not None
             summary = drive(watched, run.helper, [])
             received = _until_the_end(client, topics)
@@ -107,11 +109,10 @@ def test_the_server_stops_and_a_kept_recording_is_finished_when_the_block_raises
         with pytest.raises(KeyboardInterrupt), opened_view(request, {}, keep=keep) as view:
             assert view.server is not None
             port = view.server.port
-            view.channels.mission["/mission/end"].log({"step": 1}, log_time=1)
+            assert view.recording is not None
+            view.recording.mission["/mission/end"].log({"step": 1}, log_time=1)
             raise KeyboardInterrupt
         assert released(port)
-    from mcap.reader import make_reader
-
     with out.open("rb") as stream:
         (message,) = [m for _, _, m in make_reader(stream).iter_messages()]
     assert message.data == b'{"step": 1}'
@@ -182,3 +183,42 @@ def test_playback_waits_as_the_recording_spaces_its_events() -> None:
     play(((t, opening) for t in times), publisher, 2.0, clock=lambda: now[0], sleep=sleep)
     assert logged == times
     assert slept == [0.5, 1.0]
+
+
+def test_a_viewer_who_comes_late_is_sent_the_last_world_and_state_but_no_old_events(
+    tmp_path: Path,
+) -> None:
+    """The world is logged when it opens, long before the first step (the model loads in
+    between): a viewer that connects after it still sees the scene and the map at once."""
+    run = _run(tmp_path)
+    config = run.config
+    request = ViewRequest(live=("127.0.0.1", 0), mcap=tmp_path / "run.mcap")
+    with opened_view(request, {}) as view:
+        assert view.server is not None and run.helper is not None
+        observer = RunObserver(view, clock=iter(range(1, 10_000)).__next__)
+        with run.open_world(config.scenario) as opened:
+            assert opened.picture is not None
+            observer(WorldOpening(WorldKind.SYMBOLIC))
+            observer(WorldPictured(opened.picture()))
+        observer(MissionEnded(t=0, success=False, reason="stopped", steps=0, help_requests=0))
+        client = FoxgloveClient(view.server.port)
+        try:
+            topics = _subscribed(client)
+            view.server.wait_for_viewer(len(topics))
+            received = {topics[m.subscription]: m for m in _messages(client, 6)}
+        finally:
+            client.close()
+    world = {"/scene", "/tf", "/robot/pose", "/robot/path", "/map"}
+    assert set(received) == world | {"/mission/end"}  # the event stream is not repeated
+    assert {received[topic].log_time for topic in world} == {2}
+    assert json.loads(received["/mission/end"].payload)["reason"] == "stopped"
+    with request.mcap.open("rb") as stream:  # the recording holds each message once
+        recorded = Counter(c.topic for _, c, _ in make_reader(stream).iter_messages())
+    assert recorded == dict.fromkeys([*received, "/mission/events"], 1)
+
+
+def _messages(client: FoxgloveClient, count: int) -> list[MessageData]:
+    """The next ``count`` message-data frames."""
+    found = [client.receive() for _ in range(count)]
+    assert all(isinstance(m, MessageData) for m in found), found
+    return [m for m in found if isinstance(m, MessageData)]
