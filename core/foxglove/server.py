@@ -64,6 +64,7 @@ class LiveServer:
         if not logger.handlers:
             logger.addHandler(logging.NullHandler())
         self.host = host
+        self._context = context  # the server advertises no channel of a context let go of
         self._viewers = _Viewers()
         try:
             self._server = start_server(

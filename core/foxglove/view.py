@@ -50,8 +50,8 @@ def opened_view(
     finished and moved to its path. A block that raises leaves the path as it was, unless
     ``keep``: then the recording of what was logged until then is finished and kept (a live
     run stopped by Ctrl-C, a quit or an error), and the exception goes on."""
-    # Each context is held until the block ends: the SDK lets go of a context's channels and
-    # sinks once Python holds it no more.
+    # Each context is held until the block ends: once Python lets go of a context, the SDK's
+    # server no longer advertises its channels.
     live_context, recording_context = Context(), Context()
     with ExitStack() as stack:
         server = live = recorded = None
