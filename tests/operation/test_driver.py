@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from core.events import Event, HelpRequested, MissionEnded, PromptBuilt
@@ -35,6 +36,20 @@ def test_subscribers_hear_the_preparation_then_every_logged_event(tmp_path: Path
     assert [e.to_record() for e in events] == list(read_session_log(run.log).events)
     assert isinstance(events[-1], MissionEnded) and summary.end == events[-1]
     assert summary.steps == 4 and summary.seconds == 7.5 and summary.log == run.log
+
+
+def test_the_sessions_observers_hear_everything_after_the_front_ends_subscribers(
+    tmp_path: Path,
+) -> None:
+    heard: list[tuple[str, Happening]] = []
+    run = replace(
+        session(tmp_path, {APPLE_TASK: APPLE}),
+        observers=(lambda h: heard.append(("observer", h)),),
+    )
+    drive(run, NoHelp(), [lambda h: heard.append(("front end", h))])
+    assert [who for who, _ in heard] == ["front end", "observer"] * (len(heard) // 2)
+    assert [h for _, h in heard[::2]] == [h for _, h in heard[1::2]]
+    assert isinstance(heard[-1][1], MissionEnded)
 
 
 def test_a_closed_gate_stops_before_the_next_decision_and_the_log_can_resume(
