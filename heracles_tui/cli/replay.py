@@ -1,5 +1,5 @@
-"""``heracles replay LOG [--verify | --recorded | --mcap FILE | --snapshot FILE]``: look
-through a session log, check it, or draw it.
+"""``heracles replay LOG [--verify | --recorded | --mcap FILE | --snapshot FILE | --foxglove
+[HOST:]PORT]``: look through a session log, check it, or draw it.
 
 Without a flag the log opens on the operator screen, stepping through its events with no
 model loaded (the map of a physical-world session is rebuilt from the log). ``--verify``
@@ -8,8 +8,10 @@ recorded and needs no model. A log older than the hash chain (schema version 1) 
 with ``--allow-unsigned``, since nothing shows whether it was edited. Either way the run is
 rebuilt from the log's header, with its recorded help answers, in the world it names. Exit
 status: 0 every event matched, 1 the re-run diverged (the first divergence names the log
-line), 2 bad input. ``--mcap`` writes the session as an MCAP recording for Foxglove and
-``--snapshot`` a picture of the world at ``--step`` (:mod:`heracles_tui.cli.session_views`).
+line), 2 bad input. ``--mcap`` writes the session as an MCAP recording for Foxglove,
+``--snapshot`` a picture of the world at ``--step`` (:mod:`heracles_tui.cli.session_views`),
+and ``--foxglove`` plays it to a live Foxglove view (:mod:`heracles_tui.cli.live_view`), all
+from one rebuild of the world.
 """
 
 from __future__ import annotations

@@ -2,8 +2,9 @@
 
 ``run`` opens the operator console over the mission (:func:`operate`); with ``--headless`` it
 prints each step and a summary, and the operator answers help requests at a plain terminal
-prompt. Both build the run the same way. Exit status of ``run``: 0 mission accomplished,
-1 failed or quit, 2 bad input.
+prompt. Both build the run the same way, and either is followed by a live Foxglove view
+(``--foxglove``) and an MCAP recording (``--mcap``) when asked (:mod:`heracles_tui.cli.live_view`).
+Exit status of ``run``: 0 mission accomplished, 1 failed or quit, 2 bad input.
 """
 
 from __future__ import annotations
