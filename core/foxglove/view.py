@@ -45,11 +45,11 @@ class OpenView:
 def opened_view(
     request: ViewRequest, metadata: dict[str, str], *, keep: bool = False
 ) -> Iterator[OpenView]:
-    """The sinks ``request`` asks for, for the block: the server stops when
-    the block ends, and the recording (whose ``session`` metadata is ``metadata``) is
-    finished and moved to its path. A block that raises leaves the path as it was, unless
-    ``keep``: then the recording of what was logged until then is finished and kept (a live
-    run stopped by Ctrl-C, a quit or an error), and the exception goes on."""
+    """The sinks ``request`` asks for, for the block: the server stops when the block ends,
+    and the recording (whose ``session`` metadata is ``metadata``) is finished and moved to
+    its path. A block that raises leaves the path as it was, unless ``keep``: then the
+    recording of what was logged until then is finished and kept (a live run stopped by
+    Ctrl-C, a quit or an error), and the exception goes on."""
     # Each context is held until the block ends: once Python lets go of a context, the SDK's
     # server no longer advertises its channels.
     live_context, recording_context = Context(), Context()
