@@ -23,8 +23,8 @@ from core.errors import UserError
 
 NAME = "heracles"
 """The name the server gives itself to its viewers."""
-SDK_LOGGER = "foxglove"
-"""The Python logger the SDK's native code logs to."""
+SDK_LOGGERS = ("foxglove", "tungstenite")
+"""The Python loggers the SDK's native code logs to: its own, and its WebSocket library's."""
 
 
 class _Viewers(ServerListener):
@@ -55,14 +55,15 @@ class LiveServer:
 
     A port it cannot listen on is a :class:`UserError`. The SDK logs each viewer that leaves
     without closing its connection as an error; those lines say nothing about the run and
-    would draw over the console, so the SDK's logger is silenced.
+    would draw over the console, so the SDK's loggers are silenced.
     """
 
     def __init__(self, context: Context, host: str, port: int) -> None:
-        logger = logging.getLogger(SDK_LOGGER)
-        logger.propagate = False
-        if not logger.handlers:
-            logger.addHandler(logging.NullHandler())
+        for name in SDK_LOGGERS:
+            logger = logging.getLogger(name)
+            logger.propagate = False
+            if not logger.handlers:
+                logger.addHandler(logging.NullHandler())
         self.host = host
         self._context = context  # the server advertises no channel of a context let go of
         self._viewers = _Viewers()

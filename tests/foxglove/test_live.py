@@ -5,6 +5,7 @@ receive them (the stand-in world draws the world in milliseconds)."""
 from __future__ import annotations
 
 import json
+import logging
 import socket
 import threading
 from collections import Counter
@@ -19,6 +20,7 @@ from core.choices import HelpPolicy, WorldKind
 from core.events import MissionEnded, PredictionSetFormed
 from core.foxglove.live import RunObserver, play
 from core.foxglove.publisher import MISSION_TOPICS, WORLD_TOPICS, SessionChannels, SessionPublisher
+from core.foxglove.server import SDK_LOGGERS
 from core.foxglove.view import ViewRequest, opened_view
 from core.operation.driver import MissionSession, drive
 from core.operation.stages import Happening, WorldOpening, WorldPictured
@@ -222,3 +224,18 @@ def _messages(client: FoxgloveClient, count: int) -> list[MessageData]:
     found = [client.receive() for _ in range(count)]
     assert all(isinstance(m, MessageData) for m in found), found
     return [m for m in found if isinstance(m, MessageData)]
+
+
+def test_a_client_speaking_only_the_old_subprotocol_is_refused_and_nothing_is_logged(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    """SDK 0.30 speaks ``foxglove.sdk.v1`` only; it logs the refusal as an error, which
+    would draw over the console, so nothing of the SDK's log reaches Python's handlers."""
+    caplog.set_level(logging.DEBUG)
+    with opened_view(ViewRequest(live=("127.0.0.1", 0)), {}) as view:
+        assert view.server is not None
+        client = FoxgloveClient(view.server.port, ("foxglove.websocket.v1",))
+        assert (client.status, client.protocol) == (400, None)
+        client.close()
+        threading.Event().wait(0.2)  # the SDK logs from its own thread
+    assert [r for r in caplog.records if r.name.startswith(SDK_LOGGERS)] == []
