@@ -6,26 +6,13 @@ from __future__ import annotations
 from collections.abc import Iterator
 from contextlib import AbstractContextManager, ExitStack, contextmanager
 from dataclasses import dataclass
-from pathlib import Path
 
 from foxglove import Context
 
 from core.foxglove.publisher import SessionChannels
 from core.foxglove.recording import mcap_recording
+from core.foxglove.request import ViewRequest
 from core.foxglove.server import LiveServer
-
-
-@dataclass(frozen=True, slots=True)
-class ViewRequest:
-    """The sinks a command asks for, checked before anything loads."""
-
-    live: tuple[str, int] | None = None
-    """The live server's host and port (0: a free one); None: no live view."""
-    mcap: Path | None = None
-    """The MCAP file to record to; None: no recording."""
-
-    def __bool__(self) -> bool:
-        return self.live is not None or self.mcap is not None
 
 
 @dataclass(frozen=True, slots=True)

@@ -19,8 +19,8 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 if TYPE_CHECKING:
+    from core.foxglove.request import ViewRequest
     from core.foxglove.server import LiveServer
-    from core.foxglove.view import ViewRequest
     from core.operation.driver import MissionSession
     from core.operation.timeline import Timeline
     from core.simulation.snapshot import WorldPicture
@@ -41,12 +41,13 @@ def view_request(foxglove: str | None, mcap: Path | None) -> ViewRequest:
     address cannot be listened on or the file cannot be written; a warning for an address
     beyond this machine."""
     from core import atomic_file
-    from core.foxglove.server import exposure_warning
-    from core.foxglove.view import ViewRequest
+    from core.foxglove.request import ViewRequest
     from heracles_tui.cli.address import listen_address
 
     live = None
     if foxglove is not None:
+        from core.foxglove.server import exposure_warning
+
         host, port, address = listen_address(foxglove, "--foxglove")
         warning = exposure_warning(address, port)
         if warning is not None:
@@ -61,13 +62,13 @@ def view_request(foxglove: str | None, mcap: Path | None) -> ViewRequest:
 def watched(session: MissionSession, request: ViewRequest) -> Iterator[MissionSession]:
     """``session`` followed by the view ``request`` asks for (as it is, for no view), for
     the block; the server stops and the recording is kept when the block ends, however."""
+    if not request:
+        yield session
+        return
     from core.foxglove.live import RunObserver
     from core.foxglove.view import opened_view
     from core.session_header import STARTED_FORMAT
 
-    if not request:
-        yield session
-        return
     config = session.config
     metadata = {
         "log": session.log.name,

@@ -25,7 +25,7 @@ from heracles_tui.cli.live_view import FoxgloveOption, view_request
 from heracles_tui.cli.run import ModelOption, ServerModelOption, report_log
 
 if TYPE_CHECKING:
-    from core.foxglove.view import ViewRequest
+    from core.foxglove.request import ViewRequest
 
 
 def replay(

@@ -26,7 +26,7 @@ from heracles_tui.cli.live_view import FoxgloveOption
 if TYPE_CHECKING:
     from core.calibration import CalibrationFile
     from core.events import Event
-    from core.foxglove.view import ViewRequest
+    from core.foxglove.request import ViewRequest
     from core.goal_grounding.confirm import WrittenMission
     from core.operation.driver import MissionSession
     from core.operation.run_view import RunView
@@ -571,7 +571,7 @@ def resume_run(
 ) -> NoReturn:
     """Continue the killed run in ``log``: replay what it recorded, then go on live,
     followed by the Foxglove ``view`` if one is asked for."""
-    from core.foxglove.view import ViewRequest
+    from core.foxglove.request import ViewRequest
     from core.operation.driver import MissionSession
     from core.operation.worlds import world_opener
     from core.replay.recording import model_backend

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import json
 import socket
+import subprocess
+import sys
 from collections import Counter
 from contextlib import AbstractContextManager
 from pathlib import Path
@@ -162,3 +164,19 @@ def test_a_snapshot_and_a_recording_come_from_one_rebuild(
     events = read_timeline(example_1_log).events
     steps = sum(isinstance(e, ActionExecuted | ActionBlocked) for e in events)
     assert _channels(recording)[1]["/scene"] == steps + 1
+
+
+def test_a_run_without_a_view_never_imports_the_sdk_or_the_views_builders() -> None:
+    """A plain ``heracles run`` goes through the same checks with nothing asked: they must
+    not cost it the SDK and the scene builders (seconds of imports)."""
+    code = (
+        "import sys\n"
+        "from heracles_tui.cli.live_view import view_request\n"
+        "assert not view_request(None, None)\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'foxglove'"
+        " or m.startswith('core.foxglove.')))\n"
+    )
+    found = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
+    assert found.strip() == "['core.foxglove.request']"

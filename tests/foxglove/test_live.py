@@ -20,8 +20,9 @@ from core.choices import HelpPolicy, WorldKind
 from core.events import MissionEnded, PredictionSetFormed
 from core.foxglove.live import RunObserver, play
 from core.foxglove.publisher import MISSION_TOPICS, WORLD_TOPICS, SessionChannels, SessionPublisher
+from core.foxglove.request import ViewRequest
 from core.foxglove.server import SDK_LOGGERS
-from core.foxglove.view import ViewRequest, opened_view
+from core.foxglove.view import opened_view
 from core.operation.driver import MissionSession, drive
 from core.operation.stages import Happening, WorldOpening, WorldPictured
 from core.operation.timeline import read_timeline

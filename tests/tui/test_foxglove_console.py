@@ -11,7 +11,8 @@ import pytest
 from mcap.reader import make_reader
 
 from core.foxglove.live import RunObserver
-from core.foxglove.view import ViewRequest, opened_view
+from core.foxglove.request import ViewRequest
+from core.foxglove.view import opened_view
 from core.session_log import read_session_log
 from heracles_tui.app import operator_app
 from tests.foxglove.standin import stand_in_world
