@@ -204,9 +204,10 @@ def bar_length(count: int, most: int, width: int) -> int:
 def new_run_summary(
     made: CalibrationFile, found: Path | None, *, given: bool, saved: Path | None
 ) -> CalibrationSummary:
-    """The summary of a new run's calibration: ``made`` as :func:`core.session.calibration_for`
-    returned it, read from ``found`` (None: computed, then saved to the cache and to ``saved``,
-    signed by this installation); ``given``: ``found`` was named with ``--calibration``."""
+    """The summary of a new run's calibration: ``made`` as
+    :func:`core.calibration_cache.calibration_for` returned it, read from ``found`` (None:
+    computed, then saved to the cache and to ``saved``, signed by this installation);
+    ``given``: ``found`` was named with ``--calibration``."""
     source = source_of(found, given=given)
     if source is Source.COMPUTED:
         return CalibrationSummary(

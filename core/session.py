@@ -9,27 +9,18 @@ calibrating are slow: call these from a worker thread.
 
 from __future__ import annotations
 
-import hashlib
-import json
 import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import asdict, dataclass, replace
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 from pydantic import ValidationError
 
 from core import __version__
-from core.cache_dir import cache_root
-from core.calibration import (
-    CalibrationFile,
-    Provenance,
-    calibrate_missions,
-    file_digest,
-    shipped_folder,
-)
+from core.calibration import CalibrationFile, Provenance, file_digest
 from core.calibration import scenario_digest as digest_of
+from core.calibration_cache import CalibrationDraw, CalibrationRequest
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
-from core.conformal import calibrate, sequence_nonconformity
 from core.errors import UserError
 from core.events import Event
 from core.grounding import Grounding, ground, ground_scenario
@@ -44,9 +35,7 @@ from core.scenario.model import Mission as ScenarioMission
 from core.scenario.model import Predicate, Scenario
 from core.session_header import STARTED_FORMAT, GroundingNote, SessionHeader
 from core.session_log import SessionLogWriter
-from core.signing import SignatureError
 from core.terminal_text import clip, name_reason
-from core.truth.distributions import draw
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision, decisions
 from core.world.executor import Executor
@@ -194,129 +183,21 @@ def provenance(config: RunConfig, scorer: ScoringBackend, templates: str) -> Pro
     )
 
 
-def calibration_for(
-    config: RunConfig,
-    scorer: ScoringBackend,
-    builder: PromptBuilder,
-    progress: Callable[[int, int], None] | None = None,
-    *,
-    cache: bool = True,
-) -> CalibrationFile:
-    """The run's calibration: read and checked, or computed on missions drawn from D.
-
-    A computed draw is kept in the user's cache and reused by later runs with the same
-    model, templates, scenario and draw, so only the first run pays for it; ``cache=False``
-    neither reads nor writes that cache. Calibrations of the default model on the shipped
-    scenarios ship with the package (``scenarios/calibrations``, made by ``make
-    calibrations``) and serve as a first cache entry, checked like any calibration file.
-    When computing, ``progress`` hears (missions scored, M): (0, M) before the draw, so a
-    front end shows the count from the start, then after each mission.
-    """
-    expected = provenance(config, scorer, builder.digest)
-    if config.calibration is not None:
-        loaded = CalibrationFile.read(config.calibration)
-        loaded.check(expected, config.calibration, config.alpha)
-        return loaded
-    found = _stored_draw(config, expected, cache=cache)
-    if found is not None:
-        earlier = found[1]
-        nonconformity = [sequence_nonconformity(s) for s in earlier.scores]
-        result = replace(earlier, calibration=calibrate(nonconformity, config.alpha))
-        if config.calibration_out is not None:
-            result.save(config.calibration_out, new=True)
-        return result
-    cached = _cache_path(config, expected)
-    if progress is not None:
-        progress(0, config.calibration_m)  # the first mission takes a while: say it began
-    drawn = draw(
-        config.scenario, config.distribution, config.seed, config.calibration_m, unique_only=True
+def calibration_request(
+    config: RunConfig, scorer: ScoringBackend, templates: str
+) -> CalibrationRequest:
+    """What this run's calibration must be (:mod:`core.calibration_cache` finds or makes it):
+    the configured draw, made for this run's set-up, at its alpha, from the given file if
+    one is."""
+    return CalibrationRequest(
+        draw=CalibrationDraw(
+            config.scenario, config.distribution, config.seed, config.calibration_m
+        ),
+        provenance=provenance(config, scorer, templates),
+        alpha=config.alpha,
+        given=config.calibration,
+        out=config.calibration_out,
     )
-    missions = [d.sample.mission for d in drawn]
-    calibration, scores = calibrate_missions(
-        config.scenario,
-        missions,
-        scorer,
-        builder,
-        config.alpha,
-        method=expected.method,
-        progress=progress,
-        padded=config.padded,
-    )
-    result = CalibrationFile(
-        calibration=calibration,
-        provenance=expected,
-        distribution=config.distribution,
-        seed=config.seed,
-        missions=tuple(m.id for m in missions),
-        scores=scores,
-    )
-    if cache:
-        try:  # a cache that cannot be written (a full disk) is skipped: the run needs none
-            cached.parent.mkdir(parents=True, exist_ok=True)
-            result.save(cached)
-        except (OSError, UserError):
-            pass
-    if config.calibration_out is not None:
-        result.save(config.calibration_out, new=True)
-    return result
-
-
-def calibration_source(config: RunConfig, scorer: ScoringBackend, templates: str) -> Path | None:
-    """The file this run's calibration will be read from: the given one, the user's cached
-    draw or a shipped one; None when it must be computed (for front ends to say which)."""
-    if config.calibration is not None:
-        return config.calibration
-    found = _stored_draw(config, provenance(config, scorer, templates), cache=True)
-    return None if found is None else found[0]
-
-
-def _stored_draw(
-    config: RunConfig, expected: Provenance, *, cache: bool
-) -> tuple[Path, CalibrationFile] | None:
-    """The first stored calibration of this set-up and draw: the user's cached one (when
-    ``cache``), else a shipped one; with its path."""
-    candidates = [*([_cache_path(config, expected)] if cache else []), *_shipped_files()]
-    for path in candidates:
-        earlier = _reusable(path, config, expected)
-        if earlier is not None:
-            return path, earlier
-    return None
-
-
-def _shipped_files() -> list[Path]:
-    folder = shipped_folder()
-    return sorted(folder.glob("*.json")) if folder.is_dir() else []
-
-
-def _reusable(path: Path, config: RunConfig, expected: Provenance) -> CalibrationFile | None:
-    """The calibration in ``path`` if it was made for this set-up and draw, else None.
-
-    A file whose signature does not verify, or a shipped one that is not what shipped, is
-    refused (a SignatureError), not passed over: someone changed it.
-    """
-    if not path.is_file():
-        return None
-    try:
-        earlier = CalibrationFile.read(path)
-        earlier.check(expected, path)
-    except SignatureError:
-        raise
-    except UserError:
-        return None
-    same_draw = (earlier.distribution, earlier.seed) == (config.distribution, config.seed)
-    return earlier if same_draw and len(earlier.scores) == config.calibration_m else None
-
-
-def _cache_path(config: RunConfig, expected: Provenance) -> Path:
-    """Where the scores of this calibration draw are kept for the next run.
-
-    The scores depend on the model, mode, templates, scenario, method and the draw
-    (distribution, seed, M), not on alpha, so a cached draw serves any alpha.
-    """
-    key = json.dumps(
-        [asdict(expected), config.distribution, config.seed, config.calibration_m]
-    ).encode()
-    return cache_root() / "calibrations" / f"{hashlib.sha256(key).hexdigest()[:20]}.json"
 
 
 def build_setup(

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from core.calibration import CalibrationFile
+from core.calibration_cache import calibration_for, calibration_source
 from core.calibration_summary import CalibrationSummary, Source, new_run_summary, source_of
 from core.events import ActionBlocked, ActionExecuted, Event, PromptBuilt
 from core.grounding import Grounding, ground
@@ -44,8 +45,7 @@ from core.replay.resume import resume
 from core.session import (
     RunConfig,
     build_setup,
-    calibration_for,
-    calibration_source,
+    calibration_request,
     logged_run,
     prompt_builder,
 )
@@ -207,7 +207,8 @@ def prepared_calibration(
     if not config.use_conformal or session.resume is not None:
         return None
     builder = prompt_builder(config, scorer, grounding.scenario.decisions)
-    found = calibration_source(config, scorer, builder.digest)
+    request = calibration_request(config, scorer, builder.digest)
+    found = calibration_source(request)
     given = config.calibration is not None
     audience.notify(CalibrationStarted(found, source_of(found, given=given) is Source.SHIPPED))
 
@@ -216,6 +217,6 @@ def prepared_calibration(
             raise RunCancelledError
         audience.notify(Calibrating(done, count))
 
-    calibration = calibration_for(config, scorer, builder, progress)
+    calibration = calibration_for(request, scorer, builder, progress)
     audience.notify(Calibrated(calibration, found))
     return new_run_summary(calibration, found, given=given, saved=config.calibration_out)

@@ -92,9 +92,10 @@ def calibrate(
     from rich.progress import Progress
 
     from core.calibration import check_new_file
+    from core.calibration_cache import calibration_for
     from core.errors import UserError
     from core.scenario.loader import load
-    from core.session import RunConfig, calibration_for, prompt_builder, select_mission
+    from core.session import RunConfig, calibration_request, prompt_builder, select_mission
 
     if verify is not None:
         verify_file(scenario, verify, model, server_model, dtype)
@@ -125,10 +126,11 @@ def calibrate(
         task = progress.add_task("Loading the model", total=None)
         scorer.load()
         progress.update(task, description="Calibrating", total=m, completed=0)
+        builder = prompt_builder(config, scorer)
         result = calibration_for(
-            config,
+            calibration_request(config, scorer, builder.digest),
             scorer,
-            prompt_builder(config, scorer),
+            builder,
             progress=lambda done, total: progress.update(task, completed=done),
             cache=False,
         )

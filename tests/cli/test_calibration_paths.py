@@ -15,12 +15,13 @@ from textual.message import Message
 from typer.testing import CliRunner
 
 from core.calibration import CalibrationFile
+from core.calibration_cache import calibration_for
 from core.grounding import ground
 from core.llm.backend import ScoringBackend, ScoringSession
 from core.operation.driver import Audience, MissionSession, prepared_calibration
 from core.operation.gate import DecisionGate
 from core.scenario.loader import load
-from core.session import RunConfig, calibration_for, prompt_builder
+from core.session import RunConfig, calibration_request, prompt_builder
 from heracles_tui.app import operator_app
 from heracles_tui.cli import app
 from heracles_tui.messages import StageChanged
@@ -109,10 +110,11 @@ def test_progress_is_reported_before_the_first_mission_is_scored(own_scenario: P
     config = RunConfig(scenario=scenario, mission=scenario.missions[0], calibration_m=M)
     reports: list[tuple[int, int]] = []
     scorer = _Watched(reports)
+    builder = prompt_builder(config, scorer)
     calibration_for(
-        config,
+        calibration_request(config, scorer, builder.digest),
         scorer,
-        prompt_builder(config, scorer),
+        builder,
         progress=lambda done, total: reports.append((done, total)),
     )
     assert scorer.seen_before_scoring[0] == 1 and reports[0] == (0, M)
