@@ -21,7 +21,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import IO, Protocol
 
-from core.errors import UserError
+from core.errors import Advised, UserError
 from core.terminal_text import clip
 
 CHUNK = 1 << 20
@@ -61,25 +61,32 @@ def _kind(mode: int) -> str | None:
 
 
 @contextmanager
-def open_bounded(path: Path, what: str, limit: int, advice: str) -> Iterator[IO[bytes]]:
+def open_bounded(
+    path: Path, what: str, limit: int, advice: str, *, settings: Advised = ()
+) -> Iterator[IO[bytes]]:
     """``path`` opened for reading in binary, once it is known to be a regular file of at
     most ``limit`` bytes.
 
     ``what`` names the file in messages ("session log"); ``advice`` is the sentence that
-    tells the user what to do instead ("Give the path of a log that heracles run wrote.").
+    tells the user what to do instead ("Give the path of a log that heracles run wrote."),
+    ``settings`` those it advises changing (:attr:`core.errors.UserError.advice`).
     """
     shown = _shown(path)
     try:
         descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
     except FileNotFoundError:
-        raise UserError(f"{shown}: there is no such {what}. {advice}") from None
+        raise UserError(f"{shown}: there is no such {what}. {advice}", settings) from None
     except OSError as error:
-        raise UserError(f"{shown}: cannot read the {what} ({error.strerror}). {advice}") from None
+        raise UserError(
+            f"{shown}: cannot read the {what} ({error.strerror}). {advice}", settings
+        ) from None
     try:
         status = os.fstat(descriptor)
         kind = _kind(status.st_mode)
         if kind is not None:
-            raise UserError(f"{shown} is {kind}, not {_a(what)} (a regular file). {advice}")
+            raise UserError(
+                f"{shown} is {kind}, not {_a(what)} (a regular file). {advice}", settings
+            )
         if status.st_size > limit:
             raise UserError(_too_large(shown, what, limit))
     except BaseException:
@@ -96,20 +103,22 @@ def _too_large(shown: str, what: str, limit: int) -> str:
     )
 
 
-def read_bytes(path: Path, what: str, limit: int, advice: str) -> bytes:
+def read_bytes(path: Path, what: str, limit: int, advice: str, *, settings: Advised = ()) -> bytes:
     """The whole content of ``path``, refused (see :func:`open_bounded`) unless it is a
     regular file of at most ``limit`` bytes."""
-    with open_bounded(path, what, limit, advice) as stream:
+    with open_bounded(path, what, limit, advice, settings=settings) as stream:
         data = stream.read(limit + 1)
     if len(data) > limit:
         raise UserError(_too_large(_shown(path), what, limit))
     return data
 
 
-def digest_into(hasher: Hasher, path: Path, what: str, limit: int, advice: str) -> None:
+def digest_into(
+    hasher: Hasher, path: Path, what: str, limit: int, advice: str, *, settings: Advised = ()
+) -> None:
     """Feed the content of ``path`` to ``hasher`` in chunks of :data:`CHUNK` bytes, refused
     (see :func:`open_bounded`) unless it is a regular file of at most ``limit`` bytes."""
-    with open_bounded(path, what, limit, advice) as stream:
+    with open_bounded(path, what, limit, advice, settings=settings) as stream:
         left = limit + 1
         while left > 0 and (chunk := stream.read(min(CHUNK, left))):
             hasher.update(chunk)
@@ -118,8 +127,10 @@ def digest_into(hasher: Hasher, path: Path, what: str, limit: int, advice: str) 
         raise UserError(_too_large(_shown(path), what, limit))
 
 
-def check_regular(path: Path, what: str, limit: int, advice: str) -> None:
+def check_regular(
+    path: Path, what: str, limit: int, advice: str, *, settings: Advised = ()
+) -> None:
     """Refuse ``path`` as :func:`open_bounded` would, without reading it: for files that a
     library (transformers, safetensors) reads by itself."""
-    with open_bounded(path, what, limit, advice):
+    with open_bounded(path, what, limit, advice, settings=settings):
         pass

@@ -40,7 +40,7 @@ from typing import Any
 from core import atomic_file
 from core.bounded_read import digest_into, read_bytes
 from core.conformal import Calibration, calibrate, inconsistency, sequence_nonconformity
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
 from core.llm.scoring_mode import ScoringMode
 from core.prompt.builder import PromptBuilder, option_text
@@ -65,7 +65,7 @@ FILE_VERSION = 1
 
 MAX_CALIBRATION_BYTES = 64 * 1024 * 1024
 """The largest calibration file read; one of 20 missions is a few kilobytes, so this holds
-many times the largest ``--m``."""
+many times the largest M a run may ask for."""
 
 SHIPPED_DIGESTS = "SHA256SUMS.txt"
 """The list of the shipped calibrations' SHA-256 digests, in ``sha256sum``'s format."""
@@ -183,14 +183,16 @@ class CalibrationFile:
             details = "; ".join(f"{k}: file has {mine[k]!r}, run uses {theirs[k]!r}" for k in wrong)
             raise UserError(
                 f"{path}: this calibration was made for a different set-up ({details}). "
-                "Calibrate again for this one (heracles calibrate), or run without "
-                "--calibration to calibrate first."
+                "Calibrate again for this one (heracles calibrate), or run without this "
+                "calibration file to calibrate first.",
+                [Setting.CALIBRATION],
             )
         made = self.calibration.alpha
         if alpha is not None and abs(made - alpha) > 1e-12:
             raise UserError(
                 f"{path}: calibrated for alpha = {made}, but the run asks for alpha = {alpha}; "
-                f"pass --alpha {made} or calibrate again."
+                f"run at alpha = {made} or calibrate again.",
+                [Advice(Setting.ALPHA, f"{made}")],
             )
 
     def save(self, path: Path, *, new: bool = False) -> None:

@@ -21,7 +21,7 @@ from core.calibration import CalibrationFile, Provenance, file_digest
 from core.calibration import scenario_digest as digest_of
 from core.calibration_cache import CalibrationDraw, CalibrationRequest
 from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.events import Event
 from core.grounding import Grounding, ground, ground_scenario
 from core.help import ExpertHelp, HelpProvider, NoHelp, OracleHelp
@@ -77,18 +77,24 @@ def select_mission(
     """The scenario's mission ``mission_id``, or a formula over the scenario's predicates.
 
     A formula may use the predicates of every mission in the scenario by name, provided
-    they agree; ``named`` maps further names to predicate texts (``--pred NAME=TEXT``): the
+    they agree; ``named`` maps further names to predicate texts: the
     text of a scenario predicate takes its goal, any other text is left without a goal for
     goal grounding to find (see :func:`predicate_by_text`). Without a formula, the
     scenario's first mission is used.
     """
     if formula is None:
         if named:
-            raise UserError("--pred names the predicates of a --formula; pass --formula as well.")
+            raise UserError(
+                "Sub-task texts were given for the atoms of a formula, but no formula was "
+                "given; give the formula as well.",
+                [Setting.FORMULA],
+            )
         if mission_id is not None:
             return scenario.mission(mission_id)
         if not scenario.missions:
-            raise UserError(f"Scenario {scenario.name!r} has no missions; pass --formula.")
+            raise UserError(
+                f"Scenario {scenario.name!r} has no missions; give a formula.", [Setting.FORMULA]
+            )
         return scenario.missions[0]
     named = dict(named or {})
     for name, text in named.items():
@@ -96,33 +102,39 @@ def select_mission(
             reason = name_reason(value)
             if reason is not None:
                 raise UserError(
-                    f"--pred {clip(name, 20)}=...: the {part} {reason}; names and sub-task "
-                    "texts are plain text, without control characters, bidirectional "
-                    "overrides or invisible characters, and each word in one script."
+                    f"The predicate {clip(name, 20)}=...: the {part} {reason}; names and "
+                    "sub-task texts are plain text, without control characters, "
+                    "bidirectional overrides or invisible characters, and each word in one "
+                    "script.",
+                    [Setting.PREDICATE],
                 )
     known, clashing = scenario_predicates(scenario)
     used = sorted(atoms(parse(formula)))
     unused = sorted(set(named) - set(used))
     if unused:
         raise UserError(
-            f"--pred names {', '.join(unused)}, which the formula {clip(formula)!r} does not "
-            "use; name only the formula's atoms."
+            f"Sub-task texts were given for {', '.join(unused)}, which the formula "
+            f"{clip(formula)!r} does not use; give texts only for the formula's atoms.",
+            [Setting.PREDICATE],
         )
     given = {name: predicate_by_text(scenario, text) for name, text in named.items()}
     ambiguous = [a for a in used if a in clashing and a not in given]
     if ambiguous:
         raise UserError(
             f"The formula uses {', '.join(ambiguous)}, which the missions of scenario "
-            f"{scenario.name!r} define differently; say which you mean with --pred "
-            f"{ambiguous[0]}=TEXT, or add a mission with this formula to the scenario file."
+            f"{scenario.name!r} define differently; say which you mean by giving the "
+            f"sub-task text of {ambiguous[0]}, or add a mission with this formula to the "
+            "scenario file.",
+            [Advice(Setting.PREDICATE, f"{ambiguous[0]}=TEXT")],
         )
     missing = [a for a in used if a not in known and a not in given]
     if missing:
         raise UserError(
             f"The formula uses {', '.join(missing)}, which no mission of scenario "
             f"{scenario.name!r} defines; use the predicates {', '.join(sorted(known))}, give "
-            f"its text with --pred {missing[0]}=TEXT, or add a mission with them to the "
-            "scenario file."
+            f"the sub-task text of {missing[0]}, or add a mission with them to the scenario "
+            "file.",
+            [Advice(Setting.PREDICATE, f"{missing[0]}=TEXT")],
         )
     try:
         return ScenarioMission(

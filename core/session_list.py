@@ -15,13 +15,13 @@ from datetime import datetime
 from enum import StrEnum
 from pathlib import Path
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.events import HelpRequested, reaches_end
 from core.replay.recording import recorded_events, recording_of
 from core.session_header import STARTED_FORMAT, read_header
 from core.session_log import check_resumable_here, read_session_log, sessions_folder
 
-CUT_TAIL = "its last line was cut off (a crash mid-write); --resume drops it"
+CUT_TAIL = "its last line was cut off (a crash mid-write); resuming drops it"
 
 
 class SessionState(StrEnum):
@@ -97,7 +97,8 @@ def list_sessions(folder: Path | None = None) -> list[SessionSummary]:
     elif not folder.is_dir():
         raise UserError(
             f"{folder}: no such folder; give the folder that holds the session logs (runs "
-            f"write them to {sessions_folder()} unless given --log)."
+            f"write them to {sessions_folder()} unless given another session log file).",
+            [Setting.LOG],
         )
     summaries = [summarise(path) for path in folder.glob("*.jsonl")]
     return sorted(summaries, key=_start_time, reverse=True)

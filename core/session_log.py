@@ -44,7 +44,7 @@ from typing import IO, Any, Self
 
 from core.atomic_file import check_folder
 from core.bounded_read import read_bytes
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.signing import (
     PUBLIC_HEX,
     UNSIGNED,
@@ -206,7 +206,8 @@ class SessionLogWriter:
             raise UserError(
                 f"{self.path}: cannot write the session log ({error.strerror}). The lines "
                 f"written before are kept: {'free some space on that disk' if full else 'fix that'}"
-                f", then heracles run --resume {self.path} continues the run."
+                ", then resuming the run from this log continues it.",
+                [Advice(Setting.RESUME, str(self.path))],
             ) from None
 
     def close(self) -> None:
@@ -242,8 +243,9 @@ def check_resumable_here(log: SessionLog) -> None:
             f"{log.path}: this log is signed by another installation's key "
             f"({fingerprint(log.signer)}; this installation's is "
             f"{'none yet' if mine is None else fingerprint(mine)}), and a log is continued "
-            "only with the key that signed it. Resume it where it was started; replay "
-            "--recorded checks it here."
+            "only with the key that signed it. Resume it where it was started; a replay on "
+            "its recorded scores checks it here.",
+            [Setting.RECORDED],
         )
 
 
@@ -259,18 +261,21 @@ def check_new_log(path: Path) -> None:
     and one whose folder does not take a new file."""
     if path.is_dir():
         raise UserError(
-            f"{path} is a folder; --log names the session log file to write, such as "
-            f"{path / 'run.jsonl'}."
+            f"{path} is a folder; the session log is a file to write, such as "
+            f"{path / 'run.jsonl'}.",
+            [Setting.LOG],
         )
     if path.is_symlink() and not path.exists():
         raise UserError(
             f"{path}: a symbolic link to {os.readlink(path)}, which does not exist, is there; "
-            "a session log is a new file, so choose another --log file."
+            "a session log is a new file, so choose another session log file.",
+            [Setting.LOG],
         )
     if path.exists() and not path.is_file():
         raise UserError(
-            f"{path} is not a regular file (a device, a named pipe or a socket); --log names "
-            "a new file for the session log, so choose another --log file."
+            f"{path} is not a regular file (a device, a named pipe or a socket); a session "
+            "log is a new file, so choose another session log file.",
+            [Setting.LOG],
         )
     if path.exists():
         raise _exists(path)
@@ -279,8 +284,9 @@ def check_new_log(path: Path) -> None:
 
 def _exists(path: Path) -> UserError:
     return UserError(
-        f"{path}: a session log already exists there; choose another --log file, or pass "
-        f"--resume {path} to continue that session."
+        f"{path}: a session log already exists there; choose another session log file, or "
+        "resume the session it holds to continue it.",
+        [Setting.LOG, Advice(Setting.RESUME, str(path))],
     )
 
 

@@ -43,7 +43,7 @@ MAX_ALPHA = 1 << 20
 
 
 def _advice(directory: Path) -> str:
-    return f"Copy the whole adapter directory {directory} that `heracles finetune --out` wrote."
+    return f"Copy the whole adapter directory {directory} that `heracles finetune` wrote."
 
 
 @dataclass(frozen=True, slots=True)
@@ -74,7 +74,7 @@ def read_config(directory: Path) -> AdapterConfig:
     if not path.exists():
         raise UserError(
             f"{directory} is not an adapter directory: it has no {CONFIG}. Pass the directory "
-            "`heracles finetune --out` wrote."
+            "`heracles finetune` wrote."
         )
     data = read_bytes(path, "adapter config", MAX_CONFIG_BYTES, _advice(directory))
     try:
@@ -135,7 +135,7 @@ def digest(directory: Path) -> str:
         if not path.exists():
             raise UserError(
                 f"{path}: missing from the adapter directory {directory}; copy the whole "
-                "directory `heracles finetune --out` wrote."
+                "directory `heracles finetune` wrote."
             )
         hashed.update(path.name.encode() + b"\0")
         digest_into(hashed, path, what, limit, _advice(directory))

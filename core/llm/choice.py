@@ -17,7 +17,7 @@ import os
 from functools import partial
 from pathlib import Path
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.llm import adapter
 from core.llm.backend import ScoringBackend
 from core.llm.dtype import AUTO
@@ -46,8 +46,9 @@ def backend_for(
     if model is not None and is_server(model):
         if dtype != AUTO:
             raise UserError(
-                f"--dtype {dtype} applies to local models; a server ({model}) computes in the "
-                "dtype it was started with. Leave --dtype out."
+                f"The dtype {dtype} applies to local models; a server ({model}) computes in "
+                "the dtype it was started with. Leave the dtype out.",
+                [Setting.DTYPE],
             )
         return OpenAICompletionsBackend(
             model, server_model, api_key=os.environ.get(API_KEY_VARIABLE) or None

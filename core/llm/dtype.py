@@ -15,7 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Literal
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 
 Dtype = Literal["float32", "bfloat16"]
 DTYPES: tuple[Dtype, ...] = ("float32", "bfloat16")
@@ -45,6 +45,6 @@ def resolved(choice: str) -> Dtype:
         if choice == dtype:
             return dtype
     raise UserError(
-        f"--dtype {choice!r} is not a dtype heracles computes in; pass "
-        f"{', '.join(DTYPES)} or {AUTO}."
+        f"{choice!r} is not a dtype heracles computes in; choose {', '.join(DTYPES)} or {AUTO}.",
+        [Setting.DTYPE],
     )

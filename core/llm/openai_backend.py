@@ -42,7 +42,7 @@ from concurrent.futures import ThreadPoolExecutor
 from functools import partial
 from typing import Any
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.llm.backend import ScoringBackend, ScoringSession
 from core.llm.generation import stop_ending
 from core.llm.serve.api_key import API_KEY_VARIABLE
@@ -233,13 +233,16 @@ class OpenAICompletionsBackend(ScoringBackend):
                     raise UserError(
                         f"The completions server at {self._url} wants an API key "
                         f"({'the one sent is not its key' if self._api_key else 'none was sent'}"
-                        f"): set {API_KEY_VARIABLE} to the key it was started with (`heracles "
-                        f"serve --api-key`, or {API_KEY_VARIABLE} there)."
+                        f"): set {API_KEY_VARIABLE} to the key it was started with (its API key, "
+                        f"or {API_KEY_VARIABLE} where it runs).",
+                        [Setting.SERVER_API_KEY],
                     ) from error
                 if error.code not in _RETRYABLE_STATUS:
+                    hint, settings = _refusal_hint(error.code, self._model_id)
                     raise UserError(
                         f"The completions server at {self._url} refused the request with HTTP "
-                        f"{error.code}: {detail}. {_refusal_hint(error.code, self._model_id)}"
+                        f"{error.code}: {detail}. {hint}",
+                        settings,
                     ) from error
                 failure = f"answered HTTP {error.code}"
             except TimeoutError:
@@ -254,12 +257,15 @@ class OpenAICompletionsBackend(ScoringBackend):
             except json.JSONDecodeError as error:
                 raise UserError(
                     f"The completions server at {self._url} did not answer with JSON ({error}); "
-                    "check that --server points at an OpenAI-compatible /v1 endpoint."
+                    "check that the model's server URL points at an OpenAI-compatible /v1 "
+                    "endpoint.",
+                    [Setting.MODEL],
                 ) from error
         raise UserError(
             f"The completions server at {self._url} {failure}, {self._retries + 1} attempts. "
-            "Start the server (for example `heracles serve`), check --server, or raise "
-            "--timeout for a slow model."
+            "Start the server (for example `heracles serve`), check the model's server URL, "
+            "or raise the server's time limit for a slow model.",
+            [Setting.MODEL, Setting.SERVER_TIMEOUT],
         )
 
 
@@ -280,19 +286,25 @@ class _ZeroTokensRefusedError(Exception):
     """The server refused ``max_tokens: 0``, or generated tokens all the same."""
 
 
-def _refusal_hint(status: int, model_id: str) -> str:
-    """What to do about a request the server refused with HTTP ``status`` (not 401)."""
+def _refusal_hint(status: int, model_id: str) -> tuple[str, tuple[Setting, ...]]:
+    """What to do about a request the server refused with HTTP ``status`` (not 401), and the
+    settings that sentence advises changing."""
     if status == 413:
         return (
             "Shorten the prompt (fewer or shorter options), or start the server with higher "
-            "limits (`heracles serve --max-prompt-tokens` or `--timeout`)."
+            "limits on a prompt's tokens or a request's time.",
+            (Setting.SERVER_PROMPT_TOKENS, Setting.SERVER_TIMEOUT),
         )
     if status in _REFUSED_STATUS:
         return (
             "Check that the prompt fits the model's context and that the server supports "
-            "echo with logprobs."
+            "echo with logprobs.",
+            (),
         )
-    return f"Check the model id ({model_id}) and that the server supports echo with logprobs."
+    return (
+        f"Check the model id ({model_id}) and that the server supports echo with logprobs.",
+        (),
+    )
 
 
 def _server_message(raw: bytes) -> str:

@@ -46,7 +46,7 @@ from typing import Any
 import torch
 
 from core.bounded_read import check_regular, digest_into
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.llm import adapter as lora
 from core.llm import dtype as dtypes
 from core.llm import embedded, packed_linear, weights_cache
@@ -59,7 +59,7 @@ MAX_METADATA_BYTES = 256 * 1024 * 1024
 local model; the largest tokenizers are tens of megabytes."""
 _METADATA = (".json", ".txt", ".model")
 _MODEL_ADVICE = (
-    "Pass --model with a local Hugging Face model directory (config.json and weights) or a "
+    "Choose as the model a local Hugging Face model directory (config.json and weights) or a "
     ".gguf file."
 )
 
@@ -79,6 +79,7 @@ def check_model_files(path: Path) -> None:
             "model file",
             MAX_METADATA_BYTES if metadata else MAX_WEIGHTS_BYTES,
             _MODEL_ADVICE,
+            settings=[Setting.MODEL],
         )
 
 
@@ -98,12 +99,12 @@ def model_digest(path: Path) -> str:
     elif path.exists():
         files = [path]
     else:
-        raise UserError(f"The model path {path} does not exist. {_MODEL_ADVICE}")
+        raise UserError(f"The model path {path} does not exist. {_MODEL_ADVICE}", [Setting.MODEL])
     hashed = hashlib.sha256()
     for item in files:
         limit = MAX_METADATA_BYTES if item.suffix in _METADATA else MAX_WEIGHTS_BYTES
         hashed.update(item.name.encode() + b"\0")
-        digest_into(hashed, item, "model file", limit, _MODEL_ADVICE)
+        digest_into(hashed, item, "model file", limit, _MODEL_ADVICE, settings=[Setting.MODEL])
         hashed.update(b"\0")
     return hashed.hexdigest()
 
@@ -264,12 +265,16 @@ class TransformersBackend(ScoringBackend):
             model, tokenizer = self._load_gguf(path)
         elif path.is_dir():
             if not (path / "config.json").is_file():
-                raise UserError(f"The model directory {path} has no config.json. {_MODEL_ADVICE}")
+                raise UserError(
+                    f"The model directory {path} has no config.json. {_MODEL_ADVICE}",
+                    [Setting.MODEL],
+                )
             model, tokenizer = _load_pretrained(path, {}, self._device)
             self._origin = "directory"
         else:
             raise UserError(
-                f"The model path {path} is neither a .gguf file nor a directory. {_MODEL_ADVICE}"
+                f"The model path {path} is neither a .gguf file nor a directory. {_MODEL_ADVICE}",
+                [Setting.MODEL],
             )
         if self._adapter is not None:
             lora.merge(model, self._adapter, self.base_fingerprint())
@@ -485,9 +490,8 @@ def _load_pretrained(source: Path, extra: dict[str, str], device: torch.device) 
     except (OSError, ValueError, KeyError) as error:
         raise UserError(
             f"Could not load a model from {source / extra.get('gguf_file', '')}: "
-            f"{' '.join(str(error).split())}. Pass "
-            "--model with a local Hugging Face model directory (config.json and weights) or a "
-            ".gguf file; nothing is downloaded."
+            f"{' '.join(str(error).split())}. {_MODEL_ADVICE[:-1]}; nothing is downloaded.",
+            [Setting.MODEL],
         ) from error
     return model.to(device), tokenizer
 

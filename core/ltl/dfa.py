@@ -42,7 +42,7 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.ltl.ast import Atom, Binary, Const, Formula, Unary
 from core.ltl.cosafe import check_cosafe, to_nnf
 from core.ltl.decision_trees import DecisionTree
@@ -191,8 +191,8 @@ def build_dfa(
     if len(aps) > max_aps:
         raise AutomatonTooLargeError(
             f"The formula has {len(aps)} distinct atoms, more than the limit of {max_aps}; "
-            "split the mission into smaller formulas or raise the limit (max_aps, "
-            "--max-aps on the command line)."
+            "split the mission into smaller formulas or raise the limit max_aps.",
+            [Setting.MAX_APS],
         )
     budget = RESIDUALS_PER_STATE * max(max_states, 1)
     residuals = Residuals(Diagrams(aps), limit=budget)
@@ -211,7 +211,8 @@ def build_dfa(
             f"The automaton of this formula is too large to build within max_states = "
             f"{max_states}: its construction met more than {budget:,} intermediate formulas "
             f"({RESIDUALS_PER_STATE} per state allowed) before finishing; simplify the "
-            "formula or raise the bound (max_states, --max-states on the command line)."
+            "formula or raise the bound max_states.",
+            [Setting.MAX_STATES],
         ) from None
 
 
@@ -256,8 +257,8 @@ def _explore(residuals: Residuals, start: int, max_states: int) -> _Explored:
             if len(index) >= max_states:
                 raise AutomatonTooLargeError(
                     f"The automaton of this formula needs more than {max_states} states "
-                    "(max_states); simplify the formula or raise the bound (max_states, "
-                    "--max-states on the command line)."
+                    "(max_states); simplify the formula or raise the bound max_states.",
+                    [Setting.MAX_STATES],
                 )
             found = index[residual] = len(order)
             order.append(residual)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from core.choices import HelpPolicy
 from core.conformal import Calibration
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.events import Event, HelpAnswered, Scored, event_from_record, reaches_end
 from core.help import HelpAnswer
 from core.llm import adapter
@@ -187,8 +187,10 @@ def model_backend(recording: Recording, model: str | None, server_model: str) ->
         return candidates[0]
     raise UserError(
         f"{recording.path}: the log was scored by {recording.model}, not by the embedded "
-        f"model ({' or '.join(s.model for s in candidates[:: len(DTYPES)])}); pass --model "
-        "with that model's path or server URL (or use --recorded, which needs no model)."
+        f"model ({' or '.join(s.model for s in candidates[:: len(DTYPES)])}); choose as the "
+        "model that model's path or server URL (or replay on the recorded scores, which "
+        "needs no model).",
+        [Setting.MODEL, Setting.RECORDED],
     )
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from pathlib import Path
 
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.events import Event
 from core.help import HelpProvider, ReplayHelp
 from core.llm.backend import DEFAULT_MODE, ScoringBackend
@@ -31,7 +31,9 @@ def resumable(path: Path) -> Recording:
     if recording.finished:
         raise UserError(
             f"{path}: this session already ended (its last line is the mission's end); there "
-            "is nothing to resume. Start a new run, or check it with heracles replay --verify."
+            "is nothing to resume. Start a new run, or check it by replaying it with the "
+            "model.",
+            [Setting.VERIFY],
         )
     return recording
 
@@ -50,7 +52,8 @@ def resume(
         raise UserError(
             f"{recording.path}: the run was made with {recording.model} ({recording.mode}); "
             f"resuming it with {scorer.model} ({DEFAULT_MODE.name}) would mix two models in "
-            "one run. Pass --model for the recorded model."
+            "one run. Choose the recorded model.",
+            [Setting.MODEL],
         )
     replayed = RecordedScorer(recording, live=scorer)
     setup = replay_setup(

@@ -13,7 +13,7 @@ are of the kind that calibration was drawn on (single deliveries), worded as it 
 
 from __future__ import annotations
 
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.scenario.model import Deliver, Goal, Mission, Predicate, Scenario
 
 SCENARIO = "kitchen"
@@ -33,8 +33,9 @@ def practice_mission(scenario: Scenario) -> Mission:
     """The practice mission over ``scenario``, which must be the shipped kitchen's."""
     if scenario.name != SCENARIO:
         raise UserError(
-            f"--practice is a mission over the {SCENARIO} scenario, not {scenario.name!r}; "
-            f"run heracles run {SCENARIO} --practice."
+            f"The practice mission is a mission over the {SCENARIO} scenario, not "
+            f"{scenario.name!r}; practise on the {SCENARIO}.",
+            [Advice(Setting.PRACTICE, SCENARIO)],
         )
     return Mission(
         id="practice",

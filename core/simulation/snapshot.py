@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from core import atomic_file
-from core.errors import UserError
+from core.errors import Setting, UserError
 from core.scenario.model import Region, Scenario
 from core.simulation.grid import XY, OccupancyGrid
 from core.simulation.scene import shape_of
@@ -56,8 +56,8 @@ def check_snapshot_path(out: Path) -> None:
         )
     if out.is_dir():
         raise UserError(
-            f"{out} is a folder; --snapshot names the PNG file to write, such as "
-            f"{out / 'world.png'}."
+            f"{out} is a folder; the snapshot is a PNG file to write, such as {out / 'world.png'}.",
+            [Setting.SNAPSHOT],
         )
     if not out.exists():
         atomic_file.check_folder(out, "snapshot")

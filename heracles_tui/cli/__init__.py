@@ -4,8 +4,10 @@ Each subcommand (or group) lives in its own module, listed in :data:`COMMANDS` a
 only when that command is run or asked for its own help: the modules pull in the model, the
 physics, the scenario schema and the plotting stack, and ``heracles --help`` or ``heracles
 ltl dfa`` should start at once. Every :class:`core.errors.UserError` becomes a one-paragraph
-message on stderr and exit status 2; no traceback reaches a user. Ctrl-C (SIGINT) prints one
-line and exits with status 130 (typer itself would exit 130 without a word).
+message on stderr, with the flags of the settings it advises changing
+(:mod:`heracles_tui.cli.advice`), and exit status 2; no traceback reaches a user. Ctrl-C
+(SIGINT) prints one line and exits with status 130 (typer itself would exit 130 without a
+word).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from typer.core import TyperCommand, TyperGroup
 from core import __version__
 from core.errors import UserError
 from core.terminal_text import printable
+from heracles_tui.cli.advice import with_flags
 
 if TYPE_CHECKING:
     from typer._click import Command as ClickCommand
@@ -128,6 +131,9 @@ class _LazyGroup(TyperGroup):
     def invoke(self, ctx: ClickContext) -> Any:
         try:
             return super().invoke(ctx)
+        except UserError as error:
+            error.reworded(with_flags(error))
+            raise
         except KeyboardInterrupt:
             raise Interrupted() from None
         except Exception as error:

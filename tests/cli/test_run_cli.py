@@ -186,6 +186,7 @@ def test_a_calibration_for_another_alpha_is_refused(calibration: Path, tmp_path:
     )
     assert done.returncode == 2
     assert "calibrated for alpha = 0.5" in done.stderr and "Traceback" not in done.stderr
+    assert "calibrate again (on the command line: --alpha 0.5)." in done.stderr
 
 
 def test_the_operator_answers_at_the_terminal(base_calibration: Path, tmp_path: Path) -> None:

@@ -83,12 +83,19 @@ def _run(*args: str) -> tuple[int, str, BaseException | None]:
         (["--distribution", "nope"], "--distribution 'nope': there is no such mission"),
         (["--log", "{folder}/missing/run.jsonl"], "missing does not exist; create it first"),
         (["--log", "{folder}/old.jsonl"], "a session log already exists there"),
-        (["--log", "{folder}"], "is a folder; --log names the session log file to write"),
+        (
+            ["--log", "{folder}"],
+            r"is a folder; the session log is a file to write, such as .*run\.jsonl "
+            r"\(on the command line: --log\)",
+        ),
         (["--log", "{folder}/old.jsonl/run.jsonl"], "old.jsonl is a file, not a folder"),
         (["--calibration", "{folder}/none.json"], "no such calibration file"),
         (["--calibration", "{q_bar}"], r"contradicts itself \(q_bar = 7.5"),
         (["--calibration", "{model}"], r"model: file has 'another-model', run uses 'scripted"),
-        (["--calibration", "{good}", "--alpha", "0.2"], "calibrated for alpha = 0.1, but the"),
+        (
+            ["--calibration", "{good}", "--alpha", "0.2"],
+            r"alpha = 0.1, but .* calibrate again \(on the command line: --alpha 0.1\)\.$",
+        ),
         (["--calibration", "{resigned}"], r"{resigned}: the calibration file's signature does"),
     ],
 )

@@ -77,7 +77,7 @@ def test_a_step_past_the_end_or_an_unwritable_path_gets_a_sentence(
         write_snapshot(
             timeline, tmp_path / "nowhere" / "x.png", 2, session_pictures(timeline, stand_in_world)
         )
-    with pytest.raises(UserError, match="is a folder; --snapshot names the PNG file"):
+    with pytest.raises(UserError, match="is a folder; the snapshot is a PNG file"):
         write_snapshot(timeline, tmp_path, 2, session_pictures(timeline, stand_in_world))
     assert list(tmp_path.iterdir()) == []
 

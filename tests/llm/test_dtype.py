@@ -22,7 +22,7 @@ def test_auto_is_bfloat16_exactly_where_it_runs_natively() -> None:
 
 
 def test_an_unknown_dtype_is_a_user_error_naming_the_choices() -> None:
-    with pytest.raises(UserError, match=r"--dtype 'float16' .* float32, bfloat16 or auto"):
+    with pytest.raises(UserError, match=r"'float16' is not a dtype .* float32, bfloat16 or auto"):
         backend_for(None, dtype="float16")
 
 

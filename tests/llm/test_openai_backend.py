@@ -11,7 +11,7 @@ from typing import Any, ClassVar
 
 import pytest
 
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.llm.choice import backend_for
 from core.llm.letter_mcqa import LetterMcqa
 from core.llm.openai_backend import OpenAICompletionsBackend
@@ -146,8 +146,11 @@ def test_a_server_that_is_down_is_a_user_error_after_bounded_retries() -> None:
 def test_a_slow_server_times_out_into_a_user_error() -> None:
     with _serving(ThreadingHTTPServer(("127.0.0.1", 0), _canned(200, {}, delay=1.0))) as url:
         remote = OpenAICompletionsBackend(url, "m", timeout=0.2, retries=1, backoff=0.01)
-        with pytest.raises(UserError, match=r"did not answer within 0.2 s.*--timeout"):
+        with pytest.raises(
+            UserError, match=r"did not answer within 0.2 s.*raise the server's time limit"
+        ) as refused:
             remote.load()
+        assert refused.value.advice == (Advice(Setting.MODEL), Advice(Setting.SERVER_TIMEOUT))
         assert remote.requests_sent == 2
 
 
@@ -361,7 +364,7 @@ def test_a_prompt_over_the_servers_limits_is_told_to_shorten_not_to_check_the_mo
     said = _long_prompt_refusal(Limits(prompt_tokens=30))
     assert "HTTP 413" in said and "limit of 30 tokens a prompt" in said
     assert "model id" not in said and "echo with logprobs" not in said
-    assert "Shorten the prompt" in said and "--max-prompt-tokens" in said
+    assert "Shorten the prompt" in said and "higher limits on a prompt's tokens" in said
 
 
 def test_a_probe_refused_for_zero_new_tokens_falls_back_to_one() -> None:

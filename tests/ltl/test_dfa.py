@@ -168,13 +168,17 @@ def test_formulas_outside_the_cosafe_fragment_are_refused() -> None:
 
 
 def test_the_state_bound_stops_the_construction_with_advice() -> None:
-    with pytest.raises(AutomatonTooLargeError, match=r"more than 5 states.*--max-states"):
+    with pytest.raises(
+        AutomatonTooLargeError, match=r"more than 5 states.*raise the bound max_states\.$"
+    ):
         build_dfa(formula("F a & F b & F c & F d"), max_states=5)
 
 
 def test_the_atom_bound_names_the_count_and_the_option() -> None:
     text = " & ".join(f"F p{i}" for i in range(4))
-    with pytest.raises(AutomatonTooLargeError, match=r"4 distinct atoms.*limit of 3.*--max-aps"):
+    with pytest.raises(
+        AutomatonTooLargeError, match=r"4 distinct atoms.*raise the limit max_aps\.$"
+    ):
         build_dfa(formula(text), max_aps=3)
 
 
@@ -184,7 +188,9 @@ def test_the_state_bound_holds_while_the_first_states_transitions_are_built() ->
     any becomes a state: the bound must stop the construction inside that state, in
     milliseconds, not after seconds and gigabytes."""
     text = " & ".join(f"F p{i}" for i in range(20))
-    with pytest.raises(AutomatonTooLargeError, match=r"within max_states = 100:.*--max-states"):
+    with pytest.raises(
+        AutomatonTooLargeError, match=r"within max_states = 100:.*raise the bound max_states\.$"
+    ):
         build_dfa(formula(text), max_states=100, max_aps=20)
 
 

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from core.errors import UserError
+from core.errors import Advice, Setting, UserError
 from core.session_log import (
     CHAIN,
     SCHEMA_VERSION,
@@ -164,13 +164,14 @@ def test_a_full_disk_while_logging_is_a_sentence_that_names_the_log(tmp_path: Pa
         writer.append({"type": "header"})
     assert raised.value.message == (
         f"{path}: cannot write the session log (No space left on device). The lines written "
-        f"before are kept: free some space on that disk, then heracles run --resume {path} "
-        "continues the run."
+        "before are kept: free some space on that disk, then resuming the run from this log "
+        "continues it."
     )
+    assert raised.value.advice == (Advice(Setting.RESUME, str(path)),)
 
 
 def test_a_log_path_that_cannot_be_a_new_log_is_named_for_what_it_is(tmp_path: Path) -> None:
-    with pytest.raises(UserError, match=r"is a folder; --log names the session log file"):
+    with pytest.raises(UserError, match=r"is a folder; the session log is a file to write"):
         check_new_log(tmp_path)
     (tmp_path / "link.jsonl").symlink_to(tmp_path / "gone.jsonl")
     with pytest.raises(UserError, match=r"a symbolic link to .*gone.jsonl, which does not exist"):

@@ -56,7 +56,11 @@ def test_a_robot_holding_an_object_with_a_path_is_drawn(tmp_path: Path) -> None:
     [
         (["world", "atlantis", "--snapshot", "x.png"], "There is no scenario file 'atlantis'"),
         (["world", "kitchen", "--snapshot", "/no/such/dir/x.png"], "the folder '/no/such/dir'"),
-        (["world", "kitchen", "--snapshot", "/tmp"], "/tmp is a folder; --snapshot names the PNG"),
+        (
+            ["world", "kitchen", "--snapshot", "/tmp"],
+            "/tmp is a folder; the snapshot is a PNG file to write, such as /tmp/world.png "
+            "(on the command line: --snapshot).",
+        ),
     ],
 )
 def test_bad_input_exits_2_with_a_message_and_no_traceback(

@@ -59,7 +59,9 @@ def test_the_practice_mission_is_over_the_unchanged_kitchen_and_grounds() -> Non
 
 
 def test_the_practice_mission_is_the_kitchens_only() -> None:
-    with pytest.raises(UserError, match="--practice is a mission over the kitchen scenario"):
+    with pytest.raises(
+        UserError, match="The practice mission is a mission over the kitchen scenario"
+    ):
         practice_mission(load("city"))
 
 
@@ -74,7 +76,7 @@ def _confirming(app: OperatorApp) -> bool:
     [
         (["kitchen", "--practice", "--mission", "apple_to_A"], "runs a mission of its own"),
         (["kitchen", "--practice", "--formula", "F pi1"], "runs a mission of its own"),
-        (["city", "--practice"], "run heracles run kitchen --practice"),
+        (["city", "--practice"], "(on the command line: heracles run kitchen --practice)."),
     ],
 )
 def test_practice_refuses_another_mission_or_scenario(args: list[str], message: str) -> None:
