@@ -1,8 +1,8 @@
 """What a run's calibration is, for an operator to look at: where it came from, whose it is,
 its numbers, and its missions' scores as a histogram.
 
-A run's calibration comes from one of five places (:class:`Source`): the file given with
-``--calibration``, a calibration shipped with the package, the user's cache of an earlier
+A run's calibration comes from one of five places (:class:`Source`): the file given for
+the run, a calibration shipped with the package, the user's cache of an earlier
 run's draw, a draw computed by this run, or (a resumed run) the session log it continues.
 :func:`facts` says all of it as label and text rows; :func:`histogram` bins the missions'
 scores for text bars. Each mission's score is the lowest score the LLM gave its
@@ -27,7 +27,7 @@ from core.signing import Signature, installation_public_key, signature_of
 class Source(StrEnum):
     """Where a run's calibration came from."""
 
-    GIVEN = "given with --calibration"
+    GIVEN = "given for this run"
     SHIPPED = "shipped with heracles"
     CACHED = "cached from an earlier run of the same draw"
     COMPUTED = "calibrated by this run"
@@ -36,7 +36,7 @@ class Source(StrEnum):
 
 def source_of(found: Path | None, *, given: bool) -> Source:
     """Where a new run's calibration comes from: ``found`` is the file it reads (None: it
-    calibrates), ``given`` whether that file was named with ``--calibration``."""
+    calibrates), ``given`` whether that file was given for the run."""
     if found is None:
         return Source.COMPUTED
     if given:
@@ -207,7 +207,7 @@ def new_run_summary(
     """The summary of a new run's calibration: ``made`` as
     :func:`core.calibration_cache.calibration_for` returned it, read from ``found`` (None:
     computed, then saved to the cache and to ``saved``, signed by this installation);
-    ``given``: ``found`` was named with ``--calibration``."""
+    ``given``: ``found`` was given for the run."""
     source = source_of(found, given=given)
     if source is Source.COMPUTED:
         return CalibrationSummary(

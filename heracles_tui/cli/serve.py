@@ -85,8 +85,14 @@ def serve(
         new_tokens=max_new_tokens,
     )
     with CompletionsServer(backend, model_id, host, port, limits, api_key=api_key) as server:
-        if server.exposure_warning:
-            typer.echo(server.exposure_warning, err=True)
+        if server.exposed:
+            listening, port = server.server_address[:2]
+            typer.echo(
+                f"Warning: listening on {listening}, beyond this machine, without an API key: "
+                f"anyone who can reach port {port} can use the model. Pass --api-key (or set "
+                f"{API_KEY_VARIABLE}) and give clients the same key, or use --host 127.0.0.1.",
+                err=True,
+            )
         typer.echo(
             f"Serving {backend.model} as {model_id!r} at {server.base_url} "
             f"(loaded in {backend.load_seconds:.1f} s; context {backend.context_length} tokens, "

@@ -372,6 +372,7 @@ def test_heracles_serve_warns_beyond_loopback_without_a_key_and_takes_one_from_t
     monkeypatch.delenv(API_KEY_VARIABLE, raising=False)
     output, _ = _serve_command(monkeypatch, "--host", "0.0.0.0")
     assert "Warning: listening on 0.0.0.0, beyond this machine, without an API key" in output
+    assert "Pass --api-key" in output and "or use --host 127.0.0.1." in output
     monkeypatch.setenv(API_KEY_VARIABLE, "s3cret")
     output, (server,) = _serve_command(monkeypatch, "--host", "0.0.0.0")
     assert server.api_key == "s3cret"
@@ -570,7 +571,4 @@ def test_a_warning_when_listening_beyond_loopback_without_a_key(
     host: str, key: str | None, warned: bool
 ) -> None:
     with CompletionsServer(CharModel(), MODEL, host, api_key=key, cost=FAST) as server:
-        warning = server.exposure_warning
-    assert (warning is not None) == warned
-    if warning:
-        assert "without an API key" in warning and "--api-key" in warning
+        assert server.exposed == warned

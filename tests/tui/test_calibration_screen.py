@@ -53,7 +53,7 @@ async def test_c_shows_the_calibration_of_the_run_and_closes_again(tmp_path: Pat
         assert "threshold 1 - q̄ = 0.3000" in shown
         assert "9 missions of kitchen drawn from 'paper', seed 0" in shown
         unwrapped = "".join(shown.split())  # a long path breaks anywhere
-        assert "".join(f"given with --calibration: {given}".split()) in unwrapped
+        assert "".join(f"given for this run: {given}".split()) in unwrapped
         assert "signature signed by this installation (key " in shown
         # The nine missions all scored 0.3, the threshold itself: one bar, marked.
         assert "0.300-0.301 ██████████████████████████████ 9 ◀ 1-q̄ 0.3000" in shown

@@ -10,7 +10,6 @@ import time
 from typing import Any
 
 from core.llm.serve.acceptor import Acceptor
-from core.llm.serve.api_key import API_KEY_VARIABLE
 from core.llm.serve.cost import ForwardCost, measure_cost
 from core.llm.serve.errors import server_busy
 from core.llm.serve.generation import completion_choices
@@ -79,21 +78,15 @@ class CompletionsServer:
         return f"http://{shown}:{port}/v1"
 
     @property
-    def exposure_warning(self) -> str | None:
-        """A sentence for stderr when the server listens beyond loopback without an API key."""
+    def exposed(self) -> bool:
+        """Whether the server listens beyond loopback without an API key: anyone who can
+        reach its port can use the model."""
         if self.api_key is not None:
-            return None
-        host = str(self.server_address[0])
+            return False
         try:
-            if ipaddress.ip_address(host).is_loopback:
-                return None
+            return not ipaddress.ip_address(str(self.server_address[0])).is_loopback
         except ValueError:
-            pass
-        return (
-            f"Warning: listening on {host}, beyond this machine, without an API key: anyone "
-            f"who can reach port {self.server_address[1]} can use the model. Pass --api-key "
-            f"(or set {API_KEY_VARIABLE}) and give clients the same key, or use --host 127.0.0.1."
-        )
+            return True
 
     @property
     def open_connections(self) -> int:
