@@ -20,7 +20,7 @@ from core import __version__
 from core.calibration import CalibrationFile, Provenance, file_digest
 from core.calibration import scenario_digest as digest_of
 from core.calibration_cache import CalibrationDraw, CalibrationRequest
-from core.choices import DEFAULT_DISTRIBUTION, HelpPolicy, WorldKind
+from core.choices import HelpPolicy, WorldKind
 from core.errors import Advice, Setting, UserError
 from core.events import Event
 from core.grounding import Grounding, ground, ground_scenario
@@ -36,6 +36,7 @@ from core.scenario.model import Predicate, Scenario
 from core.session_header import STARTED_FORMAT, GroundingNote, SessionHeader
 from core.session_log import SessionLogWriter
 from core.terminal_text import clip, name_reason
+from core.truth.coverage import covering_distribution
 from core.truth.executor import SymbolicExecutor
 from core.world.decisions import Decision, decisions
 from core.world.executor import Executor
@@ -55,7 +56,9 @@ class RunConfig:
     calibration_out: Path | None = None
     """Where a calibration made or reused for this run is written; never over another file."""
     calibration_m: int = 20
-    distribution: str = DEFAULT_DISTRIBUTION
+    distribution: str | None = None
+    """The mission distribution D to calibrate on; None: the one that holds every kind of
+    sub-task the mission has (:func:`core.truth.coverage.covering_distribution`)."""
     seed: int = 0
     use_conformal: bool = True
     """False: no prediction sets at all (the "without help" variants)."""
@@ -66,6 +69,11 @@ class RunConfig:
     console's default). Calibration builds the same sequences."""
     groundings: tuple[GroundingNote, ...] = ()
     """How the goals of the mission's free-text predicates were found, for the log header."""
+
+    @property
+    def drawn_from(self) -> str:
+        """The distribution the calibration missions are drawn from."""
+        return self.distribution or covering_distribution(self.mission)
 
 
 def select_mission(
@@ -202,9 +210,7 @@ def calibration_request(
     the configured draw, made for this run's set-up, at its alpha, from the given file if
     one is."""
     return CalibrationRequest(
-        draw=CalibrationDraw(
-            config.scenario, config.distribution, config.seed, config.calibration_m
-        ),
+        draw=CalibrationDraw(config.scenario, config.drawn_from, config.seed, config.calibration_m),
         provenance=provenance(config, scorer, templates),
         alpha=config.alpha,
         given=config.calibration,

@@ -122,3 +122,15 @@ def test_a_cached_calibration_whose_signature_fails_is_refused_not_passed_over(
     cached.write_text(json.dumps(record, indent=1) + "\n")
     with pytest.raises(SignatureError, match=rf"{cached}: the calibration file's signature"):
         _calibrated(unsaved, scorer)
+
+
+def test_without_a_distribution_a_run_draws_from_the_one_that_holds_its_kinds(
+    config: RunConfig,
+) -> None:
+    kitchen = config.scenario
+    scorer = ScriptedBackend({})
+    opening = replace(config, mission=kitchen.mission("open_fridge_before_pen"), distribution=None)
+    deliveries = replace(opening, mission=kitchen.mission("apple_to_A"))
+    assert _request(opening, scorer).draw.distribution == "mixed"
+    assert _request(deliveries, scorer).draw.distribution == "paper"
+    assert _request(replace(opening, distribution="easy"), scorer).draw.distribution == "easy"

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from core.choices import DEFAULT_DISTRIBUTION
 from core.scenario.model import Goal, Mission
 from core.truth.distributions import GRANULARITY, KIND_MIXES
 from core.truth.predicate_kinds import DELIVERIES, Kind
@@ -71,6 +72,17 @@ def uncovered(mission: Mission, distribution: str) -> tuple[Uncovered, ...]:
     )
 
 
+EVERY_KIND = "mixed"
+"""The distribution whose missions hold every kind of predicate."""
+
+
+def covering_distribution(mission: Mission) -> str:
+    """The distribution a run of ``mission`` calibrates on unless told otherwise: the paper's
+    when its draws hold every kind the mission's sub-tasks are of (single deliveries), else
+    :data:`EVERY_KIND`, so that the guarantee covers the mission as it is."""
+    return EVERY_KIND if uncovered(mission, DEFAULT_DISTRIBUTION) else DEFAULT_DISTRIBUTION
+
+
 def coverage_warning(found: tuple[Uncovered, ...], distribution: str, alpha: float) -> str:
     """One sentence for ``found`` (non-empty): which sub-tasks lie outside the calibration's
     draws, and that the 1 - alpha guarantee does not reach them."""
@@ -80,5 +92,5 @@ def coverage_warning(found: tuple[Uncovered, ...], distribution: str, alpha: flo
     return (
         f"The calibration's {distribution!r} missions hold only {held}, so the "
         f"{1 - alpha:.0%} guarantee does not cover {subject}: {listed}. A calibration on "
-        "the 'mixed' missions, which hold every kind, does."
+        f"the {EVERY_KIND!r} missions, which hold every kind, does."
     )

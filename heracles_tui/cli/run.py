@@ -263,8 +263,13 @@ def run(
     seed: Annotated[int, typer.Option("--seed", help="Seed of the calibration draw.")] = 0,
     m: MOption = 20,
     distribution: Annotated[
-        str, typer.Option("--distribution", help="Mission distribution D to calibrate on.")
-    ] = DEFAULT_DISTRIBUTION,
+        str | None,
+        typer.Option(
+            "--distribution",
+            help="Mission distribution D to calibrate on (default: paper for a mission of "
+            "single deliveries, mixed when it has sub-tasks of other kinds).",
+        ),
+    ] = None,
     world: Annotated[
         WorldKind,
         typer.Option(
@@ -453,7 +458,7 @@ class HeadlessPrinter:
             case CalibrationStarted(source=None):
                 return (
                     f"Calibrating on {config.calibration_m} missions drawn from "
-                    f"{config.distribution!r} ..."
+                    f"{config.drawn_from!r} ..."
                 )
             case CalibrationStarted(source=found):
                 return f"Reading the calibration file {found} ..."
@@ -476,7 +481,7 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
     """:func:`check_options` of ``config``, whose session log is ``log``."""
     return check_options(
         config.alpha,
-        config.distribution,
+        config.drawn_from,
         config.calibration,
         config.calibration_out,
         config.use_conformal,
@@ -486,7 +491,7 @@ def check_before_loading(config: RunConfig, log: Path | None = None) -> Calibrat
 
 def check_options(
     alpha: float,
-    distribution: str,
+    distribution: str | None,
     calibration: Path | None,
     calibration_out: Path | None,
     use_conformal: bool,
@@ -494,10 +499,11 @@ def check_options(
 ) -> CalibrationFile | None:
     """Refuse every argument and file that can be checked before the model's code is even
     imported (torch alone takes seconds), let alone the model loaded, or a mission written in
-    the console: alpha, the distribution's name, ``log`` and the calibration the run writes
-    next to it, and the calibration file's ranges and q_bar. The file, when the run uses one
-    (it forms prediction sets, ``use_conformal``), is returned for the caller to check against
-    the model's name. The installation's signing key is made or checked here too."""
+    the console: alpha, the distribution's name (when one is given), ``log`` and the
+    calibration the run writes next to it, and the calibration file's ranges and q_bar. The
+    file, when the run uses one (it forms prediction sets, ``use_conformal``), is returned
+    for the caller to check against the model's name. The installation's signing key is made
+    or checked here too."""
     from core.calibration import CalibrationFile, check_new_file
     from core.conformal import check_alpha
     from core.errors import UserError
@@ -507,7 +513,7 @@ def check_options(
 
     check_alpha(alpha)
     installation_key()  # what the run writes is signed: a key that cannot be had stops it now
-    if calibration is None and distribution not in DISTRIBUTIONS:
+    if calibration is None and distribution is not None and distribution not in DISTRIBUTIONS:
         raise UserError(
             f"--distribution {distribution!r}: there is no such mission distribution; "
             f"choose one of {', '.join(DISTRIBUTIONS)}."

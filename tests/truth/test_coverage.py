@@ -9,7 +9,13 @@ import pytest
 
 from core.scenario.loader import load
 from core.scenario.model import Goal, Mission, Predicate, Scenario
-from core.truth.coverage import coverage_warning, drawn_kinds, kind_of, uncovered
+from core.truth.coverage import (
+    coverage_warning,
+    covering_distribution,
+    drawn_kinds,
+    kind_of,
+    uncovered,
+)
 from core.truth.distributions import DISTRIBUTIONS, sample
 from core.truth.predicate_kinds import Kind
 
@@ -62,3 +68,22 @@ def test_a_paper_calibration_does_not_cover_a_group_or_being_at_a_place() -> Non
     assert "90% guarantee does not cover these sub-tasks" in warning
     assert "pi2 (a group of goals: 'text of pi2')" in warning
     assert "hold only a single delivery" in warning
+
+
+HELD_OUT = Path(__file__).parents[2] / "heracles_bench" / "heldout"
+
+
+def test_a_mission_calibrates_by_default_on_a_distribution_that_holds_all_its_kinds(
+    kitchen: Scenario,
+) -> None:
+    deliveries = kitchen.mission("apple_to_A")
+    opening = kitchen.mission("open_fridge_before_pen")
+    assert covering_distribution(deliveries) == "paper"
+    assert covering_distribution(opening) == "mixed"
+    files = [SCENARIOS / "kitchen.yaml", SCENARIOS / "city.yaml", *sorted(HELD_OUT.glob("*.yaml"))]
+    kinds_seen: set[Kind] = set()
+    for path in files:
+        for mission in load(path).missions:
+            assert uncovered(mission, covering_distribution(mission)) == (), (path, mission.id)
+            kinds_seen |= {kind_of(p.goal) for p in mission.predicates.values() if p.goal}
+    assert kinds_seen == set(Kind), "the files hold every kind, so every branch is exercised"
