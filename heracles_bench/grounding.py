@@ -26,7 +26,6 @@ from core.goal_grounding.calibration import (
     draw_pairs,
     grounding_calibration,
 )
-from core.goal_grounding.candidates import same_goal
 from core.goal_grounding.grounder import ground_text, load_grounding_template
 from core.llm.backend import ScoringBackend
 from core.scenario.model import Goal, Scenario
@@ -85,11 +84,9 @@ def measure(
         except UserError:
             outcomes.append((kind_of(pair.goal), False, False, False))
             continue
-        top = grounding.scores.candidates[grounding.scores.top].goal
         single = len(grounding.members) == 1
-        outcomes.append(
-            (kind_of(pair.goal), same_goal(top, pair.goal), single, grounding.holds(pair.goal))
-        )
+        best = grounding.scores.best_is(pair.goal)
+        outcomes.append((kind_of(pair.goal), best, single, grounding.holds(pair.goal)))
     kinds = sorted({kind for kind, *_ in outcomes})
     return [
         _row(scenario.name, kind, [o for o in outcomes if kind in ("all", o[0])])

@@ -23,16 +23,14 @@ from typing import TypeVar
 
 from core.errors import UserError
 from core.finetune import rooms, split
+from core.finetune.data import TRAINING_PHRASINGS
 from core.finetune.recipe import Recipe
-from core.goal_grounding.calibration import draw_pairs
-from core.goal_grounding.candidates import candidates_of, holds_at_start, same_goal
+from core.goal_grounding.calibration import draw_pairs, drawn_pair
+from core.goal_grounding.candidates import candidates_of, same_goal
 from core.goal_grounding.grounder import GroundingTemplate, grounding_prompt
 from core.scenario.loader import load
 from core.scenario.model import Goal, Scenario
 from core.seeds import GROUNDING
-from core.truth import predicate_kinds
-from core.truth.distributions import KIND_MIXES
-from core.truth.vocabulary import phrasings
 
 EXCLUDED_PAIRS = 1000
 """Pairs of each shipped scenario's default grounding draw kept out of training: ten times
@@ -83,14 +81,13 @@ def training_groundings(
     rng = random.Random(f"heracles-groundings/{recipe.seed}")
     shipped = [load(name) for name in split.SHIPPED]
     generated = [rooms.room(recipe.seed + index) for index in range(recipe.rooms)]
-    excluded = excluded_pairs()
+    skipped = set(excluded_pairs())
     made: list[TrainingGrounding] = []
-    seen: set[tuple[str, str]] = set()
     for _ in range(4 * recipe.groundings):
         room = rng.choice(shipped) if rng.random() < recipe.shipped_share else rng.choice(generated)
-        found = _grounding(rng, room, template, excluded | seen)
+        found = _grounding(rng, room, template, skipped)
         if found is not None:
-            seen.add((found.scenario, found.request))
+            skipped.add((found.scenario, found.request))
             made.append(found)
             if len(made) == recipe.groundings:
                 break
@@ -98,32 +95,27 @@ def training_groundings(
 
 
 def _grounding(
-    rng: random.Random,
-    room: Scenario,
-    template: GroundingTemplate,
-    excluded: frozenset[tuple[str, str]] | set[tuple[str, str]],
+    rng: random.Random, room: Scenario, template: GroundingTemplate, skipped: set[tuple[str, str]]
 ) -> TrainingGrounding | None:
-    """One grounding drawn in ``room``, or None when :data:`_DRAWS_PER_GROUNDING` draws
-    gave none worth learning."""
-    words = phrasings(held_out=False)
+    """One grounding drawn in ``room`` whose (scenario, text) is not ``skipped``, or None when
+    :data:`_DRAWS_PER_GROUNDING` draws gave none worth learning."""
     for _ in range(_DRAWS_PER_GROUNDING):
-        drawn = predicate_kinds.predicates(room, rng, ["p"], KIND_MIXES["mixed"], words)["p"]
-        goal = drawn.goal
-        if goal is None or holds_at_start(room, goal) or (room.name, drawn.text) in excluded:
+        pair = drawn_pair(room, rng, TRAINING_PHRASINGS)
+        if pair is None or (room.name, pair.text) in skipped:
             continue
         try:
-            found = candidates_of(room, drawn.text)
+            found = candidates_of(room, pair.text)
         except UserError:
             continue
-        sentence = next((c.sentence for c in found if same_goal(c.goal, goal)), None)
+        sentence = next((c.sentence for c in found if same_goal(c.goal, pair.goal)), None)
         if sentence is None or len(found) < 2:
             continue
-        prompt = grounding_prompt(room, drawn.text, template)
+        prompt = grounding_prompt(room, pair.text, template)
         option = " " + sentence
         return TrainingGrounding(
             room.name,
-            drawn.text,
-            goal,
+            pair.text,
+            pair.goal,
             prompt + option,
             ((len(prompt), len(prompt) + len(option)),),
         )

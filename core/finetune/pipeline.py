@@ -28,7 +28,6 @@ from core.finetune.manifest import Manifest
 from core.finetune.recipe import Recipe
 from core.finetune.settings import Settings
 from core.goal_grounding.calibration import draw_pairs
-from core.goal_grounding.candidates import same_goal
 from core.goal_grounding.grounder import load_grounding_template, score_text
 from core.llm import adapter
 from core.llm.dtype import native_bf16
@@ -197,6 +196,6 @@ def held_out_grounding(scorer: TransformersBackend, count: int) -> dict[str, flo
             except UserError:
                 scores = None
             total += 1
-            right += scores is not None and same_goal(scores.candidates[scores.top].goal, pair.goal)
+            right += scores is not None and scores.best_is(pair.goal)
     top1 = right / total if total else float("nan")
     return {"grounding_texts": total, "grounding_top1": round(top1, 4)}

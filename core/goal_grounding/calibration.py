@@ -74,17 +74,27 @@ def draw_pairs(
     chosen = phrasings(held_out=False) if words is None else words
     pairs: list[Pair] = []
     for index in range(m * _DRAWS_PER_PAIR):
-        rng = random.Random(f"grounding:{scenario.name}:{seed}:{index}")
-        drawn = predicate_kinds.predicates(scenario, rng, ["p"], KIND_MIXES["mixed"], chosen)
-        goal = drawn["p"].goal
-        if goal is not None and not holds_at_start(scenario, goal):
-            pairs.append(Pair(drawn["p"].text, goal))
+        pair = drawn_pair(
+            scenario, random.Random(f"grounding:{scenario.name}:{seed}:{index}"), chosen
+        )
+        if pair is not None:
+            pairs.append(pair)
             if len(pairs) == m:
                 return tuple(pairs)
     raise UserError(
         f"Scenario {scenario.name!r} gave only {len(pairs)} of {m} sub-tasks that are not "
         "done at the start; add objects or places to it."
     )
+
+
+def drawn_pair(scenario: Scenario, rng: random.Random, words: Phrasings) -> Pair | None:
+    """One predicate drawn with ``rng`` as the ``mixed`` distribution draws it, in ``words``,
+    as a (text, goal) pair; None when its goal holds at the start (nothing to ground)."""
+    drawn = predicate_kinds.predicates(scenario, rng, ["p"], KIND_MIXES["mixed"], words)["p"]
+    goal = drawn.goal
+    if goal is None or holds_at_start(scenario, goal):
+        return None
+    return Pair(drawn.text, goal)
 
 
 def true_goal_score(

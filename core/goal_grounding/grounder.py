@@ -92,6 +92,10 @@ class TextScores:
         p = self.probabilities
         return max(range(len(p)), key=lambda i: (p[i], -i))
 
+    def best_is(self, goal: Goal) -> bool:
+        """Whether the best-scored candidate is ``goal`` (a group's deliveries in any order)."""
+        return same_goal(self.candidates[self.top].goal, goal)
+
     def probability_of(self, goal: Goal) -> float:
         """The model's confidence in ``goal``; 0 when it is not a candidate of the text."""
         return next(
