@@ -6,12 +6,11 @@ SDK (0.30; it refuses a client that offers only the older ``foxglove.websocket.v
 the Foxglove app offers both). A viewer receives the messages logged after it subscribed to
 a channel; :meth:`LiveServer.on_subscribe` lets the publisher send it the last one at once.
 The protocol has no password, so anyone who can reach the port sees the run:
-:func:`exposure_warning` says so for an address beyond loopback.
+the command line warns of an address beyond loopback.
 """
 
 from __future__ import annotations
 
-import ipaddress
 import logging
 import threading
 from collections.abc import Callable
@@ -110,16 +109,3 @@ class LiveServer:
     def stop(self) -> None:
         """Stop listening; the viewers are disconnected."""
         self._server.stop()
-
-
-def exposure_warning(address: str, port: int) -> str | None:
-    """A sentence for a live view listening on ``address`` beyond this machine; None on
-    loopback."""
-    if ipaddress.ip_address(address).is_loopback:
-        return None
-    return (
-        f"heracles: warning: the live view listens on {address}, beyond this machine, and "
-        f"Foxglove's WebSocket protocol has no password: anyone who can reach port {port} "
-        "sees the run (the world, the mission, its prediction sets). Listen on 127.0.0.1 and "
-        "forward the port over SSH instead (docs/foxglove.md), unless the network is yours."
-    )

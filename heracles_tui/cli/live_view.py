@@ -9,6 +9,7 @@ and the recording's folder are checked before anything loads.
 
 from __future__ import annotations
 
+import ipaddress
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -46,12 +47,16 @@ def view_request(foxglove: str | None, mcap: Path | None) -> ViewRequest:
 
     live = None
     if foxglove is not None:
-        from core.foxglove.server import exposure_warning
-
         host, port, address = listen_address(foxglove, "--foxglove")
-        warning = exposure_warning(address, port)
-        if warning is not None:
-            typer.echo(warning, err=True)
+        if not ipaddress.ip_address(address).is_loopback:
+            typer.echo(
+                f"heracles: warning: the live view listens on {address}, beyond this machine, "
+                "and Foxglove's WebSocket protocol has no password: anyone who can reach port "
+                f"{port} sees the run (the world, the mission, its prediction sets). Listen on "
+                "127.0.0.1 and forward the port over SSH instead (docs/foxglove.md), unless "
+                "the network is yours.",
+                err=True,
+            )
         live = (host, port)
     if mcap is not None:
         atomic_file.check_folder(mcap, "recording")
